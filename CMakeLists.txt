@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(robogan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(ROBOGAN_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+if(ROBOGAN_SANITIZE)
+  add_compile_options(-fsanitize=${ROBOGAN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ROBOGAN_SANITIZE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(RoboganWarnings)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode>=0.16)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(FlatBuffers REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(shared)
+add_subdirectory(trainer)
+add_subdirectory(runtime)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests)
+endif()

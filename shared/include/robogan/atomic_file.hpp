@@ -1,0 +1,15 @@
+// Whole-file reads and crash-safe writes: a write goes to a temporary file beside the target,
+// is fsync'd, renamed over the target, and the directory is fsync'd, so a reader sees either
+// the old file or the new one, never a part.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace robogan {
+
+std::optional<std::string> read_file(const std::string& path, std::string* error);
+bool write_file_atomic(const std::string& path, std::string_view data, std::string* error);
+
+}  // namespace robogan

@@ -1,0 +1,54 @@
+#include "robogan/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace robogan {
+
+std::optional<std::string> read_file(const std::string& path, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (error) *error = path + ": cannot open: " + std::strerror(errno);
+    return std::nullopt;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) {
+    if (error) *error = path + ": read error";
+    return std::nullopt;
+  }
+  return ss.str();
+}
+
+bool write_file_atomic(const std::string& path, std::string_view data, std::string* error) {
+  auto fail = [&](const std::string& what) {
+    if (error) *error = path + ": " + what + ": " + std::strerror(errno);
+    return false;
+  };
+  std::string tmp = path + ".tmp.XXXXXX";
+  const int fd = mkstemp(tmp.data());
+  if (fd < 0) return fail("cannot create temporary file");
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) { ::close(fd); ::unlink(tmp.c_str()); return fail("write failed"); }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) { ::close(fd); ::unlink(tmp.c_str()); return fail("fsync failed"); }
+  if (::close(fd) != 0) { ::unlink(tmp.c_str()); return fail("close failed"); }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) { ::unlink(tmp.c_str()); return fail("rename failed"); }
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) { ::fsync(dfd); ::close(dfd); }
+  return true;
+}
+
+}  // namespace robogan

@@ -1,0 +1,330 @@
+// robogan-train: the offline trainer's command line.
+//   terrain     make a terrain file
+//   eval        J of one design on one terrain
+//   exhaustive  all 4096 designs on one terrain, ranked
+//   fidelity    ranking at the shipped step against a 4x finer dWorldStep reference
+// Exit codes: 0 success, 1 failure, 2 usage error.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <optional>
+#include <sstream>
+
+#include "progress.hpp"
+#include "robogan/atomic_file.hpp"
+#include "robogan/random.hpp"
+#include "robogan/terrain_file.hpp"
+#include "sim/evaluator.hpp"
+#include "sim/rank_correlation.hpp"
+
+namespace {
+
+using namespace robogan;
+using nlohmann::json;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// --terrain FILE | --terrain-seed N, shared by the commands that simulate.
+struct TerrainChoice {
+  std::string file;
+  std::optional<std::uint64_t> seed;
+  void add_to(CLI::App* cmd) {
+    auto* f = cmd->add_option("--terrain", file, "terrain file (JSON, from `robogan-train terrain`)");
+    auto* s = cmd->add_option("--terrain-seed", seed, "terrain drawn from the training distribution");
+    f->excludes(s);
+  }
+  Terrain load() const {
+    if (seed) return terrain_from_seed(*seed);
+    if (file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
+    std::string err;
+    auto t = load_terrain_file(file, &err);
+    if (!t) throw Failure(err);
+    return *t;
+  }
+  std::string describe() const { return seed ? "seed " + std::to_string(*seed) : file; }
+};
+
+// Simulation options shared by the commands that simulate.
+struct SimOptions {
+  double dt_s = sim::SimConfig{}.dt_s;
+  bool accurate = false;
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--dt", dt_s, "physics step, s")->check(CLI::Range(1e-4, 0.05));
+    cmd->add_flag("--accurate", accurate, "use ODE's exact dWorldStep instead of QuickStep");
+  }
+  sim::SimConfig config() const {
+    sim::SimConfig c;
+    c.dt_s = dt_s;
+    c.stepper = accurate ? sim::Stepper::kAccurate : sim::Stepper::kQuick;
+    return c;
+  }
+};
+
+Design parse_design_or_throw(const std::string& text) {
+  std::string err;
+  auto d = parse_design(text, &err);
+  if (!d) throw UsageError(err);
+  return *d;
+}
+
+json result_json(const Design& d, const sim::EvalResult& r) {
+  return {{"design", to_string(d)},
+          {"distance_m", r.distance_m},
+          {"stop", sim::stop_reason_name(r.reason)},
+          {"sim_time_s", r.sim_time_s}};
+}
+
+// ---- terrain ----------------------------------------------------------------------------
+struct TerrainCmd {
+  std::uint64_t seed = 0;
+  std::optional<double> max_height_m, spacing_m;
+  bool flat = false, as_json = false;
+  std::string out;
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("terrain", "Make a terrain file. Parameters not given are drawn from the "
+                                            "training distribution with --seed, as --terrain-seed does.");
+    c->add_option("--seed", seed, "seed for the parameters and the block layout");
+    c->add_option("--max-height", max_height_m, "highest block, m")->check(CLI::Range(0.0, 2.0));
+    c->add_option("--spacing", spacing_m, "minimum distance between block centres, m")->check(CLI::Range(0.05, 10.0));
+    c->add_flag("--flat", flat, "no blocks");
+    c->add_option("--out", out, "terrain file to write")->required();
+    c->add_flag("--json", as_json, "print a JSON summary");
+    c->callback([this] { run(); });
+  }
+  void run() {
+    TerrainParams p = draw_terrain_params(seed);
+    if (max_height_m) p.max_height_m = *max_height_m;
+    if (spacing_m) p.min_spacing_m = *spacing_m;
+    p.flat = flat;
+    const Terrain t = generate_terrain(p);
+    std::string err;
+    if (!write_file_atomic(out, terrain_to_json(t), &err)) throw Failure(err);
+    if (as_json) {
+      std::cout << json{{"file", out}, {"blocks", t.blocks.size()}, {"max_height_m", p.max_height_m},
+                        {"min_spacing_m", p.min_spacing_m}, {"terrain_id", terrain_id(t)}}
+                       .dump()
+                << "\n";
+    } else {
+      std::printf("%s: %zu blocks, max height %.3f m, spacing %.2f m\n", out.c_str(), t.blocks.size(),
+                  p.max_height_m, p.min_spacing_m);
+    }
+  }
+};
+
+// ---- eval -------------------------------------------------------------------------------
+struct EvalCmd {
+  std::string design;
+  TerrainChoice terrain;
+  SimOptions sim;
+  bool as_json = false;
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("eval", "Simulate one design on one terrain: J = forward distance, m.");
+    c->add_option("--design", design, "six letters of n l w b, ports 0-5 (README)")->required();
+    terrain.add_to(c);
+    sim.add_to(c);
+    c->add_flag("--json", as_json, "machine-readable output");
+    c->callback([this] { run(); });
+  }
+  void run() {
+    const Design d = parse_design_or_throw(design);
+    const Terrain t = terrain.load();
+    sim::ProcessPoolEvaluator pool(sim.config(), 1);  // a crash in ODE cannot take this process down
+    const sim::EvalJob job{d, &t};
+    const sim::EvalResult r = pool.evaluate({&job, 1})[0];
+    if (as_json) std::cout << result_json(d, r).dump() << "\n";
+    else std::printf("%s  %.3f m  %s after %.1f s\n", design.c_str(), r.distance_m, sim::stop_reason_name(r.reason), r.sim_time_s);
+    if (sim::is_failure(r.reason)) throw Failure("design " + design + ": evaluation failed (" + sim::stop_reason_name(r.reason) + ")");
+  }
+};
+
+// ---- exhaustive -------------------------------------------------------------------------
+struct ExhaustiveCmd {
+  TerrainChoice terrain;
+  SimOptions sim;
+  int threads = 0;
+  int top = 10;
+  bool as_json = false;
+  std::string csv;
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("exhaustive", "Simulate all 4096 designs on one terrain, best first.");
+    terrain.add_to(c);
+    sim.add_to(c);
+    c->add_option("--threads", threads, "worker processes (default: one per core)")->check(CLI::Range(1, 256));
+    c->add_option("--top", top, "designs to show (0 = all)")->check(CLI::Range(0, kDesignCount));
+    c->add_flag("--json", as_json, "machine-readable output");
+    c->add_option("--out", csv, "write the full ranking as CSV");
+    c->callback([this] { run(); });
+  }
+  void run() {
+    const Terrain t = terrain.load();
+    std::vector<sim::EvalJob> jobs;
+    for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &t});
+    sim::ProcessPoolEvaluator pool(sim.config(), threads);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<sim::EvalResult> res;
+    {
+      cli::Progress progress("exhaustive");
+      res = pool.evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Best first; ties broken by design index so the ranking is a pure function of the results.
+    std::vector<int> order(kDesignCount);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return res[static_cast<std::size_t>(a)].distance_m > res[static_cast<std::size_t>(b)].distance_m;
+    });
+    const int failures = static_cast<int>(std::count_if(res.begin(), res.end(), [](const sim::EvalResult& r) { return sim::is_failure(r.reason); }));
+    if (!csv.empty()) {
+      std::ostringstream ss;
+      ss << "rank,design,distance_m,stop,sim_time_s\n";
+      char line[128];
+      for (int k = 0; k < kDesignCount; ++k) {
+        const auto& r = res[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+        std::snprintf(line, sizeof line, "%d,%s,%.17g,%s,%.3f\n", k + 1, to_string(design_from_index(order[static_cast<std::size_t>(k)])).c_str(),
+                      r.distance_m, sim::stop_reason_name(r.reason), static_cast<double>(r.sim_time_s));
+        ss << line;
+      }
+      std::string err;
+      if (!write_file_atomic(csv, ss.str(), &err)) throw Failure(err);
+    }
+    const int shown = top == 0 ? kDesignCount : top;
+    if (as_json) {
+      json ranking = json::array();
+      for (int k = 0; k < shown; ++k) {
+        const int i = order[static_cast<std::size_t>(k)];
+        ranking.push_back({{"design", to_string(design_from_index(i))}, {"distance_m", res[static_cast<std::size_t>(i)].distance_m}});
+      }
+      std::cout << json{{"terrain", terrain.describe()}, {"terrain_id", terrain_id(t)}, {"evaluations", kDesignCount},
+                        {"failures", failures}, {"seconds", seconds}, {"threads", pool.workers()}, {"ranking", ranking}}
+                       .dump()
+                << "\n";
+    } else {
+      std::printf("%d designs on %s in %.1f s with %d workers (%d failed)\n", kDesignCount, terrain.describe().c_str(),
+                  seconds, pool.workers(), failures);
+      for (int k = 0; k < shown; ++k) {
+        const int i = order[static_cast<std::size_t>(k)];
+        std::printf("%4d  %s  %7.3f m  %s\n", k + 1, to_string(design_from_index(i)).c_str(), res[static_cast<std::size_t>(i)].distance_m,
+                    sim::stop_reason_name(res[static_cast<std::size_t>(i)].reason));
+      }
+    }
+  }
+};
+
+// ---- fidelity ---------------------------------------------------------------------------
+struct FidelityCmd {
+  int designs = 200;
+  std::vector<std::uint64_t> terrain_seeds{1, 2, 3};
+  std::uint64_t seed = 1;
+  int threads = 0;
+  int refine = 4;
+  double min_rho = 0.9;
+  bool as_json = false;
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("fidelity", "Rank random designs at the shipped step and against a finer "
+                                             "dWorldStep reference; fails when Spearman's rho < --min-rho.");
+    c->add_option("--designs", designs, "designs per terrain, sampled without repetition")->check(CLI::Range(2, kDesignCount));
+    c->add_option("--terrain-seeds", terrain_seeds, "terrains (training distribution seeds)");
+    c->add_option("--seed", seed, "seed for the design sample");
+    c->add_option("--threads", threads, "worker processes (default: one per core)")->check(CLI::Range(1, 256));
+    c->add_option("--refine", refine, "reference step = shipped step / refine")->check(CLI::Range(1, 64));
+    c->add_option("--min-rho", min_rho, "lowest acceptable rank correlation");
+    c->add_flag("--json", as_json, "machine-readable output");
+    c->callback([this] { run(); });
+  }
+  void run() {
+    const sim::SimConfig shipped;
+    sim::SimConfig reference = shipped;
+    reference.dt_s = shipped.dt_s / refine;
+    reference.stepper = sim::Stepper::kAccurate;
+    // Sample designs without repetition (partial Fisher-Yates).
+    std::vector<int> pool_idx(kDesignCount);
+    std::iota(pool_idx.begin(), pool_idx.end(), 0);
+    Rng rng(mix_seed(seed, 0xf1de));
+    for (int i = 0; i < designs; ++i) {
+      std::swap(pool_idx[static_cast<std::size_t>(i)], pool_idx[static_cast<std::size_t>(i) + rng.below(static_cast<std::uint32_t>(kDesignCount - i))]);
+    }
+    std::vector<Terrain> terrains;
+    for (auto s : terrain_seeds) terrains.push_back(terrain_from_seed(s));
+    std::vector<sim::EvalJob> jobs;
+    for (const Terrain& t : terrains) {
+      for (int i = 0; i < designs; ++i) jobs.push_back({design_from_index(pool_idx[static_cast<std::size_t>(i)]), &t});
+    }
+    sim::ProcessPoolEvaluator fast(shipped, threads), slow(reference, threads);
+    std::vector<sim::EvalResult> a, b;
+    {
+      cli::Progress p("shipped");
+      a = fast.evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
+    }
+    {
+      cli::Progress p("reference");
+      b = slow.evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
+    }
+    json per = json::array();
+    double worst = 1.0;
+    for (std::size_t k = 0; k < terrains.size(); ++k) {
+      std::vector<double> x, y;
+      double max_err = 0;
+      for (int i = 0; i < designs; ++i) {
+        const std::size_t j = k * static_cast<std::size_t>(designs) + static_cast<std::size_t>(i);
+        x.push_back(a[j].distance_m);
+        y.push_back(b[j].distance_m);
+        max_err = std::max(max_err, std::abs(a[j].distance_m - b[j].distance_m));
+      }
+      const double rho = sim::spearman(x, y);
+      worst = std::min(worst, rho);
+      per.push_back({{"terrain_seed", terrain_seeds[k]}, {"spearman", rho}, {"max_abs_diff_m", max_err}});
+      if (!as_json) std::printf("terrain seed %llu: spearman %.4f, max |dJ| %.3f m\n", static_cast<unsigned long long>(terrain_seeds[k]), rho, max_err);
+    }
+    if (as_json) {
+      std::cout << json{{"designs", designs}, {"shipped_dt_s", shipped.dt_s}, {"reference_dt_s", reference.dt_s},
+                        {"reference_stepper", "dWorldStep"}, {"terrains", per}, {"min_spearman", worst}}.dump()
+                << "\n";
+    } else {
+      std::printf("min spearman %.4f (threshold %.2f): %s\n", worst, min_rho, worst >= min_rho ? "ok" : "FAIL");
+    }
+    if (worst < min_rho) throw Failure("fidelity: rank correlation " + std::to_string(worst) + " below " + std::to_string(min_rho));
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"robogan-train: simulate modular robot designs on block terrains"};
+  app.require_subcommand(1);
+  TerrainCmd terrain_cmd;
+  EvalCmd eval_cmd;
+  ExhaustiveCmd exhaustive_cmd;
+  FidelityCmd fidelity_cmd;
+  terrain_cmd.add(app);
+  eval_cmd.add(app);
+  exhaustive_cmd.add(app);
+  fidelity_cmd.add(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "robogan-train: " << e.what() << "\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "robogan-train: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "robogan-train: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,23 @@
+// A progress line with ETA on stderr, shown only when stderr is a terminal (quiet when piped).
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+
+namespace robogan::cli {
+
+class Progress {
+ public:
+  explicit Progress(std::string label);
+  ~Progress();  // ends the line if one was drawn
+  void update(std::size_t done, std::size_t total);
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace robogan::cli

@@ -1,0 +1,225 @@
+#include "evaluator.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "robogan/random.hpp"
+
+namespace robogan::sim {
+
+int online_cores() {
+  const long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+std::vector<EvalResult> SerialEvaluator::evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress) {
+  std::vector<EvalResult> out;
+  out.reserve(jobs.size());
+  for (const EvalJob& job : jobs) {
+    out.push_back(simulate(job.design, *job.terrain, config_));
+    if (progress) progress(out.size(), jobs.size());
+  }
+  return out;
+}
+
+namespace {
+
+struct WireResult {  // what a worker sends back: fixed size, written in one write()
+  std::uint32_t job;
+  EvalResult result;
+};
+
+bool write_all(int fd, const void* p, std::size_t n) {
+  const char* c = static_cast<const char*>(p);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, c, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    c += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+bool read_all(int fd, void* p, std::size_t n) {
+  char* c = static_cast<char*>(p);
+  while (n > 0) {
+    const ssize_t r = ::read(fd, c, n);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return false;
+    c += r;
+    n -= static_cast<std::size_t>(r);
+  }
+  return true;
+}
+
+struct Worker {
+  pid_t pid = -1;
+  int to_child = -1, from_child = -1;
+  long job = -1;  // in flight, or -1
+  std::chrono::steady_clock::time_point started;
+};
+
+[[noreturn]] void worker_main(int in, int out, std::span<const EvalJob> jobs, const SimConfig& cfg) {
+  std::uint32_t index = 0;
+  while (read_all(in, &index, sizeof index)) {
+    WireResult w{index, simulate(jobs[index].design, *jobs[index].terrain, cfg)};
+    if (!write_all(out, &w, sizeof w)) break;
+  }
+  _exit(0);
+}
+
+Worker spawn(std::span<const EvalJob> jobs, const SimConfig& cfg, std::vector<Worker>& others) {
+  int down[2], up[2];
+  if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    for (const Worker& o : others) {  // a worker holds no other worker's pipes
+      if (o.pid > 0) { ::close(o.to_child); ::close(o.from_child); }
+    }
+    ::close(down[1]);
+    ::close(up[0]);
+    worker_main(down[0], up[1], jobs, cfg);
+  }
+  ::close(down[0]);
+  ::close(up[1]);
+  Worker w;
+  w.pid = pid;
+  w.to_child = down[1];
+  w.from_child = up[0];
+  return w;
+}
+
+void retire(Worker& w, bool kill_it) {
+  if (w.pid <= 0) return;
+  ::close(w.to_child);
+  ::close(w.from_child);
+  if (kill_it) ::kill(w.pid, SIGKILL);
+  int status = 0;
+  while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {}
+  w = Worker{};
+}
+
+}  // namespace
+
+ProcessPoolEvaluator::ProcessPoolEvaluator(SimConfig config, int workers, double job_timeout_s)
+    : config_(config), workers_(workers > 0 ? workers : online_cores()), job_timeout_s_(job_timeout_s) {}
+
+std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress) {
+  std::vector<EvalResult> out(jobs.size());
+  if (jobs.empty()) return out;
+  init_physics();  // before fork, so workers start initialised
+  // A worker that dies must not kill us with SIGPIPE when we write its next job.
+  struct sigaction ignore{}, old{};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &old);
+
+  const std::size_t n_workers = std::min<std::size_t>(static_cast<std::size_t>(workers_), jobs.size());
+  std::vector<Worker> pool;
+  pool.reserve(n_workers);
+  std::size_t next = 0, done = 0;
+  auto give = [&](Worker& w) {
+    while (next < jobs.size()) {
+      const auto index = static_cast<std::uint32_t>(next++);
+      if (write_all(w.to_child, &index, sizeof index)) {
+        w.job = index;
+        w.started = std::chrono::steady_clock::now();
+        return;
+      }
+      // The worker is gone before it could take the job: replace it and retry.
+      retire(w, true);
+      w = spawn(jobs, config_, pool);
+      --next;
+    }
+    w.job = -1;
+  };
+  auto fail_job = [&](Worker& w) {
+    out[static_cast<std::size_t>(w.job)] = {0.0, StopReason::kWorkerFailed, 0.0f};
+    ++done;
+    if (progress) progress(done, jobs.size());
+    retire(w, true);
+    w = spawn(jobs, config_, pool);
+    give(w);
+  };
+  for (std::size_t i = 0; i < n_workers; ++i) {
+    pool.push_back(spawn(jobs, config_, pool));
+    give(pool.back());
+  }
+  std::vector<pollfd> fds(n_workers);
+  while (done < jobs.size()) {
+    for (std::size_t i = 0; i < n_workers; ++i) fds[i] = {pool[i].job >= 0 ? pool[i].from_child : -1, POLLIN, 0};
+    const int r = ::poll(fds.data(), fds.size(), 1000);
+    if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+    const auto now = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < n_workers; ++i) {
+      Worker& w = pool[i];
+      if (w.job < 0) continue;
+      if (r > 0 && (fds[i].revents & (POLLIN | POLLHUP | POLLERR))) {
+        WireResult res{};
+        if (read_all(w.from_child, &res, sizeof res) && res.job == static_cast<std::uint32_t>(w.job)) {
+          out[res.job] = res.result;
+          ++done;
+          if (progress) progress(done, jobs.size());
+          give(w);
+        } else {
+          fail_job(w);  // died mid-episode (crash, abort, OOM kill)
+        }
+      } else if (std::chrono::duration<double>(now - w.started).count() > job_timeout_s_) {
+        fail_job(w);
+      }
+    }
+  }
+  for (Worker& w : pool) retire(w, false);
+  sigaction(SIGPIPE, &old, nullptr);
+  return out;
+}
+
+std::uint64_t CachedEvaluator::key(const EvalJob& job) {
+  return mix_seed(terrain_id(*job.terrain), static_cast<std::uint64_t>(design_index(job.design)));
+}
+
+std::vector<EvalResult> CachedEvaluator::evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress) {
+  std::vector<EvalResult> out(jobs.size());
+  std::vector<EvalJob> todo;
+  std::vector<std::uint64_t> todo_keys;
+  std::unordered_map<std::uint64_t, std::size_t> in_batch;  // duplicates within the batch run once
+  std::vector<std::size_t> slot(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const std::uint64_t k = key(jobs[i]);
+    if (cache_.contains(k)) {
+      ++hits_;
+      slot[i] = SIZE_MAX;
+      out[i] = cache_.at(k);
+      continue;
+    }
+    const auto [it, fresh] = in_batch.try_emplace(k, todo.size());
+    if (fresh) {
+      todo.push_back(jobs[i]);
+      todo_keys.push_back(k);
+      ++misses_;
+    } else {
+      ++hits_;
+    }
+    slot[i] = it->second;
+  }
+  const std::vector<EvalResult> fresh = inner_->evaluate(todo, progress);
+  for (std::size_t t = 0; t < todo.size(); ++t) {
+    // A failed worker is not a property of the design: do not remember it.
+    if (fresh[t].reason != StopReason::kWorkerFailed) cache_.emplace(todo_keys[t], fresh[t]);
+  }
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (slot[i] != SIZE_MAX) out[i] = fresh[slot[i]];
+  }
+  return out;
+}
+
+}  // namespace robogan::sim

@@ -1,0 +1,81 @@
+// Batch evaluation of (design, terrain) pairs. Implementations:
+//   SerialEvaluator       in this process, one after another;
+//   ProcessPoolEvaluator  forked worker processes, one episode at a time each. ODE's QuickStep
+//                         draws from a process-global random state, so threads would make results
+//                         depend on scheduling (FACTS §3); separate processes, each episode starting
+//                         from the same random state, give results that depend only on the job;
+//   CachedEvaluator       a memo cache in front of any other, keyed by (terrain id, design).
+// A distributed backend implements the same interface.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "simulation.hpp"
+
+namespace robogan::sim {
+
+struct EvalJob {
+  Design design;
+  const Terrain* terrain = nullptr;  // must outlive the evaluate() call
+};
+
+// Called as results arrive: (done, total).
+using ProgressFn = std::function<void(std::size_t, std::size_t)>;
+
+class Evaluator {
+ public:
+  virtual ~Evaluator() = default;
+  // One result per job, in job order, whatever order the work was done in.
+  virtual std::vector<EvalResult> evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress = {}) = 0;
+  virtual int workers() const = 0;
+};
+
+class SerialEvaluator final : public Evaluator {
+ public:
+  explicit SerialEvaluator(SimConfig config = {}) : config_(config) {}
+  std::vector<EvalResult> evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress = {}) override;
+  int workers() const override { return 1; }
+
+ private:
+  SimConfig config_;
+};
+
+class ProcessPoolEvaluator final : public Evaluator {
+ public:
+  // workers <= 0: one per online core. A job running longer than job_timeout_s wall seconds,
+  // or whose worker dies, gets StopReason::kWorkerFailed and a fresh worker takes over.
+  explicit ProcessPoolEvaluator(SimConfig config = {}, int workers = 0, double job_timeout_s = 120.0);
+  std::vector<EvalResult> evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress = {}) override;
+  int workers() const override { return workers_; }
+
+ private:
+  SimConfig config_;
+  int workers_;
+  double job_timeout_s_;
+};
+
+class CachedEvaluator final : public Evaluator {
+ public:
+  explicit CachedEvaluator(std::unique_ptr<Evaluator> inner) : inner_(std::move(inner)) {}
+  std::vector<EvalResult> evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress = {}) override;
+  int workers() const override { return inner_->workers(); }
+
+  std::uint64_t hits() const { return hits_; }
+  std::uint64_t misses() const { return misses_; }
+  std::size_t size() const { return cache_.size(); }
+
+ private:
+  static std::uint64_t key(const EvalJob& job);
+  std::unique_ptr<Evaluator> inner_;
+  std::unordered_map<std::uint64_t, EvalResult> cache_;
+  std::uint64_t hits_ = 0, misses_ = 0;
+};
+
+int online_cores();
+
+}  // namespace robogan::sim

@@ -1,0 +1,80 @@
+// The robot's physical description in one place (FACTS §1: the authors' HEBI-module simulator).
+// Numbers from FACTS are kept exactly; shapes are simplified (boxes, capsules, spheres,
+// cylinders). Values FACTS does not give are marked "assumed".
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "robogan/design.hpp"
+
+namespace robogan::sim {
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kGravity_m_s2 = 9.81;
+
+// Chassis: a box standing in for the hexagonal plate; ports sit on its rim.
+inline constexpr double kChassisMass_kg = 3.4;
+inline constexpr double kChassisSizeX_m = 0.33;   // assumed: spans the corner ports at x = +-0.1524
+inline constexpr double kChassisSizeY_m = 0.36;   // assumed: spans the middle ports at y = +-0.176
+inline constexpr double kChassisSizeZ_m = 0.06;   // assumed
+inline constexpr double kPortZ_m = 0.0095;        // port height above the chassis centre
+
+// Port mounts (FACTS §1) in design port order (design.hpp: 0-2 left front to back, 3-5 right).
+struct PortMount {
+  double x_m, y_m;
+  double outward_rad;  // direction from chassis centre to the port, about +z from +x
+};
+inline constexpr std::array<PortMount, kPortCount> kPorts{{
+    {0.1524, 0.0880, kPi / 6},        // 0 front-left
+    {0.0, 0.1760, kPi / 2},           // 1 middle-left
+    {-0.1524, 0.0880, 5 * kPi / 6},   // 2 back-left
+    {0.1524, -0.0880, -kPi / 6},      // 3 front-right
+    {0.0, -0.1760, -kPi / 2},         // 4 middle-right
+    {-0.1524, -0.0880, -5 * kPi / 6}, // 5 back-right
+}};
+inline constexpr bool port_is_left(int port) { return port < 3; }
+// -1 front, 0 middle, +1 back
+inline constexpr int port_row(int port) { return port % 3 - 1; }
+
+// A joint as FACTS gives it: range in the module's own convention, torque and speed limits.
+struct JointSpec {
+  double lo_rad, hi_rad;
+  double torque_Nm;
+  double speed_rad_s;
+};
+// Leg joints. J1 yaws the leg about the vertical (pi/2 = straight out of the port), J2 pitches it
+// (0 = upper link level, + lifts the foot), J3 is the knee (pi/2 = lower link vertical,
+// + opens the knee outward).
+inline constexpr JointSpec kLegJ1{kPi / 6, 5 * kPi / 6, 20.0, 3.14};   // X8-9
+inline constexpr JointSpec kLegJ2{-kPi / 4, kPi / 4, 38.0, 1.571};     // X8-16
+inline constexpr JointSpec kLegJ3{0.785, 2.356, 13.0, 1.466};          // X5-9
+inline constexpr double kLegJ1Neutral_rad = kPi / 2;
+inline constexpr double kLegJ3Neutral_rad = kPi / 2;
+inline constexpr double kLegLink_m = 0.275;  // both links
+inline constexpr double kLegLinkRadius_m = 0.02;     // assumed (collision-free capsules)
+inline constexpr double kUpperLinkMass_kg = 0.60;    // assumed: tube + X8-16 near the hip
+inline constexpr double kLowerLinkMass_kg = 0.45;    // assumed: X5-9 at the knee + tube + foot
+inline constexpr double kFootRadius_m = 0.02;
+inline constexpr double kFootFriction = 1.2;
+
+// Wheel module. The hand-crafted controller holds the steer joint (X5-9, +-pi/3, 13 Nm) at the
+// angle that points the wheel forward (-pi/3, 0, pi/3 by port position, FACTS §1), so the
+// steer is modelled as rigid there: every wheel's axle lies along the chassis y axis.
+inline constexpr JointSpec kWheelDrive{-1e9, 1e9, 7.0, 8.796};  // X8-3, continuous
+inline constexpr double kWheelRadius_m = 0.105;
+inline constexpr double kWheelWidth_m = 0.0254;
+inline constexpr double kWheelMass_kg = 0.498;
+inline constexpr double kWheelSteerMass_kg = 0.36;   // assumed: the X5-9, lumped into the chassis
+inline constexpr double kWheelOutward_m = 0.09;      // assumed: port to wheel centre, outward
+inline constexpr double kWheelDrop_m = 0.04;         // assumed: port to wheel centre, downward
+// Anisotropic friction [0.8, 0.8, 1.8]: rolling direction 0.8, along the axle 1.8.
+inline constexpr double kWheelFrictionRolling = 0.8;
+inline constexpr double kWheelFrictionAxial = 1.8;
+
+inline constexpr double kGroundFriction = 0.8;
+inline constexpr double kBlockFriction = 0.7;
+inline constexpr double kChassisFriction = 0.5;      // assumed
+inline constexpr double kTorqueScale = 0.8;          // FACTS §1: limits scaled by 0.8
+
+}  // namespace robogan::sim

@@ -1,0 +1,479 @@
+#include "simulation.hpp"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <mutex>
+#include <vector>
+#include <cstdlib>
+
+namespace robogan::sim {
+
+const char* stop_reason_name(StopReason r) {
+  switch (r) {
+    case StopReason::kTimeUp: return "time_up";
+    case StopReason::kFlipped: return "flipped";
+    case StopReason::kOffCourse: return "off_course";
+    case StopReason::kStuck: return "stuck";
+    case StopReason::kExploded: return "exploded";
+    case StopReason::kWorkerFailed: return "worker_failed";
+  }
+  return "?";
+}
+
+namespace {
+
+// ODE prints LCP warnings for near-singular steps; the explosion check below is what decides.
+void quiet_handler(int, const char*, va_list) {}
+
+void init_once() {
+  dInitODE2(0);
+  dAllocateODEDataForThread(dAllocateMaskAll);
+  dSetMessageHandler(quiet_handler);
+}
+
+// Contact and joint softness as a physical spring-damper, converted per step size (FACTS §3:
+// ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)), so that changing dt keeps the same physics.
+static double envd(const char* n, double d) { const char* v = getenv(n); return v ? atof(v) : d; }
+static double kContactStiffness_N_m = envd("KP", 4.0e4);
+static double kContactDamping_Ns_m = envd("KD", 1.2e3);
+constexpr double kJointStiffness_N_m = 1.0e6;
+constexpr double kJointDamping_Ns_m = 1.0e4;
+double erp(double h, double kp, double kd) { return h * kp / (h * kp + kd); }
+double cfm(double h, double kp, double kd) { return 1.0 / (h * kp + kd); }
+
+constexpr int kMaxContactsPerPair = 4;
+constexpr double kStuckWindow_s = 2.0;     // FACTS §1: 25 control steps of 1/12 s
+constexpr double kStuckDistance_m = 0.02;
+constexpr double kFlipUpDot = 0.1;
+constexpr double kCourseHalfWidth_m = 2.0;
+constexpr double kMaxSpeed_m_s = 30.0;     // anything faster is an explosion
+constexpr double kMaxSpin_rad_s = 200.0;
+
+enum class Surface : std::uint8_t { kGround, kBlock, kChassis, kFoot, kWheel };
+struct GeomInfo {
+  Surface surface;
+};
+const GeomInfo kGroundInfo{Surface::kGround}, kBlockInfo{Surface::kBlock}, kChassisInfo{Surface::kChassis},
+    kFootInfo{Surface::kFoot}, kWheelInfo{Surface::kWheel};
+
+double surface_friction(Surface s) {
+  switch (s) {
+    case Surface::kGround: return kGroundFriction;
+    case Surface::kBlock: return kBlockFriction;
+    case Surface::kChassis: return kChassisFriction;
+    case Surface::kFoot: return kFootFriction;
+    case Surface::kWheel: return kWheelFrictionRolling;
+  }
+  return 1.0;
+}
+
+struct Joint1 {  // a position- or velocity-servoed joint axis
+  dJointID joint = nullptr;
+  int axis = 0;             // universal joints have two motorised axes
+  double sign = 1.0;        // module convention angle = neutral + sign * ODE angle
+  double neutral_rad = 0.0;
+  double max_torque_Nm = 0, max_speed_rad_s = 0;
+};
+
+double joint_angle(const Joint1& j) {
+  if (dJointGetType(j.joint) == dJointTypeUniversal)
+    return j.axis == 0 ? dJointGetUniversalAngle1(j.joint) : dJointGetUniversalAngle2(j.joint);
+  return dJointGetHingeAngle(j.joint);
+}
+double joint_rate(const Joint1& j) {
+  if (dJointGetType(j.joint) == dJointTypeUniversal)
+    return j.axis == 0 ? dJointGetUniversalAngle1Rate(j.joint) : dJointGetUniversalAngle2Rate(j.joint);
+  return dJointGetHingeAngleRate(j.joint);
+}
+void set_motor(const Joint1& j, double ode_velocity, double fmax) {
+  const int vel = j.axis == 0 ? dParamVel : dParamVel2;
+  const int fm = j.axis == 0 ? dParamFMax : dParamFMax2;
+  if (dJointGetType(j.joint) == dJointTypeUniversal) {
+    dJointSetUniversalParam(j.joint, vel, ode_velocity);
+    dJointSetUniversalParam(j.joint, fm, fmax);
+  } else {
+    dJointSetHingeParam(j.joint, vel, ode_velocity);
+    dJointSetHingeParam(j.joint, fm, fmax);
+  }
+}
+void set_stops(const Joint1& j, const JointSpec& spec) {
+  // Module range [lo, hi] -> ODE range, flipped when the ODE angle runs the other way.
+  double lo = (spec.lo_rad - j.neutral_rad) * j.sign, hi = (spec.hi_rad - j.neutral_rad) * j.sign;
+  if (lo > hi) std::swap(lo, hi);
+  const int plo = j.axis == 0 ? dParamLoStop : dParamLoStop2, phi = j.axis == 0 ? dParamHiStop : dParamHiStop2;
+  if (dJointGetType(j.joint) == dJointTypeUniversal) {
+    dJointSetUniversalParam(j.joint, plo, lo);
+    dJointSetUniversalParam(j.joint, phi, hi);
+  } else {
+    dJointSetHingeParam(j.joint, plo, lo);
+    dJointSetHingeParam(j.joint, phi, hi);
+  }
+}
+
+struct PortParts {
+  Module module = Module::kNone;
+  std::array<Joint1, 3> leg{};  // J1 yaw, J2 pitch (one universal joint), J3 knee (hinge)
+  Joint1 drive{};               // wheel drive hinge
+};
+
+// Everything one episode owns; destroyed with the episode.
+class World {
+ public:
+  World(const Design& design, const Terrain& terrain, const SimConfig& cfg, bool rigid_knees);
+  ~World() {
+    dJointGroupDestroy(contacts_);
+    dSpaceDestroy(robot_space_);
+    dSpaceDestroy(terrain_space_);
+    dWorldDestroy(world_);
+  }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  EvalResult run(Controller& controller);
+
+ private:
+  dBodyID add_body(const dMass& m, double x, double y, double z);
+  void build_leg(int port, bool with_wheel);
+  void build_wheel(int port);
+  void read_state(double t, RobotState* s) const;
+  void apply(const std::array<PortCommand, kPortCount>& cmd);
+  bool state_is_sane() const;
+  static void near_callback(void* data, dGeomID a, dGeomID b);
+
+  const Design design_;
+  const SimConfig cfg_;
+  dWorldID world_;
+  dSpaceID robot_space_, terrain_space_;
+  dJointGroupID contacts_;
+  dBodyID chassis_ = nullptr;
+  std::vector<dBodyID> bodies_;
+  std::array<PortParts, kPortCount> parts_{};
+  double chassis_z0_m_ = 0;
+  double contact_erp_ = 0, contact_cfm_ = 0;
+  bool rigid_knees_ = false;
+};
+
+// Depth of a module's lowest point below its port at the neutral pose.
+double module_depth_m(Module m) {
+  switch (m) {
+    case Module::kNone: return 0.0;
+    case Module::kLeg: return kLegLink_m + kFootRadius_m;
+    case Module::kWheel: return kWheelDrop_m + kWheelRadius_m;
+    case Module::kLegWheel: return kLegLink_m + kWheelRadius_m;
+  }
+  return 0.0;
+}
+
+World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg, bool rigid_knees)
+    : design_(design), cfg_(cfg), rigid_knees_(rigid_knees) {
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0, 0, -kGravity_m_s2);
+  dWorldSetERP(world_, erp(cfg.dt_s, kJointStiffness_N_m, kJointDamping_Ns_m));
+  dWorldSetCFM(world_, cfm(cfg.dt_s, kJointStiffness_N_m, kJointDamping_Ns_m));
+  dWorldSetQuickStepNumIterations(world_, cfg.quick_iterations);
+  dWorldSetAutoDisableFlag(world_, 0);
+  contact_erp_ = erp(cfg.dt_s, kContactStiffness_N_m, kContactDamping_Ns_m);
+  contact_cfm_ = cfm(cfg.dt_s, kContactStiffness_N_m, kContactDamping_Ns_m);
+  robot_space_ = dSimpleSpaceCreate(nullptr);
+  // Terrain in its own space, collided against the robot with dSpaceCollide2 (FACTS §3).
+  terrain_space_ = dHashSpaceCreate(nullptr);
+  dHashSpaceSetLevels(terrain_space_, -3, 1);
+  contacts_ = dJointGroupCreate(0);
+
+  dGeomSetData(dCreatePlane(terrain_space_, 0, 0, 1, 0), const_cast<GeomInfo*>(&kGroundInfo));
+  for (const Block& b : terrain.blocks) {
+    dGeomID g = dCreateBox(terrain_space_, b.size_x_m, b.size_y_m, b.height_m);
+    dGeomSetPosition(g, b.x_m, b.y_m, b.height_m / 2);
+    dGeomSetData(g, const_cast<GeomInfo*>(&kBlockInfo));
+  }
+
+  // Start with the lowest point 5 mm above the ground.
+  double depth_m = kChassisSizeZ_m / 2;
+  for (Module m : design.ports) depth_m = std::max(depth_m, module_depth_m(m) - kPortZ_m);
+  chassis_z0_m_ = depth_m + 0.005;
+  dMass m;
+  double chassis_mass = kChassisMass_kg;
+  for (Module mod : design.ports) {
+    if (mod == Module::kWheel) chassis_mass += kWheelSteerMass_kg;
+  }
+  dMassSetBoxTotal(&m, chassis_mass, kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
+  chassis_ = add_body(m, 0, 0, chassis_z0_m_);
+  dGeomID cg = dCreateBox(robot_space_, kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
+  dGeomSetBody(cg, chassis_);
+  dGeomSetData(cg, const_cast<GeomInfo*>(&kChassisInfo));
+
+  for (int p = 0; p < kPortCount; ++p) {
+    const Module mod = design.ports[static_cast<std::size_t>(p)];
+    parts_[static_cast<std::size_t>(p)].module = mod;
+    if (mod == Module::kLeg) build_leg(p, false);
+    if (mod == Module::kLegWheel) build_leg(p, true);
+    if (mod == Module::kWheel) build_wheel(p);
+  }
+}
+
+dBodyID World::add_body(const dMass& m, double x, double y, double z) {
+  dBodyID b = dBodyCreate(world_);
+  dBodySetMass(b, &m);
+  dBodySetPosition(b, x, y, z);
+  bodies_.push_back(b);
+  return b;
+}
+
+void World::build_leg(int port, bool with_wheel) {
+  const PortMount& pm = kPorts[static_cast<std::size_t>(port)];
+  PortParts& parts = parts_[static_cast<std::size_t>(port)];
+  const double ux = std::cos(pm.outward_rad), uy = std::sin(pm.outward_rad);
+  const double hx = pm.x_m, hy = pm.y_m, hz = chassis_z0_m_ + kPortZ_m;
+  const double L = kLegLink_m;
+
+  // Upper link level, straight out of the port (J1 = pi/2, J2 = 0); lower link vertical,
+  // hanging from the knee (J3 = pi/2). A knee the controller never moves is built rigid: the two
+  // links become one body, which halves a legged robot's step cost.
+  dMass upper_m, lower_m;
+  dMassSetCapsuleTotal(&upper_m, kUpperLinkMass_kg, 1, kLegLinkRadius_m, L);  // along body x
+  dMatrix3 R;
+  dRFromAxisAndAngle(R, 0, 0, 1, pm.outward_rad);
+  dMassRotate(&upper_m, R);
+  dMassSetCapsuleTotal(&lower_m, kLowerLinkMass_kg, 3, kLegLinkRadius_m, L);
+  dBodyID upper, lower;
+  if (rigid_knees_) {
+    dMassTranslate(&upper_m, ux * L / 2, uy * L / 2, 0);
+    dMassTranslate(&lower_m, ux * L, uy * L, -L / 2);
+    dMassAdd(&upper_m, &lower_m);
+    const double cx = upper_m.c[0], cy = upper_m.c[1], cz = upper_m.c[2];
+    dMassTranslate(&upper_m, -cx, -cy, -cz);  // ODE wants the centre of mass at the body origin
+    upper = lower = add_body(upper_m, hx + cx, hy + cy, hz + cz);
+  } else {
+    upper = add_body(upper_m, hx + ux * L / 2, hy + uy * L / 2, hz);
+    lower = add_body(lower_m, hx + ux * L, hy + uy * L, hz - L / 2);
+  }
+
+  // J1 (yaw, about +z) and J2 (pitch, about the horizontal axis across the leg) share the hip
+  // in one universal joint: one body fewer per leg than two hinges, same motion.
+  dJointID hip = dJointCreateUniversal(world_, nullptr);
+  dJointAttach(hip, chassis_, upper);
+  dJointSetUniversalAnchor(hip, hx, hy, hz);
+  dJointSetUniversalAxis1(hip, 0, 0, 1);
+  dJointSetUniversalAxis2(hip, uy, -ux, 0);  // u x z: + lifts the foot
+  dJointID knee = nullptr;
+  if (!rigid_knees_) {
+    knee = dJointCreateHinge(world_, nullptr);
+    dJointAttach(knee, upper, lower);
+    dJointSetHingeAnchor(knee, hx + ux * L, hy + uy * L, hz);
+    dJointSetHingeAxis(knee, uy, -ux, 0);  // + swings the foot outward (opens the knee)
+  }
+
+  parts.leg[0] = {hip, 0, -1.0, kLegJ1Neutral_rad, kLegJ1.torque_Nm, kLegJ1.speed_rad_s};
+  parts.leg[1] = {hip, 1, -1.0, 0.0, kLegJ2.torque_Nm, kLegJ2.speed_rad_s};
+  parts.leg[2] = {knee, 0, -1.0, kLegJ3Neutral_rad, kLegJ3.torque_Nm, kLegJ3.speed_rad_s};
+  set_stops(parts.leg[0], kLegJ1);
+  set_stops(parts.leg[1], kLegJ2);
+  if (knee) set_stops(parts.leg[2], kLegJ3);
+
+  const double foot_z = hz - L;
+  if (!with_wheel) {
+    dGeomID foot = dCreateSphere(robot_space_, kFootRadius_m);
+    dGeomSetBody(foot, lower);
+    const double* lp = dBodyGetPosition(lower);  // body frames start aligned with the world
+    dGeomSetOffsetPosition(foot, hx + ux * L - lp[0], hy + uy * L - lp[1], foot_z - lp[2]);
+    dGeomSetData(foot, const_cast<GeomInfo*>(&kFootInfo));
+    return;
+  }
+  dMass wheel_m;
+  dMassSetCylinderTotal(&wheel_m, kWheelMass_kg, 2, kWheelRadius_m, kWheelWidth_m);
+  dBodyID wheel = add_body(wheel_m, hx + ux * L, hy + uy * L, foot_z);
+  dGeomID wg = dCreateCylinder(robot_space_, kWheelRadius_m, kWheelWidth_m);
+  dGeomSetBody(wg, wheel);
+  dMatrix3 Rw;
+  dRFromAxisAndAngle(Rw, 1, 0, 0, kPi / 2);  // cylinder axis (local z) along chassis y
+  dGeomSetOffsetRotation(wg, Rw);
+  dGeomSetData(wg, const_cast<GeomInfo*>(&kWheelInfo));
+  dJointID drive = dJointCreateHinge(world_, nullptr);
+  dJointAttach(drive, wheel, lower);
+  dJointSetHingeAnchor(drive, hx + ux * L, hy + uy * L, foot_z);
+  dJointSetHingeAxis(drive, 0, 1, 0);
+  parts.drive = {drive, 0, 1.0, 0.0, kWheelDrive.torque_Nm, kWheelDrive.speed_rad_s};
+}
+
+void World::build_wheel(int port) {
+  const PortMount& pm = kPorts[static_cast<std::size_t>(port)];
+  const double ux = std::cos(pm.outward_rad), uy = std::sin(pm.outward_rad);
+  const double x = pm.x_m + ux * kWheelOutward_m, y = pm.y_m + uy * kWheelOutward_m;
+  const double z = chassis_z0_m_ + kPortZ_m - kWheelDrop_m;
+  dMass m;
+  dMassSetCylinderTotal(&m, kWheelMass_kg, 2, kWheelRadius_m, kWheelWidth_m);
+  dBodyID wheel = add_body(m, x, y, z);
+  dGeomID wg = dCreateCylinder(robot_space_, kWheelRadius_m, kWheelWidth_m);
+  dGeomSetBody(wg, wheel);
+  dMatrix3 Rw;
+  dRFromAxisAndAngle(Rw, 1, 0, 0, kPi / 2);
+  dGeomSetOffsetRotation(wg, Rw);
+  dGeomSetData(wg, const_cast<GeomInfo*>(&kWheelInfo));
+  dJointID drive = dJointCreateHinge(world_, nullptr);
+  dJointAttach(drive, wheel, chassis_);
+  dJointSetHingeAnchor(drive, x, y, z);
+  dJointSetHingeAxis(drive, 0, 1, 0);
+  parts_[static_cast<std::size_t>(port)].drive = {drive, 0, 1.0, 0.0, kWheelDrive.torque_Nm, kWheelDrive.speed_rad_s};
+}
+
+void World::near_callback(void* data, dGeomID a, dGeomID b) {
+  World* w = static_cast<World*>(data);
+  if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
+    dSpaceCollide2(a, b, data, &World::near_callback);
+    return;
+  }
+  std::array<dContact, kMaxContactsPerPair> c{};
+  const int n = dCollide(a, b, kMaxContactsPerPair, &c[0].geom, sizeof(dContact));
+  if (n == 0) return;
+  const auto* ia = static_cast<const GeomInfo*>(dGeomGetData(a));
+  const auto* ib = static_cast<const GeomInfo*>(dGeomGetData(b));
+  // Friction coefficients multiply, as in the authors' PyBullet setup.
+  const double mu = surface_friction(ia->surface) * surface_friction(ib->surface);
+  const bool wheel = ia->surface == Surface::kWheel || ib->surface == Surface::kWheel;
+  const double mu_axial = mu / kWheelFrictionRolling * kWheelFrictionAxial;
+  for (int i = 0; i < n; ++i) {
+    dContact& ct = c[static_cast<std::size_t>(i)];
+    ct.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    ct.surface.mu = mu;
+    ct.surface.soft_erp = w->contact_erp_;
+    ct.surface.soft_cfm = w->contact_cfm_;
+    if (wheel) {
+      // fdir1 along the axle (chassis y, projected into the contact plane): grips sideways.
+      dBodyID wb = dGeomGetBody(ia->surface == Surface::kWheel ? a : b);
+      dVector3 axle;
+      dBodyVectorToWorld(wb, 0, 1, 0, axle);
+      const double* nrm = ct.geom.normal;
+      const double dn = axle[0] * nrm[0] + axle[1] * nrm[1] + axle[2] * nrm[2];
+      double f[3] = {axle[0] - dn * nrm[0], axle[1] - dn * nrm[1], axle[2] - dn * nrm[2]};
+      const double len = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+      if (len > 1e-6) {
+        ct.surface.mode |= dContactMu2 | dContactFDir1;
+        ct.surface.mu = mu_axial;
+        ct.surface.mu2 = mu;
+        for (int k = 0; k < 3; ++k) ct.fdir1[k] = f[k] / len;
+      }
+    }
+    dJointID j = dJointCreateContact(w->world_, w->contacts_, &ct);
+    dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+  }
+}
+
+void World::read_state(double t, RobotState* s) const {
+  s->t_s = t;
+  const double* p = dBodyGetPosition(chassis_);
+  s->chassis_pos_m = {p[0], p[1], p[2]};
+  for (std::size_t i = 0; i < kPortCount; ++i) {
+    const PortParts& parts = parts_[i];
+    PortState& ps = s->ports[i];
+    ps.module = parts.module;
+    if (parts.module == Module::kLeg || parts.module == Module::kLegWheel) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Joint1& j = parts.leg[k];
+        ps.q_rad[k] = j.neutral_rad + (j.joint ? j.sign * joint_angle(j) : 0.0);
+        ps.qd_rad_s[k] = j.joint ? j.sign * joint_rate(j) : 0.0;
+      }
+    }
+    if (parts.drive.joint) ps.wheel_rate_rad_s = parts.drive.sign * joint_rate(parts.drive);
+  }
+}
+
+void World::apply(const std::array<PortCommand, kPortCount>& cmd) {
+  for (std::size_t i = 0; i < kPortCount; ++i) {
+    const PortParts& parts = parts_[i];
+    if (parts.module == Module::kLeg || parts.module == Module::kLegWheel) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Joint1& j = parts.leg[k];
+        if (!j.joint) continue;
+        const double q = j.neutral_rad + j.sign * joint_angle(j);
+        const double v = std::clamp(cfg_.servo_gain_1_s * (cmd[i].q_target_rad[k] - q), -j.max_speed_rad_s,
+                                    j.max_speed_rad_s);
+        set_motor(j, j.sign * v, j.max_torque_Nm * cfg_.torque_scale);
+      }
+    }
+    if (parts.drive.joint) {
+      const Joint1& j = parts.drive;
+      const double v = std::clamp(cmd[i].wheel_rate_rad_s, -j.max_speed_rad_s, j.max_speed_rad_s);
+      set_motor(j, j.sign * v, j.max_torque_Nm * cfg_.torque_scale);
+    }
+  }
+}
+
+bool World::state_is_sane() const {
+  for (dBodyID b : bodies_) {
+    const double* p = dBodyGetPosition(b);
+    const double* v = dBodyGetLinearVel(b);
+    const double* w = dBodyGetAngularVel(b);
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(p[k]) || !std::isfinite(v[k]) || !std::isfinite(w[k])) return false;
+      if (std::abs(p[k]) > 1e3) return false;
+    }
+    if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > kMaxSpeed_m_s * kMaxSpeed_m_s) return false;
+    if (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > kMaxSpin_rad_s * kMaxSpin_rad_s) return false;
+  }
+  return true;
+}
+
+EvalResult World::run(Controller& controller) {
+  controller.reset(design_);
+  RobotState state;
+  std::array<PortCommand, kPortCount> cmd{};
+  const long steps = std::lround(cfg_.duration_s / cfg_.dt_s);
+  const long stuck_steps = std::max(1L, std::lround(kStuckWindow_s / cfg_.dt_s));
+  double window_x = 0, window_y = 0;
+  EvalResult r;
+  long step = 0;
+  for (; step < steps; ++step) {
+    const double t = static_cast<double>(step) * cfg_.dt_s;
+    read_state(t, &state);
+    controller.command(state, cmd);
+    apply(cmd);
+    dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(terrain_space_), this,
+                   &World::near_callback);
+    if (cfg_.stepper == Stepper::kQuick) dWorldQuickStep(world_, cfg_.dt_s);
+    else dWorldStep(world_, cfg_.dt_s);
+    dJointGroupEmpty(contacts_);
+    if (!state_is_sane()) {
+      return {0.0, StopReason::kExploded, static_cast<float>(static_cast<double>(step + 1) * cfg_.dt_s)};
+    }
+    if (!cfg_.early_stops) continue;
+    const double* p = dBodyGetPosition(chassis_);
+    const double* R = dBodyGetRotation(chassis_);  // row-major 3x4; body z axis is column 2
+    if (R[10] < kFlipUpDot) { r.reason = StopReason::kFlipped; ++step; break; }
+    if (std::abs(p[1]) > kCourseHalfWidth_m) { r.reason = StopReason::kOffCourse; ++step; break; }
+    if ((step + 1) % stuck_steps == 0) {
+      const double dx = p[0] - window_x, dy = p[1] - window_y;
+      if (step + 1 > stuck_steps && dx * dx + dy * dy < kStuckDistance_m * kStuckDistance_m) {
+        r.reason = StopReason::kStuck; ++step; break;
+      }
+      window_x = p[0];
+      window_y = p[1];
+    }
+  }
+  r.distance_m = dBodyGetPosition(chassis_)[0];
+  r.sim_time_s = static_cast<float>(static_cast<double>(step) * cfg_.dt_s);
+  return r;
+}
+
+}  // namespace
+
+void init_physics() {
+  static std::once_flag once;
+  std::call_once(once, init_once);
+}
+
+EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
+  init_physics();
+  dRandSetSeed(0);  // QuickStep shuffles rows with the global dRand: same start, same result
+  World world(design, terrain, config, controller.holds_knees_fixed());
+  return world.run(controller);
+}
+
+EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config) {
+  TripodController controller;
+  return simulate(design, terrain, config, controller);
+}
+
+}  // namespace robogan::sim

@@ -1,0 +1,53 @@
+// One episode of one design on one terrain in its own ODE world: J = forward displacement.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "controller.hpp"
+#include "robot_model.hpp"
+#include "robogan/design.hpp"
+#include "robogan/terrain.hpp"
+
+namespace robogan::sim {
+
+enum class Stepper : std::uint8_t { kQuick = 0, kAccurate = 1 };  // dWorldQuickStep, dWorldStep
+
+struct SimConfig {
+  double duration_s = 20.0;
+  double dt_s = 0.01;               // physics step (validated against dt/4 and dWorldStep)
+  Stepper stepper = Stepper::kQuick;
+  int quick_iterations = 20;
+  double servo_gain_1_s = 12.0;     // joint velocity target = gain * position error
+  double torque_scale = kTorqueScale;
+  bool early_stops = true;
+};
+
+enum class StopReason : std::uint8_t {
+  kTimeUp = 0,    // ran the full duration
+  kFlipped,       // chassis z axis . up < 0.1
+  kOffCourse,     // |y| > 2 m
+  kStuck,         // moved < 0.02 m over 2 s
+  kExploded,      // non-finite or absurd state: the score is set to 0
+  kWorkerFailed,  // the evaluating process died or timed out (batch evaluator): score 0
+};
+const char* stop_reason_name(StopReason r);
+inline bool is_failure(StopReason r) { return r == StopReason::kExploded || r == StopReason::kWorkerFailed; }
+
+struct EvalResult {
+  double distance_m = 0;  // forward (x) displacement of the chassis; 0 on failure
+  StopReason reason = StopReason::kTimeUp;
+  float sim_time_s = 0;   // simulated time when the episode ended
+  friend bool operator==(const EvalResult&, const EvalResult&) = default;
+};
+
+// Call once per process before any simulation (idempotent).
+void init_physics();
+
+// Deterministic: the same design, terrain and config give a bit-identical result in any
+// process, in any order (ODE's global random state is reset at the start of each episode).
+// Not thread-safe: use one process per concurrent evaluation (see evaluator.hpp).
+EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller);
+EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config = {});
+
+}  // namespace robogan::sim
