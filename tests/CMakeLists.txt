@@ -1,2 +1,21 @@
-add_executable(probe probe.cpp)
-target_link_libraries(probe robogan_sim)
+include(GoogleTest)
+
+add_executable(unit_tests
+  unit/design_test.cpp
+  unit/terrain_test.cpp
+  unit/controller_test.cpp
+  unit/simulation_test.cpp
+  unit/evaluator_test.cpp
+  unit/landscape_test.cpp
+)
+target_link_libraries(unit_tests PRIVATE robogan_sim robogan_shared_io GTest::gtest_main)
+robogan_warnings(unit_tests)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The command line, end to end: exit codes, messages, determinism across worker counts.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
+set_tests_properties(cli PROPERTIES TIMEOUT 600)
+
+add_executable(bench_sim bench/bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
+robogan_warnings(bench_sim)

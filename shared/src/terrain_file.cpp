@@ -78,9 +78,14 @@ bool parse_grid(const json& g, std::vector<Block>* blocks, std::string* err) {
 
 std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* error) {
   std::string err;
-  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) err = "not valid JSON";
-  else if (!j.is_object()) err = "top level must be an object";
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    err = "not valid JSON (at byte " + std::to_string(e.byte) + ")";
+  }
+  if (!err.empty()) {
+  } else if (!j.is_object()) err = "top level must be an object";
   else if (j.value("format", "") != "robogan-terrain") err = "\"format\" must be \"robogan-terrain\"";
   else if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
     err = "unsupported \"version\" (this build reads version 1)";

@@ -58,14 +58,17 @@ struct TerrainChoice {
 // Simulation options shared by the commands that simulate.
 struct SimOptions {
   double dt_s = sim::SimConfig{}.dt_s;
+  double duration_s = sim::SimConfig{}.duration_s;
   bool accurate = false;
   void add_to(CLI::App* cmd) {
     cmd->add_option("--dt", dt_s, "physics step, s")->check(CLI::Range(1e-4, 0.05));
+    cmd->add_option("--duration", duration_s, "simulated seconds per episode")->check(CLI::Range(0.1, 600.0));
     cmd->add_flag("--accurate", accurate, "use ODE's exact dWorldStep instead of QuickStep");
   }
   sim::SimConfig config() const {
     sim::SimConfig c;
     c.dt_s = dt_s;
+    c.duration_s = duration_s;
     c.stepper = accurate ? sim::Stepper::kAccurate : sim::Stepper::kQuick;
     return c;
   }
@@ -230,6 +233,7 @@ struct FidelityCmd {
   int refine = 4;
   double min_rho = 0.9;
   bool as_json = false;
+  SimOptions sim;
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("fidelity", "Rank random designs at the shipped step and against a finer "
                                              "dWorldStep reference; fails when Spearman's rho < --min-rho.");
@@ -239,11 +243,12 @@ struct FidelityCmd {
     c->add_option("--threads", threads, "worker processes (default: one per core)")->check(CLI::Range(1, 256));
     c->add_option("--refine", refine, "reference step = shipped step / refine")->check(CLI::Range(1, 64));
     c->add_option("--min-rho", min_rho, "lowest acceptable rank correlation");
+    sim.add_to(c);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
   }
   void run() {
-    const sim::SimConfig shipped;
+    const sim::SimConfig shipped = sim.config();
     sim::SimConfig reference = shipped;
     reference.dt_s = shipped.dt_s / refine;
     reference.stepper = sim::Stepper::kAccurate;

@@ -46,7 +46,7 @@ struct TripodGait {
   double amplitude_rad = 3.14159265358979323846 / 12;
   double period_s = 1.0;
   double base_offset_rad = 3.14159265358979323846 / 8;
-  double wheel_rate_rad_s = 4.4;  // half the X8-3's 8.796 rad/s: 0.46 m/s on a 0.105 m wheel
+  double wheel_rate_rad_s = 8.796;  // the X8-3 drive's top speed: 0.92 m/s on a 0.105 m wheel
   double ramp_s = 0.5;            // amplitudes ramp up from zero to avoid a jolt at t = 0
 };
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -157,7 +158,8 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
   std::vector<pollfd> fds(n_workers);
   while (done < jobs.size()) {
     for (std::size_t i = 0; i < n_workers; ++i) fds[i] = {pool[i].job >= 0 ? pool[i].from_child : -1, POLLIN, 0};
-    const int r = ::poll(fds.data(), fds.size(), 1000);
+    const int poll_ms = static_cast<int>(std::clamp(job_timeout_s_ * 250.0, 10.0, 1000.0));
+    const int r = ::poll(fds.data(), fds.size(), poll_ms);
     if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
     const auto now = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < n_workers; ++i) {

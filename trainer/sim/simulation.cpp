@@ -464,11 +464,21 @@ void init_physics() {
   std::call_once(once, init_once);
 }
 
-EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
+EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
   init_physics();
   dRandSetSeed(0);  // QuickStep shuffles rows with the global dRand: same start, same result
   World world(design, terrain, config, controller.holds_knees_fixed());
   return world.run(controller);
+}
+
+EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
+  const EvalResult a = simulate_episode(design, terrain, config, controller);
+  if (!config.mirror_average || is_failure(a.reason)) return a;
+  const EvalResult b = simulate_episode(mirror(design), mirror(terrain), config, controller);
+  if (is_failure(b.reason)) return b;
+  // Symmetric in (a, b) bit for bit (IEEE addition commutes), so J(d, T) == J(mirror d, mirror T).
+  const EvalResult& worse = (a.distance_m < b.distance_m || (a.distance_m == b.distance_m && a.reason < b.reason)) ? a : b;
+  return {0.5 * (a.distance_m + b.distance_m), worse.reason, 0.5f * (a.sim_time_s + b.sim_time_s)};
 }
 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config) {

@@ -21,6 +21,11 @@ struct SimConfig {
   double servo_gain_1_s = 12.0;     // joint velocity target = gain * position error
   double torque_scale = kTorqueScale;
   bool early_stops = true;
+  // J is the mean of the episode and its mirror image (mirrored design on the mirrored terrain).
+  // Contact-rich episodes are chaotic: the mirrored episode, which differs in contact order and
+  // tripod phase, can end metres apart. Averaging the pair makes J exactly mirror-symmetric and
+  // halves its variance (the authors averaged 3 environments per design).
+  bool mirror_average = true;
 };
 
 enum class StopReason : std::uint8_t {
@@ -43,6 +48,9 @@ struct EvalResult {
 
 // Call once per process before any simulation (idempotent).
 void init_physics();
+
+// One episode, J = forward displacement, whatever mirror_average says.
+EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller);
 
 // Deterministic: the same design, terrain and config give a bit-identical result in any
 // process, in any order (ODE's global random state is reset at the start of each episode).

@@ -44,6 +44,7 @@ struct TerrainParams {
   double block_side_min_m = 0.1;  // block sides ~ U(min, max)
   double block_side_max_m = 1.0;
   bool flat = false;              // no blocks at all
+  friend bool operator==(const TerrainParams&, const TerrainParams&) = default;
 };
 
 // The training distribution of terrains (FACTS §1, height widened so that the roughest terrains
@@ -52,9 +53,11 @@ struct TerrainDistribution {
   static constexpr double kMaxHeightCeiling_m = 0.16;
   static constexpr double kSpacingMin_m = 0.4;
   static constexpr double kSpacingMax_m = 1.0;
-  // Blocks are placed with centres in this field; the start area x < kFieldXMin_m stays clear.
+  // Blocks are placed with centres in this field; the start area x < 0.6 m stays clear. The
+  // field runs past the height map's 9 m because a wheeled robot covers ~18 m in an episode;
+  // the distribution is the same everywhere, so the map's first 10 m stand for the rest.
   static constexpr double kFieldXMin_m = 0.9;
-  static constexpr double kFieldXMax_m = 9.0;
+  static constexpr double kFieldXMax_m = 20.0;
   static constexpr double kFieldYMin_m = -2.0;
   static constexpr double kFieldYMax_m = 2.0;
 };

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# End-to-end checks of robogan-train: exit codes (0 ok, 1 failure, 2 usage), one-line errors
+# naming the input, atomic outputs, and identical rankings with 1 and 2 workers.
+set -u
+T=${1:?usage: cli_test.sh path/to/robogan-train}
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+pass=0 fail=0
+check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
+  local name=$1 want=$2 needle=$3; shift 4
+  "$@" >"$dir/out" 2>"$dir/err"; local rc=$?
+  local lines; lines=$(wc -l <"$dir/err")
+  if [ "$rc" -ne "$want" ]; then echo "FAIL $name: exit $rc, want $want"; cat "$dir/err"; fail=$((fail+1)); return; fi
+  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$dir/err"; then echo "FAIL $name: stderr lacks '$needle':"; cat "$dir/err"; fail=$((fail+1)); return; fi
+  if [ "$want" -ne 0 ] && [ "$lines" -ne 1 ]; then echo "FAIL $name: error is $lines lines"; cat "$dir/err"; fail=$((fail+1)); return; fi
+  pass=$((pass+1))
+}
+
+check help 0 "" -- "$T" --help
+for sub in terrain eval exhaustive fidelity; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done
+check no-subcommand 2 "" -- "$T"
+check unknown-flag 2 "--bogus" -- "$T" eval --design llllll --terrain-seed 1 --bogus
+check bad-design 2 'design "lwq": expected 6 letters from n, l, w, b' -- "$T" eval --design lwq --terrain-seed 1
+check no-terrain 2 "--terrain" -- "$T" eval --design llllll
+check both-terrains 2 "excludes" -- "$T" eval --design llllll --terrain x.json --terrain-seed 1
+check missing-file 1 "$dir/none.json" -- "$T" eval --design llllll --terrain "$dir/none.json"
+printf '{"format":"robogan-terrain","version":1,"blocks":[{"x_m":1,' >"$dir/garbled.json"
+check garbled-file 1 "garbled.json: not valid JSON" -- "$T" eval --design llllll --terrain "$dir/garbled.json"
+head -c 300 /dev/urandom >"$dir/binary.json"
+check binary-file 1 "binary.json" -- "$T" eval --design llllll --terrain "$dir/binary.json"
+echo '{"format":"robogan-terrain","version":1,"blocks":[{"x_m":1,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":-0.2}]}' >"$dir/neg.json"
+check negative-height 1 "negative height" -- "$T" eval --design llllll --terrain "$dir/neg.json"
+echo '{"format":"robogan-terrain","version":1,"blocks":[{"x_m":1,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":NaN}]}' >"$dir/nan.json"
+check nan-height 1 "nan.json" -- "$T" eval --design llllll --terrain "$dir/nan.json"
+check bad-max-height 2 "--max-height" -- "$T" terrain --max-height -1 --out "$dir/x.json"
+check unwritable-out 1 "/nonexistent/dir/t.json" -- "$T" terrain --seed 1 --out /nonexistent/dir/t.json
+
+# A terrain file and --terrain-seed give the same terrain, so the same J, bit for bit.
+check make-terrain 0 "" -- "$T" terrain --seed 5 --out "$dir/t5.json"
+[ -z "$(ls "$dir" | grep '\.tmp\.')" ] && pass=$((pass+1)) || { echo "FAIL temp file left behind"; fail=$((fail+1)); }
+a=$("$T" eval --design bwlbwl --terrain "$dir/t5.json" --json)
+b=$("$T" eval --design bwlbwl --terrain-seed 5 --json)
+if [ "$a" = "$b" ] && echo "$a" | grep -q '"distance_m"'; then pass=$((pass+1)); else echo "FAIL file vs seed: $a / $b"; fail=$((fail+1)); fi
+
+# exhaustive: identical ranking with 1 and 2 workers (short episodes keep this quick), all finite.
+"$T" exhaustive --terrain-seed 3 --duration 1.5 --threads 1 --top 0 --json >"$dir/r1.json" 2>/dev/null
+"$T" exhaustive --terrain-seed 3 --duration 1.5 --threads 2 --top 0 --json --out "$dir/r2.csv" >"$dir/r2.json" 2>/dev/null
+python3 - "$dir/r1.json" "$dir/r2.json" "$dir/r2.csv" <<'PY' && pass=$((pass+1)) || fail=$((fail+1))
+import json, math, sys, csv
+r1, r2 = (json.load(open(p)) for p in sys.argv[1:3])
+assert r1["threads"] == 1 and r2["threads"] == 2, (r1["threads"], r2["threads"])
+assert r1["evaluations"] == 4096 and len(r1["ranking"]) == 4096
+assert r1["ranking"] == r2["ranking"], "rankings differ between 1 and 2 workers"
+assert r1["failures"] == 0
+d = [e["distance_m"] for e in r1["ranking"]]
+assert all(isinstance(x, float) and math.isfinite(x) for x in d), "non-finite distance"
+assert d == sorted(d, reverse=True)
+rows = list(csv.DictReader(open(sys.argv[3])))
+assert [r["design"] for r in rows] == [e["design"] for e in r2["ranking"]]
+PY
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

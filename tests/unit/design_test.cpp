@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include "robogan/design.hpp"
+
+namespace robogan {
+
+TEST(Design, TextRoundTripsForAllDesigns) {
+  for (int i = 0; i < kDesignCount; ++i) {
+    const Design d = design_from_index(i);
+    EXPECT_EQ(design_index(d), i);
+    const auto parsed = parse_design(to_string(d));
+    ASSERT_TRUE(parsed.has_value());
+    EXPECT_EQ(*parsed, d);
+  }
+}
+
+TEST(Design, ParsesLettersInPortOrder) {
+  const auto d = parse_design("lwbnlw");
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->ports[0], Module::kLeg);
+  EXPECT_EQ(d->ports[1], Module::kWheel);
+  EXPECT_EQ(d->ports[2], Module::kLegWheel);
+  EXPECT_EQ(d->ports[3], Module::kNone);
+}
+
+TEST(Design, MalformedTextGivesOneLineNamingTheInput) {
+  std::string err;
+  EXPECT_FALSE(parse_design("lwq", &err));
+  EXPECT_EQ(err, "design \"lwq\": expected 6 letters from n, l, w, b");
+  for (const char* bad : {"", "lllllll", "LLLLLL", "lllll ", "lllllx"}) {
+    err.clear();
+    EXPECT_FALSE(parse_design(bad, &err)) << bad;
+    EXPECT_NE(err.find(bad), std::string::npos);
+    EXPECT_EQ(err.find('\n'), std::string::npos);
+  }
+}
+
+TEST(Design, MirrorSwapsLeftAndRightSides) {
+  EXPECT_EQ(to_string(mirror(*parse_design("lwbnnn"))), "nnnlwb");
+  for (int i = 0; i < kDesignCount; ++i) {
+    const Design d = design_from_index(i);
+    EXPECT_EQ(mirror(mirror(d)), d);
+    EXPECT_EQ(canonical_mirror_index(d), canonical_mirror_index(mirror(d)));
+    EXPECT_EQ(module_counts(d), module_counts(mirror(d)));
+  }
+}
+
+TEST(Design, CornerRuleAdmitsTheAuthorsDesignCount) {
+  int valid = 0;
+  for (int i = 0; i < kDesignCount; ++i) valid += satisfies_corner_rule(design_from_index(i)) ? 1 : 0;
+  EXPECT_EQ(valid, 1296);  // FACTS §1
+  EXPECT_FALSE(satisfies_corner_rule(*parse_design("nlllll")));
+  EXPECT_TRUE(satisfies_corner_rule(*parse_design("lnllnl")));
+}
+
+}  // namespace robogan

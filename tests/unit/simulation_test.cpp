@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "sim/simulation.hpp"
+
+namespace robogan::sim {
+namespace {
+
+Design D(const char* s) { return *parse_design(s); }
+Terrain flat() { return Terrain{}; }
+
+}  // namespace
+
+TEST(Simulation, EmptyDesignDoesNotMove) {
+  const EvalResult r = simulate(D("nnnnnn"), terrain_from_seed(2));
+  EXPECT_NEAR(r.distance_m, 0.0, 0.01);
+  EXPECT_FALSE(is_failure(r.reason));
+}
+
+TEST(Simulation, EachModuleTypeMovesForwardOnFlatGround) {
+  for (const char* d : {"llllll", "wwwwww", "bbbbbb"}) {
+    const EvalResult r = simulate(D(d), flat());
+    EXPECT_GT(r.distance_m, 1.0) << d;
+    EXPECT_EQ(r.reason, StopReason::kTimeUp) << d;
+  }
+}
+
+TEST(Simulation, WheelsOutrunLegsOnFlatGround) {
+  EXPECT_GT(simulate(D("wwwwww"), flat()).distance_m, 2 * simulate(D("llllll"), flat()).distance_m);
+}
+
+TEST(Simulation, SameInputsGiveBitIdenticalResults) {
+  const Terrain t = terrain_from_seed(3);
+  const EvalResult a = simulate(D("lwblwb"), t);
+  simulate(D("bbbbbb"), t);  // other work in between must not leak into the next episode
+  simulate(D("wnwlnl"), flat());
+  const EvalResult b = simulate(D("lwblwb"), t);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(std::memcmp(&a.distance_m, &b.distance_m, sizeof(double)), 0);
+}
+
+TEST(Simulation, MirroredDesignOnMirroredTerrainTravelsTheSame) {
+  const Terrain t = terrain_from_seed(5);
+  for (const char* d : {"llllll", "wwwwww", "bbbbbb", "lwllwl", "bbwbbw", "lllwww", "lbwnnn"}) {
+    EXPECT_EQ(simulate(D(d), t), simulate(mirror(D(d)), mirror(t))) << d;
+  }
+}
+
+TEST(Simulation, SingleEpisodesAreMirrorSymmetricOnFlatGround) {
+  // The model itself, without the mirror average. Wheels have no gait phase; six legs swap
+  // tripods under the mirror, which is the same gait half a period later. (Designs with legs on
+  // one side only get a different gait from the swap, so they are not compared.)
+  SimConfig one;
+  one.mirror_average = false;
+  for (const char* d : {"wwwwww", "wnwwnw", "nwwnww", "llllll"}) {
+    const EvalResult a = simulate(D(d), flat(), one);
+    const EvalResult b = simulate(mirror(D(d)), flat(), one);
+    EXPECT_NEAR(a.distance_m, b.distance_m, 0.05 + 0.02 * std::abs(a.distance_m)) << d;
+  }
+}
+
+TEST(Simulation, ExplosionIsReportedWithADefinedScore) {
+  SimConfig cfg;
+  cfg.dt_s = 0.05;          // far too coarse for these joints
+  cfg.torque_scale = 1e6;   // and absurd motors
+  cfg.quick_iterations = 1;
+  const EvalResult r = simulate(D("bbbbbb"), terrain_from_seed(1), cfg);
+  EXPECT_EQ(r.reason, StopReason::kExploded);
+  EXPECT_EQ(r.distance_m, 0.0);
+  EXPECT_LT(r.sim_time_s, cfg.duration_s);
+}
+
+TEST(Simulation, StuckRobotStopsEarly) {
+  // An empty chassis never moves: the stuck check ends it after its first 2 s windows.
+  const EvalResult r = simulate(D("nnnnnn"), flat());
+  EXPECT_EQ(r.reason, StopReason::kStuck);
+  EXPECT_LT(r.sim_time_s, 5.0f);
+}
+
+TEST(Simulation, NoNonFiniteResultsAcrossModuleMixes) {
+  const Terrain t = terrain_from_seed(9);
+  SimConfig cfg;
+  cfg.duration_s = 4.0;
+  for (int i = 0; i < kDesignCount; i += 37) {
+    const EvalResult r = simulate(design_from_index(i), t, cfg);
+    EXPECT_TRUE(std::isfinite(r.distance_m)) << to_string(design_from_index(i));
+  }
+}
+
+}  // namespace robogan::sim
