@@ -83,6 +83,8 @@ std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* 
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     err = "not valid JSON (at byte " + std::to_string(e.byte) + ")";
+  } catch (const json::exception&) {
+    err = "not valid JSON (a number out of range)";
   }
   if (!err.empty()) {
   } else if (!j.is_object()) err = "top level must be an object";

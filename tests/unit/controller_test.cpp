@@ -14,8 +14,8 @@ TEST(TripodGait, TripodsAreHalfAPeriodApart) {
     // their lifts agree.
     EXPECT_NEAR(tripod_command(g, 1, Module::kLeg, t).q_target_rad[1],
                 tripod_command(g, 4, Module::kLeg, t + g.period_s / 2).q_target_rad[1], 1e-12);
-    EXPECT_NEAR(tripod_command(g, 0, Module::kLeg, t).q_target_rad[1],
-                -tripod_command(g, 3, Module::kLeg, t).q_target_rad[1], 1e-12);
+    // Never both tripods in the air.
+    EXPECT_EQ(tripod_command(g, 0, Module::kLeg, t).q_target_rad[1] * tripod_command(g, 3, Module::kLeg, t).q_target_rad[1], 0.0);
   }
 }
 

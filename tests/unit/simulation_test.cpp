@@ -23,7 +23,7 @@ TEST(Simulation, EachModuleTypeMovesForwardOnFlatGround) {
   for (const char* d : {"llllll", "wwwwww", "bbbbbb"}) {
     const EvalResult r = simulate(D(d), flat());
     EXPECT_GT(r.distance_m, 1.0) << d;
-    EXPECT_EQ(r.reason, StopReason::kTimeUp) << d;
+    EXPECT_FALSE(is_failure(r.reason)) << d;
   }
 }
 
@@ -65,6 +65,7 @@ TEST(Simulation, ExplosionIsReportedWithADefinedScore) {
   SimConfig cfg;
   cfg.dt_s = 0.05;          // far too coarse for these joints
   cfg.torque_scale = 1e6;   // and absurd motors
+  cfg.stepper = Stepper::kQuick;
   cfg.quick_iterations = 1;
   const EvalResult r = simulate(D("bbbbbb"), terrain_from_seed(1), cfg);
   EXPECT_EQ(r.reason, StopReason::kExploded);

@@ -142,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"{" HDR "}", "needs \"blocks\""},
         BadCase{"{" HDR R"(,"blocks":[{"x_m":1,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":-0.1}]})", "negative height"},
         BadCase{"{" HDR R"(,"blocks":[{"x_m":1,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":NaN}]})", "not valid JSON"},
-        BadCase{"{" HDR R"(,"blocks":[{"x_m":1,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":1e999}]})", "not valid JSON (at byte"},
+        BadCase{"{" HDR R"(,"blocks":[{"x_m":1,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":1e999}]})", "number out of range"},
         BadCase{"{" HDR R"(,"blocks":[{"x_m":1,"y_m":0,"size_x_m":0,"size_y_m":1,"height_m":0.1}]})", "sides must be positive"},
         BadCase{"{" HDR R"(,"blocks":[{"x_m":"a","y_m":0,"size_x_m":1,"size_y_m":1,"height_m":0.1}]})", "\"x_m\" must be a number"},
         BadCase{"{" HDR R"(,"blocks":{}})", "must be an array"},

@@ -59,17 +59,17 @@ struct TerrainChoice {
 struct SimOptions {
   double dt_s = sim::SimConfig{}.dt_s;
   double duration_s = sim::SimConfig{}.duration_s;
-  bool accurate = false;
+  bool quick = false;
   void add_to(CLI::App* cmd) {
     cmd->add_option("--dt", dt_s, "physics step, s")->check(CLI::Range(1e-4, 0.05));
     cmd->add_option("--duration", duration_s, "simulated seconds per episode")->check(CLI::Range(0.1, 600.0));
-    cmd->add_flag("--accurate", accurate, "use ODE's exact dWorldStep instead of QuickStep");
+    cmd->add_flag("--quick", quick, "use ODE's iterative QuickStep instead of the exact dWorldStep");
   }
   sim::SimConfig config() const {
     sim::SimConfig c;
     c.dt_s = dt_s;
     c.duration_s = duration_s;
-    c.stepper = accurate ? sim::Stepper::kAccurate : sim::Stepper::kQuick;
+    c.stepper = quick ? sim::Stepper::kQuick : sim::Stepper::kAccurate;
     return c;
   }
 };

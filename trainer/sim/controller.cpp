@@ -20,8 +20,9 @@ PortCommand tripod_command(const TripodGait& gait, int port, Module module, doub
     const double base_forward = gait.base_offset_rad * port_row(port);
     const double sweep = gait.amplitude_rad * ramp * std::sin(phase);
     c.q_target_rad[0] = kLegJ1Neutral_rad + forward_sign * (base_forward + sweep);
-    // Lift while the foot swings forward (d sweep / dt > 0), press while it pushes back.
-    c.q_target_rad[1] = gait.amplitude_rad * ramp * std::cos(phase);
+    // Lift while the foot swings forward (d sweep / dt > 0); level while it pushes back, so the
+    // stance tripod carries the chassis at a steady height.
+    c.q_target_rad[1] = gait.amplitude_rad * ramp * std::max(0.0, std::cos(phase));
     c.q_target_rad[2] = kLegJ3Neutral_rad;
   }
   if (module == Module::kWheel || module == Module::kLegWheel) c.wheel_rate_rad_s = gait.wheel_rate_rad_s * ramp;

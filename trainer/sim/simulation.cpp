@@ -7,7 +7,6 @@
 #include <cmath>
 #include <mutex>
 #include <vector>
-#include <cstdlib>
 
 namespace robogan::sim {
 
@@ -36,9 +35,10 @@ void init_once() {
 
 // Contact and joint softness as a physical spring-damper, converted per step size (FACTS §3:
 // ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)), so that changing dt keeps the same physics.
-static double envd(const char* n, double d) { const char* v = getenv(n); return v ? atof(v) : d; }
-static double kContactStiffness_N_m = envd("KP", 4.0e4);
-static double kContactDamping_Ns_m = envd("KD", 1.2e3);
+// Contacts are compliant (1 kN/m: a 6 kg robot sinks about a centimetre, like rubber feet on
+// soil); stiffer contacts made the design ranking depend on the step size (fidelity command).
+constexpr double kContactStiffness_N_m = 1.0e3;
+constexpr double kContactDamping_Ns_m = 1.2e2;
 constexpr double kJointStiffness_N_m = 1.0e6;
 constexpr double kJointDamping_Ns_m = 1.0e4;
 double erp(double h, double kp, double kd) { return h * kp / (h * kp + kd); }
@@ -138,15 +138,28 @@ class World {
   dBodyID add_body(const dMass& m, double x, double y, double z);
   void build_leg(int port, bool with_wheel);
   void build_wheel(int port);
+  Joint1 add_wheel(dBodyID parent, double x, double y, double z);  // drive hinge along chassis y
   void read_state(double t, RobotState* s) const;
   void apply(const std::array<PortCommand, kPortCount>& cmd);
   bool state_is_sane() const;
+  void collide();
   static void near_callback(void* data, dGeomID a, dGeomID b);
 
   const Design design_;
   const SimConfig cfg_;
   dWorldID world_;
   dSpaceID robot_space_, terrain_space_;
+  // Broad phase against the terrain: static axis-aligned blocks sorted by their back edge, so
+  // each robot geom meets only the few blocks its bounding box overlaps (ODE's space-vs-space
+  // collide2 tests every block).
+  struct TerrainBox {
+    double x_min, x_max, y_min, y_max, z_max;
+    dGeomID geom;
+  };
+  std::vector<TerrainBox> boxes_;
+  double longest_box_x_m_ = 0;
+  dGeomID ground_ = nullptr;
+  std::vector<dGeomID> robot_geoms_;
   dJointGroupID contacts_;
   dBodyID chassis_ = nullptr;
   std::vector<dBodyID> bodies_;
@@ -179,16 +192,22 @@ World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg,
   contact_cfm_ = cfm(cfg.dt_s, kContactStiffness_N_m, kContactDamping_Ns_m);
   robot_space_ = dSimpleSpaceCreate(nullptr);
   // Terrain in its own space, collided against the robot with dSpaceCollide2 (FACTS §3).
-  terrain_space_ = dHashSpaceCreate(nullptr);
-  dHashSpaceSetLevels(terrain_space_, -3, 1);
+  terrain_space_ = dSimpleSpaceCreate(nullptr);  // owns the terrain geoms; collide() does the broad phase
   contacts_ = dJointGroupCreate(0);
 
-  dGeomSetData(dCreatePlane(terrain_space_, 0, 0, 1, 0), const_cast<GeomInfo*>(&kGroundInfo));
+  ground_ = dCreatePlane(terrain_space_, 0, 0, 1, 0);
+  dGeomSetData(ground_, const_cast<GeomInfo*>(&kGroundInfo));
   for (const Block& b : terrain.blocks) {
+    if (b.height_m <= 0) continue;
     dGeomID g = dCreateBox(terrain_space_, b.size_x_m, b.size_y_m, b.height_m);
     dGeomSetPosition(g, b.x_m, b.y_m, b.height_m / 2);
     dGeomSetData(g, const_cast<GeomInfo*>(&kBlockInfo));
+    boxes_.push_back({b.x_m - b.size_x_m / 2, b.x_m + b.size_x_m / 2, b.y_m - b.size_y_m / 2, b.y_m + b.size_y_m / 2,
+                      b.height_m, g});
+    longest_box_x_m_ = std::max(longest_box_x_m_, b.size_x_m);
   }
+  // Stable: blocks with equal back edges keep file order, the same in a mirrored terrain.
+  std::stable_sort(boxes_.begin(), boxes_.end(), [](const TerrainBox& a, const TerrainBox& b) { return a.x_min < b.x_min; });
 
   // Start with the lowest point 5 mm above the ground.
   double depth_m = kChassisSizeZ_m / 2;
@@ -204,6 +223,7 @@ World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg,
   dGeomID cg = dCreateBox(robot_space_, kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
   dGeomSetBody(cg, chassis_);
   dGeomSetData(cg, const_cast<GeomInfo*>(&kChassisInfo));
+  robot_geoms_.push_back(cg);
 
   for (int p = 0; p < kPortCount; ++p) {
     const Module mod = design.ports[static_cast<std::size_t>(p)];
@@ -280,22 +300,10 @@ void World::build_leg(int port, bool with_wheel) {
     const double* lp = dBodyGetPosition(lower);  // body frames start aligned with the world
     dGeomSetOffsetPosition(foot, hx + ux * L - lp[0], hy + uy * L - lp[1], foot_z - lp[2]);
     dGeomSetData(foot, const_cast<GeomInfo*>(&kFootInfo));
+    robot_geoms_.push_back(foot);
     return;
   }
-  dMass wheel_m;
-  dMassSetCylinderTotal(&wheel_m, kWheelMass_kg, 2, kWheelRadius_m, kWheelWidth_m);
-  dBodyID wheel = add_body(wheel_m, hx + ux * L, hy + uy * L, foot_z);
-  dGeomID wg = dCreateCylinder(robot_space_, kWheelRadius_m, kWheelWidth_m);
-  dGeomSetBody(wg, wheel);
-  dMatrix3 Rw;
-  dRFromAxisAndAngle(Rw, 1, 0, 0, kPi / 2);  // cylinder axis (local z) along chassis y
-  dGeomSetOffsetRotation(wg, Rw);
-  dGeomSetData(wg, const_cast<GeomInfo*>(&kWheelInfo));
-  dJointID drive = dJointCreateHinge(world_, nullptr);
-  dJointAttach(drive, wheel, lower);
-  dJointSetHingeAnchor(drive, hx + ux * L, hy + uy * L, foot_z);
-  dJointSetHingeAxis(drive, 0, 1, 0);
-  parts.drive = {drive, 0, 1.0, 0.0, kWheelDrive.torque_Nm, kWheelDrive.speed_rad_s};
+  parts.drive = add_wheel(lower, hx + ux * L, hy + uy * L, foot_z);
 }
 
 void World::build_wheel(int port) {
@@ -303,28 +311,43 @@ void World::build_wheel(int port) {
   const double ux = std::cos(pm.outward_rad), uy = std::sin(pm.outward_rad);
   const double x = pm.x_m + ux * kWheelOutward_m, y = pm.y_m + uy * kWheelOutward_m;
   const double z = chassis_z0_m_ + kPortZ_m - kWheelDrop_m;
+  parts_[static_cast<std::size_t>(port)].drive = add_wheel(chassis_, x, y, z);
+}
+
+Joint1 World::add_wheel(dBodyID parent, double x, double y, double z) {
   dMass m;
-  dMassSetCylinderTotal(&m, kWheelMass_kg, 2, kWheelRadius_m, kWheelWidth_m);
+  dMassSetCylinderTotal(&m, kWheelMass_kg, 2, kWheelRadius_m, kWheelWidth_m);  // inertia of the disc, axle along y
   dBodyID wheel = add_body(m, x, y, z);
-  dGeomID wg = dCreateCylinder(robot_space_, kWheelRadius_m, kWheelWidth_m);
-  dGeomSetBody(wg, wheel);
-  dMatrix3 Rw;
-  dRFromAxisAndAngle(Rw, 1, 0, 0, kPi / 2);
-  dGeomSetOffsetRotation(wg, Rw);
-  dGeomSetData(wg, const_cast<GeomInfo*>(&kWheelInfo));
+  // Collides as a sphere of the wheel's radius: exact single-point contacts with the ground and
+  // block edges, where ODE's cylinder contacts jitter and cost more solver rows.
+  dGeomID g = dCreateSphere(robot_space_, kWheelRadius_m);
+  dGeomSetBody(g, wheel);
+  dGeomSetData(g, const_cast<GeomInfo*>(&kWheelInfo));
+  robot_geoms_.push_back(g);
   dJointID drive = dJointCreateHinge(world_, nullptr);
-  dJointAttach(drive, wheel, chassis_);
+  dJointAttach(drive, wheel, parent);
   dJointSetHingeAnchor(drive, x, y, z);
   dJointSetHingeAxis(drive, 0, 1, 0);
-  parts_[static_cast<std::size_t>(port)].drive = {drive, 0, 1.0, 0.0, kWheelDrive.torque_Nm, kWheelDrive.speed_rad_s};
+  return {drive, 0, 1.0, 0.0, kWheelDrive.torque_Nm, kWheelDrive.speed_rad_s};
+}
+
+void World::collide() {
+  for (dGeomID g : robot_geoms_) {
+    dReal aabb[6];  // min x, max x, min y, max y, min z, max z
+    dGeomGetAABB(g, aabb);
+    if (aabb[4] <= 0) near_callback(this, g, ground_);
+    // Blocks whose back edge lies in [min x - longest block, max x] can overlap in x.
+    auto it = std::lower_bound(boxes_.begin(), boxes_.end(), aabb[0] - longest_box_x_m_,
+                               [](const TerrainBox& b, double x) { return b.x_min < x; });
+    for (; it != boxes_.end() && it->x_min <= aabb[1]; ++it) {
+      if (it->x_max < aabb[0] || it->y_max < aabb[2] || it->y_min > aabb[3] || it->z_max < aabb[4]) continue;
+      near_callback(this, g, it->geom);
+    }
+  }
 }
 
 void World::near_callback(void* data, dGeomID a, dGeomID b) {
   World* w = static_cast<World*>(data);
-  if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
-    dSpaceCollide2(a, b, data, &World::near_callback);
-    return;
-  }
   std::array<dContact, kMaxContactsPerPair> c{};
   const int n = dCollide(a, b, kMaxContactsPerPair, &c[0].geom, sizeof(dContact));
   if (n == 0) return;
@@ -430,8 +453,7 @@ EvalResult World::run(Controller& controller) {
     read_state(t, &state);
     controller.command(state, cmd);
     apply(cmd);
-    dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(terrain_space_), this,
-                   &World::near_callback);
+    collide();
     if (cfg_.stepper == Stepper::kQuick) dWorldQuickStep(world_, cfg_.dt_s);
     else dWorldStep(world_, cfg_.dt_s);
     dJointGroupEmpty(contacts_);
@@ -472,13 +494,38 @@ EvalResult simulate_episode(const Design& design, const Terrain& terrain, const 
 }
 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
-  const EvalResult a = simulate_episode(design, terrain, config, controller);
-  if (!config.mirror_average || is_failure(a.reason)) return a;
-  const EvalResult b = simulate_episode(mirror(design), mirror(terrain), config, controller);
-  if (is_failure(b.reason)) return b;
-  // Symmetric in (a, b) bit for bit (IEEE addition commutes), so J(d, T) == J(mirror d, mirror T).
-  const EvalResult& worse = (a.distance_m < b.distance_m || (a.distance_m == b.distance_m && a.reason < b.reason)) ? a : b;
-  return {0.5 * (a.distance_m + b.distance_m), worse.reason, 0.5f * (a.sim_time_s + b.sim_time_s)};
+  // The ensemble: each start offset, for the design and (if asked) for its mirror image on the
+  // mirrored terrain. Starting dy to the left is the terrain moved dy to the right.
+  auto shifted = [](const Terrain& t, double dy) {
+    Terrain s = t;
+    for (Block& b : s.blocks) b.y_m -= dy;
+    return s;
+  };
+  const double o = config.lateral_offset_m;
+  std::vector<EvalResult> runs;
+  for (double dy : o == 0.0 ? std::vector<double>{0.0} : std::vector<double>{-o, o}) {
+    const Terrain t = dy == 0.0 ? terrain : shifted(terrain, dy);
+    runs.push_back(simulate_episode(design, t, config, controller));
+    if (is_failure(runs.back().reason)) return runs.back();
+    if (!config.mirror_average) continue;
+    runs.push_back(simulate_episode(mirror(design), mirror(t), config, controller));
+    if (is_failure(runs.back().reason)) return runs.back();
+  }
+  const std::size_t n = runs.size();
+  // Summed in sorted order, so J(d, T) == J(mirror d, mirror T) bit for bit: both see the same
+  // multiset of episodes. The reported stop reason is the worst episode's.
+  std::sort(runs.begin(), runs.end(), [](const EvalResult& a, const EvalResult& b) {
+    return a.distance_m < b.distance_m || (a.distance_m == b.distance_m && a.reason < b.reason);
+  });
+  EvalResult r = runs[0];
+  double sum_m = 0, sum_s = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum_m += runs[i].distance_m;
+    sum_s += runs[i].sim_time_s;
+  }
+  r.distance_m = sum_m / static_cast<double>(n);
+  r.sim_time_s = static_cast<float>(sum_s / static_cast<double>(n));
+  return r;
 }
 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config) {

@@ -15,8 +15,10 @@ enum class Stepper : std::uint8_t { kQuick = 0, kAccurate = 1 };  // dWorldQuick
 
 struct SimConfig {
   double duration_s = 20.0;
-  double dt_s = 0.01;               // physics step (validated against dt/4 and dWorldStep)
-  Stepper stepper = Stepper::kQuick;
+  double dt_s = 0.01;               // physics step (validated against dt/4: fidelity command)
+  // dWorldStep: QuickStep's iterative solution ranked designs differently from the exact one
+  // (Spearman 0.90 against 0.96 on the fidelity terrains), and speed may not buy a ranking.
+  Stepper stepper = Stepper::kAccurate;
   int quick_iterations = 20;
   double servo_gain_1_s = 12.0;     // joint velocity target = gain * position error
   double torque_scale = kTorqueScale;
@@ -26,6 +28,8 @@ struct SimConfig {
   // tripod phase, can end metres apart. Averaging the pair makes J exactly mirror-symmetric and
   // halves its variance (the authors averaged 3 environments per design).
   bool mirror_average = true;
+  // And over starts shifted sideways by -offset and +offset (0: one start on the centre line).
+  double lateral_offset_m = 0.05;
 };
 
 enum class StopReason : std::uint8_t {
