@@ -16,6 +16,11 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
 set_tests_properties(cli PROPERTIES TIMEOUT 600)
 
+# The shipped step ranks designs as a 4x finer exact reference does (a small sample; the full
+# 200-design check is `robogan-train fidelity`, see README).
+add_test(NAME fidelity_smoke COMMAND robogan-train fidelity --designs 40 --terrain-seeds 2 --min-rho 0.85)
+set_tests_properties(fidelity_smoke PROPERTIES TIMEOUT 600)
+
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
 robogan_warnings(bench_sim)

@@ -1,4 +1,6 @@
-// Speed of one 20-s evaluation on one core (the simulator's goal: <= 20 ms, median).
+// Speed of the simulator on one core.
+//   BM_Episode:    one 20-s episode, early stops off (the unit of physics cost);
+//   BM_Evaluation: one J as the trainer gets it: the 8-episode ensemble, early stops on.
 // Run: build/release/tests/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -11,17 +13,26 @@ using namespace robogan;
 // Designs spanning the body counts: legs (rigid knees: 1 body each), wheels, leg-wheels (2).
 const char* kDesigns[] = {"llllll", "wwwwww", "bbbbbb", "lwblwb", "lnllnl"};
 
-void BM_Evaluate20s(benchmark::State& state) {
+void BM_Episode(benchmark::State& state) {
   const Design d = *parse_design(kDesigns[state.range(0)]);
   const Terrain t = terrain_from_seed(static_cast<std::uint64_t>(state.range(1)));
   sim::SimConfig cfg;
   cfg.early_stops = false;  // always the full 20 s
-  for (auto _ : state) benchmark::DoNotOptimize(sim::simulate(d, t, cfg).distance_m);
+  sim::TripodController controller;
+  for (auto _ : state) benchmark::DoNotOptimize(sim::simulate_episode(d, t, cfg, controller).distance_m);
   state.SetLabel(kDesigns[state.range(0)]);
-  state.counters["sim_x_realtime"] = benchmark::Counter(cfg.duration_s * static_cast<double>(state.iterations()),
-                                                        benchmark::Counter::kIsRate);
+  state.counters["x_realtime"] =
+      benchmark::Counter(cfg.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Evaluate20s)->ArgsProduct({{0, 1, 2, 3, 4}, {3}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Episode)->ArgsProduct({{0, 1, 2, 3, 4}, {3}})->Unit(benchmark::kMillisecond);
+
+void BM_Evaluation(benchmark::State& state) {
+  const Design d = *parse_design(kDesigns[state.range(0)]);
+  const Terrain t = terrain_from_seed(static_cast<std::uint64_t>(state.range(1)));
+  for (auto _ : state) benchmark::DoNotOptimize(sim::simulate(d, t).distance_m);
+  state.SetLabel(kDesigns[state.range(0)]);
+}
+BENCHMARK(BM_Evaluation)->ArgsProduct({{0, 1, 2, 3, 4}, {3}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -124,6 +124,8 @@ struct BadCase {
   const char* message_part;
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.message_part; }
+
 class TerrainFileRejects : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(TerrainFileRejects, WithAOneLineReason) {

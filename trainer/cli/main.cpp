@@ -60,7 +60,10 @@ struct SimOptions {
   double dt_s = sim::SimConfig{}.dt_s;
   double duration_s = sim::SimConfig{}.duration_s;
   bool quick = false;
+  int episodes = 8;
   void add_to(CLI::App* cmd) {
+    cmd->add_option("--episodes", episodes, "episodes averaged per J: 1, 2 (with the mirror image), 4 or 8 (and 2 or 4 side-shifted starts)")
+        ->check(CLI::IsMember({1, 2, 4, 8}));
     cmd->add_option("--dt", dt_s, "physics step, s")->check(CLI::Range(1e-4, 0.05));
     cmd->add_option("--duration", duration_s, "simulated seconds per episode")->check(CLI::Range(0.1, 600.0));
     cmd->add_flag("--quick", quick, "use ODE's iterative QuickStep instead of the exact dWorldStep");
@@ -70,6 +73,8 @@ struct SimOptions {
     c.dt_s = dt_s;
     c.duration_s = duration_s;
     c.stepper = quick ? sim::Stepper::kQuick : sim::Stepper::kAccurate;
+    c.mirror_average = episodes >= 2;
+    c.start_pairs = episodes / 4;
     return c;
   }
 };

@@ -501,9 +501,14 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
     for (Block& b : s.blocks) b.y_m -= dy;
     return s;
   };
-  const double o = config.lateral_offset_m;
+  std::vector<double> starts_m;
+  for (int k = 1; k <= config.start_pairs; ++k) {
+    starts_m.push_back(-k * config.start_spacing_m);
+    starts_m.push_back(k * config.start_spacing_m);
+  }
+  if (starts_m.empty()) starts_m.push_back(0.0);
   std::vector<EvalResult> runs;
-  for (double dy : o == 0.0 ? std::vector<double>{0.0} : std::vector<double>{-o, o}) {
+  for (double dy : starts_m) {
     const Terrain t = dy == 0.0 ? terrain : shifted(terrain, dy);
     runs.push_back(simulate_episode(design, t, config, controller));
     if (is_failure(runs.back().reason)) return runs.back();

@@ -15,7 +15,7 @@ enum class Stepper : std::uint8_t { kQuick = 0, kAccurate = 1 };  // dWorldQuick
 
 struct SimConfig {
   double duration_s = 20.0;
-  double dt_s = 0.01;               // physics step (validated against dt/4: fidelity command)
+  double dt_s = 0.02;               // physics step (validated against dt/4: fidelity command)
   // dWorldStep: QuickStep's iterative solution ranked designs differently from the exact one
   // (Spearman 0.90 against 0.96 on the fidelity terrains), and speed may not buy a ranking.
   Stepper stepper = Stepper::kAccurate;
@@ -28,8 +28,10 @@ struct SimConfig {
   // tripod phase, can end metres apart. Averaging the pair makes J exactly mirror-symmetric and
   // halves its variance (the authors averaged 3 environments per design).
   bool mirror_average = true;
-  // And over starts shifted sideways by -offset and +offset (0: one start on the centre line).
-  double lateral_offset_m = 0.05;
+  // And over starts shifted sideways by +-k * start_spacing_m, k = 1..start_pairs (0 pairs: one
+  // start on the centre line).
+  int start_pairs = 2;
+  double start_spacing_m = 0.05;
 };
 
 enum class StopReason : std::uint8_t {
