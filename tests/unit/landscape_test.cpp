@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
 #include "robogan/random.hpp"
@@ -45,6 +46,10 @@ TEST(Landscape, BestDesignChangesFromFlatToRough) {
       }
     }
     best[k] = candidates[arg];
+    std::printf("terrain seed %llu  max height %.3f m  spacing %.2f m  best %s  %.2f m\n",
+                static_cast<unsigned long long>(terrains[k].params.seed), terrains[k].params.max_height_m,
+                terrains[k].params.min_spacing_m, to_string(design_from_index(best[k])).c_str(),
+                res[k * candidates.size() + arg].distance_m);
     optima.insert(canonical_mirror_index(design_from_index(candidates[arg])));
     if (terrains[k].params.max_height_m < terrains[flattest].params.max_height_m) flattest = k;
     if (terrains[k].params.max_height_m > terrains[roughest].params.max_height_m) roughest = k;

@@ -88,29 +88,22 @@ double joint_rate(const Joint1& j) {
     return j.axis == 0 ? dJointGetUniversalAngle1Rate(j.joint) : dJointGetUniversalAngle2Rate(j.joint);
   return dJointGetHingeAngleRate(j.joint);
 }
+// Sets an ODE joint parameter on the joint's axis (ODE numbers axis 2's copy dParamX + dParamGroup).
+void set_param(const Joint1& j, int param, double value) {
+  const int p = param + (j.axis == 0 ? 0 : dParamGroup);
+  if (dJointGetType(j.joint) == dJointTypeUniversal) dJointSetUniversalParam(j.joint, p, value);
+  else dJointSetHingeParam(j.joint, p, value);
+}
 void set_motor(const Joint1& j, double ode_velocity, double fmax) {
-  const int vel = j.axis == 0 ? dParamVel : dParamVel2;
-  const int fm = j.axis == 0 ? dParamFMax : dParamFMax2;
-  if (dJointGetType(j.joint) == dJointTypeUniversal) {
-    dJointSetUniversalParam(j.joint, vel, ode_velocity);
-    dJointSetUniversalParam(j.joint, fm, fmax);
-  } else {
-    dJointSetHingeParam(j.joint, vel, ode_velocity);
-    dJointSetHingeParam(j.joint, fm, fmax);
-  }
+  set_param(j, dParamVel, ode_velocity);
+  set_param(j, dParamFMax, fmax);
 }
 void set_stops(const Joint1& j, const JointSpec& spec) {
   // Module range [lo, hi] -> ODE range, flipped when the ODE angle runs the other way.
   double lo = (spec.lo_rad - j.neutral_rad) * j.sign, hi = (spec.hi_rad - j.neutral_rad) * j.sign;
   if (lo > hi) std::swap(lo, hi);
-  const int plo = j.axis == 0 ? dParamLoStop : dParamLoStop2, phi = j.axis == 0 ? dParamHiStop : dParamHiStop2;
-  if (dJointGetType(j.joint) == dJointTypeUniversal) {
-    dJointSetUniversalParam(j.joint, plo, lo);
-    dJointSetUniversalParam(j.joint, phi, hi);
-  } else {
-    dJointSetHingeParam(j.joint, plo, lo);
-    dJointSetHingeParam(j.joint, phi, hi);
-  }
+  set_param(j, dParamLoStop, lo);
+  set_param(j, dParamHiStop, hi);
 }
 
 struct PortParts {
