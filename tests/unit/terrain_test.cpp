@@ -1,8 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 
 #include "robogan/terrain.hpp"
 #include "robogan/terrain_file.hpp"
