@@ -87,7 +87,10 @@ std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* 
     err = "not valid JSON (a number out of range)";
   }
   if (!err.empty()) {
-  } else if (!j.is_object()) err = "top level must be an object";
+    if (error) *error = err;
+    return std::nullopt;
+  }
+  if (!j.is_object()) err = "top level must be an object";
   else if (j.value("format", "") != "robogan-terrain") err = "\"format\" must be \"robogan-terrain\"";
   else if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
     err = "unsupported \"version\" (this build reads version 1)";

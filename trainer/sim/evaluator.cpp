@@ -197,10 +197,10 @@ std::vector<EvalResult> CachedEvaluator::evaluate(std::span<const EvalJob> jobs,
   std::vector<std::size_t> slot(jobs.size());
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const std::uint64_t k = key(jobs[i]);
-    if (cache_.contains(k)) {
+    if (const auto hit = cache_.find(k); hit != cache_.end()) {
       ++hits_;
       slot[i] = SIZE_MAX;
-      out[i] = cache_.at(k);
+      out[i] = hit->second;
       continue;
     }
     const auto [it, fresh] = in_batch.try_emplace(k, todo.size());

@@ -133,7 +133,7 @@ class World {
   void build_wheel(int port);
   Joint1 add_wheel(dBodyID parent, double x, double y, double z);  // drive hinge along chassis y
   void read_state(double t, RobotState* s) const;
-  void apply(const std::array<PortCommand, kPortCount>& cmd);
+  void apply(const RobotState& state, const std::array<PortCommand, kPortCount>& cmd);
   bool state_is_sane() const;
   void collide();
   static void near_callback(void* data, dGeomID a, dGeomID b);
@@ -184,8 +184,8 @@ World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg,
   contact_erp_ = erp(cfg.dt_s, kContactStiffness_N_m, kContactDamping_Ns_m);
   contact_cfm_ = cfm(cfg.dt_s, kContactStiffness_N_m, kContactDamping_Ns_m);
   robot_space_ = dSimpleSpaceCreate(nullptr);
-  // Terrain in its own space, collided against the robot with dSpaceCollide2 (FACTS §3).
-  terrain_space_ = dSimpleSpaceCreate(nullptr);  // owns the terrain geoms; collide() does the broad phase
+  // The spaces only own the geoms; collide() pairs robot geoms with nearby blocks itself.
+  terrain_space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
 
   ground_ = dCreatePlane(terrain_space_, 0, 0, 1, 0);
@@ -396,14 +396,14 @@ void World::read_state(double t, RobotState* s) const {
   }
 }
 
-void World::apply(const std::array<PortCommand, kPortCount>& cmd) {
+void World::apply(const RobotState& state, const std::array<PortCommand, kPortCount>& cmd) {
   for (std::size_t i = 0; i < kPortCount; ++i) {
     const PortParts& parts = parts_[i];
     if (parts.module == Module::kLeg || parts.module == Module::kLegWheel) {
       for (std::size_t k = 0; k < 3; ++k) {
         const Joint1& j = parts.leg[k];
         if (!j.joint) continue;
-        const double q = j.neutral_rad + j.sign * joint_angle(j);
+        const double q = state.ports[i].q_rad[k];  // read this step by read_state
         const double v = std::clamp(cfg_.servo_gain_1_s * (cmd[i].q_target_rad[k] - q), -j.max_speed_rad_s,
                                     j.max_speed_rad_s);
         set_motor(j, j.sign * v, j.max_torque_Nm * cfg_.torque_scale);
@@ -445,7 +445,7 @@ EvalResult World::run(Controller& controller) {
     const double t = static_cast<double>(step) * cfg_.dt_s;
     read_state(t, &state);
     controller.command(state, cmd);
-    apply(cmd);
+    apply(state, cmd);
     collide();
     if (cfg_.stepper == Stepper::kQuick) dWorldQuickStep(world_, cfg_.dt_s);
     else dWorldStep(world_, cfg_.dt_s);
@@ -489,11 +489,6 @@ EvalResult simulate_episode(const Design& design, const Terrain& terrain, const 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
   // The ensemble: each start offset, for the design and (if asked) for its mirror image on the
   // mirrored terrain. Starting dy to the left is the terrain moved dy to the right.
-  auto shifted = [](const Terrain& t, double dy) {
-    Terrain s = t;
-    for (Block& b : s.blocks) b.y_m -= dy;
-    return s;
-  };
   std::vector<double> starts_m;
   for (int k = 1; k <= config.start_pairs; ++k) {
     starts_m.push_back(-k * config.start_spacing_m);
@@ -502,7 +497,8 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
   if (starts_m.empty()) starts_m.push_back(0.0);
   std::vector<EvalResult> runs;
   for (double dy : starts_m) {
-    const Terrain t = dy == 0.0 ? terrain : shifted(terrain, dy);
+    Terrain t = terrain;
+    for (Block& b : t.blocks) b.y_m -= dy;
     runs.push_back(simulate_episode(design, t, config, controller));
     if (is_failure(runs.back().reason)) return runs.back();
     if (!config.mirror_average) continue;
