@@ -8,3 +8,21 @@ robogan_warnings(robogan_shared)
 add_library(robogan_shared_io src/terrain_file.cpp src/atomic_file.cpp)
 target_link_libraries(robogan_shared_io PUBLIC robogan_shared PRIVATE nlohmann_json::nlohmann_json)
 robogan_warnings(robogan_shared_io)
+
+# The model file schema, compiled by flatc into robogan_model_generated.h. robogan_model_format
+# carries that header, the container header (model_format.hpp) and FlatBuffers; the trainer's
+# exporter and the runtime's loader both link it.
+set(ROBOGAN_SCHEMA_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/robogan)
+add_custom_command(
+  OUTPUT ${ROBOGAN_SCHEMA_OUT}/robogan_model_generated.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ROBOGAN_SCHEMA_OUT}
+  COMMAND flatbuffers::flatc --cpp --scoped-enums -o ${ROBOGAN_SCHEMA_OUT} ${CMAKE_CURRENT_SOURCE_DIR}/schema/robogan_model.fbs
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/schema/robogan_model.fbs flatbuffers::flatc
+  COMMENT "flatc robogan_model.fbs"
+  VERBATIM)
+add_custom_target(robogan_model_schema DEPENDS ${ROBOGAN_SCHEMA_OUT}/robogan_model_generated.h)
+add_library(robogan_model_format INTERFACE)
+add_dependencies(robogan_model_format robogan_model_schema)
+target_include_directories(robogan_model_format INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(robogan_model_format INTERFACE flatbuffers::flatbuffers)

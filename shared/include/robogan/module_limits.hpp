@@ -1,0 +1,69 @@
+// Emergency module-inventory limits: at most max[type] modules of each type on a design.
+// Used by the runtime's constrained sampler, by the CAN inventory tracker (live counts become
+// limits) and by the trainer's experiments. Header-only, allocation-free, C++17.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "robogan/design.hpp"
+
+namespace robogan {
+
+struct ModuleLimits {
+  static constexpr int kUnlimited = kPortCount;
+  // Indexed by Module; max[kNone] is always kUnlimited (empty ports are never short).
+  std::array<int, kModuleTypeCount> max{kUnlimited, kUnlimited, kUnlimited, kUnlimited};
+
+  int limit(Module m) const { return max[static_cast<int>(m)]; }
+  void set(Module m, int count) { max[static_cast<int>(m)] = count; }
+  bool unlimited() const {
+    for (int v : max)
+      if (v < kUnlimited) return false;
+    return true;
+  }
+};
+
+inline bool satisfies(const Design& d, const ModuleLimits& limits) {
+  std::array<int, kModuleTypeCount> used{};
+  for (Module m : d.ports) ++used[static_cast<int>(m)];
+  for (int t = 1; t < kModuleTypeCount; ++t)
+    if (used[t] > limits.max[t]) return false;
+  return true;
+}
+
+enum class LimitsParseError : std::uint8_t { kOk, kSyntax, kUnknownModule, kBadCount, kNoneNotLimitable };
+
+// Parses "leg=2,wheel=4,legwheel=0" (types: leg, wheel, legwheel; counts 0..6; types not named
+// stay unlimited). On error, `where` is the offending item of the text.
+inline LimitsParseError parse_module_limits(std::string_view text, ModuleLimits* out, std::string_view* where) {
+  ModuleLimits limits;
+  while (!text.empty()) {
+    const std::size_t comma = text.find(',');
+    const std::string_view item = text.substr(0, comma);
+    text = comma == std::string_view::npos ? std::string_view() : text.substr(comma + 1);
+    if (where) *where = item;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string_view::npos || eq == 0 || eq + 1 == item.size()) return LimitsParseError::kSyntax;
+    const std::string_view name = item.substr(0, eq);
+    const std::string_view count = item.substr(eq + 1);
+    Module m;
+    if (name == "leg") m = Module::kLeg;
+    else if (name == "wheel") m = Module::kWheel;
+    else if (name == "legwheel") m = Module::kLegWheel;
+    else if (name == "none") return LimitsParseError::kNoneNotLimitable;
+    else return LimitsParseError::kUnknownModule;
+    int value = 0;
+    for (char c : count) {
+      if (c < '0' || c > '9' || value > kPortCount) return LimitsParseError::kBadCount;
+      value = value * 10 + (c - '0');
+    }
+    if (value > kPortCount) return LimitsParseError::kBadCount;
+    limits.set(m, value);
+  }
+  *out = limits;
+  return LimitsParseError::kOk;
+}
+
+}  // namespace robogan
