@@ -8,8 +8,9 @@ add_executable(unit_tests
   unit/evaluator_test.cpp
   unit/landscape_test.cpp
   unit/model_format_test.cpp
+  unit/nn_test.cpp
 )
-target_link_libraries(unit_tests PRIVATE robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE robogan_gan robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
 robogan_warnings(unit_tests)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

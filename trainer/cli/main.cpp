@@ -3,6 +3,7 @@
 //   eval        J of one design on one terrain
 //   exhaustive  all 4096 designs on one terrain, ranked
 //   fidelity    ranking at the shipped step against a 4x finer dWorldStep reference
+//   train, export, quality: see training_commands.cpp
 // Exit codes: 0 success, 1 failure, 2 usage error.
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,7 @@
 #include <optional>
 #include <sstream>
 
+#include "common.hpp"
 #include "progress.hpp"
 #include "robogan/atomic_file.hpp"
 #include "robogan/random.hpp"
@@ -25,58 +27,8 @@
 namespace {
 
 using namespace robogan;
+using namespace robogan::cli;
 using nlohmann::json;
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-struct Failure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// --terrain FILE | --terrain-seed N, shared by the commands that simulate.
-struct TerrainChoice {
-  std::string file;
-  std::optional<std::uint64_t> seed;
-  void add_to(CLI::App* cmd) {
-    auto* f = cmd->add_option("--terrain", file, "terrain file (JSON, from `robogan-train terrain`)");
-    auto* s = cmd->add_option("--terrain-seed", seed, "terrain drawn from the training distribution");
-    f->excludes(s);
-  }
-  Terrain load() const {
-    if (seed) return terrain_from_seed(*seed);
-    if (file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
-    std::string err;
-    auto t = load_terrain_file(file, &err);
-    if (!t) throw Failure(err);
-    return *t;
-  }
-  std::string describe() const { return seed ? "seed " + std::to_string(*seed) : file; }
-};
-
-// Simulation options shared by the commands that simulate.
-struct SimOptions {
-  double dt_s = sim::SimConfig{}.dt_s;
-  double duration_s = sim::SimConfig{}.duration_s;
-  bool quick = false;
-  int episodes = 8;
-  void add_to(CLI::App* cmd) {
-    cmd->add_option("--episodes", episodes, "episodes averaged per J: 1, 2 (with the mirror image), 4 or 8 (and 2 or 4 side-shifted starts)")
-        ->check(CLI::IsMember({1, 2, 4, 8}));
-    cmd->add_option("--dt", dt_s, "physics step, s")->check(CLI::Range(1e-4, 0.05));
-    cmd->add_option("--duration", duration_s, "simulated seconds per episode")->check(CLI::Range(0.1, 600.0));
-    cmd->add_flag("--quick", quick, "use ODE's iterative QuickStep instead of the exact dWorldStep");
-  }
-  sim::SimConfig config() const {
-    sim::SimConfig c;
-    c.dt_s = dt_s;
-    c.duration_s = duration_s;
-    c.stepper = quick ? sim::Stepper::kQuick : sim::Stepper::kAccurate;
-    c.mirror_average = episodes >= 2;
-    c.start_pairs = episodes / 4;
-    return c;
-  }
-};
 
 Design parse_design_or_throw(const std::string& text) {
   std::string err;
@@ -309,8 +261,9 @@ struct FidelityCmd {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"robogan-train: simulate modular robot designs on block terrains"};
+  CLI::App app{"robogan-train: simulate modular robot designs on block terrains and train RoboGAN"};
   app.require_subcommand(1);
+  robogan::cli::add_training_commands(app);
   TerrainCmd terrain_cmd;
   EvalCmd eval_cmd;
   ExhaustiveCmd exhaustive_cmd;

@@ -70,6 +70,10 @@ struct Worker {
 };
 
 [[noreturn]] void worker_main(int in, int out, std::span<const EvalJob> jobs, const SimConfig& cfg) {
+  // Ctrl-C reaches the whole process group: the parent decides what to do (a trainer finishes
+  // its checkpoint) and retires the workers; a worker whose parent died ends on the closed pipe.
+  signal(SIGINT, SIG_IGN);
+  signal(SIGTERM, SIG_IGN);
   std::uint32_t index = 0;
   while (read_all(in, &index, sizeof index)) {
     WireResult w{index, simulate(jobs[index].design, *jobs[index].terrain, cfg)};

@@ -65,6 +65,8 @@ class CachedEvaluator final : public Evaluator {
   std::vector<EvalResult> evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress = {}) override;
   int workers() const override { return inner_->workers(); }
 
+  // Preloads a result known from elsewhere (an exhaustive table of the same configuration).
+  void insert(const EvalJob& job, const EvalResult& result) { cache_[key(job)] = result; }
   std::uint64_t hits() const { return hits_; }
   std::uint64_t misses() const { return misses_; }
   std::size_t size() const { return cache_.size(); }

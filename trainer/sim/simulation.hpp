@@ -34,6 +34,13 @@ struct SimConfig {
   double start_spacing_m = 0.05;
 };
 
+// The --episodes N convention: 1 (one start), 2 (with the mirror image), 4 or 8 (and 1 or 2
+// pairs of side-shifted starts).
+inline void set_episodes(SimConfig& c, int episodes) {
+  c.mirror_average = episodes >= 2;
+  c.start_pairs = episodes / 4;
+}
+
 enum class StopReason : std::uint8_t {
   kTimeUp = 0,    // ran the full duration
   kFlipped,       // chassis z axis . up < 0.1

@@ -1,0 +1,74 @@
+// Pieces shared by robogan-train's commands: errors that map to exit codes, and the terrain
+// and simulation options of every command that simulates.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "robogan/terrain.hpp"
+#include "robogan/terrain_file.hpp"
+#include "sim/simulation.hpp"
+
+namespace robogan::cli {
+
+// Exit 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// Exit 1.
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// --terrain FILE | --terrain-seed N, shared by the commands that simulate.
+struct TerrainChoice {
+  std::string file;
+  std::optional<std::uint64_t> seed;
+  void add_to(CLI::App* cmd) {
+    auto* f = cmd->add_option("--terrain", file, "terrain file (JSON, from `robogan-train terrain`)");
+    auto* s = cmd->add_option("--terrain-seed", seed, "terrain drawn from the training distribution");
+    f->excludes(s);
+  }
+  Terrain load() const {
+    if (seed) return terrain_from_seed(*seed);
+    if (file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
+    std::string err;
+    auto t = load_terrain_file(file, &err);
+    if (!t) throw Failure(err);
+    return *t;
+  }
+  std::string describe() const { return seed ? "seed " + std::to_string(*seed) : file; }
+};
+
+// Simulation options shared by the commands that simulate.
+struct SimOptions {
+  double dt_s = sim::SimConfig{}.dt_s;
+  double duration_s = sim::SimConfig{}.duration_s;
+  bool quick = false;
+  int episodes = 8;
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--episodes", episodes, "episodes averaged per J: 1, 2 (with the mirror image), 4 or 8 (and 2 or 4 side-shifted starts)")
+        ->check(CLI::IsMember({1, 2, 4, 8}));
+    cmd->add_option("--dt", dt_s, "physics step, s")->check(CLI::Range(1e-4, 0.05));
+    cmd->add_option("--duration", duration_s, "simulated seconds per episode")->check(CLI::Range(0.1, 600.0));
+    cmd->add_flag("--quick", quick, "use ODE's iterative QuickStep instead of the exact dWorldStep");
+  }
+  sim::SimConfig config() const {
+    sim::SimConfig c;
+    c.dt_s = dt_s;
+    c.duration_s = duration_s;
+    c.stepper = quick ? sim::Stepper::kQuick : sim::Stepper::kAccurate;
+    sim::set_episodes(c, episodes);
+    return c;
+  }
+};
+
+
+// Registers train, export and quality (training_commands.cpp).
+void add_training_commands(CLI::App& app);
+
+}  // namespace robogan::cli

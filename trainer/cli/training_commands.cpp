@@ -1,0 +1,390 @@
+// robogan-train's RoboGAN commands:
+//   train    train a generator (presets, config file, checkpoints, resume)
+//   quality  the trained generator against random designs and exhaustive ground truth
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "common.hpp"
+#include "gan/design_ranking.hpp"
+#include "gan/trainer.hpp"
+#include "progress.hpp"
+#include "robogan/atomic_file.hpp"
+
+namespace robogan::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+std::string read_or_fail(const std::string& path, const std::string& what) {
+  std::string err;
+  auto bytes = read_file(path, &err);
+  if (!bytes) throw Failure(what + " " + err);
+  return *bytes;
+}
+
+std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / "checkpoint.bin").string();
+  if (!fs::exists(path)) throw Failure("run dir " + run_dir + ": no checkpoint.bin (not a training run, or not started)");
+  const std::string bytes = read_or_fail(path, "checkpoint");
+  try {
+    return gan::Trainer::load_checkpoint(bytes);
+  } catch (const std::exception& e) {
+    throw Failure("checkpoint " + path + ": " + e.what());
+  }
+}
+
+std::unique_ptr<sim::CachedEvaluator> make_evaluator(const sim::SimConfig& c, int threads) {
+  return std::make_unique<sim::CachedEvaluator>(std::make_unique<sim::ProcessPoolEvaluator>(c, threads));
+}
+
+// ---- train ------------------------------------------------------------------------------
+struct TrainCmd {
+  std::string preset = "default", config_file, run_dir;
+  bool crowding = false, resume = false, as_json = false;
+  int threads = 0;
+  std::optional<int> iterations;
+  std::optional<std::uint64_t> seed;
+
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("train", "Train a RoboGAN generator; checkpoints into --run-dir, resumable.");
+    c->add_option("--preset", preset, "named settings: default or quick")->check(CLI::IsMember({"default", "quick"}));
+    c->add_option("--config", config_file, "JSON file of settings over the preset (see README)");
+    c->add_flag("--crowding", crowding, "evolve with deterministic crowding instead of the classical GA");
+    c->add_option("--run-dir", run_dir, "directory for config.json, checkpoint.bin, metrics.csv")->required();
+    c->add_flag("--resume", resume, "continue the run in --run-dir from its checkpoint");
+    c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
+    c->add_option("--iterations", iterations, "override the number of iterations")->check(CLI::Range(1, 10000000));
+    c->add_option("--seed", seed, "override the training seed");
+    c->add_flag("--json", as_json, "print a JSON summary at the end");
+    c->callback([this] { run(); });
+  }
+
+  std::unique_ptr<gan::Trainer> start_fresh(const fs::path& dir) {
+    if (fs::exists(dir / "checkpoint.bin"))
+      throw UsageError("run dir " + run_dir + " already holds a run: pass --resume to continue it, or choose another --run-dir");
+    gan::TrainConfig config = *gan::preset_config(preset);
+    if (!config_file.empty()) {
+      try {
+        gan::apply_config_json(read_or_fail(config_file, "config"), "config " + config_file, config);
+      } catch (const Failure&) {
+        throw;
+      } catch (const std::exception& e) {
+        throw Failure(e.what());
+      }
+    }
+    if (crowding) config.evolution.crowding = true;
+    if (iterations) config.iterations = *iterations;
+    if (seed) config.seed = *seed;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
+    std::string err;
+    if (!write_file_atomic((dir / "config.json").string(), gan::config_to_json(config), &err) ||
+        !write_file_atomic((dir / "metrics.csv").string(), gan::metrics_csv_header(), &err))
+      throw Failure(err);
+    return std::make_unique<gan::Trainer>(config);
+  }
+
+  std::unique_ptr<gan::Trainer> resume_run(const fs::path& dir) {
+    if (!config_file.empty() || crowding || iterations || seed)
+      throw UsageError("--resume continues with the run's own settings: drop --config, --crowding, --iterations and --seed");
+    auto trainer = load_trainer(run_dir);
+    // Keep the metrics of the iterations the checkpoint holds; later rows are redone.
+    const std::string metrics_path = (dir / "metrics.csv").string();
+    std::string err;
+    std::istringstream in(read_file(metrics_path, &err).value_or(""));
+    std::string line, kept = gan::metrics_csv_header();
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      const int it = std::atoi(line.c_str());
+      if (it >= 1 && it <= trainer->iteration()) kept += line + "\n";
+    }
+    if (!write_file_atomic(metrics_path, kept, &err)) throw Failure(err);
+    return trainer;
+  }
+
+  void run() {
+    const fs::path dir(run_dir);
+    auto trainer = resume ? resume_run(dir) : start_fresh(dir);
+    const gan::TrainConfig& config = trainer->config();
+    const std::string checkpoint_path = (dir / "checkpoint.bin").string();
+    auto checkpoint = [&] {
+      std::string err;
+      if (!write_file_atomic(checkpoint_path, trainer->save_checkpoint(), &err)) throw Failure(err);
+    };
+    if (!resume) checkpoint();  // iteration 0, so --resume works from the first moment
+
+    struct sigaction sa{};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+
+    auto evaluator = make_evaluator(config.sim_config(), threads);
+    std::ofstream metrics(dir / "metrics.csv", std::ios::app);
+    if (!metrics) throw Failure("metrics " + (dir / "metrics.csv").string() + ": cannot open for appending");
+    const int start = trainer->iteration();
+    {
+      Progress progress("train");
+      trainer->run(*evaluator, g_stop, [&](const gan::IterationMetrics& m) {
+        metrics << gan::metrics_csv_row(m) << std::flush;
+        if (m.iteration % config.checkpoint_every == 0 || m.iteration == config.iterations) checkpoint();
+        progress.update(static_cast<std::size_t>(m.iteration - start), static_cast<std::size_t>(config.iterations - start));
+      });
+    }
+    checkpoint();
+    const bool stopped = !trainer->finished();
+    if (as_json) {
+      std::cout << json{{"run_dir", run_dir},
+                        {"iterations", trainer->iteration()},
+                        {"finished", !stopped},
+                        {"evaluations", trainer->total_evaluations()},
+                        {"cache_hits", trainer->total_cache_hits()},
+                        {"wall_s", trainer->wall_s()},
+                        {"generated_mean_j_m", trainer->last_generated_mean_j()},
+                        {"state_digest", trainer->state_digest()}}
+                       .dump()
+                << "\n";
+    } else if (!stopped) {
+      std::printf("trained %d iterations in %.0f s: %lld evaluations, %lld cache hits; run dir %s\n", trainer->iteration(),
+                  trainer->wall_s(), trainer->total_evaluations(), trainer->total_cache_hits(), run_dir.c_str());
+    }
+    if (stopped)
+      throw Failure("interrupted after iteration " + std::to_string(trainer->iteration()) + "; checkpoint saved, continue with --resume");
+  }
+};
+
+// ---- quality ----------------------------------------------------------------------------
+std::vector<std::uint64_t> parse_seed_range(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto dash = item.find('-');
+    try {
+      std::size_t used = 0;
+      if (dash == std::string::npos) {
+        seeds.push_back(std::stoull(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      } else {
+        const std::uint64_t a = std::stoull(item.substr(0, dash)), b = std::stoull(item.substr(dash + 1));
+        if (b < a || b - a > 100000) throw std::invalid_argument(item);
+        for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
+      }
+    } catch (const std::exception&) {
+      throw UsageError("--terrain-seeds \"" + text + "\": expected seeds and ranges such as 1001-1020,7");
+    }
+  }
+  if (seeds.empty()) throw UsageError("--terrain-seeds: no seeds given");
+  return seeds;
+}
+
+// The exhaustive table of one terrain: J of every design, by design index.
+std::string table_name(std::uint64_t seed, const gan::TrainConfig& c) {
+  std::string name = "exhaustive-seed" + std::to_string(seed) + "-e" + std::to_string(c.episodes);
+  if (c.duration_s != 20.0 || c.dt_s != 0.02) {
+    char extra[64];
+    std::snprintf(extra, sizeof extra, "-d%g-dt%g", c.duration_s, c.dt_s);
+    name += extra;
+  }
+  return name + ".csv";
+}
+
+std::optional<std::vector<double>> read_table(const std::string& path) {
+  std::string err;
+  const auto text_read = read_file(path, &err);
+  if (!text_read) return std::nullopt;
+  const std::string& text = *text_read;
+  std::vector<double> j(kDesignCount, std::nan(""));
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string rank, design, dist;
+    std::getline(ls, rank, ',');
+    std::getline(ls, design, ',');
+    std::getline(ls, dist, ',');
+    const auto d = parse_design(design);
+    if (!d) throw Failure("ground truth " + path + ": bad design \"" + design + "\"");
+    j[static_cast<std::size_t>(design_index(*d))] = std::atof(dist.c_str());
+    ++rows;
+  }
+  if (rows != kDesignCount) throw Failure("ground truth " + path + ": " + std::to_string(rows) + " rows, expected 4096");
+  return j;
+}
+
+std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed, const gan::TrainConfig& c,
+                                     const Terrain& terrain, sim::Evaluator& pool) {
+  const std::string path = (fs::path(dir) / table_name(seed, c)).string();
+  if (auto t = read_table(path)) return *t;
+  std::vector<sim::EvalJob> jobs;
+  for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &terrain});
+  std::vector<sim::EvalResult> res;
+  {
+    Progress progress("exhaustive seed " + std::to_string(seed));
+    res = pool.evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
+  }
+  std::vector<double> j(kDesignCount);
+  std::ostringstream csv;
+  csv << "rank,design,distance_m,stop,sim_time_s\n";
+  const std::vector<int> order = gan::rank_order([&] {
+    std::vector<double> v;
+    for (const auto& r : res) v.push_back(r.distance_m);
+    return v;
+  }());
+  char line[160];
+  for (int k = 0; k < kDesignCount; ++k) {
+    const auto& r = res[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+    std::snprintf(line, sizeof line, "%d,%s,%.17g,%s,%.3f\n", k + 1, to_string(design_from_index(order[static_cast<std::size_t>(k)])).c_str(),
+                  r.distance_m, sim::stop_reason_name(r.reason), static_cast<double>(r.sim_time_s));
+    csv << line;
+  }
+  for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  std::string err;
+  if (!write_file_atomic(path, csv.str(), &err)) throw Failure(err);
+  return j;
+}
+
+struct QualityCmd {
+  std::string run_dir, terrain_seeds = "1001-1020", ground_truth;
+  int top = 10, samples = 64, threads = 0, sampled = 32;
+  std::uint64_t seed = 1;
+  double min_ratio = 0, near_m = 0.5;
+  bool as_json = false;
+
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("quality", "A trained generator on unseen terrains: its top designs against random designs and, "
+                                            "with --ground-truth, against each terrain's exhaustive optimum.");
+    c->add_option("--run-dir", run_dir, "training run (its checkpoint)")->required();
+    c->add_option("--terrain-seeds", terrain_seeds, "evaluation terrains, e.g. 1001-1020 (training never uses seeds below 2^63)");
+    c->add_option("--ground-truth", ground_truth, "directory of exhaustive tables; missing ones are computed and written there");
+    c->add_option("--top", top, "distinct designs proposed per terrain, by probability mass")->check(CLI::Range(1, 4096));
+    c->add_option("--samples", samples, "latent samples for the probability mass")->check(CLI::Range(1, 100000));
+    c->add_option("--sampled", sampled, "designs sampled per terrain for the mean-J comparison")->check(CLI::Range(1, 100000));
+    c->add_option("--seed", seed, "seed of the latent samples and random designs");
+    c->add_option("--threads", threads, "simulation worker processes")->check(CLI::Range(1, 256));
+    c->add_option("--min-ratio", min_ratio, "fail unless the mean of best-of-top / optimum reaches this");
+    c->add_option("--near", near_m, "distinct near-optimal designs: within this many metres of the optimum (FACTS §2)");
+    c->add_flag("--json", as_json, "machine-readable output");
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds);
+    auto trainer = load_trainer(run_dir);
+    const gan::TrainConfig& config = trainer->config();
+    gan::Trainer untrained(config);  // the same initialisation, before any step
+    auto evaluator = make_evaluator(config.sim_config(), threads);
+    json rows = json::array();
+    double sum_ratio = 0, sum_model = 0, sum_random = 0, sum_opt = 0, sum_mean_trained = 0, sum_mean_untrained = 0, sum_mean_random = 0;
+    Rng rng(seed);
+    for (std::uint64_t s : seeds) {
+      const Terrain terrain = terrain_from_seed(s);
+      std::vector<sim::EvalJob> probe;
+      std::optional<std::vector<double>> table;
+      if (!ground_truth.empty()) {
+        table = exhaustive_table(ground_truth, s, config, terrain, *evaluator);
+        for (int i = 0; i < kDesignCount; ++i) evaluator->insert({design_from_index(i), &terrain}, {(*table)[static_cast<std::size_t>(i)], sim::StopReason::kTimeUp, 0.f});
+      }
+      const gan::DesignMass mass = gan::design_mass(trainer->generator(), terrain, samples, mix_seed(seed, s));
+      const std::vector<Design> proposals = gan::top_designs(mass, top);
+      const std::vector<Design> from_trained = gan::sample_designs(trainer->generator(), terrain, sampled, mix_seed(seed, s + 1));
+      const std::vector<Design> from_untrained = gan::sample_designs(untrained.generator(), terrain, sampled, mix_seed(seed, s + 1));
+      std::vector<Design> random;
+      for (int i = 0; i < std::max(sampled, 10); ++i) random.push_back(design_from_index(static_cast<int>(rng.below(kDesignCount))));
+      auto j_of = [&](const std::vector<Design>& ds) {
+        const std::vector<int> zero(ds.size(), 0);
+        return gan::score(*evaluator, ds, zero, {&terrain, 1}).j_m;
+      };
+      const auto j_prop = j_of(proposals), j_tr = j_of(from_trained), j_un = j_of(from_untrained), j_rand = j_of(random);
+      auto mean = [](const std::vector<double>& v) { double m = 0; for (double x : v) m += x; return m / static_cast<double>(v.size()); };
+      const double best_model = *std::max_element(j_prop.begin(), j_prop.end());
+      const double best_random10 = *std::max_element(j_rand.begin(), j_rand.begin() + 10);
+      json row = {{"terrain_seed", s},
+                  {"model_best_of_top_m", best_model},
+                  {"random_best_of_10_m", best_random10},
+                  {"mean_j_trained_m", mean(j_tr)},
+                  {"mean_j_untrained_m", mean(j_un)},
+                  {"mean_j_random_m", mean(j_rand)},
+                  {"top_designs", [&] { json a = json::array(); for (std::size_t i = 0; i < proposals.size(); ++i) a.push_back({{"design", to_string(proposals[i])}, {"mass", mass.mass[static_cast<std::size_t>(design_index(proposals[i]))]}, {"j_m", j_prop[i]}}); return a; }()}};
+      sum_model += best_model;
+      sum_random += best_random10;
+      sum_mean_trained += mean(j_tr);
+      sum_mean_untrained += mean(j_un);
+      sum_mean_random += mean(j_rand);
+      if (table) {
+        const double opt = *std::max_element(table->begin(), table->end());
+        const int true_near = static_cast<int>(std::count_if(table->begin(), table->end(), [&](double j) { return j >= opt - near_m; }));
+        const int model_near = static_cast<int>(std::count_if(j_prop.begin(), j_prop.end(), [&](double j) { return j >= opt - near_m; }));
+        const double ratio = opt > 0 ? best_model / opt : 1.0;
+        row["optimum_m"] = opt;
+        row["optimum_design"] = to_string(design_from_index(static_cast<int>(std::max_element(table->begin(), table->end()) - table->begin())));
+        row["ratio"] = ratio;
+        row["model_near_optimal"] = model_near;
+        row["true_near_optimal"] = true_near;
+        sum_ratio += ratio;
+        sum_opt += opt;
+      }
+      rows.push_back(row);
+    }
+    const double n = static_cast<double>(seeds.size());
+    json summary = {{"run_dir", run_dir}, {"terrains", seeds.size()}, {"top", top},
+                    {"mean_model_best_of_top_m", sum_model / n}, {"mean_random_best_of_10_m", sum_random / n},
+                    {"mean_j_trained_m", sum_mean_trained / n}, {"mean_j_untrained_m", sum_mean_untrained / n},
+                    {"mean_j_random_m", sum_mean_random / n}, {"per_terrain", rows}};
+    if (!ground_truth.empty()) {
+      summary["mean_optimum_m"] = sum_opt / n;
+      summary["mean_ratio"] = sum_ratio / n;
+    }
+    if (as_json) {
+      std::cout << summary.dump() << "\n";
+    } else {
+      std::printf("%-8s %9s %9s %7s %9s %6s %6s  %s\n", "terrain", "optimum", "model", "ratio", "random10", "near", "true", "best proposal");
+      for (const auto& r : rows) {
+        std::printf("%-8llu %9.3f %9.3f %7.3f %9.3f %6d %6d  %s\n", static_cast<unsigned long long>(r["terrain_seed"].get<std::uint64_t>()),
+                    r.value("optimum_m", std::nan("")), r["model_best_of_top_m"].get<double>(), r.value("ratio", std::nan("")),
+                    r["random_best_of_10_m"].get<double>(), r.value("model_near_optimal", -1), r.value("true_near_optimal", -1),
+                    r["top_designs"][0]["design"].get<std::string>().c_str());
+      }
+      std::printf("mean: model best of top %d %.3f m, random best of 10 %.3f m", top, sum_model / n, sum_random / n);
+      if (!ground_truth.empty()) std::printf(", optimum %.3f m, ratio %.3f", sum_opt / n, sum_ratio / n);
+      std::printf("\nmean J of sampled designs: trained %.3f m, untrained %.3f m, random %.3f m\n", sum_mean_trained / n,
+                  sum_mean_untrained / n, sum_mean_random / n);
+    }
+    if (min_ratio > 0) {
+      if (ground_truth.empty()) throw UsageError("--min-ratio needs --ground-truth");
+      if (sum_ratio / n < min_ratio)
+        throw Failure("quality: mean ratio to the optimum " + std::to_string(sum_ratio / n) + " is below " + std::to_string(min_ratio));
+    }
+  }
+};
+
+}  // namespace
+
+void add_training_commands(CLI::App& app) {
+  static TrainCmd train;
+  static QualityCmd quality;
+  train.add(app);
+  quality.add(app);
+}
+
+}  // namespace robogan::cli

@@ -1,0 +1,142 @@
+#include "gan/train_config.hpp"
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace robogan::gan {
+
+using nlohmann::json;
+
+sim::SimConfig TrainConfig::sim_config() const {
+  sim::SimConfig c;
+  c.duration_s = duration_s;
+  c.dt_s = dt_s;
+  sim::set_episodes(c, episodes);
+  return c;
+}
+
+std::optional<TrainConfig> preset_config(const std::string& name) {
+  TrainConfig c;
+  c.preset = name;
+  c.g_adam.lr = 5e-4;
+  c.d_adam.lr = 5e-4;
+  if (name == "default") return c;
+  if (name == "quick") {
+    // A smoke-sized run: short single episodes, a faster learning rate.
+    c.iterations = 120;
+    c.episodes = 1;
+    c.duration_s = 5.0;
+    c.g_adam.lr = 2e-3;
+    c.d_adam.lr = 2e-3;
+    c.checkpoint_every = 5;
+    return c;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+template <typename T>
+void take(const json& j, const char* key, T& into, const std::string& source, double lo, double hi) {
+  if (!j.contains(key)) return;
+  const json& v = j.at(key);
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!v.is_boolean()) throw std::runtime_error(source + ": \"" + key + "\" must be true or false");
+    into = v.get<bool>();
+  } else {
+    if (!v.is_number()) throw std::runtime_error(source + ": \"" + key + "\" must be a number");
+    const double x = v.get<double>();
+    if (!(x >= lo && x <= hi))
+      throw std::runtime_error(source + ": \"" + key + "\" = " + v.dump() + " is outside [" + json(lo).dump() + ", " +
+                               json(hi).dump() + "]");
+    if constexpr (std::is_integral_v<T>) {
+      if (x != static_cast<double>(static_cast<long long>(x))) throw std::runtime_error(source + ": \"" + key + "\" must be an integer");
+    }
+    into = static_cast<T>(x);
+  }
+}
+
+}  // namespace
+
+void apply_config_json(const std::string& text, const std::string& source, TrainConfig& c) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
+  if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object of training settings");
+  static const char* known[] = {"preset", "seed", "iterations", "terrains_per_iteration", "designs_per_terrain",
+                                "bgan_samples", "crowding", "generations", "crossover_p", "mutation_rate",
+                                "g_lr", "d_lr", "beta1", "feature_dim", "conv_channels", "conv_stride", "hidden",
+                                "hidden_layers", "episodes", "duration_s", "dt_s", "checkpoint_every"};
+  for (const auto& [key, value] : j.items()) {
+    bool ok = false;
+    for (const char* k : known) ok = ok || key == k;
+    if (!ok) throw std::runtime_error(source + ": unknown setting \"" + key + "\"");
+  }
+  if (j.contains("preset")) {
+    if (!j["preset"].is_string()) throw std::runtime_error(source + ": \"preset\" must be a string");
+    auto p = preset_config(j["preset"].get<std::string>());
+    if (!p) throw std::runtime_error(source + ": unknown preset \"" + j["preset"].get<std::string>() + "\"");
+    c = *p;
+  }
+  take(j, "seed", c.seed, source, 0, 9.007199254740992e15);
+  take(j, "iterations", c.iterations, source, 1, 1e7);
+  take(j, "terrains_per_iteration", c.terrains_per_iteration, source, 1, 64);
+  take(j, "designs_per_terrain", c.designs_per_terrain, source, 2, 1024);
+  take(j, "bgan_samples", c.bgan_samples, source, 1, 1000);
+  take(j, "crowding", c.evolution.crowding, source, 0, 1);
+  take(j, "generations", c.evolution.generations, source, 0, 100);
+  take(j, "crossover_p", c.evolution.crossover_p, source, 0, 1);
+  take(j, "mutation_rate", c.evolution.mutation_rate, source, 0, 1);
+  take(j, "g_lr", c.g_adam.lr, source, 1e-7, 1);
+  take(j, "d_lr", c.d_adam.lr, source, 1e-7, 1);
+  double beta1 = c.g_adam.beta1;
+  take(j, "beta1", beta1, source, 0, 0.999);
+  c.g_adam.beta1 = c.d_adam.beta1 = beta1;
+  take(j, "feature_dim", c.net.feature_dim, source, 1, 1024);
+  take(j, "conv_channels", c.net.conv_channels, source, 1, 256);
+  take(j, "conv_stride", c.net.conv_stride, source, 1, 4);
+  take(j, "hidden", c.net.hidden, source, 1, 4096);
+  take(j, "hidden_layers", c.net.hidden_layers, source, 1, 16);
+  take(j, "episodes", c.episodes, source, 1, 8);
+  if (c.episodes != 1 && c.episodes != 2 && c.episodes != 4 && c.episodes != 8)
+    throw std::runtime_error(source + ": \"episodes\" must be 1, 2, 4 or 8");
+  take(j, "duration_s", c.duration_s, source, 0.1, 600);
+  take(j, "dt_s", c.dt_s, source, 1e-4, 0.05);
+  take(j, "checkpoint_every", c.checkpoint_every, source, 1, 1e7);
+}
+
+std::string config_to_json(const TrainConfig& c) {
+  const json j = {{"preset", c.preset},
+                  {"seed", c.seed},
+                  {"iterations", c.iterations},
+                  {"terrains_per_iteration", c.terrains_per_iteration},
+                  {"designs_per_terrain", c.designs_per_terrain},
+                  {"bgan_samples", c.bgan_samples},
+                  {"crowding", c.evolution.crowding},
+                  {"generations", c.evolution.generations},
+                  {"crossover_p", c.evolution.crossover_p},
+                  {"mutation_rate", c.evolution.mutation_rate},
+                  {"g_lr", c.g_adam.lr},
+                  {"d_lr", c.d_adam.lr},
+                  {"beta1", c.g_adam.beta1},
+                  {"feature_dim", c.net.feature_dim},
+                  {"conv_channels", c.net.conv_channels},
+                  {"conv_stride", c.net.conv_stride},
+                  {"hidden", c.net.hidden},
+                  {"hidden_layers", c.net.hidden_layers},
+                  {"episodes", c.episodes},
+                  {"duration_s", c.duration_s},
+                  {"dt_s", c.dt_s},
+                  {"checkpoint_every", c.checkpoint_every}};
+  return j.dump(2) + "\n";
+}
+
+std::uint64_t training_terrain_seed(std::uint64_t run_seed, int iteration, int slot) {
+  const std::uint64_t s = mix_seed(mix_seed(run_seed, static_cast<std::uint64_t>(iteration)), 1000 + static_cast<std::uint64_t>(slot));
+  return (1ull << 63) | (s >> 1);
+}
+
+}  // namespace robogan::gan

@@ -1,0 +1,46 @@
+// Training configuration: named presets, overridden by a JSON config file and by flags.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "gan/evolution.hpp"
+#include "gan/networks.hpp"
+#include "nn/adam.hpp"
+#include "sim/simulation.hpp"
+
+namespace robogan::gan {
+
+struct TrainConfig {
+  std::string preset = "default";
+  std::uint64_t seed = 1;
+  int iterations = 600;
+  int terrains_per_iteration = 4;  // see networks.hpp: batch norm needs terrains mixed in a batch
+  int designs_per_terrain = 16;    // EA population per terrain; batch = terrains x designs
+  int bgan_samples = 20;           // M samples per z (FACTS §2)
+  EvolutionConfig evolution;
+  nn::AdamConfig g_adam, d_adam;
+  NetConfig net;
+  // J during training: episodes 1, 2 (with the mirror image), 4 or 8; see the simulator.
+  int episodes = 2;
+  double duration_s = 20.0;
+  double dt_s = 0.02;
+  int checkpoint_every = 10;
+
+  int batch() const { return terrains_per_iteration * designs_per_terrain; }
+  sim::SimConfig sim_config() const;
+};
+
+// "default" or "quick"; nullopt for an unknown name.
+std::optional<TrainConfig> preset_config(const std::string& name);
+// Applies the keys of a JSON object over `config`. Unknown keys, wrong types and out-of-range
+// values throw std::runtime_error naming `source` and the key.
+void apply_config_json(const std::string& json_text, const std::string& source, TrainConfig& config);
+std::string config_to_json(const TrainConfig& config);
+
+// Training terrains have bit 63 of their seed set; evaluation terrains (seeds < 2^63, such as
+// the 1001-1020 of the quality benchmark) are therefore never seen in training.
+std::uint64_t training_terrain_seed(std::uint64_t run_seed, int iteration, int slot);
+
+}  // namespace robogan::gan

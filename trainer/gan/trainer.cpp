@@ -1,0 +1,271 @@
+#include "gan/trainer.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+
+#include "gan/bgan_loss.hpp"
+#include "nn/port_softmax.hpp"
+#include "robogan/model_format.hpp"
+
+namespace robogan::gan {
+
+std::string metrics_csv_header() {
+  return "iteration,evaluations,cache_hits,failures,generated_mean_j_m,generated_best_j_m,evolved_mean_j_m,"
+         "evolved_best_j_m,d_loss,g_loss,ess,distinct_per_terrain,wall_s\n";
+}
+
+std::string metrics_csv_row(const IterationMetrics& m) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%d,%lld,%lld,%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.3f,%.2f\n", m.iteration,
+                m.evaluations, m.cache_hits, m.failures, m.generated_mean_j_m, m.generated_best_j_m, m.evolved_mean_j_m,
+                m.evolved_best_j_m, m.d_loss, m.g_loss, m.ess, m.distinct_per_terrain, m.wall_s);
+  return line;
+}
+
+Scored score(sim::Evaluator& evaluator, std::span<const Design> designs, std::span<const int> terrain_of,
+             std::span<const Terrain> terrains) {
+  std::vector<sim::EvalJob> jobs;
+  jobs.reserve(designs.size());
+  for (std::size_t i = 0; i < designs.size(); ++i) jobs.push_back({designs[i], &terrains[static_cast<std::size_t>(terrain_of[i])]});
+  const auto results = evaluator.evaluate(jobs);
+  Scored s;
+  for (const auto& r : results) {
+    s.j_m.push_back(sim::is_failure(r.reason) ? 0.0 : r.distance_m);
+    s.failures += sim::is_failure(r.reason);
+  }
+  return s;
+}
+
+namespace {
+Generator make_generator(const TrainConfig& c) {
+  Rng rng(mix_seed(c.seed, 0xC0FFEE01));
+  return Generator(c.net, rng);
+}
+Discriminator make_discriminator(const TrainConfig& c) {
+  Rng rng(mix_seed(c.seed, 0xC0FFEE02));
+  return Discriminator(c.net, rng);
+}
+}  // namespace
+
+Trainer::Trainer(TrainConfig config)
+    : config_(std::move(config)),
+      g_(make_generator(config_)),
+      d_(make_discriminator(config_)),
+      g_opt_(g_.params(), config_.g_adam),
+      d_opt_(d_.params(), config_.d_adam) {}
+
+void Trainer::run(sim::CachedEvaluator& evaluator, const std::atomic<bool>& stop,
+                  const std::function<void(const IterationMetrics&)>& on_iteration) {
+  while (!finished() && !stop.load()) {
+    const IterationMetrics m = step(evaluator);
+    if (on_iteration) on_iteration(m);
+  }
+}
+
+IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t hits0 = evaluator.hits(), misses0 = evaluator.misses();
+  Rng rng(mix_seed(config_.seed, static_cast<std::uint64_t>(iteration_) + 1));
+  const int n_terrains = config_.terrains_per_iteration, per = config_.designs_per_terrain, batch = config_.batch();
+
+  std::vector<Terrain> terrains;
+  Mat maps(kMapCells, n_terrains);
+  for (int k = 0; k < n_terrains; ++k) {
+    terrains.push_back(terrain_from_seed(training_terrain_seed(config_.seed, iteration_, k)));
+    maps.col(k) = encoder_input(terrains.back(), config_.net);
+  }
+  std::vector<int> terrain_of(static_cast<std::size_t>(batch));
+  for (int i = 0; i < batch; ++i) terrain_of[static_cast<std::size_t>(i)] = i / per;
+
+  // Generate.
+  const Mat z = latent_batch(config_.net.feature_dim, batch, rng);
+  const Mat logits = g_.forward(maps, terrain_of, z, /*training=*/true);
+  const Mat probs = nn::port_softmax(logits);
+  std::vector<Design> generated;
+  for (int i = 0; i < batch; ++i) generated.push_back(nn::sample_design(probs, i, rng));
+  Scored scored = score(evaluator, generated, terrain_of, terrains);
+  long long failures = scored.failures;
+
+  // Evolve each terrain's population; offspring of all terrains are evaluated in one batch.
+  std::vector<Population> pops(static_cast<std::size_t>(n_terrains));
+  for (int i = 0; i < batch; ++i) {
+    auto& p = pops[static_cast<std::size_t>(i / per)];
+    p.designs.push_back(generated[static_cast<std::size_t>(i)]);
+    p.fitness.push_back(scored.j_m[static_cast<std::size_t>(i)]);
+  }
+  for (int g = 0; g < config_.evolution.generations; ++g) {
+    std::vector<Offspring> kids;
+    std::vector<Design> all;
+    std::vector<int> all_terrain;
+    for (int k = 0; k < n_terrains; ++k) {
+      kids.push_back(propose_offspring(pops[static_cast<std::size_t>(k)], config_.evolution, rng));
+      for (const Design& d : kids.back().designs) {
+        all.push_back(d);
+        all_terrain.push_back(k);
+      }
+    }
+    const Scored ks = score(evaluator, all, all_terrain, terrains);
+    failures += ks.failures;
+    std::size_t at = 0;
+    for (int k = 0; k < n_terrains; ++k) {
+      const std::size_t n = kids[static_cast<std::size_t>(k)].designs.size();
+      const std::vector<double> fit(ks.j_m.begin() + static_cast<std::ptrdiff_t>(at), ks.j_m.begin() + static_cast<std::ptrdiff_t>(at + n));
+      pops[static_cast<std::size_t>(k)] = select_survivors(pops[static_cast<std::size_t>(k)], kids[static_cast<std::size_t>(k)], fit, config_.evolution);
+      at += n;
+    }
+  }
+  std::vector<Design> evolved;
+  std::vector<double> evolved_j;
+  for (const auto& p : pops) {
+    evolved.insert(evolved.end(), p.designs.begin(), p.designs.end());
+    evolved_j.insert(evolved_j.end(), p.fitness.begin(), p.fitness.end());
+  }
+
+  // Discriminator step: evolved designs are real, generated ones fake (one batch: D has no batch norm).
+  std::vector<Design> both = evolved;
+  both.insert(both.end(), generated.begin(), generated.end());
+  std::vector<int> both_terrain = terrain_of;
+  both_terrain.insert(both_terrain.end(), terrain_of.begin(), terrain_of.end());
+  const Mat d_logits = d_.forward(maps, both_terrain, one_hot_batch(both));
+  const BceLoss bce = discriminator_bce(d_logits.leftCols(batch), d_logits.rightCols(batch));
+  Mat d_grad(1, 2 * batch);
+  d_grad << bce.dreal, bce.dfake;
+  d_.backward(d_grad);
+  d_opt_.step();
+
+  // Generator step: M samples per z, weighted by the updated discriminator.
+  const int m_count = config_.bgan_samples;
+  std::vector<Design> samples;
+  std::vector<int> sample_terrain;
+  for (int i = 0; i < batch; ++i)
+    for (int m = 0; m < m_count; ++m) {
+      samples.push_back(nn::sample_design(probs, i, rng));
+      sample_terrain.push_back(terrain_of[static_cast<std::size_t>(i)]);
+    }
+  const Mat s_logits = d_.forward(maps, sample_terrain, one_hot_batch(samples));
+  const std::vector<double> sl(s_logits.data(), s_logits.data() + s_logits.size());
+  const BganGeneratorLoss gl = bgan_generator_loss(logits, samples, sl, m_count);
+  nn::zero_grad(d_.params());
+  g_.backward(gl.dlogits);
+  g_opt_.step();
+
+  ++iteration_;
+  IterationMetrics m;
+  m.iteration = iteration_;
+  m.evaluations = static_cast<long long>(evaluator.misses() - misses0);
+  m.cache_hits = static_cast<long long>(evaluator.hits() - hits0);
+  m.failures = failures;
+  auto mean_best = [](const std::vector<double>& v, double& mean, double& best) {
+    mean = 0;
+    best = v.empty() ? 0 : v[0];
+    for (double x : v) { mean += x; best = std::max(best, x); }
+    mean /= static_cast<double>(v.size());
+  };
+  mean_best(scored.j_m, m.generated_mean_j_m, m.generated_best_j_m);
+  mean_best(evolved_j, m.evolved_mean_j_m, m.evolved_best_j_m);
+  m.d_loss = bce.loss;
+  m.g_loss = gl.loss;
+  m.ess = gl.mean_ess;
+  for (int k = 0; k < n_terrains; ++k) {
+    std::set<int> distinct;
+    for (int i = k * per; i < (k + 1) * per; ++i) distinct.insert(design_index(generated[static_cast<std::size_t>(i)]));
+    m.distinct_per_terrain += static_cast<double>(distinct.size()) / n_terrains;
+  }
+  total_evaluations_ += m.evaluations;
+  total_hits_ += m.cache_hits;
+  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.wall_s = wall_s_;
+  last_mean_j_ = m.generated_mean_j_m;
+  return m;
+}
+
+// ---- checkpoint ----
+namespace {
+constexpr char kCheckpointMagic[] = "RGCK";
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+void write_params(nn::ByteWriter& w, const std::vector<nn::Param*>& ps) {
+  for (const nn::Param* p : ps) w.mat(p->value);
+}
+void read_params(nn::ByteReader& r, const std::vector<nn::Param*>& ps) {
+  for (nn::Param* p : ps) r.mat_into(p->value, p->name);
+}
+void write_adam(nn::ByteWriter& w, const nn::Adam& a) {
+  w.i64(a.t);
+  for (std::size_t i = 0; i < a.m.size(); ++i) {
+    w.mat(a.m[i]);
+    w.mat(a.v[i]);
+  }
+}
+void read_adam(nn::ByteReader& r, nn::Adam& a) {
+  a.t = r.i64();
+  for (std::size_t i = 0; i < a.m.size(); ++i) {
+    r.mat_into(a.m[i], "optimiser moment of " + a.params()[i]->name);
+    r.mat_into(a.v[i], "optimiser moment of " + a.params()[i]->name);
+  }
+}
+}  // namespace
+
+void Trainer::write_state(nn::ByteWriter& w, bool with_counters) const {
+  auto& self = const_cast<Trainer&>(*this);  // params() hands out mutable pointers; we only read
+  write_params(w, self.g_.params());
+  for (nn::BatchNorm* b : self.g_.norms()) {
+    w.mat(b->running_mean);
+    w.mat(b->running_var);
+  }
+  write_params(w, self.d_.params());
+  write_adam(w, g_opt_);
+  write_adam(w, d_opt_);
+  if (with_counters) w.i64(iteration_);
+}
+
+void Trainer::read_state(nn::ByteReader& r) {
+  read_params(r, g_.params());
+  for (nn::BatchNorm* b : g_.norms()) {
+    Mat mean = b->running_mean, var = b->running_var;
+    r.mat_into(mean, "batch-norm running mean");
+    r.mat_into(var, "batch-norm running variance");
+    b->running_mean = mean.col(0);
+    b->running_var = var.col(0);
+  }
+  read_params(r, d_.params());
+  read_adam(r, g_opt_);
+  read_adam(r, d_opt_);
+  iteration_ = static_cast<int>(r.i64());
+}
+
+std::string Trainer::save_checkpoint() const {
+  nn::ByteWriter w;
+  w.str(config_to_json(config_));
+  w.i64(total_evaluations_);
+  w.i64(total_hits_);
+  w.f64(wall_s_);
+  w.f64(last_mean_j_);
+  write_state(w, true);
+  return nn::wrap_container(kCheckpointMagic, kCheckpointVersion, w.bytes());
+}
+
+std::unique_ptr<Trainer> Trainer::load_checkpoint(std::string_view bytes) {
+  nn::ByteReader r(nn::unwrap_container(bytes, kCheckpointMagic, kCheckpointVersion, nullptr));
+  TrainConfig config;
+  apply_config_json(r.str(), "the configuration inside it", config);
+  auto t = std::make_unique<Trainer>(config);
+  t->total_evaluations_ = r.i64();
+  t->total_hits_ = r.i64();
+  t->wall_s_ = r.f64();
+  t->last_mean_j_ = r.f64();
+  t->read_state(r);
+  if (!r.at_end()) throw nn::SerializeError("unexpected bytes after the training state");
+  if (t->iteration_ < 0 || t->iteration_ > config.iterations) throw nn::SerializeError("iteration count out of range");
+  return t;
+}
+
+std::uint32_t Trainer::state_digest() const {
+  nn::ByteWriter w;
+  write_state(w, true);
+  return crc32(reinterpret_cast<const std::uint8_t*>(w.bytes().data()), w.bytes().size());
+}
+
+}  // namespace robogan::gan
