@@ -9,6 +9,7 @@ add_executable(unit_tests
   unit/landscape_test.cpp
   unit/model_format_test.cpp
   unit/nn_test.cpp
+  unit/trainer_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE robogan_gan robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
 robogan_warnings(unit_tests)

@@ -1,0 +1,202 @@
+// The RoboGAN training pieces without the simulator: EA operators, configuration, checkpoints,
+// and resume equivalence with a cheap stand-in for J.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "gan/design_ranking.hpp"
+#include "gan/evolution.hpp"
+#include "gan/train_config.hpp"
+#include "gan/trainer.hpp"
+
+namespace robogan::gan {
+namespace {
+
+// J = wheels on flat ground; legs are worth more on tall terrains. Deterministic, instant.
+class ToyEvaluator final : public sim::Evaluator {
+ public:
+  std::vector<sim::EvalResult> evaluate(std::span<const sim::EvalJob> jobs, const sim::ProgressFn&) override {
+    std::vector<sim::EvalResult> out;
+    for (const auto& j : jobs) {
+      const auto c = module_counts(j.design);
+      const double h = max_block_height_m(*j.terrain);
+      out.push_back({c[2] * (1.0 - 5 * h) + c[1] * 5 * h + 0.5 * c[3], sim::StopReason::kTimeUp, 1.0f});
+    }
+    return out;
+  }
+  int workers() const override { return 1; }
+};
+
+TrainConfig tiny_config() {
+  TrainConfig c = *preset_config("quick");
+  c.net.feature_dim = 8;
+  c.net.conv_channels = 4;
+  c.net.hidden = 16;
+  c.terrains_per_iteration = 2;
+  c.designs_per_terrain = 8;
+  c.bgan_samples = 4;
+  c.iterations = 6;
+  return c;
+}
+
+TEST(Evolution, GaKeepsTheBetterHalfAndAddsChildren) {
+  Population p;
+  for (int i = 0; i < 8; ++i) {
+    p.designs.push_back(design_from_index(i * 300));
+    p.fitness.push_back(i);
+  }
+  Rng rng(1);
+  EvolutionConfig c;
+  const Offspring kids = propose_offspring(p, c, rng);
+  ASSERT_EQ(kids.designs.size(), 4u);
+  const std::vector<double> kid_fit{-1, -1, -1, -1};
+  const Population next = select_survivors(p, kids, kid_fit, c);
+  ASSERT_EQ(next.designs.size(), 8u);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(next.fitness[static_cast<std::size_t>(k)], 7 - k);  // the top half, best first
+}
+
+TEST(Evolution, CrowdingChildReplacesItsCloserParentOnlyWhenFitter) {
+  Population p;
+  p.designs = {*parse_design("llllll"), *parse_design("wwwwww")};
+  p.fitness = {1.0, 2.0};
+  EvolutionConfig c;
+  c.crowding = true;
+  c.mutation_rate = 0.0;
+  Rng rng(3);
+  const Offspring kids = propose_offspring(p, c, rng);
+  ASSERT_EQ(kids.designs.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const int rival = kids.rival[k];
+    const int other = 1 - rival;
+    EXPECT_LE(hamming(kids.designs[k], p.designs[static_cast<std::size_t>(rival)]) + hamming(kids.designs[1 - k], p.designs[static_cast<std::size_t>(other)]),
+              hamming(kids.designs[k], p.designs[static_cast<std::size_t>(other)]) + hamming(kids.designs[1 - k], p.designs[static_cast<std::size_t>(rival)]));
+  }
+  const Population worse = select_survivors(p, kids, {0.5, 0.5}, c);
+  EXPECT_EQ(worse.designs, p.designs);
+  const Population better = select_survivors(p, kids, {5.0, 6.0}, c);
+  EXPECT_EQ(better.fitness[static_cast<std::size_t>(kids.rival[0])], 5.0);
+  EXPECT_EQ(better.fitness[static_cast<std::size_t>(kids.rival[1])], 6.0);
+}
+
+TEST(Evolution, MutationRateZeroAndOneBehave) {
+  Rng rng(4);
+  Design d = *parse_design("nnnnnn");
+  mutate(d, 0.0, rng);
+  EXPECT_EQ(to_string(d), "nnnnnn");
+  std::set<std::string> seen;
+  for (int i = 0; i < 50; ++i) {
+    Design e = *parse_design("nnnnnn");
+    mutate(e, 1.0, rng);
+    seen.insert(to_string(e));
+  }
+  EXPECT_GT(seen.size(), 40u);
+}
+
+TEST(TrainConfig, PresetsAndConfigErrorsNameTheSourceAndKey) {
+  EXPECT_TRUE(preset_config("default"));
+  EXPECT_TRUE(preset_config("quick"));
+  EXPECT_FALSE(preset_config("fast"));
+  TrainConfig c = *preset_config("default");
+  apply_config_json(R"({"iterations": 7, "crowding": true})", "x.json", c);
+  EXPECT_EQ(c.iterations, 7);
+  EXPECT_TRUE(c.evolution.crowding);
+  auto message = [](const std::string& text) {
+    TrainConfig t;
+    try {
+      apply_config_json(text, "my.json", t);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(R"({"iteratons": 7})"), "my.json: unknown setting \"iteratons\"");
+  EXPECT_EQ(message(R"({"episodes": 3})"), "my.json: \"episodes\" must be 1, 2, 4 or 8");
+  EXPECT_EQ(message("{\"iterations\": "), "my.json: not valid JSON (byte 16)");
+  EXPECT_EQ(message(R"({"g_lr": "fast"})"), "my.json: \"g_lr\" must be a number");
+  // Round trip through the JSON the run dir keeps.
+  TrainConfig back;
+  apply_config_json(config_to_json(c), "round trip", back);
+  EXPECT_EQ(config_to_json(back), config_to_json(c));
+}
+
+TEST(TrainConfig, TrainingTerrainsNeverCollideWithEvaluationSeeds) {
+  for (int it = 0; it < 100; ++it)
+    for (int k = 0; k < 4; ++k) EXPECT_GE(training_terrain_seed(1, it, k), 1ull << 63);
+  EXPECT_NE(training_terrain_seed(1, 0, 0), training_terrain_seed(1, 0, 1));
+  EXPECT_NE(training_terrain_seed(1, 0, 0), training_terrain_seed(2, 0, 0));
+}
+
+TEST(Trainer, ResumedRunEqualsUninterruptedRun) {
+  const TrainConfig c = tiny_config();
+  sim::CachedEvaluator eval_a(std::make_unique<ToyEvaluator>());
+  Trainer straight(c);
+  std::atomic<bool> stop{false};
+  straight.run(eval_a, stop, {});
+  ASSERT_TRUE(straight.finished());
+
+  sim::CachedEvaluator eval_b(std::make_unique<ToyEvaluator>());
+  Trainer first(c);
+  for (int i = 0; i < 3; ++i) first.step(eval_b);
+  const std::string saved = first.save_checkpoint();
+  auto resumed = Trainer::load_checkpoint(saved);
+  EXPECT_EQ(resumed->iteration(), 3);
+  EXPECT_EQ(resumed->state_digest(), first.state_digest());
+  sim::CachedEvaluator eval_c(std::make_unique<ToyEvaluator>());  // a fresh cache, as after a restart
+  resumed->run(eval_c, stop, {});
+  EXPECT_EQ(resumed->state_digest(), straight.state_digest());
+  // And the run actually changed the networks.
+  EXPECT_NE(Trainer(c).state_digest(), straight.state_digest());
+}
+
+TEST(Trainer, DamagedCheckpointsAreRefused) {
+  Trainer t(tiny_config());
+  const std::string good = t.save_checkpoint();
+  auto error_of = [](const std::string& bytes) {
+    try {
+      Trainer::load_checkpoint(bytes);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  EXPECT_EQ(error_of(good), "loaded");
+  EXPECT_EQ(error_of(good.substr(0, good.size() / 2)).rfind("truncated", 0), 0u);
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x10;
+  EXPECT_EQ(error_of(flipped), "corrupted (CRC mismatch)");
+  EXPECT_EQ(error_of("garbage"), "truncated (7 bytes)");
+  EXPECT_EQ(error_of(std::string(64, 'x')), "not a robogan file of this kind (bad magic)");
+}
+
+TEST(Trainer, StopFlagEndsTheRunBetweenIterations) {
+  TrainConfig c = tiny_config();
+  sim::CachedEvaluator eval(std::make_unique<ToyEvaluator>());
+  Trainer t(c);
+  std::atomic<bool> stop{false};
+  int seen = 0;
+  t.run(eval, stop, [&](const IterationMetrics& m) {
+    seen = m.iteration;
+    if (m.iteration == 2) stop = true;
+  });
+  EXPECT_EQ(seen, 2);
+  EXPECT_EQ(t.iteration(), 2);
+  EXPECT_FALSE(t.finished());
+}
+
+TEST(DesignRanking, MassSumsToOneAndTopDesignsAreDistinct) {
+  Trainer t(tiny_config());
+  const Terrain terrain = terrain_from_seed(1001);
+  const DesignMass m = design_mass(t.generator(), terrain, 16, 5);
+  double sum = 0;
+  for (double x : m.mass) sum += x;
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  const auto top = top_designs(m, 10);
+  std::set<int> distinct;
+  for (const auto& d : top) distinct.insert(design_index(d));
+  EXPECT_EQ(distinct.size(), 10u);
+  for (std::size_t i = 1; i < top.size(); ++i)
+    EXPECT_GE(m.mass[static_cast<std::size_t>(design_index(top[i - 1]))], m.mass[static_cast<std::size_t>(design_index(top[i]))]);
+}
+
+}  // namespace
+}  // namespace robogan::gan
