@@ -27,3 +27,10 @@ set_tests_properties(fidelity_smoke PROPERTIES TIMEOUT 600)
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
 robogan_warnings(bench_sim)
+
+# Training end to end: resume after kill -9 and SIGINT, damaged inputs.
+add_test(NAME train_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh $<TARGET_FILE:robogan-train>)
+set_tests_properties(train_cli PROPERTIES TIMEOUT 600)
+# Learning works with the quick preset (about two minutes).
+add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
+set_tests_properties(learning_quick PROPERTIES TIMEOUT 900)

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# robogan-train train/quality end to end with a tiny configuration: a run killed with -9 or
+# stopped with SIGINT and resumed ends in the same state as an uninterrupted run; damaged
+# checkpoints and configs give one clear line naming the file.
+set -u
+T=${1:?usage: train_test.sh path/to/robogan-train}
+dir=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL $*"; fail=$((fail+1)); }
+check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
+  local name=$1 want=$2 needle=$3; shift 4
+  "$@" >"$dir/out" 2>"$dir/err"; local rc=$?
+  if [ "$rc" -ne "$want" ]; then bad "$name: exit $rc, want $want"; cat "$dir/err"; return; fi
+  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$dir/err"; then bad "$name: stderr lacks '$needle':"; cat "$dir/err"; return; fi
+  if [ "$want" -ne 0 ] && [ "$(wc -l <"$dir/err")" -ne 1 ]; then bad "$name: error is not one line"; cat "$dir/err"; return; fi
+  ok
+}
+digest() { sed -n 's/.*"state_digest":\([0-9]*\).*/\1/p' "$1"; }
+# The learning columns of metrics.csv (not evaluations, cache hits or wall time, which depend
+# on the cache and the machine).
+learning() { cut -d, -f1,5-12 "$1"; }
+rows() { [ -f "$1" ] && echo $(( $(wc -l <"$1") - 1 )) || echo 0; }
+
+cat >"$dir/tiny.json" <<'JSON'
+{"preset": "quick", "iterations": 14, "terrains_per_iteration": 2, "designs_per_terrain": 8,
+ "bgan_samples": 4, "feature_dim": 8, "hidden": 16, "duration_s": 3, "checkpoint_every": 2}
+JSON
+
+for sub in train quality; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done
+
+# Uninterrupted reference run.
+check run-a 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/a" --threads 2 --json
+cp "$dir/out" "$dir/a.json"
+[ -n "$(digest "$dir/a.json")" ] && ok || bad "no state_digest in $(cat "$dir/a.json")"
+[ "$(rows "$dir/a/metrics.csv")" -eq 14 ] && ok || bad "metrics.csv has $(rows "$dir/a/metrics.csv") rows, want 14"
+
+# kill -9 in the middle, then --resume.
+"$T" train --config "$dir/tiny.json" --run-dir "$dir/b" --threads 2 >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 600); do [ "$(rows "$dir/b/metrics.csv")" -ge 5 ] && break; sleep 0.05; done
+kill -9 $pid; wait $pid 2>/dev/null
+killed_at=$(rows "$dir/b/metrics.csv")
+[ "$killed_at" -ge 5 ] && [ "$killed_at" -lt 14 ] && ok || bad "kill -9 did not land mid-run (rows $killed_at)"
+check resume-b 0 "" -- "$T" train --run-dir "$dir/b" --resume --threads 1 --json
+[ "$(digest "$dir/out")" = "$(digest "$dir/a.json")" ] && ok || bad "resumed after kill -9: digest $(digest "$dir/out") != $(digest "$dir/a.json")"
+diff <(learning "$dir/a/metrics.csv") <(learning "$dir/b/metrics.csv") >/dev/null && ok || bad "metrics differ after kill -9 and resume"
+
+# SIGINT: checkpoint, exit 1 with a message saying how to continue, then resume.
+"$T" train --config "$dir/tiny.json" --run-dir "$dir/c" --threads 2 >/dev/null 2>"$dir/c.err" &
+pid=$!
+for _ in $(seq 600); do [ "$(rows "$dir/c/metrics.csv")" -ge 3 ] && break; sleep 0.05; done
+kill -INT $pid; wait $pid; rc=$?
+[ "$rc" -eq 1 ] && grep -q "continue with --resume" "$dir/c.err" && ok || { bad "SIGINT: exit $rc"; cat "$dir/c.err"; }
+check resume-c 0 "" -- "$T" train --run-dir "$dir/c" --resume --json
+[ "$(digest "$dir/out")" = "$(digest "$dir/a.json")" ] && ok || bad "resumed after SIGINT: digest differs"
+
+# Misuse and damage.
+check rerun-without-resume 2 "already holds a run" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/a"
+check resume-with-config 2 "--resume continues" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/a" --resume
+check resume-nothing 1 "no checkpoint.bin" -- "$T" train --run-dir "$dir/empty" --resume
+check missing-config 1 "$dir/none.json" -- "$T" train --config "$dir/none.json" --run-dir "$dir/d"
+echo '{"iterations": 5, "lr": 0.1}' >"$dir/typo.json"
+check config-unknown-key 1 "typo.json: unknown setting \"lr\"" -- "$T" train --config "$dir/typo.json" --run-dir "$dir/d"
+printf '{"iterations": 5,' >"$dir/cut.json"
+check config-truncated 1 "cut.json: not valid JSON" -- "$T" train --config "$dir/cut.json" --run-dir "$dir/d"
+check bad-preset 2 "--preset" -- "$T" train --preset fastest --run-dir "$dir/d"
+cp -r "$dir/a" "$dir/trunc"
+head -c 1000 "$dir/a/checkpoint.bin" >"$dir/trunc/checkpoint.bin"
+check truncated-checkpoint 1 "checkpoint $dir/trunc/checkpoint.bin: truncated" -- "$T" train --run-dir "$dir/trunc" --resume
+cp -r "$dir/a" "$dir/flip"
+python3 - "$dir/flip/checkpoint.bin" <<'PY'
+import sys
+p = sys.argv[1]; b = bytearray(open(p, 'rb').read()); b[len(b) // 2] ^= 0x04; open(p, 'wb').write(b)
+PY
+check corrupt-checkpoint 1 "checkpoint $dir/flip/checkpoint.bin: corrupted (CRC mismatch)" -- "$T" quality --run-dir "$dir/flip" --terrain-seeds 1
+check bad-seed-range 2 "--terrain-seeds" -- "$T" quality --run-dir "$dir/a" --terrain-seeds 9-3
+[ -z "$(find "$dir" -name '*.tmp.*')" ] && ok || bad "temp files left behind: $(find "$dir" -name '*.tmp.*')"
+
+echo "train_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,20 @@
+// Freezing a trained generator into the field runtime's model file: batch normalisation is
+// folded into the dense layer before it, weights become float, and the result is the
+// GeneratorWeights of shared/model_writer.hpp.
+#pragma once
+
+#include <string>
+
+#include "gan/trainer.hpp"
+#include "robogan/model_writer.hpp"
+
+namespace robogan::gan {
+
+// Inference-mode generator as plain layers: for a hidden layer Dense(W, b) -> BN(gamma, beta,
+// mean, var) -> ReLU, the folded layer is W' = diag(s) W, b' = s (b - mean) + beta with
+// s = gamma / sqrt(var + eps).
+GeneratorWeights fold_generator(Generator& g);
+// fold_generator plus the training record of the run.
+GeneratorWeights export_weights(Trainer& trainer);
+
+}  // namespace robogan::gan
