@@ -26,3 +26,9 @@ add_dependencies(robogan_model_format robogan_model_schema)
 target_include_directories(robogan_model_format INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(robogan_model_format INTERFACE flatbuffers::flatbuffers)
+
+# Writes .rgm model files from plain weight structs: the trainer's exporter and the runtime's
+# tests. C++20, allocates; never linked into the field runtime.
+add_library(robogan_model_writer src/model_writer.cpp)
+target_link_libraries(robogan_model_writer PUBLIC robogan_model_format)
+robogan_warnings(robogan_model_writer)

@@ -31,7 +31,9 @@ inline constexpr int kDesignCount = 4096;  // kModuleTypeCount ^ kPortCount
 
 struct Design {
   std::array<Module, kPortCount> ports{};
-  friend bool operator==(const Design&, const Design&) = default;
+  // Spelled out (not `= default`) so that the C++17 runtime can include this header.
+  friend bool operator==(const Design& a, const Design& b) { return a.ports == b.ports; }
+  friend bool operator!=(const Design& a, const Design& b) { return !(a == b); }
 };
 
 // Letter of a module in the text form: n, l, w, b (b = leg-wheel, "both").

@@ -32,7 +32,12 @@ struct Block {
   double x_m = 0, y_m = 0;
   double size_x_m = 0, size_y_m = 0;
   double height_m = 0;
-  friend bool operator==(const Block&, const Block&) = default;
+  // Comparisons spelled out (not `= default`) so that the C++17 runtime can include this header.
+  friend bool operator==(const Block& a, const Block& b) {
+    return a.x_m == b.x_m && a.y_m == b.y_m && a.size_x_m == b.size_x_m && a.size_y_m == b.size_y_m &&
+           a.height_m == b.height_m;
+  }
+  friend bool operator!=(const Block& a, const Block& b) { return !(a == b); }
 };
 
 // Parameters of the block generator. Defaults are the training distribution's ranges' middle;
@@ -44,7 +49,11 @@ struct TerrainParams {
   double block_side_min_m = 0.1;  // block sides ~ U(min, max)
   double block_side_max_m = 1.0;
   bool flat = false;              // no blocks at all
-  friend bool operator==(const TerrainParams&, const TerrainParams&) = default;
+  friend bool operator==(const TerrainParams& a, const TerrainParams& b) {
+    return a.seed == b.seed && a.max_height_m == b.max_height_m && a.min_spacing_m == b.min_spacing_m &&
+           a.block_side_min_m == b.block_side_min_m && a.block_side_max_m == b.block_side_max_m && a.flat == b.flat;
+  }
+  friend bool operator!=(const TerrainParams& a, const TerrainParams& b) { return !(a == b); }
 };
 
 // The training distribution of terrains (FACTS §1, height widened so that the roughest terrains
@@ -65,7 +74,8 @@ struct TerrainDistribution {
 struct Terrain {
   TerrainParams params;
   std::vector<Block> blocks;
-  friend bool operator==(const Terrain&, const Terrain&) = default;
+  friend bool operator==(const Terrain& a, const Terrain& b) { return a.params == b.params && a.blocks == b.blocks; }
+  friend bool operator!=(const Terrain& a, const Terrain& b) { return !(a == b); }
 };
 
 // Parameters drawn from the training distribution; the same seed gives the same terrain

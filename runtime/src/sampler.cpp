@@ -1,0 +1,325 @@
+#include "robogan/runtime/sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "robogan/runtime/arena_plan.hpp"
+#include "constrained.hpp"
+#include "kernels.hpp"
+#include "robogan/model_format.hpp"
+#include "robogan/random.hpp"
+
+namespace robogan::runtime {
+
+namespace {
+
+constexpr int kLogits = kPortCount * kModuleTypeCount;
+constexpr int kSeenWords = kDesignCount / 64;
+
+// Bump layout with 16-byte aligned blocks.
+struct Layout {
+  std::size_t end = 0;
+  template <typename T>
+  std::size_t take(std::size_t count) {
+    const std::size_t at = end;
+    end += (count * sizeof(T) + kModelAlignment - 1) / kModelAlignment * kModelAlignment;
+    return at;
+  }
+};
+
+std::size_t sz(int v) { return static_cast<std::size_t>(v); }
+
+// Streams of a query's seed: latent draws, then the draws that pick designs.
+constexpr std::uint64_t kLatentStream = 1;
+constexpr std::uint64_t kDesignStream = 2;
+
+}  // namespace
+
+ArenaPlan plan_arena(const Model& m, int max_samples) {
+  ArenaPlan p;
+  Layout a;
+  const std::size_t k = sz(max_samples);
+  p.feature = a.take<float>(sz(m.feature_dim()));
+  p.first_base = a.take<float>(sz(m.mlp(0).out_features));
+  p.latent = a.take<float>(sz(m.latent_dim()) * k);
+  p.probs = a.take<float>(k * kLogits);
+  p.log_probs = a.take<float>(k * kLogits);
+  p.chosen = a.take<std::uint16_t>(k);
+  p.drawn = a.take<std::uint16_t>(k);
+  p.candidates = a.take<std::uint16_t>(2 * k);
+  p.mass = a.take<double>(2 * k);
+  p.seen = a.take<std::uint64_t>(kSeenWords);
+  p.dp_max = a.take<double>(sz((kPortCount + 1) * kMaxLimitStates));
+  p.dp_sum = a.take<double>(sz((kPortCount + 1) * kMaxLimitStates));
+  p.dp_uniform = a.take<double>(sz((kPortCount + 1) * kMaxLimitStates));
+
+  // Encoder scratch: the height map and each conv output alternate between ping and pong.
+  std::size_t activation = sz(m.cells_x() * m.cells_y()), columns = 0;
+  for (int i = 0; i < m.conv_count(); ++i) {
+    const ConvLayer& c = m.conv(i);
+    activation = std::max(activation, sz(c.out_channels * c.out_h * c.out_w));
+    columns = std::max(columns, sz(c.in_channels * c.kernel * c.kernel * c.out_h * c.out_w));
+  }
+  Layout encode = a;
+  p.ping = encode.take<float>(activation);
+  p.pong = encode.take<float>(activation);
+  p.columns = encode.take<float>(columns);
+  // Generator scratch over the same bytes.
+  int width = 0;
+  for (int i = 0; i < m.mlp_count(); ++i) width = std::max(width, m.mlp(i).out_features);
+  Layout generate = a;
+  p.act_a = generate.take<float>(sz(width) * k);
+  p.act_b = generate.take<float>(sz(width) * k);
+  p.total_bytes = std::max(encode.end, generate.end);
+  return p;
+}
+
+float* Sampler::f32(std::size_t offset) const { return reinterpret_cast<float*>(arena_ + offset); }
+
+Status Sampler::init(const Model& model, void* arena, std::size_t arena_bytes, int max_samples) {
+  *this = Sampler();
+  if (!model.loaded()) return Status::kModelNotLoaded;
+  if (max_samples < 1 || max_samples > kMaxLayerWidth) return Status::kBadSampleCount;
+  if (arena == nullptr || reinterpret_cast<std::uintptr_t>(arena) % kModelAlignment != 0) return Status::kArenaMisaligned;
+  if (arena_bytes < model.arena_bytes(max_samples)) return Status::kArenaTooSmall;
+  model_ = &model;
+  arena_ = static_cast<unsigned char*>(arena);
+  max_samples_ = max_samples;
+  plan_ = plan_arena(model, max_samples);
+  return Status::kOk;
+}
+
+Status Sampler::encode_terrain(const float* heights_m, int cells_x, int cells_y) {
+  if (model_ == nullptr) return Status::kModelNotLoaded;
+  encoded_ = false;
+  if (heights_m == nullptr || cells_x != model_->cells_x() || cells_y != model_->cells_y())
+    return Status::kHeightMapSizeMismatch;
+  const Model& m = *model_;
+  const ArenaPlan& plan = plan_;
+  const int cells = cells_x * cells_y;
+  float* cur = f32(plan.ping);
+  float* next = f32(plan.pong);
+  for (int i = 0; i < cells; ++i) {
+    if (!std::isfinite(heights_m[i])) return Status::kNonFiniteHeight;
+    cur[i] = heights_m[i] * m.input_scale_per_m();
+  }
+  float* cols = f32(plan.columns);
+  for (int l = 0; l < m.conv_count(); ++l) {
+    const ConvLayer& c = m.conv(l);
+    im2col(cur, c.in_channels, c.in_h, c.in_w, c.kernel, c.stride, c.out_h, c.out_w, cols);
+    const int rows = c.in_channels * c.kernel * c.kernel;
+    batched_dense(c.weight, rows, c.out_channels, rows, cols, c.out_h * c.out_w, c.bias, c.relu, next);
+    std::swap(cur, next);
+  }
+  // cur holds the trunk's output in [c][y][x] order: the encoder's input.
+  const DenseLayer& e = m.encoder();
+  float* t = f32(plan.feature);
+  for (int o = 0; o < e.out_features; ++o) {
+    const float v = e.bias[o] + dot(e.weight + static_cast<long>(o) * e.in_features, cur, e.in_features);
+    t[o] = e.relu && v < 0.0f ? 0.0f : v;
+  }
+  // The first generator layer sees [t, z]: its t half is the same for every z of this terrain.
+  const DenseLayer& first = m.mlp(0);
+  float* base = f32(plan.first_base);
+  for (int o = 0; o < first.out_features; ++o)
+    base[o] = first.bias[o] + dot(first.weight + static_cast<long>(o) * first.in_features, t, m.feature_dim());
+  encoded_ = true;
+  return Status::kOk;
+}
+
+// Generator on the n latent vectors in plan.latent ([latent][n]); fills probs and log_probs.
+void Sampler::run_generator(int n) {
+  const Model& m = *model_;
+  const ArenaPlan& plan = plan_;
+  const DenseLayer& first = m.mlp(0);
+  float* in = f32(plan.act_a);
+  float* out = f32(plan.act_b);
+  batched_dense(first.weight + m.feature_dim(), first.in_features, first.out_features, m.latent_dim(), f32(plan.latent), n,
+                f32(plan.first_base), first.relu, in);
+  for (int l = 1; l < m.mlp_count(); ++l) {
+    const DenseLayer& d = m.mlp(l);
+    batched_dense(d.weight, d.in_features, d.out_features, d.in_features, in, n, d.bias, d.relu, out);
+    std::swap(in, out);
+  }
+  // in: logits [port * 4 + type][n]. Per-port softmax, in double for a stable log.
+  float* probs = f32(plan.probs);
+  float* log_probs = f32(plan.log_probs);
+  for (int k = 0; k < n; ++k)
+    for (int p = 0; p < kPortCount; ++p) {
+      double logit[kModuleTypeCount];
+      double top = -1e300;
+      for (int t = 0; t < kModuleTypeCount; ++t) {
+        logit[t] = static_cast<double>(in[(p * kModuleTypeCount + t) * n + k]);
+        top = std::max(top, logit[t]);
+      }
+      double sum = 0;
+      for (int t = 0; t < kModuleTypeCount; ++t) sum += std::exp(logit[t] - top);
+      const double log_sum = std::log(sum);
+      for (int t = 0; t < kModuleTypeCount; ++t) {
+        const double lp = logit[t] - top - log_sum;
+        log_probs[k * kLogits + p * kModuleTypeCount + t] = static_cast<float>(lp);
+        probs[k * kLogits + p * kModuleTypeCount + t] = static_cast<float>(std::exp(lp));
+      }
+    }
+}
+
+Status Sampler::probabilities_for_latents(const float* z, int n, float* out) {
+  if (model_ == nullptr) return Status::kModelNotLoaded;
+  if (!encoded_) return Status::kTerrainNotEncoded;
+  if (n < 1 || n > max_samples_) return Status::kBadSampleCount;
+  const ArenaPlan& plan = plan_;
+  const int latent = model_->latent_dim();
+  float* zt = f32(plan.latent);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < latent; ++i) zt[i * n + k] = z[k * latent + i];
+  run_generator(n);
+  std::memcpy(out, f32(plan.probs), sz(n) * kLogits * sizeof(float));
+  samples_ = 0;  // the per-sample accessors describe queries only
+  return Status::kOk;
+}
+
+Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capacity, int* written, QueryStats* stats) {
+  if (written) *written = 0;
+  if (model_ == nullptr) return Status::kModelNotLoaded;
+  if (!encoded_) return Status::kTerrainNotEncoded;
+  const int n = options.samples;
+  if (n < 1 || n > max_samples_) return Status::kBadSampleCount;
+  if (capacity < 0 || (capacity > 0 && out == nullptr)) return Status::kBadCount;
+  for (int t = 1; t < kModuleTypeCount; ++t) {
+    const int v = options.limits.max[static_cast<std::size_t>(t)];
+    if (v < 0 || v > kPortCount) return Status::kBadLimits;
+  }
+  const Model& m = *model_;
+  const ArenaPlan& plan = plan_;
+  samples_ = 0;
+
+  // Latent samples, drawn sample by sample: z_k[i] is normal draw k * latent_dim + i.
+  Rng latent_rng(mix_seed(options.seed, kLatentStream));
+  const int latent = m.latent_dim();
+  float* zt = f32(plan.latent);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < latent; ++i) zt[i * n + k] = static_cast<float>(latent_rng.normal());
+  run_generator(n);
+  samples_ = n;
+
+  const float* probs = f32(plan.probs);
+  const float* log_probs = f32(plan.log_probs);
+  auto* chosen = reinterpret_cast<std::uint16_t*>(arena_ + plan.chosen);
+  auto* drawn = reinterpret_cast<std::uint16_t*>(arena_ + plan.drawn);
+  auto* best = reinterpret_cast<double*>(arena_ + plan.dp_max);
+  auto* total = reinterpret_cast<double*>(arena_ + plan.dp_sum);
+  const LimitSpace space(options.limits);
+  Rng design_rng(mix_seed(options.seed, kDesignStream));
+
+  // The filter mode's fallback: a uniform draw over the feasible designs (uniform port
+  // weights through the same programme).
+  float uniform[kLogits];
+  auto* uniform_total = reinterpret_cast<double*>(arena_ + plan.dp_uniform);
+  if (options.mode == ConstraintMode::kFilterFallback) {
+    for (float& u : uniform) u = 1.0f / kModuleTypeCount;
+    fill_tables(space, nullptr, uniform, nullptr, uniform_total);
+  }
+
+  int fallbacks = 0;
+  double feasible_mass = 0;
+  for (int k = 0; k < n; ++k) {
+    const float* pk = probs + k * kLogits;
+    const float* lk = log_probs + k * kLogits;
+    if (options.mode == ConstraintMode::kExact) {
+      fill_tables(space, lk, pk, best, total);
+      chosen[k] = static_cast<std::uint16_t>(most_probable(space, lk, best));
+      drawn[k] = static_cast<std::uint16_t>(draw_within(space, pk, total, design_rng));
+    } else {
+      fill_tables(space, nullptr, pk, nullptr, total);
+      int index = 0;
+      for (int p = 0; p < kPortCount; ++p) {
+        double u = design_rng.uniform();
+        int pick = kModuleTypeCount - 1;
+        for (int t = 0; t < kModuleTypeCount - 1; ++t) {
+          u -= static_cast<double>(pk[p * kModuleTypeCount + t]);
+          if (u < 0.0) { pick = t; break; }
+        }
+        index = index * kModuleTypeCount + pick;
+      }
+      if (!satisfies(design_at(index), options.limits)) {
+        index = draw_within(space, uniform, uniform_total, design_rng);
+        ++fallbacks;
+      }
+      chosen[k] = drawn[k] = static_cast<std::uint16_t>(index);
+    }
+    feasible_mass += total[0];
+  }
+  feasible_mass /= n;
+
+  // Distinct candidates, each with its mass mean_k P(design | z_k).
+  auto* seen = reinterpret_cast<std::uint64_t*>(arena_ + plan.seen);
+  auto* candidates = reinterpret_cast<std::uint16_t*>(arena_ + plan.candidates);
+  auto* mass = reinterpret_cast<double*>(arena_ + plan.mass);
+  std::memset(seen, 0, kSeenWords * sizeof(std::uint64_t));
+  int count = 0;
+  auto add = [&](std::uint16_t d) {
+    const std::uint64_t bit = std::uint64_t{1} << (d % 64);
+    if (seen[d / 64] & bit) return;
+    seen[d / 64] |= bit;
+    candidates[count++] = d;
+  };
+  for (int k = 0; k < n; ++k) {
+    add(chosen[k]);
+    add(drawn[k]);
+  }
+  for (int c = 0; c < count; ++c) {
+    const Design d = design_at(candidates[c]);
+    double sum = 0;
+    for (int k = 0; k < n; ++k) {
+      const float* pk = probs + k * kLogits;
+      double pd = 1.0;
+      for (int p = 0; p < kPortCount; ++p) pd *= static_cast<double>(pk[p * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(p)])]);
+      sum += pd;
+    }
+    mass[c] = sum / n;
+  }
+
+  // Rank by mass (ties: lower design index): insertion sort of at most 2K candidates.
+  for (int c = 1; c < count; ++c) {
+    const std::uint16_t d = candidates[c];
+    const double md = mass[c];
+    int pos = c;
+    for (; pos > 0 && (mass[pos - 1] < md || (mass[pos - 1] == md && candidates[pos - 1] > d)); --pos) {
+      candidates[pos] = candidates[pos - 1];
+      mass[pos] = mass[pos - 1];
+    }
+    candidates[pos] = d;
+    mass[pos] = md;
+  }
+  const int kept = std::min(count, capacity);
+  for (int i = 0; i < kept; ++i) {
+    RankedDesign& r = out[i];
+    r.design = design_at(candidates[i]);
+    r.probability = mass[i];
+    r.probability_given_limits = feasible_mass > 0 ? mass[i] / feasible_mass : 0.0;
+    int votes = 0;
+    for (int k = 0; k < n; ++k) votes += chosen[k] == candidates[i];
+    r.chosen_by_samples = votes;
+  }
+  if (written) *written = kept;
+  if (stats) *stats = QueryStats{n, count, fallbacks, feasible_mass};
+  return Status::kOk;
+}
+
+float Sampler::latent(int k, int i) const {
+  const ArenaPlan& plan = plan_;
+  return f32(plan.latent)[i * samples_ + k];
+}
+
+const float* Sampler::port_probabilities(int k) const {
+  const ArenaPlan& plan = plan_;
+  return f32(plan.probs) + k * kLogits;
+}
+
+Design Sampler::chosen_design(int k) const {
+  const ArenaPlan& plan = plan_;
+  return design_at(reinterpret_cast<const std::uint16_t*>(arena_ + plan.chosen)[k]);
+}
+
+}  // namespace robogan::runtime
