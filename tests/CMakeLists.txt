@@ -25,3 +25,23 @@ set_tests_properties(fidelity_smoke PROPERTIES TIMEOUT 600)
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
 robogan_warnings(bench_sim)
+
+# The field runtime: loader, sampler, no-heap check, benchmark. Test models come from the model
+# writer with random weights; a double-precision reference forward pass checks the numbers.
+add_library(runtime_test_support STATIC support/model_fixtures.cpp)
+target_include_directories(runtime_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(runtime_test_support PUBLIC robogan_model_writer robogan_shared)
+robogan_warnings(runtime_test_support)
+
+add_executable(runtime_tests unit/runtime_loader_test.cpp unit/runtime_sampler_test.cpp)
+target_link_libraries(runtime_tests PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
+robogan_warnings(runtime_tests)
+gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Replaces malloc and operator new to count them, which sanitizers do themselves.
+if(NOT ROBOGAN_SANITIZE)
+  add_executable(runtime_no_heap_test unit/runtime_no_heap_test.cpp)
+  target_link_libraries(runtime_no_heap_test PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
+  robogan_warnings(runtime_no_heap_test)
+  gtest_discover_tests(runtime_no_heap_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

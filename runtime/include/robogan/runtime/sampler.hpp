@@ -12,6 +12,10 @@
 // P(design | z) = prod_p P(port p's module | z). Candidates are then ranked by their estimated
 // probability mass under the generator, mean_z P(design | z), and only designs within the
 // module limits are returned.
+//
+// Determinism contract (the trainer's reference forward pass reproduces it): sample k's latent
+// vector is z_k[i] = float(Rng(mix_seed(seed, 1)).normal() draw number k * latent_dim + i),
+// random.hpp; the design draws use Rng(mix_seed(seed, 2)).
 // C++17, built without exceptions and RTTI.
 #pragma once
 

@@ -1,0 +1,130 @@
+#include "model_fixtures.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "robogan/random.hpp"
+
+namespace robogan::testing {
+
+namespace {
+
+std::vector<float> uniform(Rng& rng, std::size_t n, double a) {
+  std::vector<float> v(n);
+  for (float& x : v) x = static_cast<float>(rng.uniform(-a, a));
+  return v;
+}
+
+ConvWeights conv(Rng& rng, int in, int out, double gain) {
+  const double a = gain * std::sqrt(3.0 / (in * 9));
+  return ConvWeights{in, out, 3, 2, true, uniform(rng, static_cast<std::size_t>(out * in * 9), a),
+                     uniform(rng, static_cast<std::size_t>(out), 0.1)};
+}
+
+DenseWeights dense(Rng& rng, int in, int out, bool relu, double gain) {
+  const double a = gain * std::sqrt(3.0 / in);
+  return DenseWeights{in, out, relu, uniform(rng, static_cast<std::size_t>(in) * static_cast<std::size_t>(out), a),
+                      uniform(rng, static_cast<std::size_t>(out), 0.1)};
+}
+
+}  // namespace
+
+GeneratorWeights random_default_generator(std::uint64_t seed, double gain) {
+  Rng rng(mix_seed(seed, 0x6e7));
+  GeneratorWeights g;
+  g.height_map.input_scale_per_m = 10.0f;
+  g.convs = {conv(rng, 1, 32, gain), conv(rng, 32, 32, gain)};
+  g.encoder_dense = dense(rng, 32 * 13 * 5, 64, true, gain);
+  g.feature_dim = 64;
+  g.latent_dim = 64;
+  g.mlp = {dense(rng, 128, 64, true, gain), dense(rng, 64, 64, true, gain), dense(rng, 64, 64, true, gain),
+           dense(rng, 64, 24, false, gain)};
+  g.training.seed = seed;
+  g.training.preset = "random-test-weights";
+  return g;
+}
+
+namespace {
+
+// Direct "same" convolution, zero padding k/2: in [c][h][w].
+std::vector<double> reference_conv(const ConvWeights& c, const std::vector<double>& in, int h, int w, int* out_h, int* out_w) {
+  const int k = c.kernel, pad = k / 2, s = c.stride;
+  const int oh = (h + 2 * pad - k) / s + 1, ow = (w + 2 * pad - k) / s + 1;
+  std::vector<double> out(static_cast<std::size_t>(c.out_channels * oh * ow));
+  for (int o = 0; o < c.out_channels; ++o)
+    for (int y = 0; y < oh; ++y)
+      for (int x = 0; x < ow; ++x) {
+        double acc = c.bias[static_cast<std::size_t>(o)];
+        for (int i = 0; i < c.in_channels; ++i)
+          for (int ky = 0; ky < k; ++ky)
+            for (int kx = 0; kx < k; ++kx) {
+              const int iy = y * s + ky - pad, ix = x * s + kx - pad;
+              if (iy < 0 || iy >= h || ix < 0 || ix >= w) continue;
+              acc += static_cast<double>(c.weight[static_cast<std::size_t>(((o * c.in_channels + i) * k + ky) * k + kx)]) *
+                     in[static_cast<std::size_t>((i * h + iy) * w + ix)];
+            }
+        out[static_cast<std::size_t>((o * oh + y) * ow + x)] = c.relu ? std::max(acc, 0.0) : acc;
+      }
+  *out_h = oh;
+  *out_w = ow;
+  return out;
+}
+
+std::vector<double> reference_dense(const DenseWeights& d, const std::vector<double>& in) {
+  std::vector<double> out(static_cast<std::size_t>(d.out_features));
+  for (int o = 0; o < d.out_features; ++o) {
+    double acc = d.bias[static_cast<std::size_t>(o)];
+    for (int i = 0; i < d.in_features; ++i)
+      acc += static_cast<double>(d.weight[static_cast<std::size_t>(o) * static_cast<std::size_t>(d.in_features) + static_cast<std::size_t>(i)]) *
+             in[static_cast<std::size_t>(i)];
+    out[static_cast<std::size_t>(o)] = d.relu ? std::max(acc, 0.0) : acc;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::array<double, kPortCount * kModuleTypeCount> reference_port_probabilities(const GeneratorWeights& g,
+                                                                               const std::vector<float>& heights_m,
+                                                                               const std::vector<double>& z) {
+  std::vector<double> x(heights_m.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = static_cast<double>(heights_m[i]) * static_cast<double>(g.height_map.input_scale_per_m);
+  int h = g.height_map.cells_y, w = g.height_map.cells_x;
+  for (const ConvWeights& c : g.convs) x = reference_conv(c, x, h, w, &h, &w);
+  std::vector<double> v = reference_dense(g.encoder_dense, x);
+  v.insert(v.end(), z.begin(), z.end());
+  for (const DenseWeights& d : g.mlp) v = reference_dense(d, v);
+  std::array<double, kPortCount * kModuleTypeCount> p{};
+  for (int port = 0; port < kPortCount; ++port) {
+    double top = -1e300, sum = 0;
+    for (int t = 0; t < kModuleTypeCount; ++t) top = std::max(top, v[static_cast<std::size_t>(port * kModuleTypeCount + t)]);
+    for (int t = 0; t < kModuleTypeCount; ++t) sum += std::exp(v[static_cast<std::size_t>(port * kModuleTypeCount + t)] - top);
+    for (int t = 0; t < kModuleTypeCount; ++t)
+      p[static_cast<std::size_t>(port * kModuleTypeCount + t)] = std::exp(v[static_cast<std::size_t>(port * kModuleTypeCount + t)] - top) / sum;
+  }
+  return p;
+}
+
+std::vector<std::vector<double>> runtime_latents(std::uint64_t seed, int samples, int latent_dim) {
+  Rng rng(mix_seed(seed, 1));
+  std::vector<std::vector<double>> z(static_cast<std::size_t>(samples), std::vector<double>(static_cast<std::size_t>(latent_dim)));
+  for (auto& zk : z)
+    for (double& v : zk) v = static_cast<double>(static_cast<float>(rng.normal()));
+  return z;
+}
+
+double design_probability(const std::array<double, kPortCount * kModuleTypeCount>& probs, const Design& d) {
+  double p = 1;
+  for (int port = 0; port < kPortCount; ++port)
+    p *= probs[static_cast<std::size_t>(port * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(port)]))];
+  return p;
+}
+
+AlignedBytes::AlignedBytes(const std::string& bytes, std::size_t misalign) : storage_(bytes.size() + 32), size_(bytes.size()) {
+  const auto base = reinterpret_cast<std::uintptr_t>(storage_.data());
+  start_ = (16 - base % 16) % 16 + misalign;
+  std::memcpy(storage_.data() + start_, bytes.data(), bytes.size());
+}
+
+}  // namespace robogan::testing

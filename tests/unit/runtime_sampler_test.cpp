@@ -1,0 +1,279 @@
+// The sampler against the double-precision reference forward pass, and the constrained search
+// against brute force over all 4096 designs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "model_fixtures.hpp"
+#include "robogan/module_limits.hpp"
+#include "robogan/random.hpp"
+#include "robogan/runtime/model.hpp"
+#include "robogan/runtime/sampler.hpp"
+#include "robogan/terrain.hpp"
+
+namespace robogan {
+namespace {
+
+using runtime::ConstraintMode;
+using runtime::QueryOptions;
+using runtime::QueryStats;
+using runtime::RankedDesign;
+using runtime::Status;
+using Probs = std::array<double, kPortCount * kModuleTypeCount>;
+
+constexpr int kMaxSamples = 64;
+
+std::vector<float> height_map(std::uint64_t terrain_seed) {
+  const HeightMap map = rasterize(terrain_from_seed(terrain_seed));
+  return std::vector<float>(map.begin(), map.end());
+}
+
+// A loaded model with its sampler and arena.
+struct Loaded {
+  explicit Loaded(std::uint64_t seed)
+      : weights(testing::random_default_generator(seed)), file(model_file_bytes(weights)) {
+    EXPECT_EQ(model.load(file.data(), file.size()), Status::kOk) << model.detail();
+    arena.emplace(std::string(model.arena_bytes(kMaxSamples), '\0'));
+    EXPECT_EQ(sampler.init(model, arena->data(), arena->size(), kMaxSamples), Status::kOk);
+  }
+  GeneratorWeights weights;
+  testing::AlignedBytes file;
+  runtime::Model model;
+  std::optional<testing::AlignedBytes> arena;
+  runtime::Sampler sampler;
+};
+
+ModuleLimits random_limits(Rng& rng) {
+  ModuleLimits l;
+  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) l.set(m, static_cast<int>(rng.below(8)) % 7);
+  return l;
+}
+
+TEST(RuntimeSampler, ProbabilitiesAgreeWithTheReferenceForwardPass) {
+  Loaded l(3);
+  for (std::uint64_t terrain : {1u, 4u, 9u}) {
+    const std::vector<float> map = height_map(terrain);
+    ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+    const auto z = testing::runtime_latents(100 + terrain, 8, 64);
+    std::vector<float> zf;
+    for (const auto& zk : z) zf.insert(zf.end(), zk.begin(), zk.end());
+    std::vector<float> probs(8 * 24);
+    ASSERT_EQ(l.sampler.probabilities_for_latents(zf.data(), 8, probs.data()), Status::kOk);
+    double spread = 0;
+    for (int k = 0; k < 8; ++k) {
+      const Probs want = testing::reference_port_probabilities(l.weights, map, z[static_cast<std::size_t>(k)]);
+      for (int i = 0; i < 24; ++i) {
+        EXPECT_NEAR(probs[static_cast<std::size_t>(k * 24 + i)], want[static_cast<std::size_t>(i)], 1e-5) << "terrain " << terrain << " z " << k << " logit " << i;
+        spread = std::max(spread, want[static_cast<std::size_t>(i)]);
+      }
+    }
+    // The random model is not degenerate: some port type is clearly preferred.
+    EXPECT_GT(spread, 0.5);
+  }
+}
+
+TEST(RuntimeSampler, QueryForAFixedSeedAgreesWithTheReference) {
+  Loaded l(4);
+  const std::vector<float> map = height_map(6);
+  ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  QueryOptions q;
+  q.samples = 32;
+  q.seed = 77;
+  ASSERT_TRUE(parse_module_limits("leg=2,wheel=4,legwheel=0", &q.limits, nullptr) == LimitsParseError::kOk);
+  RankedDesign out[5];
+  int n = 0;
+  ASSERT_EQ(l.sampler.query(q, out, 5, &n), Status::kOk);
+  ASSERT_EQ(n, 5);
+  const auto z = testing::runtime_latents(q.seed, q.samples, 64);
+  std::vector<Probs> ref;
+  for (const auto& zk : z) ref.push_back(testing::reference_port_probabilities(l.weights, map, zk));
+  for (int k = 0; k < q.samples; ++k)
+    for (int i = 0; i < 64; ++i) ASSERT_EQ(l.sampler.latent(k, i), static_cast<float>(z[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)]));
+  for (int i = 0; i < n; ++i) {
+    double mass = 0;
+    for (const Probs& p : ref) mass += testing::design_probability(p, out[i].design);
+    EXPECT_NEAR(out[i].probability, mass / q.samples, 1e-5) << to_string(out[i].design);
+    EXPECT_TRUE(satisfies(out[i].design, q.limits));
+    if (i > 0) { EXPECT_GE(out[i - 1].probability, out[i].probability); }
+  }
+  // Each sample's chosen design is the reference's most probable feasible one.
+  for (int k = 0; k < q.samples; ++k) {
+    double best = -1;
+    for (int d = 0; d < kDesignCount; ++d)
+      if (satisfies(design_from_index(d), q.limits)) best = std::max(best, testing::design_probability(ref[static_cast<std::size_t>(k)], design_from_index(d)));
+    EXPECT_NEAR(testing::design_probability(ref[static_cast<std::size_t>(k)], l.sampler.chosen_design(k)), best, 1e-5 * std::max(best, 1e-3));
+  }
+}
+
+TEST(RuntimeSampler, EveryDesignIsFeasibleAndEachSampleGetsItsMostProbableFeasibleDesign) {
+  Loaded l(5);
+  Rng rng(2024);
+  int checked_samples = 0;
+  for (int round = 0; round < 60; ++round) {
+    if (round % 10 == 0) {
+      const std::vector<float> map = height_map(round);
+      ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+    }
+    QueryOptions q;
+    q.samples = 16;
+    q.seed = static_cast<std::uint64_t>(round);
+    q.limits = random_limits(rng);
+    q.mode = round % 3 == 2 ? ConstraintMode::kFilterFallback : ConstraintMode::kExact;
+    RankedDesign out[10];
+    int n = 0;
+    QueryStats stats;
+    ASSERT_EQ(l.sampler.query(q, out, 10, &n, &stats), Status::kOk);
+    ASSERT_GE(n, 1);
+    std::set<int> distinct;
+    for (int i = 0; i < n; ++i) {
+      EXPECT_TRUE(satisfies(out[i].design, q.limits)) << to_string(out[i].design);
+      distinct.insert(design_index(out[i].design));
+      EXPECT_GT(out[i].probability_given_limits, 0.0);
+      EXPECT_LE(out[i].probability_given_limits, 1.0 + 1e-9);
+    }
+    EXPECT_EQ(static_cast<int>(distinct.size()), n);
+    if (q.mode == ConstraintMode::kFilterFallback) continue;
+    for (int k = 0; k < q.samples; ++k) {
+      const float* p = l.sampler.port_probabilities(k);
+      auto prob = [p](const Design& d) {
+        double v = 1;
+        for (int port = 0; port < kPortCount; ++port) v *= p[port * 4 + static_cast<int>(d.ports[static_cast<std::size_t>(port)])];
+        return v;
+      };
+      double best = -1, feasible = 0;
+      for (int d = 0; d < kDesignCount; ++d) {
+        const Design dd = design_from_index(d);
+        if (!satisfies(dd, q.limits)) continue;
+        best = std::max(best, prob(dd));
+        feasible += prob(dd);
+      }
+      const Design chosen = l.sampler.chosen_design(k);
+      EXPECT_TRUE(satisfies(chosen, q.limits));
+      EXPECT_NEAR(prob(chosen), best, 1e-9 + 1e-5 * best) << "round " << round << " sample " << k;
+      ++checked_samples;
+    }
+    // The reported feasible mass is the brute-force one (mean over the samples).
+    double feasible_mass = 0;
+    for (int k = 0; k < q.samples; ++k) {
+      const float* p = l.sampler.port_probabilities(k);
+      for (int d = 0; d < kDesignCount; ++d) {
+        const Design dd = design_from_index(d);
+        if (!satisfies(dd, q.limits)) continue;
+        double v = 1;
+        for (int port = 0; port < kPortCount; ++port) v *= p[port * 4 + static_cast<int>(dd.ports[static_cast<std::size_t>(port)])];
+        feasible_mass += v;
+      }
+    }
+    EXPECT_NEAR(stats.feasible_mass, feasible_mass / q.samples, 1e-6);
+  }
+  EXPECT_EQ(checked_samples, 40 * 16);
+}
+
+TEST(RuntimeSampler, ExactModeFindsMoreProbableDesignsThanFilterAndFallback) {
+  Loaded l(6);
+  const std::vector<float> map = height_map(3);
+  ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  Rng rng(9);
+  double exact_total = 0, filter_total = 0;
+  int fallbacks = 0;
+  for (int i = 0; i < 40; ++i) {
+    QueryOptions q;
+    q.seed = static_cast<std::uint64_t>(i);
+    q.limits = random_limits(rng);
+    RankedDesign a[1], b[1];
+    int n = 0;
+    QueryStats stats;
+    ASSERT_EQ(l.sampler.query(q, a, 1, &n), Status::kOk);
+    q.mode = ConstraintMode::kFilterFallback;
+    ASSERT_EQ(l.sampler.query(q, b, 1, &n, &stats), Status::kOk);
+    fallbacks += stats.fallbacks;
+    // Same latent samples (same seed), so the masses are comparable: exact is never worse.
+    EXPECT_GE(a[0].probability, b[0].probability * (1 - 1e-9));
+    exact_total += a[0].probability;
+    filter_total += b[0].probability;
+  }
+  EXPECT_GT(fallbacks, 0);
+  EXPECT_GT(exact_total, filter_total);
+}
+
+TEST(RuntimeSampler, UnconstrainedQueryIsDeterministicAndRanked) {
+  Loaded l(7);
+  const std::vector<float> map = height_map(2);
+  ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  QueryOptions q;
+  q.seed = 5;
+  RankedDesign a[8], b[8], c[8];
+  int na = 0, nb = 0, nc = 0;
+  ASSERT_EQ(l.sampler.query(q, a, 8, &na), Status::kOk);
+  ASSERT_EQ(l.sampler.query(q, b, 8, &nb), Status::kOk);
+  q.seed = 6;
+  ASSERT_EQ(l.sampler.query(q, c, 8, &nc), Status::kOk);
+  ASSERT_EQ(na, nb);
+  ASSERT_EQ(na, 8);
+  double sum = 0;
+  bool differs = false;
+  for (int i = 0; i < na; ++i) {
+    EXPECT_EQ(a[i].design, b[i].design);
+    EXPECT_EQ(a[i].probability, b[i].probability);
+    if (i > 0) { EXPECT_GE(a[i - 1].probability, a[i].probability); }
+    sum += a[i].probability;
+    differs = differs || a[i].probability != c[i].probability;
+    EXPECT_NEAR(a[i].probability_given_limits, a[i].probability, 1e-6);  // no limits: feasible mass 1
+  }
+  EXPECT_LE(sum, 1.0 + 1e-9);
+  EXPECT_TRUE(differs);
+  // The samples' votes add up to at most K.
+  int votes = 0;
+  for (int i = 0; i < na; ++i) votes += a[i].chosen_by_samples;
+  EXPECT_LE(votes, q.samples);
+  EXPECT_GT(votes, 0);
+}
+
+TEST(RuntimeSampler, TightestLimitsLeaveOnlyTheEmptyChassis) {
+  Loaded l(8);
+  const std::vector<float> map = height_map(1);
+  ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  for (ConstraintMode mode : {ConstraintMode::kExact, ConstraintMode::kFilterFallback}) {
+    QueryOptions q;
+    q.mode = mode;
+    ASSERT_EQ(parse_module_limits("leg=0,wheel=0,legwheel=0", &q.limits, nullptr), LimitsParseError::kOk);
+    RankedDesign out[5];
+    int n = 0;
+    ASSERT_EQ(l.sampler.query(q, out, 5, &n), Status::kOk);
+    ASSERT_EQ(n, 1);
+    EXPECT_EQ(to_string(out[0].design), "nnnnnn");
+    EXPECT_NEAR(out[0].probability_given_limits, 1.0, 1e-9);
+  }
+}
+
+TEST(RuntimeSampler, BadInputsAreRefused) {
+  Loaded l(9);
+  RankedDesign out[5];
+  int n = -1;
+  QueryOptions q;
+  EXPECT_EQ(l.sampler.query(q, out, 5, &n), Status::kTerrainNotEncoded);
+  EXPECT_EQ(n, 0);
+  std::vector<float> map = height_map(1);
+  EXPECT_EQ(l.sampler.encode_terrain(map.data(), 40, 20), Status::kHeightMapSizeMismatch);
+  map[17] = std::nanf("");
+  EXPECT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kNonFiniteHeight);
+  EXPECT_EQ(l.sampler.query(q, out, 5, &n), Status::kTerrainNotEncoded);  // a failed encode leaves none
+  map[17] = 0.0f;
+  ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  q.samples = kMaxSamples + 1;
+  EXPECT_EQ(l.sampler.query(q, out, 5, &n), Status::kBadSampleCount);
+  q.samples = 0;
+  EXPECT_EQ(l.sampler.query(q, out, 5, &n), Status::kBadSampleCount);
+  q.samples = 8;
+  q.limits.max[1] = -1;
+  EXPECT_EQ(l.sampler.query(q, out, 5, &n), Status::kBadLimits);
+  q.limits = ModuleLimits();
+  EXPECT_EQ(l.sampler.query(q, out, -1, &n), Status::kBadCount);
+  EXPECT_EQ(l.sampler.query(q, out, 0, &n), Status::kOk);
+  EXPECT_EQ(n, 0);
+}
+
+}  // namespace
+}  // namespace robogan
