@@ -45,3 +45,7 @@ if(NOT ROBOGAN_SANITIZE)
   robogan_warnings(runtime_no_heap_test)
   gtest_discover_tests(runtime_no_heap_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+
+add_executable(bench_runtime bench/bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE robogan_runtime runtime_test_support benchmark::benchmark)
+robogan_warnings(bench_runtime)
