@@ -49,3 +49,11 @@ endif()
 add_executable(bench_runtime bench/bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE robogan_runtime runtime_test_support benchmark::benchmark)
 robogan_warnings(bench_runtime)
+
+add_executable(make_test_model support/make_test_model.cpp)
+target_link_libraries(make_test_model PRIVATE runtime_test_support robogan_shared_io)
+robogan_warnings(make_test_model)
+
+# The field terminal, end to end.
+add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:make_test_model>)
+set_tests_properties(runtime_cli PROPERTIES TIMEOUT 300)

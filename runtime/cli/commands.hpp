@@ -1,0 +1,28 @@
+// The `robogan` terminal's command groups. Each group is one .cpp file exposing a registration
+// function that adds its subcommands to the app; main.cpp lists them in kCommandGroups.
+// To add a group (e.g. `robogan inventory` from inventory_cmd.cpp): declare its function here,
+// add it to kCommandGroups in main.cpp and its file to runtime/CMakeLists.txt.
+//
+// A subcommand's callback reports problems by throwing UsageError (exit 2) or Failure (exit 1)
+// with one line naming the input and the problem; main.cpp prints it as "robogan: LINE".
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <stdexcept>
+
+namespace robogan::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+using RegisterCommands = void (*)(CLI::App& app);
+
+void register_design_commands(CLI::App& app);  // design_cmd.cpp: robogan design
+void register_model_commands(CLI::App& app);   // model_cmd.cpp: robogan model info|verify|install
+
+}  // namespace robogan::cli

@@ -1,0 +1,195 @@
+// robogan design [--model FILE | --model-dir DIR] (--terrain FILE | --terrain-seed N)
+//                [--max leg=2,wheel=4,legwheel=0] [--count K] [--samples S] [--seed S]
+//                [--mode exact|filter] [--json]
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "model_store.hpp"
+#include "robogan/module_limits.hpp"
+#include "robogan/runtime/sampler.hpp"
+#include "robogan/terrain_file.hpp"
+
+namespace robogan::cli {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr int kMaxCount = 100;
+constexpr int kMaxSamples = 1024;
+
+ModuleLimits parse_limits_or_throw(const std::string& text) {
+  ModuleLimits limits;
+  std::string_view where;
+  switch (parse_module_limits(text, &limits, &where)) {
+    case LimitsParseError::kOk: return limits;
+    case LimitsParseError::kSyntax:
+      throw UsageError("--max \"" + std::string(where) + "\": expected TYPE=COUNT items separated by commas, e.g. leg=2,wheel=4,legwheel=0");
+    case LimitsParseError::kUnknownModule:
+      throw UsageError("--max \"" + std::string(where) + "\": unknown module type (types: leg, wheel, legwheel)");
+    case LimitsParseError::kBadCount:
+      throw UsageError("--max \"" + std::string(where) + "\": count must be a whole number from 0 to 6");
+    case LimitsParseError::kNoneNotLimitable:
+      throw UsageError("--max \"" + std::string(where) + "\": empty ports (none) cannot be limited");
+  }
+  throw UsageError("--max \"" + text + "\": cannot parse");
+}
+
+std::string limits_text(const ModuleLimits& l) {
+  std::string s;
+  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) {
+    if (l.limit(m) >= ModuleLimits::kUnlimited) continue;
+    if (!s.empty()) s += ", ";
+    s += std::string(module_name(m)) + " <= " + std::to_string(l.limit(m));
+  }
+  return s.empty() ? "none" : s;
+}
+
+std::string inventory_text(const Design& d) {
+  const auto counts = module_counts(d);
+  std::string s;
+  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) {
+    const int n = counts[static_cast<std::size_t>(m)];
+    if (n == 0) continue;
+    if (!s.empty()) s += ", ";
+    s += std::to_string(n) + " " + module_name(m);
+  }
+  return s.empty() ? "nothing" : s;
+}
+
+// The chassis seen from above with each port's module (port layout of design.hpp).
+std::string chassis_drawing(const Design& d, const char* indent) {
+  auto name = [&d](int port) { return module_name(d.ports[static_cast<std::size_t>(port)]); };
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%s            front (+x)\n"
+                "%s%9s 0 +------+ 3 %s\n"
+                "%s            |      |\n"
+                "%s%9s 1 |      | 4 %s\n"
+                "%s            |      |\n"
+                "%s%9s 2 +------+ 5 %s\n"
+                "%s            back\n",
+                indent, indent, name(0), name(3), indent, indent, name(1), name(4), indent, indent, name(2), name(5), indent);
+  return buf;
+}
+
+struct DesignCmd {
+  ModelChoice model;
+  std::string terrain_file;
+  std::optional<std::uint64_t> terrain_seed;
+  std::string max = "";
+  int count = 5;
+  int samples = 64;
+  std::uint64_t seed = 0;
+  std::string mode = "exact";
+  bool as_json = false;
+
+  void run() const {
+    // Inputs first, so a usage problem is reported before any file is read.
+    const ModuleLimits limits = parse_limits_or_throw(max);
+    if (!terrain_seed && terrain_file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
+    const auto lm = model.load();
+    Terrain terrain;
+    if (terrain_seed) {
+      terrain = terrain_from_seed(*terrain_seed);
+    } else {
+      std::string err;
+      auto t = load_terrain_file(terrain_file, &err);
+      if (!t) throw Failure(err);
+      terrain = std::move(*t);
+    }
+    const HeightMap map = rasterize(terrain);
+
+    // Start-up allocation: the arena, then a query that allocates nothing.
+    const runtime::Model& m = lm->model;
+    const std::size_t arena_bytes = m.arena_bytes(samples);
+    auto arena_storage = std::make_unique<std::uint8_t[]>(arena_bytes + 16);
+    auto* arena = arena_storage.get() + (16 - reinterpret_cast<std::uintptr_t>(arena_storage.get()) % 16) % 16;
+    runtime::Sampler sampler;
+    runtime::Status s = sampler.init(m, arena, arena_bytes, samples);
+    if (s != runtime::Status::kOk) throw Failure(std::string("sampler: ") + runtime::status_message(s));
+    std::vector<runtime::RankedDesign> designs(static_cast<std::size_t>(count));
+    runtime::QueryOptions q;
+    q.samples = samples;
+    q.limits = limits;
+    q.seed = seed;
+    q.mode = mode == "filter" ? runtime::ConstraintMode::kFilterFallback : runtime::ConstraintMode::kExact;
+    runtime::QueryStats stats;
+    int written = 0;
+    const auto start = std::chrono::steady_clock::now();
+    s = sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY);
+    if (s == runtime::Status::kOk) s = sampler.query(q, designs.data(), count, &written, &stats);
+    const auto end = std::chrono::steady_clock::now();
+    const std::string where = terrain_seed ? "terrain seed " + std::to_string(*terrain_seed) : "terrain file " + terrain_file;
+    if (s != runtime::Status::kOk) throw Failure(where + ": " + runtime::status_message(s));
+    const double timing_us = std::chrono::duration<double, std::micro>(end - start).count();
+
+    if (as_json) {
+      json out = json::array();
+      for (int i = 0; i < written; ++i) {
+        const runtime::RankedDesign& r = designs[static_cast<std::size_t>(i)];
+        const auto c = module_counts(r.design);
+        out.push_back({{"rank", i + 1},
+                       {"design", to_string(r.design)},
+                       {"probability", r.probability},
+                       {"probability_given_limits", r.probability_given_limits},
+                       {"chosen_by_samples", r.chosen_by_samples},
+                       {"inventory", {{"leg", c[1]}, {"wheel", c[2]}, {"legwheel", c[3]}}}});
+      }
+      json lim = json::object();
+      for (Module mm : {Module::kLeg, Module::kWheel, Module::kLegWheel})
+        if (limits.limit(mm) < ModuleLimits::kUnlimited) lim[module_name(mm)] = limits.limit(mm);
+      std::cout << json{{"model", lm->path},
+                        {"terrain", terrain_seed ? json(*terrain_seed) : json(terrain_file)},
+                        {"limits", lim},
+                        {"mode", mode},
+                        {"samples", samples},
+                        {"seed", seed},
+                        {"designs", out},
+                        {"candidates", stats.candidates},
+                        {"fallbacks", stats.fallbacks},
+                        {"feasible_mass", stats.feasible_mass},
+                        {"timing_us", timing_us}}
+                       .dump()
+                << "\n";
+      return;
+    }
+    std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), limits_text(limits).c_str(),
+                samples, static_cast<unsigned long long>(seed), mode.c_str(), timing_us);
+    std::printf("generator probability of a design within the limits: %.3f\n\n", stats.feasible_mass);
+    std::printf("rank  design  probability  within limits  uses\n");
+    for (int i = 0; i < written; ++i) {
+      const runtime::RankedDesign& r = designs[static_cast<std::size_t>(i)];
+      std::printf("%4d  %s  %11.4f  %13.4f  %s\n", i + 1, to_string(r.design).c_str(), r.probability,
+                  r.probability_given_limits, inventory_text(r.design).c_str());
+      std::printf("%s\n", chassis_drawing(r.design, "      ").c_str());
+    }
+  }
+};
+
+}  // namespace
+
+void register_design_commands(CLI::App& app) {
+  auto cmd = std::make_shared<DesignCmd>();
+  auto* c = app.add_subcommand("design", "Ranked designs for a terrain, within the modules on hand.");
+  cmd->model.add_to(c);
+  auto* tf = c->add_option("--terrain", cmd->terrain_file, "terrain file (JSON; may carry a height_grid)");
+  auto* ts = c->add_option("--terrain-seed", cmd->terrain_seed, "terrain drawn from the training distribution");
+  tf->excludes(ts);
+  c->add_option("--max", cmd->max, "module limits, e.g. leg=2,wheel=4,legwheel=0 (types not named: no limit)");
+  c->add_option("--count", cmd->count, "designs to list")->check(CLI::Range(1, kMaxCount));
+  c->add_option("--samples", cmd->samples, "latent samples drawn")->check(CLI::Range(1, kMaxSamples));
+  c->add_option("--seed", cmd->seed, "seed of the latent samples and draws");
+  c->add_option("--mode", cmd->mode, "exact: most probable designs within the limits; filter: the paper's filter and random fallback")
+      ->check(CLI::IsMember({"exact", "filter"}));
+  c->add_flag("--json", cmd->as_json, "print JSON: designs [{design, probability, ...}], timing_us");
+  c->callback([cmd] { cmd->run(); });
+}
+
+}  // namespace robogan::cli

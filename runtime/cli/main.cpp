@@ -1,0 +1,41 @@
+// robogan: the field terminal. Designs a modular robot for a terrain from a trained generator
+// model, within the modules on hand.
+//   design   ranked designs for a terrain (design_cmd.cpp)
+//   model    info, verify and install model files (model_cmd.cpp)
+// Exit codes: 0 success, 1 failure, 2 usage error.
+#include <iostream>
+
+#include "commands.hpp"
+
+namespace {
+
+// Every command group, in --help order (commands.hpp says how to add one).
+constexpr robogan::cli::RegisterCommands kCommandGroups[] = {
+    robogan::cli::register_design_commands,
+    robogan::cli::register_model_commands,
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"robogan: design a modular robot for a terrain, within the modules on hand"};
+  app.require_subcommand(1);
+  for (const auto add_group : kCommandGroups) add_group(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "robogan: " << e.what() << "\n";
+    return 2;
+  } catch (const robogan::cli::UsageError& e) {
+    std::cerr << "robogan: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "robogan: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,132 @@
+#include "model_store.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string_view>
+
+#include "robogan/atomic_file.hpp"
+#include "robogan/model_format.hpp"
+#include "robogan/runtime/model_file.hpp"
+
+#ifndef ROBOGAN_DEFAULT_MODEL
+#define ROBOGAN_DEFAULT_MODEL "models/default.rgm"
+#endif
+
+namespace robogan::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::string_view kPrefix = "model-";
+constexpr std::string_view kSuffix = ".rgm";
+constexpr int kDigits = 6;
+// Installed models kept: the new one and the previous one.
+constexpr std::size_t kKeep = 2;
+
+// The NNNNNN of model-NNNNNN.rgm, or -1 for any other name (temporary files included).
+long sequence_of(const std::string& name) {
+  if (name.size() != kPrefix.size() + kDigits + kSuffix.size() || name.compare(0, kPrefix.size(), kPrefix) != 0 ||
+      name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0)
+    return -1;
+  long n = 0;
+  for (std::size_t i = kPrefix.size(); i < kPrefix.size() + kDigits; ++i) {
+    if (name[i] < '0' || name[i] > '9') return -1;
+    n = n * 10 + (name[i] - '0');
+  }
+  return n;
+}
+
+std::string describe(const LoadedModel& m) {
+  std::string s = m.path + ": " + runtime::status_message(m.status);
+  if (m.status != runtime::Status::kFileOpenFailed && m.model.detail()[0] != '\0')
+    s += std::string(" (") + m.model.detail() + ")";
+  return s;
+}
+
+}  // namespace
+
+std::string default_model_path() { return ROBOGAN_DEFAULT_MODEL; }
+
+std::unique_ptr<LoadedModel> read_model(const std::string& path) {
+  auto m = std::make_unique<LoadedModel>();
+  m->path = path;
+  std::size_t size = 0;
+  m->status = runtime::model_file_size(path.c_str(), &size);
+  if (m->status == runtime::Status::kOk) {
+    m->storage = std::make_unique<std::uint8_t[]>(size + kModelAlignment);
+    const auto base = reinterpret_cast<std::uintptr_t>(m->storage.get());
+    m->bytes = m->storage.get() + (kModelAlignment - base % kModelAlignment) % kModelAlignment;
+    m->status = runtime::read_model_file(path.c_str(), m->bytes, size, &m->size);
+  }
+  if (m->status == runtime::Status::kOk) m->status = m->model.load(m->bytes, m->size);
+  if (m->status == runtime::Status::kFileOpenFailed) m->error = path + ": cannot open model file (missing, unreadable or not a file)";
+  else if (m->status != runtime::Status::kOk) m->error = describe(*m);
+  return m;
+}
+
+std::vector<std::string> installed_models(const std::string& dir) {
+  std::vector<std::pair<long, std::string>> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const long n = sequence_of(entry.path().filename().string());
+    if (n >= 0) found.emplace_back(n, entry.path().string());
+  }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<std::string> paths;
+  for (auto& f : found) paths.push_back(std::move(f.second));
+  return paths;
+}
+
+std::string install_model(const std::string& file, const std::string& dir) {
+  const auto m = read_model(file);
+  if (m->status != runtime::Status::kOk) throw Failure(m->error + "; not installed");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw Failure(dir + ": cannot create model directory");
+  const std::vector<std::string> before = installed_models(dir);
+  const long next = before.empty() ? 1 : sequence_of(fs::path(before.front()).filename().string()) + 1;
+  char name[32];
+  std::snprintf(name, sizeof name, "model-%0*ld.rgm", kDigits, next);
+  const std::string target = (fs::path(dir) / name).string();
+  std::string err;
+  if (!write_file_atomic(target, std::string_view(reinterpret_cast<const char*>(m->bytes), m->size), &err)) throw Failure(err);
+  // Keep the previous model as the fallback; older ones go.
+  const std::vector<std::string> after = installed_models(dir);
+  for (std::size_t i = kKeep; i < after.size(); ++i) fs::remove(after[i], ec);
+  return target;
+}
+
+void ModelChoice::add_to(CLI::App* cmd) {
+  auto* f = cmd->add_option("--model", file, "model file (.rgm); default: " + default_model_path());
+  auto* d = cmd->add_option("--model-dir", dir, "take the newest valid model installed in DIR (`robogan model install`)");
+  f->excludes(d);
+}
+
+std::unique_ptr<LoadedModel> ModelChoice::load() const {
+  if (dir.empty()) {
+    const std::string path = file.empty() ? default_model_path() : file;
+    auto m = read_model(path);
+    if (m->status == runtime::Status::kOk) return m;
+    if (file.empty() && m->status == runtime::Status::kFileOpenFailed)
+      throw Failure("no model: the default " + path + " is missing; pass --model FILE or --model-dir DIR");
+    throw Failure(m->error);
+  }
+  if (!fs::is_directory(dir)) throw Failure(dir + ": model directory does not exist");
+  const std::vector<std::string> paths = installed_models(dir);
+  if (paths.empty()) throw Failure(dir + ": no installed model (robogan model install FILE --dir " + dir + ")");
+  std::vector<std::string> skipped;
+  for (const std::string& path : paths) {
+    auto m = read_model(path);
+    if (m->status == runtime::Status::kOk) {
+      for (const std::string& s : skipped) std::cerr << "robogan: warning: " << s << "; using " << path << "\n";
+      return m;
+    }
+    skipped.push_back(m->error);
+  }
+  throw Failure(dir + ": no valid model; the newest: " + skipped.front());
+}
+
+}  // namespace robogan::cli

@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# End-to-end checks of the field terminal `robogan`: exit codes (0 ok, 1 failure, 2 usage),
+# one-line errors naming the input, --json output, model verify/install and the fallback to the
+# previous installed model when the newest is corrupt.
+set -u
+R=${1:?usage: runtime_cli_test.sh path/to/robogan path/to/make_test_model}
+MAKE=${2:?usage: runtime_cli_test.sh path/to/robogan path/to/make_test_model}
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+pass=0 fail=0
+check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
+  local name=$1 want=$2 needle=$3; shift 4
+  "$@" >"$dir/out" 2>"$dir/err"; local rc=$?
+  local lines; lines=$(wc -l <"$dir/err")
+  if [ "$rc" -ne "$want" ]; then echo "FAIL $name: exit $rc, want $want"; cat "$dir/err"; fail=$((fail+1)); return; fi
+  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$dir/err"; then echo "FAIL $name: stderr lacks '$needle':"; cat "$dir/err"; fail=$((fail+1)); return; fi
+  if [ "$want" -ne 0 ] && [ "$lines" -ne 1 ]; then echo "FAIL $name: error is $lines lines"; cat "$dir/err"; fail=$((fail+1)); return; fi
+  pass=$((pass+1))
+}
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL $1"; fail=$((fail+1)); }
+
+"$MAKE" "$dir/m1.rgm" 1 && "$MAKE" "$dir/m2.rgm" 2 && "$MAKE" "$dir/m3.rgm" 3 || { echo "FAIL make_test_model"; exit 1; }
+M=(--model "$dir/m1.rgm")
+
+check help 0 "" -- "$R" --help
+for sub in design model "model info" "model verify" "model install"; do check "help-$sub" 0 "" -- "$R" $sub --help; done
+check no-subcommand 2 "" -- "$R"
+check model-no-subcommand 2 "" -- "$R" model
+
+# --max and the other options: usage errors (2) naming the input.
+check max-unknown 2 '--max "hoof=2": unknown module type' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=2,hoof=2
+check max-negative 2 '--max "leg=-1": count must be a whole number from 0 to 6' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=-1
+check max-too-many 2 '--max "wheel=7"' -- "$R" design "${M[@]}" --terrain-seed 1 --max wheel=7
+check max-syntax 2 '--max "leg"' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg
+check max-none 2 'none' -- "$R" design "${M[@]}" --terrain-seed 1 --max none=1
+check no-terrain 2 "--terrain" -- "$R" design "${M[@]}"
+check both-terrains 2 "excludes" -- "$R" design "${M[@]}" --terrain x.json --terrain-seed 1
+check count-zero 2 "--count" -- "$R" design "${M[@]}" --terrain-seed 1 --count 0
+check samples-zero 2 "--samples" -- "$R" design "${M[@]}" --terrain-seed 1 --samples 0
+check bad-mode 2 "--mode" -- "$R" design "${M[@]}" --terrain-seed 1 --mode greedy
+check model-and-dir 2 "excludes" -- "$R" design --model a.rgm --model-dir d --terrain-seed 1
+
+# Missing or bad models and terrains: failures (1) naming the file.
+check missing-model 1 "$dir/none.rgm: cannot open model file" -- "$R" design --model "$dir/none.rgm" --terrain-seed 1
+check missing-model-dir 1 "$dir/nodir: model directory does not exist" -- "$R" design --model-dir "$dir/nodir" --terrain-seed 1
+mkdir "$dir/empty"
+check empty-model-dir 1 "$dir/empty: no installed model" -- "$R" design --model-dir "$dir/empty" --terrain-seed 1
+default_model=$("$R" design --help | sed -n 's/.*default: \([^ ]*\.rgm\).*/\1/p' | head -1)
+if [ -f "$default_model" ]; then check default-model 0 "" -- "$R" design --terrain-seed 1
+else check default-model-missing 1 "no model: the default $default_model is missing" -- "$R" design --terrain-seed 1; fi
+check missing-terrain 1 "$dir/none.json" -- "$R" design "${M[@]}" --terrain "$dir/none.json"
+python3 - "$dir" <<'PY'
+import json, sys
+d = sys.argv[1]
+base = {"format": "robogan-terrain", "version": 1}
+json.dump(dict(base, height_grid={"cells_x": 40, "cells_y": 20, "heights_m": [0.0] * 800}), open(d + "/grid40.json", "w"))
+json.dump(dict(base, height_grid={"cells_x": 50, "cells_y": 20, "heights_m": [0.0] * 999}), open(d + "/grid999.json", "w"))
+json.dump(dict(base, height_grid={"cells_x": 50, "cells_y": 20, "heights_m": [0.0] * 17 + ["nan"] + [0.0] * 982}), open(d + "/gridstr.json", "w"))
+h = [0.0] * 1000
+h[120] = 0.05
+json.dump(dict(base, height_grid={"cells_x": 50, "cells_y": 20, "heights_m": h}), open(d + "/grid.json", "w"))
+text = json.dumps(dict(base, height_grid={"cells_x": 50, "cells_y": 20, "heights_m": [0.0] * 1000}))
+open(d + "/gridnan.json", "w").write(text.replace("0.0", "NaN", 1))
+PY
+check grid-wrong-size 1 "grid40.json: height_grid: expected 50 x 20 cells" -- "$R" design "${M[@]}" --terrain "$dir/grid40.json"
+check grid-wrong-count 1 "grid999.json: height_grid: \"heights_m\" must be an array of 1000 numbers" -- "$R" design "${M[@]}" --terrain "$dir/grid999.json"
+check grid-nan 1 "gridnan.json: not valid JSON" -- "$R" design "${M[@]}" --terrain "$dir/gridnan.json"
+check grid-not-number 1 "gridstr.json: height_grid: heights_m[17] is not a number" -- "$R" design "${M[@]}" --terrain "$dir/gridstr.json"
+check grid-ok 0 "" -- "$R" design "${M[@]}" --terrain "$dir/grid.json"
+
+# verify: 0 only for a valid model, each damage named.
+check verify-ok 0 "" -- "$R" model verify "$dir/m1.rgm"
+head -c 100000 "$dir/m1.rgm" >"$dir/truncated.rgm"
+check verify-truncated 1 "truncated.rgm: model file is truncated" -- "$R" model verify "$dir/truncated.rgm"
+cp "$dir/m1.rgm" "$dir/flipped.rgm"
+printf '\x55' | dd of="$dir/flipped.rgm" bs=1 seek=5000 conv=notrunc status=none
+check verify-flipped 1 "flipped.rgm: CRC32 mismatch" -- "$R" model verify "$dir/flipped.rgm"
+head -c 300 /dev/urandom >"$dir/random.rgm"
+check verify-random 1 "random.rgm: not a robogan model file" -- "$R" model verify "$dir/random.rgm"
+check verify-missing 1 "$dir/none.rgm" -- "$R" model verify "$dir/none.rgm"
+"$R" model verify --json "$dir/flipped.rgm" >"$dir/v.json" 2>/dev/null
+python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert j["valid"] is False and j["status"]=="crc_mismatch", j' "$dir/v.json" && ok || bad verify-json
+"$R" model info --json "$dir/m1.rgm" >"$dir/i.json" && python3 -c '
+import json,sys; j=json.load(open(sys.argv[1]))
+assert j["latent_dim"]==64 and j["parameters"]==160888 and len(j["mlp"])==4 and j["arena_bytes_64_samples"]>0, j' "$dir/i.json" && ok || bad info-json
+
+# design --json: ranked, within the limits, deterministic for a seed, timed.
+"$R" design "${M[@]}" --terrain-seed 7 --max leg=2,wheel=4,legwheel=0 --seed 3 --json >"$dir/d1.json" &&
+"$R" design "${M[@]}" --terrain-seed 7 --max leg=2,wheel=4,legwheel=0 --seed 3 --json >"$dir/d2.json" &&
+"$R" design "${M[@]}" --terrain-seed 7 --max leg=2,wheel=4,legwheel=0 --seed 3 --mode filter --count 8 --json >"$dir/d3.json" &&
+python3 - "$dir" <<'PY' && ok || bad design-json
+import json, sys
+d = sys.argv[1]
+a, b, c = (json.load(open(f"{d}/{n}.json")) for n in ("d1", "d2", "d3"))
+assert len(a["designs"]) == 5, a
+assert [x["design"] for x in a["designs"]] == [x["design"] for x in b["designs"]]
+assert [x["probability"] for x in a["designs"]] == [x["probability"] for x in b["designs"]]
+p = [x["probability"] for x in a["designs"]]
+assert p == sorted(p, reverse=True) and all(0 < v <= 1 for v in p)
+for r in (a, c):
+    for x in r["designs"]:
+        s = x["design"]
+        assert s.count("l") <= 2 and s.count("w") <= 4 and s.count("b") == 0, s
+        assert x["inventory"] == {"leg": s.count("l"), "wheel": s.count("w"), "legwheel": s.count("b")}
+assert a["limits"] == {"leg": 2, "wheel": 4, "legwheel": 0}
+assert a["timing_us"] > 0 and c["mode"] == "filter" and len(c["designs"]) <= 8
+PY
+"$R" design "${M[@]}" --terrain-seed 7 --count 2 >"$dir/table.txt" && grep -q "front (+x)" "$dir/table.txt" && grep -qE '^ +1  [nlwb]{6} ' "$dir/table.txt" && ok || bad design-table
+
+# install: atomic, keeps the previous model, the start-up falls back when the newest is corrupt.
+D="$dir/models"
+check install-1 0 "" -- "$R" model install "$dir/m1.rgm" --dir "$D"
+check install-2 0 "" -- "$R" model install "$dir/m2.rgm" --dir "$D"
+[ -f "$D/model-000001.rgm" ] && [ -f "$D/model-000002.rgm" ] && ok || bad "install keeps the previous model"
+check install-corrupt 1 "flipped.rgm: CRC32 mismatch" -- "$R" model install "$dir/flipped.rgm" --dir "$D"
+[ "$(ls "$D")" = "$(printf 'model-000001.rgm\nmodel-000002.rgm')" ] && ok || { bad "corrupt install left files: $(ls "$D")"; }
+want=$("$R" design --model "$dir/m2.rgm" --terrain-seed 4 --json | python3 -c 'import json,sys; print([d["design"] for d in json.load(sys.stdin)["designs"]])')
+got=$("$R" design --model-dir "$D" --terrain-seed 4 --json 2>"$dir/err" | python3 -c 'import json,sys; print([d["design"] for d in json.load(sys.stdin)["designs"]])')
+[ "$want" = "$got" ] && [ ! -s "$dir/err" ] && ok || bad "model-dir uses the newest: $want / $got"
+printf '\x55' | dd of="$D/model-000002.rgm" bs=1 seek=7000 conv=notrunc status=none
+want=$("$R" design --model "$dir/m1.rgm" --terrain-seed 4 --json | python3 -c 'import json,sys; print([d["design"] for d in json.load(sys.stdin)["designs"]])')
+got=$("$R" design --model-dir "$D" --terrain-seed 4 --json 2>"$dir/err" | python3 -c 'import json,sys; print([d["design"] for d in json.load(sys.stdin)["designs"]])')
+[ "$want" = "$got" ] && grep -q "warning: $D/model-000002.rgm: CRC32 mismatch" "$dir/err" && grep -q "using $D/model-000001.rgm" "$dir/err" && ok || { bad "fallback: $want / $got"; cat "$dir/err"; }
+check install-3 0 "" -- "$R" model install "$dir/m3.rgm" --dir "$D"
+[ "$(ls "$D")" = "$(printf 'model-000002.rgm\nmodel-000003.rgm')" ] && ok || bad "install prunes to two: $(ls "$D")"
+printf '\x55' | dd of="$D/model-000003.rgm" bs=1 seek=7000 conv=notrunc status=none
+check all-corrupt 1 "$D: no valid model" -- "$R" design --model-dir "$D" --terrain-seed 1
+
+echo "runtime cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
