@@ -24,3 +24,26 @@ add_executable(robogan
 target_link_libraries(robogan PRIVATE robogan_runtime robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(robogan PRIVATE ROBOGAN_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/default.rgm")
 robogan_warnings(robogan)
+
+# libFuzzer target for the loader: clang++ -fsanitize=fuzzer,address,undefined beside the main
+# compiler, so the ordinary build has it whenever clang is installed (ROBOGAN_FUZZ=OFF skips it).
+option(ROBOGAN_FUZZ "build runtime/fuzz_model_loader with clang++ when it is installed" ON)
+find_program(ROBOGAN_CLANGXX NAMES clang++ clang++-16 clang++-15 clang++-14)
+if(ROBOGAN_FUZZ AND ROBOGAN_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
+  set(fuzz_sources fuzz/fuzz_model_loader.cpp src/status.cpp src/model.cpp src/sampler.cpp)
+  list(TRANSFORM fuzz_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+  file(GLOB fuzz_headers ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/include/robogan/runtime/*.hpp
+       ${PROJECT_SOURCE_DIR}/shared/include/robogan/*.hpp)
+  set(fuzz_includes "$<TARGET_PROPERTY:robogan_runtime,INCLUDE_DIRECTORIES>")
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_loader
+    COMMAND ${ROBOGAN_CLANGXX} -std=c++17 -O1 -g -fno-exceptions -fno-rtti
+            -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+            "-I$<JOIN:${fuzz_includes},;-I>" ${fuzz_sources} -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_loader
+    DEPENDS ${fuzz_sources} ${fuzz_headers} robogan_model_schema
+    COMMAND_EXPAND_LISTS
+    COMMENT "clang++ fuzz_model_loader (libFuzzer)"
+    VERBATIM)
+  add_custom_target(fuzzers ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_loader)
+  set(ROBOGAN_FUZZER ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_loader PARENT_SCOPE)
+endif()

@@ -57,3 +57,9 @@ robogan_warnings(make_test_model)
 # The field terminal, end to end.
 add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:make_test_model>)
 set_tests_properties(runtime_cli PROPERTIES TIMEOUT 300)
+
+# The loader's fuzzer, a bounded smoke run (when clang is installed, runtime/CMakeLists.txt).
+if(ROBOGAN_FUZZER)
+  add_test(NAME fuzz_model_loader_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_smoke.sh ${ROBOGAN_FUZZER} $<TARGET_FILE:make_test_model> 20)
+  set_tests_properties(fuzz_model_loader_smoke PROPERTIES TIMEOUT 120)
+endif()

@@ -99,7 +99,7 @@ inline int most_probable(const LimitSpace& space, const float* log_probs, const 
   constexpr int S = kMaxLimitStates;
   int state = 0, index = 0;
   for (int p = 0; p < kPortCount; ++p) {
-    int pick = 0, pick_next = 0;
+    int pick = 0, pick_next = state;  // none, the state unchanged, should every value be NaN
     double bmax = -1e300;
     for (int t = 0; t < kModuleTypeCount; ++t) {
       const int next = space.after(state, t);

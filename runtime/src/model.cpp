@@ -216,6 +216,9 @@ Status Model::check_root() {
   if (last.out_features != kPortCount * kModuleTypeCount || last.relu)
     return fail(Status::kBadOutputLayer, "mlp[%d]: %d outputs%s, expected %d logits without ReLU", mlp_count_ - 1,
                 last.out_features, last.relu ? " with ReLU" : "", kPortCount * kModuleTypeCount);
+  const std::size_t arena = plan_arena(*this, 1).total_bytes;
+  if (arena > kMaxArenaBytes)
+    return fail(Status::kLayerTooLarge, "needs %zu arena bytes for one sample, at most %zu", arena, kMaxArenaBytes);
   return Status::kOk;
 }
 

@@ -15,9 +15,9 @@ std::vector<float> uniform(Rng& rng, std::size_t n, double a) {
   return v;
 }
 
-ConvWeights conv(Rng& rng, int in, int out, double gain) {
-  const double a = gain * std::sqrt(3.0 / (in * 9));
-  return ConvWeights{in, out, 3, 2, true, uniform(rng, static_cast<std::size_t>(out * in * 9), a),
+ConvWeights conv(Rng& rng, int in, int out, double gain, int kernel = 3, int stride = 2) {
+  const double a = gain * std::sqrt(3.0 / (in * kernel * kernel));
+  return ConvWeights{in, out, kernel, stride, true, uniform(rng, static_cast<std::size_t>(out * in * kernel * kernel), a),
                      uniform(rng, static_cast<std::size_t>(out), 0.1)};
 }
 
@@ -41,6 +41,18 @@ GeneratorWeights random_default_generator(std::uint64_t seed, double gain) {
            dense(rng, 64, 24, false, gain)};
   g.training.seed = seed;
   g.training.preset = "random-test-weights";
+  return g;
+}
+
+GeneratorWeights random_tiny_generator(std::uint64_t seed) {
+  Rng rng(mix_seed(seed, 0x71));
+  GeneratorWeights g;
+  g.height_map.input_scale_per_m = 10.0f;
+  g.convs = {conv(rng, 1, 2, 1.5, 3, 4), conv(rng, 2, 2, 1.5, 1, 2)};
+  g.encoder_dense = dense(rng, 2 * 3 * 7, 4, true, 1.5);
+  g.feature_dim = 4;
+  g.latent_dim = 3;
+  g.mlp = {dense(rng, 7, 8, true, 1.5), dense(rng, 8, 24, false, 1.5)};
   return g;
 }
 

@@ -20,6 +20,10 @@ namespace robogan::testing {
 // latent 64, generator 128->64->64->64->24. Weights ~ U(-a, a), a = gain * sqrt(3 / fan_in).
 GeneratorWeights random_default_generator(std::uint64_t seed, double gain = 1.5);
 
+// A small valid architecture (about 2 kB of weights) for fuzzing seeds: convs 1->2 (3x3,
+// stride 4) and 2->2 (1x1, stride 2), encoder 42->4, latent 3, generator 7->8->24.
+GeneratorWeights random_tiny_generator(std::uint64_t seed);
+
 // P(type | z) per port, [port][type], for a height map (row-major, cells_x fastest) and z.
 std::array<double, kPortCount * kModuleTypeCount> reference_port_probabilities(const GeneratorWeights& g,
                                                                                const std::vector<float>& heights_m,

@@ -74,6 +74,28 @@ TEST(RuntimeSampler, ProbabilitiesAgreeWithTheReferenceForwardPass) {
   }
 }
 
+TEST(RuntimeSampler, AnotherArchitectureAgreesWithTheReferenceToo) {
+  // Kernel 1, stride 4, odd sizes, a two-layer generator: nothing is tied to the default shapes.
+  const GeneratorWeights g = testing::random_tiny_generator(2);
+  testing::AlignedBytes file(model_file_bytes(g));
+  runtime::Model model;
+  ASSERT_EQ(model.load(file.data(), file.size()), Status::kOk) << model.detail();
+  testing::AlignedBytes arena(std::string(model.arena_bytes(4), '\0'));
+  runtime::Sampler sampler;
+  ASSERT_EQ(sampler.init(model, arena.data(), arena.size(), 4), Status::kOk);
+  const std::vector<float> map = height_map(5);
+  ASSERT_EQ(sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  const auto z = testing::runtime_latents(8, 4, 3);
+  std::vector<float> zf;
+  for (const auto& zk : z) zf.insert(zf.end(), zk.begin(), zk.end());
+  std::vector<float> probs(4 * 24);
+  ASSERT_EQ(sampler.probabilities_for_latents(zf.data(), 4, probs.data()), Status::kOk);
+  for (int k = 0; k < 4; ++k) {
+    const Probs want = testing::reference_port_probabilities(g, map, z[static_cast<std::size_t>(k)]);
+    for (int i = 0; i < 24; ++i) EXPECT_NEAR(probs[static_cast<std::size_t>(k * 24 + i)], want[static_cast<std::size_t>(i)], 1e-5);
+  }
+}
+
 TEST(RuntimeSampler, QueryForAFixedSeedAgreesWithTheReference) {
   Loaded l(4);
   const std::vector<float> map = height_map(6);

@@ -26,6 +26,8 @@ inline constexpr int kMaxLayerWidth = 4096;
 inline constexpr int kMaxKernel = 9;
 inline constexpr int kMaxStride = 8;
 inline constexpr std::size_t kMaxModelBytes = std::size_t{64} << 20;
+// Largest arena (for one latent sample) a model may need: bounds what a hostile file can ask for.
+inline constexpr std::size_t kMaxArenaBytes = std::size_t{64} << 20;
 // Verifier limits: the default architecture has 16 tables at depth 3.
 inline constexpr unsigned kVerifierMaxDepth = 8;
 inline constexpr unsigned kVerifierMaxTables = 64;
