@@ -34,3 +34,41 @@ set_tests_properties(train_cli PROPERTIES TIMEOUT 600)
 # Learning works with the quick preset (about two minutes).
 add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
 set_tests_properties(learning_quick PROPERTIES TIMEOUT 900)
+
+# The field runtime: loader, sampler, no-heap check, benchmark. Test models come from the model
+# writer with random weights; a double-precision reference forward pass checks the numbers.
+add_library(runtime_test_support STATIC support/model_fixtures.cpp)
+target_include_directories(runtime_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(runtime_test_support PUBLIC robogan_model_writer robogan_shared)
+robogan_warnings(runtime_test_support)
+
+add_executable(runtime_tests unit/runtime_loader_test.cpp unit/runtime_sampler_test.cpp)
+target_link_libraries(runtime_tests PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
+robogan_warnings(runtime_tests)
+gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Replaces malloc and operator new to count them, which sanitizers do themselves.
+if(NOT ROBOGAN_SANITIZE)
+  add_executable(runtime_no_heap_test unit/runtime_no_heap_test.cpp)
+  target_link_libraries(runtime_no_heap_test PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
+  robogan_warnings(runtime_no_heap_test)
+  gtest_discover_tests(runtime_no_heap_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+add_executable(bench_runtime bench/bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE robogan_runtime runtime_test_support benchmark::benchmark)
+robogan_warnings(bench_runtime)
+
+add_executable(make_test_model support/make_test_model.cpp)
+target_link_libraries(make_test_model PRIVATE runtime_test_support robogan_shared_io)
+robogan_warnings(make_test_model)
+
+# The field terminal, end to end.
+add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:make_test_model>)
+set_tests_properties(runtime_cli PROPERTIES TIMEOUT 300)
+
+# The loader's fuzzer, a bounded smoke run (when clang is installed, runtime/CMakeLists.txt).
+if(ROBOGAN_FUZZER)
+  add_test(NAME fuzz_model_loader_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_smoke.sh ${ROBOGAN_FUZZER} $<TARGET_FILE:make_test_model> 20)
+  set_tests_properties(fuzz_model_loader_smoke PROPERTIES TIMEOUT 120)
+endif()
