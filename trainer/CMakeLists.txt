@@ -29,6 +29,6 @@ target_include_directories(robogan_gan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_gan PUBLIC robogan_sim robogan_shared Eigen3::Eigen robogan_model_format PRIVATE nlohmann_json::nlohmann_json)
 robogan_warnings(robogan_gan)
 
-add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/progress.cpp)
+add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/progress.cpp)
 target_link_libraries(robogan-train PRIVATE robogan_gan robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "robogan/terrain.hpp"
 #include "robogan/terrain_file.hpp"
@@ -67,6 +68,10 @@ struct SimOptions {
   }
 };
 
+
+// The ranking of an exhaustive run as CSV (rank,design,distance_m,stop,sim_time_s):
+// results by design index, `order` best first.
+std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const std::vector<int>& order);
 
 // Registers train, export and quality (training_commands.cpp).
 void add_training_commands(CLI::App& app);

@@ -145,17 +145,8 @@ struct ExhaustiveCmd {
     });
     const int failures = static_cast<int>(std::count_if(res.begin(), res.end(), [](const sim::EvalResult& r) { return sim::is_failure(r.reason); }));
     if (!csv.empty()) {
-      std::ostringstream ss;
-      ss << "rank,design,distance_m,stop,sim_time_s\n";
-      char line[128];
-      for (int k = 0; k < kDesignCount; ++k) {
-        const auto& r = res[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
-        std::snprintf(line, sizeof line, "%d,%s,%.17g,%s,%.3f\n", k + 1, to_string(design_from_index(order[static_cast<std::size_t>(k)])).c_str(),
-                      r.distance_m, sim::stop_reason_name(r.reason), static_cast<double>(r.sim_time_s));
-        ss << line;
-      }
       std::string err;
-      if (!write_file_atomic(csv, ss.str(), &err)) throw Failure(err);
+      if (!write_file_atomic(csv, exhaustive_csv(res, order), &err)) throw Failure(err);
     }
     const int shown = top == 0 ? kDesignCount : top;
     if (as_json) {

@@ -242,25 +242,13 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
     res = pool.evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
   }
   std::vector<double> j(kDesignCount);
-  std::ostringstream csv;
-  csv << "rank,design,distance_m,stop,sim_time_s\n";
-  const std::vector<int> order = gan::rank_order([&] {
-    std::vector<double> v;
-    for (const auto& r : res) v.push_back(r.distance_m);
-    return v;
-  }());
-  char line[160];
-  for (int k = 0; k < kDesignCount; ++k) {
-    const auto& r = res[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
-    std::snprintf(line, sizeof line, "%d,%s,%.17g,%s,%.3f\n", k + 1, to_string(design_from_index(order[static_cast<std::size_t>(k)])).c_str(),
-                  r.distance_m, sim::stop_reason_name(r.reason), static_cast<double>(r.sim_time_s));
-    csv << line;
-  }
   for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;
+  const std::string csv = exhaustive_csv(res, gan::rank_order(j));
+
   std::error_code ec;
   fs::create_directories(dir, ec);
   std::string err;
-  if (!write_file_atomic(path, csv.str(), &err)) throw Failure(err);
+  if (!write_file_atomic(path, csv, &err)) throw Failure(err);
   return j;
 }
 
