@@ -15,6 +15,12 @@ target_link_libraries(unit_tests PRIVATE robogan_gan robogan_sim robogan_shared_
 robogan_warnings(unit_tests)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The exported model in the runtime against the trainer's reference forward pass.
+add_executable(export_tests unit/export_test.cpp)
+target_link_libraries(export_tests PRIVATE robogan_gan robogan_runtime GTest::gtest_main)
+robogan_warnings(export_tests)
+gtest_discover_tests(export_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # The command line, end to end: exit codes, messages, determinism across worker counts.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
 set_tests_properties(cli PROPERTIES TIMEOUT 600)
@@ -29,7 +35,7 @@ target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
 robogan_warnings(bench_sim)
 
 # Training end to end: resume after kill -9 and SIGINT, damaged inputs.
-add_test(NAME train_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh $<TARGET_FILE:robogan-train>)
+add_test(NAME train_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh $<TARGET_FILE:robogan-train> $<TARGET_FILE:robogan>)
 set_tests_properties(train_cli PROPERTIES TIMEOUT 600)
 # Learning works with the quick preset (about two minutes).
 add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)

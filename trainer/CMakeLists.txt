@@ -9,8 +9,6 @@ target_include_directories(robogan_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_sim PUBLIC robogan_shared PRIVATE PkgConfig::ODE)
 robogan_warnings(robogan_sim)
 
-
-
 # Networks on Eigen (nn/) and the RoboGAN method on top of them (gan/): BGAN losses, the EA of the
 # self-guided data creation, the training loop with its checkpoint.
 add_library(robogan_gan
@@ -24,11 +22,12 @@ add_library(robogan_gan
   gan/train_config.cpp
   gan/trainer.cpp
   gan/design_ranking.cpp
+  gan/export.cpp
 )
 target_include_directories(robogan_gan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(robogan_gan PUBLIC robogan_sim robogan_shared Eigen3::Eigen robogan_model_format PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(robogan_gan PUBLIC robogan_sim robogan_shared Eigen3::Eigen robogan_model_format robogan_model_writer PRIVATE nlohmann_json::nlohmann_json)
 robogan_warnings(robogan_gan)
 
 add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/progress.cpp)
-target_link_libraries(robogan-train PRIVATE robogan_gan robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(robogan-train PRIVATE robogan_gan robogan_runtime robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)

@@ -27,23 +27,30 @@ std::optional<std::string> read_file(const std::string& path, std::string* error
 }
 
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error) {
-  auto fail = [&](const std::string& what) {
-    if (error) *error = path + ": " + what + ": " + std::strerror(errno);
+  std::string tmp = path + ".tmp.XXXXXX";
+  // Reports errno of the failed call, not of the cleanup after it.
+  auto fail = [&](const std::string& what, int fd) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    ::unlink(tmp.c_str());
+    if (error) *error = path + ": " + what + ": " + std::strerror(err);
     return false;
   };
-  std::string tmp = path + ".tmp.XXXXXX";
   const int fd = mkstemp(tmp.data());
-  if (fd < 0) return fail("cannot create temporary file");
+  if (fd < 0) {
+    if (error) *error = path + ": cannot create temporary file: " + std::strerror(errno);
+    return false;
+  }
   std::size_t done = 0;
   while (done < data.size()) {
     const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) { ::close(fd); ::unlink(tmp.c_str()); return fail("write failed"); }
+    if (n < 0) return fail("write failed", fd);
     done += static_cast<std::size_t>(n);
   }
-  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) { ::close(fd); ::unlink(tmp.c_str()); return fail("fsync failed"); }
-  if (::close(fd) != 0) { ::unlink(tmp.c_str()); return fail("close failed"); }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) { ::unlink(tmp.c_str()); return fail("rename failed"); }
+  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) return fail("fsync failed", fd);
+  if (::close(fd) != 0) return fail("close failed", -1);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) return fail("rename failed", -1);
   const auto slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);

@@ -3,7 +3,8 @@
 # stopped with SIGINT and resumed ends in the same state as an uninterrupted run; damaged
 # checkpoints and configs give one clear line naming the file.
 set -u
-T=${1:?usage: train_test.sh path/to/robogan-train}
+T=${1:?usage: train_test.sh path/to/robogan-train path/to/robogan}
+R=${2:?usage: train_test.sh path/to/robogan-train path/to/robogan}
 dir=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
 pass=0 fail=0
@@ -28,7 +29,7 @@ cat >"$dir/tiny.json" <<'JSON'
  "bgan_samples": 4, "feature_dim": 8, "hidden": 16, "duration_s": 3, "checkpoint_every": 2}
 JSON
 
-for sub in train quality; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done
+for sub in train quality export; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done
 
 # Uninterrupted reference run.
 check run-a 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/a" --threads 2 --json
@@ -76,6 +77,19 @@ p = sys.argv[1]; b = bytearray(open(p, 'rb').read()); b[len(b) // 2] ^= 0x04; op
 PY
 check corrupt-checkpoint 1 "checkpoint $dir/flip/checkpoint.bin: corrupted (CRC mismatch)" -- "$T" quality --run-dir "$dir/flip" --terrain-seeds 1
 check bad-seed-range 2 "--terrain-seeds" -- "$T" quality --run-dir "$dir/a" --terrain-seeds 9-3
+# Export: the runtime loads what the trainer writes; a failed write keeps the previous model.
+check export-a 0 "" -- "$T" export --run-dir "$dir/a" --out "$dir/a.rgm"
+check verify-a 0 "" -- "$R" model verify "$dir/a.rgm"
+check design-a 0 "" -- "$R" design --model "$dir/a.rgm" --terrain-seed 1001 --count 3 --json
+grep -q '"designs"' "$dir/out" && ok || bad "design on the exported model: $(cat "$dir/out")"
+check export-b 0 "" -- "$T" export --run-dir "$dir/b" --out "$dir/b.rgm" --json
+grep -q '"iteration":14' "$dir/out" && ok || bad "export --json: $(cat "$dir/out")"
+cp "$dir/a.rgm" "$dir/keep.rgm"
+check export-cut 1 "$dir/a.rgm: write failed: File too large" -- bash -c "ulimit -f 16; exec '$T' export --run-dir '$dir/b' --out '$dir/a.rgm'"
+cmp -s "$dir/a.rgm" "$dir/keep.rgm" && ok || bad "an interrupted export changed the previous model"
+check export-no-run 1 "no checkpoint.bin" -- "$T" export --run-dir "$dir/empty" --out "$dir/x.rgm"
+[ ! -e "$dir/x.rgm" ] && ok || bad "a failed export wrote $dir/x.rgm"
+check export-no-out 2 "--out" -- "$T" export --run-dir "$dir/a"
 [ -z "$(find "$dir" -name '*.tmp.*')" ] && ok || bad "temp files left behind: $(find "$dir" -name '*.tmp.*')"
 
 echo "train_test: $pass passed, $fail failed"

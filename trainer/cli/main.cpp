@@ -5,6 +5,7 @@
 //   fidelity    ranking at the shipped step against a 4x finer dWorldStep reference
 //   train, export, quality: see training_commands.cpp
 // Exit codes: 0 success, 1 failure, 2 usage error.
+#include <csignal>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -252,6 +253,9 @@ struct FidelityCmd {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, reported and cleaned up,
+  // instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"robogan-train: simulate modular robot designs on block terrains and train RoboGAN"};
   app.require_subcommand(1);
   robogan::cli::add_training_commands(app);

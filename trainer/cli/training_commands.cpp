@@ -1,5 +1,6 @@
 // robogan-train's RoboGAN commands:
 //   train    train a generator (presets, config file, checkpoints, resume)
+//   export   the frozen generator as the field runtime's model file
 //   quality  the trained generator against random designs and exhaustive ground truth
 #include <signal.h>
 
@@ -7,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,9 +18,12 @@
 
 #include "common.hpp"
 #include "gan/design_ranking.hpp"
+#include "gan/export.hpp"
 #include "gan/trainer.hpp"
 #include "progress.hpp"
 #include "robogan/atomic_file.hpp"
+#include "robogan/model_writer.hpp"
+#include "robogan/runtime/model.hpp"
 
 namespace robogan::cli {
 namespace {
@@ -166,6 +171,44 @@ struct TrainCmd {
     }
     if (stopped)
       throw Failure("interrupted after iteration " + std::to_string(trainer->iteration()) + "; checkpoint saved, continue with --resume");
+  }
+};
+
+// ---- export -----------------------------------------------------------------------------
+struct ExportCmd {
+  std::string run_dir, out;
+  bool as_json = false;
+
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("export", "Freeze the run's generator (batch norm folded) into a model file for the field runtime.");
+    c->add_option("--run-dir", run_dir, "training run (its checkpoint)")->required();
+    c->add_option("--out", out, "model file to write (.rgm); replaced atomically")->required();
+    c->add_flag("--json", as_json, "machine-readable output");
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    auto trainer = load_trainer(run_dir);
+    const std::string bytes = model_file_bytes(gan::export_weights(*trainer));
+    // The runtime's own loader is the check: nothing it would refuse gets written.
+    struct alignas(16) Block { unsigned char b[16]; };
+    std::vector<Block> aligned((bytes.size() + 15) / 16);
+    std::memcpy(aligned.data(), bytes.data(), bytes.size());
+    runtime::Model model;
+    const runtime::Status s = model.load(reinterpret_cast<const std::uint8_t*>(aligned.data()), bytes.size());
+    if (s != runtime::Status::kOk)
+      throw Failure(std::string("export: the runtime refuses the exported model: ") + runtime::status_message(s) + " (" + model.detail() + ")");
+    std::string err;
+    if (!write_file_atomic(out, bytes, &err)) throw Failure(err);
+    char crc[9];
+    std::snprintf(crc, sizeof crc, "%08x", model.crc32());
+    if (as_json) {
+      std::cout << json{{"file", out}, {"bytes", bytes.size()}, {"crc32", crc}, {"parameters", model.parameter_count()},
+                        {"iteration", trainer->iteration()}}.dump() << "\n";
+    } else {
+      std::printf("wrote %s: %zu bytes, %zu parameters, crc32 %s, generator of iteration %d\n", out.c_str(), bytes.size(),
+                  model.parameter_count(), crc, trainer->iteration());
+    }
   }
 };
 
@@ -371,7 +414,9 @@ struct QualityCmd {
 void add_training_commands(CLI::App& app) {
   static TrainCmd train;
   static QualityCmd quality;
+  static ExportCmd exporter;
   train.add(app);
+  exporter.add(app);
   quality.add(app);
 }
 
