@@ -18,8 +18,10 @@ sim::SimConfig TrainConfig::sim_config() const {
 std::optional<TrainConfig> preset_config(const std::string& name) {
   TrainConfig c;
   c.preset = name;
-  c.g_adam.lr = 5e-4;
-  c.d_adam.lr = 5e-4;
+  // Sized for the 30-minute budget on 2 cores; what it reaches is in models/default.md.
+  c.iterations = 400;
+  c.g_adam.lr = 1e-3;
+  c.d_adam.lr = 1e-3;
   if (name == "default") return c;
   if (name == "quick") {
     // A smoke-sized run: short single episodes, a faster learning rate.
