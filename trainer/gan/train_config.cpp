@@ -19,13 +19,17 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
   TrainConfig c;
   c.preset = name;
   // Sized for the 30-minute budget on 2 cores; what it reaches is in models/default.md.
-  c.iterations = 400;
-  c.g_adam.lr = 1e-3;
-  c.d_adam.lr = 1e-3;
+  // Three GA generations per iteration make the "real" batch clearly better than the generated
+  // one, which the discriminator then tells apart (one generation barely moved it).
+  c.iterations = 300;
+  c.evolution.generations = 3;
+  c.g_adam.lr = 5e-4;
+  c.d_adam.lr = 5e-4;
   if (name == "default") return c;
   if (name == "quick") {
     // A smoke-sized run: short single episodes, a faster learning rate.
     c.iterations = 120;
+    c.evolution.generations = 1;
     c.episodes = 1;
     c.duration_s = 5.0;
     c.g_adam.lr = 2e-3;

@@ -15,7 +15,7 @@ namespace robogan::gan {
 struct TrainConfig {
   std::string preset = "default";
   std::uint64_t seed = 1;
-  int iterations = 400;
+  int iterations = 300;
   int terrains_per_iteration = 4;  // see networks.hpp: batch norm needs terrains mixed in a batch
   int designs_per_terrain = 16;    // EA population per terrain; batch = terrains x designs
   int bgan_samples = 20;           // M samples per z (FACTS §2)
