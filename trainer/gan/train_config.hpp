@@ -19,6 +19,9 @@ struct TrainConfig {
   int terrains_per_iteration = 4;  // see networks.hpp: batch norm needs terrains mixed in a batch
   int designs_per_terrain = 16;    // EA population per terrain; batch = terrains x designs
   int bgan_samples = 20;           // M samples per z (FACTS §2)
+  // D and G steps per iteration on its batch: simulation dominates the cost, so several network
+  // updates per evaluated batch are almost free.
+  int updates_per_iteration = 1;
   EvolutionConfig evolution;
   nn::AdamConfig g_adam, d_adam;
   NetConfig net;

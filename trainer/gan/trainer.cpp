@@ -123,33 +123,42 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
     evolved_j.insert(evolved_j.end(), p.fitness.begin(), p.fitness.end());
   }
 
-  // Discriminator step: evolved designs are real, generated ones fake (one batch: D has no batch norm).
+  // Discriminator steps: evolved designs are real, generated ones fake (one batch: D has no
+  // batch norm). Generator steps: M samples per z from the current generator, weighted by the
+  // updated discriminator; the first step uses the batch's own z and logits.
   std::vector<Design> both = evolved;
   both.insert(both.end(), generated.begin(), generated.end());
   std::vector<int> both_terrain = terrain_of;
   both_terrain.insert(both_terrain.end(), terrain_of.begin(), terrain_of.end());
-  const Mat d_logits = d_.forward(maps, both_terrain, one_hot_batch(both));
-  const BceLoss bce = discriminator_bce(d_logits.leftCols(batch), d_logits.rightCols(batch));
-  Mat d_grad(1, 2 * batch);
-  d_grad << bce.dreal, bce.dfake;
-  d_.backward(d_grad);
-  d_opt_.step();
-
-  // Generator step: M samples per z, weighted by the updated discriminator.
+  const Mat both_one_hot = one_hot_batch(both);
   const int m_count = config_.bgan_samples;
-  std::vector<Design> samples;
   std::vector<int> sample_terrain;
-  for (int i = 0; i < batch; ++i)
-    for (int m = 0; m < m_count; ++m) {
-      samples.push_back(nn::sample_design(probs, i, rng));
-      sample_terrain.push_back(terrain_of[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < batch; ++i) sample_terrain.insert(sample_terrain.end(), static_cast<std::size_t>(m_count), terrain_of[static_cast<std::size_t>(i)]);
+  BceLoss bce;
+  BganGeneratorLoss gl;
+  Mat g_logits = logits, g_probs = probs;
+  for (int u = 0; u < config_.updates_per_iteration; ++u) {
+    const Mat d_logits = d_.forward(maps, both_terrain, both_one_hot);
+    bce = discriminator_bce(d_logits.leftCols(batch), d_logits.rightCols(batch));
+    Mat d_grad(1, 2 * batch);
+    d_grad << bce.dreal, bce.dfake;
+    d_.backward(d_grad);
+    d_opt_.step();
+
+    if (u > 0) {
+      g_logits = g_.forward(maps, terrain_of, latent_batch(config_.net.feature_dim, batch, rng), /*training=*/true);
+      g_probs = nn::port_softmax(g_logits);
     }
-  const Mat s_logits = d_.forward(maps, sample_terrain, one_hot_batch(samples));
-  const std::vector<double> sl(s_logits.data(), s_logits.data() + s_logits.size());
-  const BganGeneratorLoss gl = bgan_generator_loss(logits, samples, sl, m_count);
-  nn::zero_grad(d_.params());
-  g_.backward(gl.dlogits);
-  g_opt_.step();
+    std::vector<Design> samples;
+    for (int i = 0; i < batch; ++i)
+      for (int m = 0; m < m_count; ++m) samples.push_back(nn::sample_design(g_probs, i, rng));
+    const Mat s_logits = d_.forward(maps, sample_terrain, one_hot_batch(samples));
+    const std::vector<double> sl(s_logits.data(), s_logits.data() + s_logits.size());
+    gl = bgan_generator_loss(g_logits, samples, sl, m_count);
+    nn::zero_grad(d_.params());
+    g_.backward(gl.dlogits);
+    g_opt_.step();
+  }
 
   ++iteration_;
   IterationMetrics m;
