@@ -113,6 +113,8 @@ TEST(TrainConfig, PresetsAndConfigErrorsNameTheSourceAndKey) {
   EXPECT_EQ(message(R"({"episodes": 3})"), "my.json: \"episodes\" must be 1, 2, 4 or 8");
   EXPECT_EQ(message("{\"iterations\": "), "my.json: not valid JSON (byte 16)");
   EXPECT_EQ(message(R"({"g_lr": "fast"})"), "my.json: \"g_lr\" must be a number");
+  EXPECT_EQ(message(R"({"designs_per_terrain": 8, "immigrants_per_terrain": 8})"),
+            "my.json: \"immigrants_per_terrain\" must be below \"designs_per_terrain\" (8)");
   // Round trip through the JSON the run dir keeps.
   TrainConfig back;
   apply_config_json(config_to_json(c), "round trip", back);
@@ -126,8 +128,7 @@ TEST(TrainConfig, TrainingTerrainsNeverCollideWithEvaluationSeeds) {
   EXPECT_NE(training_terrain_seed(1, 0, 0), training_terrain_seed(2, 0, 0));
 }
 
-TEST(Trainer, ResumedRunEqualsUninterruptedRun) {
-  const TrainConfig c = tiny_config();
+void expect_resume_equivalence(const TrainConfig& c) {
   sim::CachedEvaluator eval_a(std::make_unique<ToyEvaluator>());
   Trainer straight(c);
   std::atomic<bool> stop{false};
@@ -146,6 +147,22 @@ TEST(Trainer, ResumedRunEqualsUninterruptedRun) {
   EXPECT_EQ(resumed->state_digest(), straight.state_digest());
   // And the run actually changed the networks.
   EXPECT_NE(Trainer(c).state_digest(), straight.state_digest());
+}
+
+TEST(Trainer, ResumedRunEqualsUninterruptedRun) { expect_resume_equivalence(tiny_config()); }
+
+TEST(Trainer, ResumeEquivalenceHoldsWithSeveralUpdatesAndImmigrants) {
+  TrainConfig c = tiny_config();
+  c.updates_per_iteration = 3;
+  c.immigrants_per_terrain = 2;
+  expect_resume_equivalence(c);
+  // The extra updates and immigrants change the run.
+  sim::CachedEvaluator eval_a(std::make_unique<ToyEvaluator>()), eval_b(std::make_unique<ToyEvaluator>());
+  std::atomic<bool> stop{false};
+  Trainer plain(tiny_config()), more(c);
+  plain.run(eval_a, stop, {});
+  more.run(eval_b, stop, {});
+  EXPECT_NE(plain.state_digest(), more.state_digest());
 }
 
 TEST(Trainer, DamagedCheckpointsAreRefused) {

@@ -22,6 +22,10 @@ struct TrainConfig {
   // D and G steps per iteration on its batch: simulation dominates the cost, so several network
   // updates per evaluated batch are almost free.
   int updates_per_iteration = 1;
+  // Uniformly random designs that replace each terrain's weakest generated designs before
+  // evolution (random immigrants): the generator's samples can collapse onto one family of
+  // designs before evolution has seen a better one. 0 is the paper's method.
+  int immigrants_per_terrain = 0;
   EvolutionConfig evolution;
   nn::AdamConfig g_adam, d_adam;
   NetConfig net;

@@ -1,7 +1,9 @@
 #include "gan/trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 
@@ -94,6 +96,28 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
     auto& p = pops[static_cast<std::size_t>(i / per)];
     p.designs.push_back(generated[static_cast<std::size_t>(i)]);
     p.fitness.push_back(scored.j_m[static_cast<std::size_t>(i)]);
+  }
+  if (const int n_imm = config_.immigrants_per_terrain; n_imm > 0) {
+    std::vector<Design> imm;
+    std::vector<int> imm_terrain;
+    for (int k = 0; k < n_terrains; ++k)
+      for (int j = 0; j < n_imm; ++j) {
+        imm.push_back(design_from_index(static_cast<int>(rng.below(kDesignCount))));
+        imm_terrain.push_back(k);
+      }
+    const Scored is = score(evaluator, imm, imm_terrain, terrains);
+    failures += is.failures;
+    for (int k = 0; k < n_terrains; ++k) {
+      Population& p = pops[static_cast<std::size_t>(k)];
+      std::vector<std::size_t> order(p.designs.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.fitness[a] < p.fitness[b]; });
+      for (int j = 0; j < n_imm; ++j) {
+        const std::size_t at = static_cast<std::size_t>(k * n_imm + j);
+        p.designs[order[static_cast<std::size_t>(j)]] = imm[at];
+        p.fitness[order[static_cast<std::size_t>(j)]] = is.j_m[at];
+      }
+    }
   }
   for (int g = 0; g < config_.evolution.generations; ++g) {
     std::vector<Offspring> kids;
