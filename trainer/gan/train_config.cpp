@@ -19,10 +19,14 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
   TrainConfig c;
   c.preset = name;
   // Sized for the 30-minute budget on 2 cores; what it reaches is in models/default.md.
-  // Three GA generations per iteration make the "real" batch clearly better than the generated
-  // one, which the discriminator then tells apart (one generation barely moved it).
+  // Tuned on this machine (models/default.md): three GA generations make the "real" batch
+  // clearly better than the generated one; five network updates per evaluated batch learn from
+  // it faster; four random immigrants per terrain keep the wheel designs in sight, which the
+  // generator's own samples had lost by the time evolution could find them.
   c.iterations = 300;
   c.evolution.generations = 3;
+  c.updates_per_iteration = 5;
+  c.immigrants_per_terrain = 4;
   c.g_adam.lr = 5e-4;
   c.d_adam.lr = 5e-4;
   if (name == "default") return c;
@@ -30,6 +34,8 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
     // A smoke-sized run: short single episodes, a faster learning rate.
     c.iterations = 120;
     c.evolution.generations = 1;
+    c.updates_per_iteration = 1;
+    c.immigrants_per_terrain = 0;
     c.episodes = 1;
     c.duration_s = 5.0;
     c.g_adam.lr = 2e-3;
