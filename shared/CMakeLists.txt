@@ -25,7 +25,10 @@ add_library(robogan_model_format INTERFACE)
 add_dependencies(robogan_model_format robogan_model_schema)
 target_include_directories(robogan_model_format INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(robogan_model_format INTERFACE flatbuffers::flatbuffers)
+# The generated code, Builder and Verifier are header-only: no FlatBuffers library is linked,
+# so cross builds need only the (architecture-independent) headers.
+target_include_directories(robogan_model_format SYSTEM INTERFACE
+  $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # Writes .rgm model files from plain weight structs: the trainer's exporter and the runtime's
 # tests. C++20, allocates; never linked into the field runtime.

@@ -1,30 +1,33 @@
 include(GoogleTest)
 
-add_executable(unit_tests
-  unit/design_test.cpp
-  unit/terrain_test.cpp
-  unit/controller_test.cpp
-  unit/simulation_test.cpp
-  unit/evaluator_test.cpp
-  unit/landscape_test.cpp
-  unit/model_format_test.cpp
-)
-target_link_libraries(unit_tests PRIVATE robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
-robogan_warnings(unit_tests)
-gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The trainer's tests (not in runtime-only cross builds).
+if(TARGET robogan_sim)
+  add_executable(unit_tests
+    unit/design_test.cpp
+    unit/terrain_test.cpp
+    unit/controller_test.cpp
+    unit/simulation_test.cpp
+    unit/evaluator_test.cpp
+    unit/landscape_test.cpp
+    unit/model_format_test.cpp
+  )
+  target_link_libraries(unit_tests PRIVATE robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
+  robogan_warnings(unit_tests)
+  gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The command line, end to end: exit codes, messages, determinism across worker counts.
-add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
-set_tests_properties(cli PROPERTIES TIMEOUT 600)
+  # The command line, end to end: exit codes, messages, determinism across worker counts.
+  add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
+  set_tests_properties(cli PROPERTIES TIMEOUT 600)
 
-# The shipped step ranks designs as a 4x finer exact reference does (a small sample; the full
-# 200-design check is `robogan-train fidelity`, see README).
-add_test(NAME fidelity_smoke COMMAND robogan-train fidelity --designs 40 --terrain-seeds 2 --min-rho 0.85)
-set_tests_properties(fidelity_smoke PROPERTIES TIMEOUT 600)
+  # The shipped step ranks designs as a 4x finer exact reference does (a small sample; the full
+  # 200-design check is `robogan-train fidelity`, see README).
+  add_test(NAME fidelity_smoke COMMAND robogan-train fidelity --designs 40 --terrain-seeds 2 --min-rho 0.85)
+  set_tests_properties(fidelity_smoke PROPERTIES TIMEOUT 600)
 
-add_executable(bench_sim bench/bench_sim.cpp)
-target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
-robogan_warnings(bench_sim)
+  add_executable(bench_sim bench/bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
+  robogan_warnings(bench_sim)
+endif()
 
 # The field runtime: loader, sampler, no-heap check, benchmark. Test models come from the model
 # writer with random weights; a double-precision reference forward pass checks the numbers.
@@ -46,17 +49,21 @@ if(NOT ROBOGAN_SANITIZE)
   gtest_discover_tests(runtime_no_heap_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
 
-add_executable(bench_runtime bench/bench_runtime.cpp)
-target_link_libraries(bench_runtime PRIVATE robogan_runtime runtime_test_support benchmark::benchmark)
-robogan_warnings(bench_runtime)
+if(TARGET benchmark::benchmark)
+  add_executable(bench_runtime bench/bench_runtime.cpp)
+  target_link_libraries(bench_runtime PRIVATE robogan_runtime runtime_test_support benchmark::benchmark)
+  robogan_warnings(bench_runtime)
+endif()
 
 add_executable(make_test_model support/make_test_model.cpp)
 target_link_libraries(make_test_model PRIVATE runtime_test_support robogan_shared_io)
 robogan_warnings(make_test_model)
 
-# The field terminal, end to end.
-add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:make_test_model>)
-set_tests_properties(runtime_cli PROPERTIES TIMEOUT 300)
+# The field terminal, end to end (on the build machine: the script runs it directly).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:make_test_model>)
+  set_tests_properties(runtime_cli PROPERTIES TIMEOUT 300)
+endif()
 
 # The loader's fuzzer, a bounded smoke run (when clang is installed, runtime/CMakeLists.txt).
 if(ROBOGAN_FUZZER)
