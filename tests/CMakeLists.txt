@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # The trainer's tests (not in runtime-only cross builds).
-if(TARGET robogan_sim)
+if(NOT ROBOGAN_RUNTIME_ONLY)
   add_executable(unit_tests
     unit/design_test.cpp
     unit/terrain_test.cpp
@@ -10,8 +10,10 @@ if(TARGET robogan_sim)
     unit/evaluator_test.cpp
     unit/landscape_test.cpp
     unit/model_format_test.cpp
+    unit/nn_test.cpp
+    unit/trainer_test.cpp
   )
-  target_link_libraries(unit_tests PRIVATE robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
+  target_link_libraries(unit_tests PRIVATE robogan_gan robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
   robogan_warnings(unit_tests)
   gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -27,6 +29,13 @@ if(TARGET robogan_sim)
   add_executable(bench_sim bench/bench_sim.cpp)
   target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
   robogan_warnings(bench_sim)
+
+  # Training end to end: resume after kill -9 and SIGINT, damaged inputs.
+  add_test(NAME train_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh $<TARGET_FILE:robogan-train>)
+  set_tests_properties(train_cli PROPERTIES TIMEOUT 600)
+  # Learning works with the quick preset (about two minutes).
+  add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
+  set_tests_properties(learning_quick PROPERTIES TIMEOUT 900)
 endif()
 
 # The field runtime: loader, sampler, no-heap check, benchmark. Test models come from the model
