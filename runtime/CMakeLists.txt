@@ -29,6 +29,10 @@ robogan_warnings(robogan)
 # compiler, so the ordinary build has it whenever clang is installed (ROBOGAN_FUZZ=OFF skips it).
 option(ROBOGAN_FUZZ "build runtime/fuzz_model_loader with clang++ when it is installed" ON)
 find_program(ROBOGAN_CLANGXX NAMES clang++ clang++-16 clang++-15 clang++-14)
+if(ROBOGAN_FUZZ AND NOT ROBOGAN_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "clang++ not found: the loader's fuzzer needs it (tools/install-deps.sh installs clang and "
+                      "libclang-rt-14-dev); configure with -DROBOGAN_FUZZ=OFF to build without the fuzzer")
+endif()
 if(ROBOGAN_FUZZ AND ROBOGAN_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
   set(fuzz_sources fuzz/fuzz_model_loader.cpp src/status.cpp src/model.cpp src/sampler.cpp)
   list(TRANSFORM fuzz_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

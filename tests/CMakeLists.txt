@@ -68,11 +68,22 @@ add_executable(make_test_model support/make_test_model.cpp)
 target_link_libraries(make_test_model PRIVATE runtime_test_support robogan_shared_io)
 robogan_warnings(make_test_model)
 
-# The field terminal, end to end (on the build machine: the script runs it directly).
-if(NOT CMAKE_CROSSCOMPILING)
-  add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:make_test_model>)
-  set_tests_properties(runtime_cli PROPERTIES TIMEOUT 300)
+# The field terminal, end to end. A cross build's script runs the target's programs through
+# small wrappers that call the emulator (qemu-user).
+if(CMAKE_CROSSCOMPILING)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
+  foreach(prog robogan make_test_model)
+    file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/run-${prog}
+         CONTENT "#!/bin/sh\nexec ${emulator} $<TARGET_FILE:${prog}> \"$@\"\n"
+         FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+    set(run_${prog} ${CMAKE_CURRENT_BINARY_DIR}/run-${prog})
+  endforeach()
+else()
+  set(run_robogan $<TARGET_FILE:robogan>)
+  set(run_make_test_model $<TARGET_FILE:make_test_model>)
 endif()
+add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh ${run_robogan} ${run_make_test_model})
+set_tests_properties(runtime_cli PROPERTIES TIMEOUT 600)
 
 # The loader's fuzzer, a bounded smoke run (when clang is installed, runtime/CMakeLists.txt).
 if(ROBOGAN_FUZZER)

@@ -7,7 +7,11 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libode-dev libflatbuffers-dev flatbuffers-compiler
   libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev googletest
+  # The loader's libFuzzer target (clang++ -fsanitize=fuzzer; the runtime library is a Recommends).
+  clang libclang-rt-14-dev
+  # Field computers: cross compilers for the aarch64 and armhf presets, qemu-user to run their tests.
+  crossbuild-essential-arm64 crossbuild-essential-armhf qemu-user
 )
 
 missing=()
