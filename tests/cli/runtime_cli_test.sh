@@ -68,7 +68,7 @@ PY
 check grid-wrong-size 1 "grid40.json: height_grid: expected 50 x 20 cells" -- "$R" design "${M[@]}" --terrain "$dir/grid40.json"
 check grid-wrong-count 1 "grid999.json: height_grid: \"heights_m\" must be an array of 1000 numbers" -- "$R" design "${M[@]}" --terrain "$dir/grid999.json"
 check grid-nan 1 "gridnan.json: not valid JSON" -- "$R" design "${M[@]}" --terrain "$dir/gridnan.json"
-check grid-inf 1 "gridinf.json: height_grid: heights_m[0] must be finite" -- "$R" design "${M[@]}" --terrain "$dir/gridinf.json"
+check grid-inf 1 "gridinf.json: not valid JSON (a number out of range)" -- "$R" design "${M[@]}" --terrain "$dir/gridinf.json"
 check grid-negative 1 "gridneg.json: height_grid: heights_m[0] must be finite and in [0, 2] m" -- "$R" design "${M[@]}" --terrain "$dir/gridneg.json"
 check grid-not-number 1 "gridstr.json: height_grid: heights_m[17] is not a number" -- "$R" design "${M[@]}" --terrain "$dir/gridstr.json"
 check grid-ok 0 "" -- "$R" design "${M[@]}" --terrain "$dir/grid.json"
