@@ -18,12 +18,18 @@ sim::SimConfig TrainConfig::sim_config() const {
 std::optional<TrainConfig> preset_config(const std::string& name) {
   TrainConfig c;
   c.preset = name;
+  // Sized for the 30-minute budget on 2 cores; what it reaches is in models/default.md.
+  // Three GA generations per iteration make the "real" batch clearly better than the generated
+  // one, which the discriminator then tells apart (one generation barely moved it).
+  c.iterations = 300;
+  c.evolution.generations = 3;
   c.g_adam.lr = 5e-4;
   c.d_adam.lr = 5e-4;
   if (name == "default") return c;
   if (name == "quick") {
     // A smoke-sized run: short single episodes, a faster learning rate.
     c.iterations = 120;
+    c.evolution.generations = 1;
     c.episodes = 1;
     c.duration_s = 5.0;
     c.g_adam.lr = 2e-3;
@@ -67,7 +73,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   }
   if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object of training settings");
   static const char* known[] = {"preset", "seed", "iterations", "terrains_per_iteration", "designs_per_terrain",
-                                "bgan_samples", "crowding", "generations", "crossover_p", "mutation_rate",
+                                "bgan_samples", "updates_per_iteration", "crowding", "generations", "crossover_p", "mutation_rate",
                                 "g_lr", "d_lr", "beta1", "feature_dim", "conv_channels", "conv_stride", "hidden",
                                 "hidden_layers", "episodes", "duration_s", "dt_s", "checkpoint_every"};
   for (const auto& [key, value] : j.items()) {
@@ -86,6 +92,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   take(j, "terrains_per_iteration", c.terrains_per_iteration, source, 1, 64);
   take(j, "designs_per_terrain", c.designs_per_terrain, source, 2, 1024);
   take(j, "bgan_samples", c.bgan_samples, source, 1, 1000);
+  take(j, "updates_per_iteration", c.updates_per_iteration, source, 1, 1000);
   take(j, "crowding", c.evolution.crowding, source, 0, 1);
   take(j, "generations", c.evolution.generations, source, 0, 100);
   take(j, "crossover_p", c.evolution.crossover_p, source, 0, 1);
@@ -115,6 +122,7 @@ std::string config_to_json(const TrainConfig& c) {
                   {"terrains_per_iteration", c.terrains_per_iteration},
                   {"designs_per_terrain", c.designs_per_terrain},
                   {"bgan_samples", c.bgan_samples},
+                  {"updates_per_iteration", c.updates_per_iteration},
                   {"crowding", c.evolution.crowding},
                   {"generations", c.evolution.generations},
                   {"crossover_p", c.evolution.crossover_p},
