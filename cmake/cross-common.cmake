@@ -11,6 +11,9 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 if(CMAKE_SYSTEM_PROCESSOR STREQUAL "arm")
   set(ROBOGAN_QEMU qemu-arm)
+  # GCC's notes that std containers pass iterators differently than GCC < 7.1 did (an ABI
+  # remark about old compilers, not a problem in this code).
+  set(CMAKE_CXX_FLAGS_INIT "-Wno-psabi")
 else()
   set(ROBOGAN_QEMU qemu-${CMAKE_SYSTEM_PROCESSOR})
 endif()
