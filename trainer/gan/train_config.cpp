@@ -19,10 +19,14 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
   TrainConfig c;
   c.preset = name;
   // Sized for the 30-minute budget on 2 cores; what it reaches is in models/default.md.
-  // Three GA generations per iteration make the "real" batch clearly better than the generated
-  // one, which the discriminator then tells apart (one generation barely moved it).
+  // Tuned on this machine (models/default.md): three GA generations make the "real" batch
+  // clearly better than the generated one; five network updates per evaluated batch learn from
+  // it faster; four random immigrants per terrain keep the wheel designs in sight, which the
+  // generator's own samples had lost by the time evolution could find them.
   c.iterations = 300;
   c.evolution.generations = 3;
+  c.updates_per_iteration = 5;
+  c.immigrants_per_terrain = 4;
   c.g_adam.lr = 5e-4;
   c.d_adam.lr = 5e-4;
   if (name == "default") return c;
@@ -30,6 +34,8 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
     // A smoke-sized run: short single episodes, a faster learning rate.
     c.iterations = 120;
     c.evolution.generations = 1;
+    c.updates_per_iteration = 1;
+    c.immigrants_per_terrain = 0;
     c.episodes = 1;
     c.duration_s = 5.0;
     c.g_adam.lr = 2e-3;
@@ -73,7 +79,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   }
   if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object of training settings");
   static const char* known[] = {"preset", "seed", "iterations", "terrains_per_iteration", "designs_per_terrain",
-                                "bgan_samples", "updates_per_iteration", "crowding", "generations", "crossover_p", "mutation_rate",
+                                "bgan_samples", "updates_per_iteration", "immigrants_per_terrain", "crowding", "generations", "crossover_p", "mutation_rate",
                                 "g_lr", "d_lr", "beta1", "feature_dim", "conv_channels", "conv_stride", "hidden",
                                 "hidden_layers", "episodes", "duration_s", "dt_s", "checkpoint_every"};
   for (const auto& [key, value] : j.items()) {
@@ -93,6 +99,9 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   take(j, "designs_per_terrain", c.designs_per_terrain, source, 2, 1024);
   take(j, "bgan_samples", c.bgan_samples, source, 1, 1000);
   take(j, "updates_per_iteration", c.updates_per_iteration, source, 1, 1000);
+  take(j, "immigrants_per_terrain", c.immigrants_per_terrain, source, 0, 1023);
+  if (c.immigrants_per_terrain >= c.designs_per_terrain)
+    throw std::runtime_error(source + ": \"immigrants_per_terrain\" must be below \"designs_per_terrain\" (" + std::to_string(c.designs_per_terrain) + ")");
   take(j, "crowding", c.evolution.crowding, source, 0, 1);
   take(j, "generations", c.evolution.generations, source, 0, 100);
   take(j, "crossover_p", c.evolution.crossover_p, source, 0, 1);
@@ -123,6 +132,7 @@ std::string config_to_json(const TrainConfig& c) {
                   {"designs_per_terrain", c.designs_per_terrain},
                   {"bgan_samples", c.bgan_samples},
                   {"updates_per_iteration", c.updates_per_iteration},
+                  {"immigrants_per_terrain", c.immigrants_per_terrain},
                   {"crowding", c.evolution.crowding},
                   {"generations", c.evolution.generations},
                   {"crossover_p", c.evolution.crossover_p},
