@@ -1,0 +1,381 @@
+#include "inventory_cmd.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "robogan/can/candump_log.hpp"
+#include "robogan/can/limits.hpp"
+#include "robogan/can/protocol.hpp"
+#include "robogan/can/tracker.hpp"
+#if ROBOGAN_HAVE_SOCKETCAN
+#include "robogan/can/socketcan.hpp"
+#endif
+
+namespace robogan::cli {
+namespace {
+
+using nlohmann::json;
+namespace can = robogan::can;
+
+volatile sig_atomic_t g_stop = 0;
+bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error);
+void on_stop_signal(int) { g_stop = 1; }
+
+char hex_digit(unsigned v) { return "0123456789ABCDEF"[v & 0xF]; }
+std::string hex16(unsigned v) {
+  return {'0', 'x', hex_digit(v >> 12), hex_digit(v >> 8), hex_digit(v >> 4), hex_digit(v)};
+}
+
+std::string reason_text(const can::Tracker& tracker, int id, can::Availability a, can::TimeUs now_us) {
+  const can::NodeRecord& r = tracker.node(id);
+  std::ostringstream s;
+  switch (a) {
+    case can::Availability::kAvailable: return "";
+    case can::Availability::kUnknown: return "never heard";
+    case can::Availability::kNoHeartbeat: s << "no heartbeat yet (emergency only)"; break;
+    case can::Availability::kTimedOut:
+      s << "timed out: silent " << (now_us - r.last_seen_us) / 1000 << " ms > " << tracker.config().timeout_periods
+        << " x " << r.period_ms << " ms";
+      break;
+    case can::Availability::kFault:
+      if (r.emcy_active) s << "fault: emergency " << hex16(r.emcy_code);
+      else s << "fault: health reported by the module";
+      break;
+    case can::Availability::kNotOperational: s << "not operational: " << can::to_string(r.state); break;
+    case can::Availability::kDuplicate:
+      s << "duplicate node id: alive counter repeated or went back (" << r.counter_anomalies << " times)";
+      break;
+    case can::Availability::kConflict:
+      s << "conflicting types: " << can::to_string(r.type) << " and " << can::to_string(r.other_type)
+        << " on one node id";
+      break;
+  }
+  return s.str();
+}
+
+LiveInventory snapshot(const can::Tracker& tracker, can::TimeUs now_us, const std::string& source) {
+  LiveInventory inv;
+  inv.source = source;
+  for (int id = can::kMinNode; id <= can::kMaxNode; ++id) {
+    const can::NodeRecord& r = tracker.node(id);
+    if (!r.known) continue;
+    const can::Availability a = tracker.availability(id, now_us);
+    InventoryModule m;
+    m.node = id;
+    m.type = can::to_module(r.type);
+    m.state = r.heartbeat_seen ? can::to_string(r.state) : "unknown";
+    m.available = a == can::Availability::kAvailable;
+    m.reason = reason_text(tracker, id, a, now_us);
+    m.age_ms = r.heartbeat_seen ? (now_us - r.last_seen_us) / 1000 : -1;
+    inv.modules.push_back(m);
+  }
+  inv.limits = can::to_module_limits(tracker.summary(now_us).available);
+  return inv;
+}
+
+struct LinkInfo {
+  std::string state = "up";  // up, down, gone; "log" for a replay
+  unsigned long long rx_overflow_drops = 0, reconnects = 0, link_down_events = 0, reports_sent = 0;
+};
+
+json to_json(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us) {
+  json modules = json::array();
+  for (const InventoryModule& m : inv.modules) {
+    const can::NodeRecord& r = tracker.node(m.node);
+    modules.push_back({{"node", m.node}, {"type", module_name(m.type)}, {"state", m.state},
+                       {"age_ms", m.age_ms}, {"fault", r.emcy_active ? json(hex16(r.emcy_code)) : json(nullptr)},
+                       {"health", can::to_string(r.health)}, {"period_ms", r.period_ms},
+                       {"available", m.available}, {"reason", m.reason}});
+  }
+  const can::TrackerStats& st = tracker.stats();
+  const can::BusState& bus = tracker.bus();
+  return {{"source", inv.source},
+          {"time_us", now_us},
+          {"limits", {{"leg", inv.limits.limit(Module::kLeg)}, {"wheel", inv.limits.limit(Module::kWheel)},
+                      {"legwheel", inv.limits.limit(Module::kLegWheel)}}},
+          {"limits_text", limits_text(inv.limits)},
+          {"modules", modules},
+          {"bus", {{"link", link.state}, {"bus_off", bus.bus_off}, {"error_passive", bus.error_passive},
+                   {"error_warning", bus.error_warning}, {"bus_off_events", bus.bus_off_events},
+                   {"restarts", bus.restarts}, {"rx_overflow_drops", link.rx_overflow_drops},
+                   {"link_down_events", link.link_down_events}, {"reconnects", link.reconnects},
+                   {"reports_sent", link.reports_sent}}},
+          {"stats", {{"frames", st.frames}, {"heartbeats", st.heartbeats}, {"emergencies", st.emergencies},
+                     {"reports", st.reports}, {"error_frames", st.error_frames}, {"not_ours", st.not_ours},
+                     {"foreign_heartbeats", st.foreign_heartbeats}, {"bad_length", st.bad_length},
+                     {"bad_checksum", st.bad_checksum}, {"bad_field", st.bad_field},
+                     {"counter_anomalies", st.counter_anomalies}, {"type_conflicts", st.type_conflicts}}}};
+}
+
+std::string to_table(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link) {
+  std::ostringstream s;
+  char line[256];
+  std::snprintf(line, sizeof line, "%4s  %-8s  %-15s  %8s  %-6s  %s\n", "node", "type", "state", "age_ms", "fault",
+                "status");
+  s << line;
+  for (const InventoryModule& m : inv.modules) {
+    const can::NodeRecord& r = tracker.node(m.node);
+    const std::string fault = r.emcy_active ? hex16(r.emcy_code) : "-";
+    const std::string age = m.age_ms < 0 ? "-" : std::to_string(m.age_ms);
+    const std::string status = m.available ? "available" : "excluded: " + m.reason;
+    std::snprintf(line, sizeof line, "%4d  %-8s  %-15s  %8s  %-6s  %s\n", m.node, module_name(m.type),
+                  m.state.c_str(), age.c_str(), fault.c_str(), status.c_str());
+    s << line;
+  }
+  const can::TrackerStats& st = tracker.stats();
+  const can::BusState& bus = tracker.bus();
+  s << "available: leg " << inv.limits.limit(Module::kLeg) << ", wheel " << inv.limits.limit(Module::kWheel)
+    << ", legwheel " << inv.limits.limit(Module::kLegWheel) << "  (limits " << limits_text(inv.limits) << ")\n";
+  s << inv.source << ": link " << link.state << (bus.bus_off ? ", BUS-OFF" : "")
+    << (bus.error_passive ? ", error-passive" : bus.error_warning ? ", error-warning" : "") << "; frames "
+    << st.frames << ", error frames " << st.error_frames << ", rx drops " << link.rx_overflow_drops << ", malformed "
+    << st.bad_length + st.bad_checksum + st.bad_field << ", other " << st.not_ours + st.foreign_heartbeats << "\n";
+  return s.str();
+}
+
+// What a piped --watch reprints on: availability, state, faults, link and bus state.
+std::string view_key(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link) {
+  std::ostringstream s;
+  for (const InventoryModule& m : inv.modules) {
+    const std::string kind = m.reason.substr(0, m.reason.find(':'));
+    s << m.node << module_letter(m.type) << m.state << m.available << kind << tracker.node(m.node).emcy_active << ';';
+  }
+  s << link.state << tracker.bus().bus_off << tracker.bus().error_passive;
+  return s.str();
+}
+
+struct Cmd {
+  std::string iface, replay;
+  bool watch = false, json_out = false, report = false, limits_only = false;
+  int listen_ms = 1000, timeout_periods = 3, report_period_ms = 500, duration_ms = 0;
+
+  void print(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us,
+             bool redraw) const {
+    std::string out;
+    if (limits_only) out = limits_text(inv.limits) + "\n";
+    else if (json_out) out = to_json(inv, tracker, link, now_us).dump() + "\n";
+    else out = to_table(inv, tracker, link);
+    if (redraw) out = "\x1b[H\x1b[J" + out;
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    std::fflush(stdout);
+  }
+
+  void run() {
+    if (iface.empty() == replay.empty()) throw CLI::ValidationError("inventory: give one of --iface IFACE or --replay FILE");
+    if (!replay.empty() && (watch || report)) throw CLI::ValidationError("inventory: --watch and --report need --iface");
+    if (!replay.empty()) return run_replay();
+    run_live();
+  }
+
+  void run_replay() const {
+    can::Tracker tracker(can::TrackerConfig{timeout_periods, 20});
+    can::TimeUs end_us = 0;
+    std::string error;
+    if (!replay_into(replay, &tracker, &end_us, &error)) throw std::runtime_error(error);
+    LinkInfo link;
+    link.state = "log";
+    print(snapshot(tracker, end_us, replay), tracker, link, end_us, false);
+  }
+
+  void run_live() const {
+#if ROBOGAN_HAVE_SOCKETCAN
+    can::CanLink bus;
+    const can::CanStatus opened = bus.open(iface.c_str(), {});
+    if (opened != can::CanStatus::kOk) {
+      std::string msg = iface + ": " + can::describe(opened);
+      if (opened == can::CanStatus::kSystemError) msg += std::string(" (") + std::strerror(bus.last_errno()) + ")";
+      throw std::runtime_error(msg);
+    }
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    can::Tracker tracker(can::TrackerConfig{timeout_periods, 20});
+    can::InventoryReporter reporter(report_period_ms);
+    LinkInfo link;
+    const bool tty = watch && !json_out && !limits_only && ::isatty(STDOUT_FILENO);
+    const can::TimeUs start_us = can::realtime_now_us();
+    const can::TimeUs end_us = watch ? (duration_ms > 0 ? start_us + duration_ms * 1000LL : 0) : start_us + listen_ms * 1000LL;
+    can::TimeUs next_draw_us = 0;
+    std::uint64_t seen_bus_errors = 0;
+    std::string last_key = "\x01";
+    for (;;) {
+      can::TimeUs now_us = can::realtime_now_us();
+      int wait_ms = 50;
+      if (const can::TimeUs d = tracker.next_deadline_us(now_us); d && (d - now_us) / 1000 < wait_ms)
+        wait_ms = static_cast<int>((d - now_us) / 1000);
+      if (report && (reporter.next_due_us() - now_us) / 1000 < wait_ms)
+        wait_ms = static_cast<int>(std::max<can::TimeUs>(0, (reporter.next_due_us() - now_us) / 1000));
+      can::Frame frame;
+      can::TimeUs t_us = 0;
+      switch (bus.poll(&frame, &t_us, wait_ms)) {
+        case can::LinkEvent::kFrame: tracker.on_frame(frame, t_us); break;
+        case can::LinkEvent::kDown:
+        case can::LinkEvent::kGone:
+          if (!watch) throw std::runtime_error(iface + ": " + (bus.state() == can::LinkState::kGone ? "interface removed" : "interface went down"));
+          break;
+        case can::LinkEvent::kError:
+          throw std::runtime_error(iface + ": receive failed: " + std::strerror(bus.last_errno()));
+        case can::LinkEvent::kNone:
+        case can::LinkEvent::kReconnected: break;
+      }
+      now_us = can::realtime_now_us();
+      const can::SocketStats& ss = bus.stats();
+      link.state = can::to_string(bus.state());
+      link.rx_overflow_drops = ss.rx_overflow_drops;
+      link.reconnects = ss.reconnects;
+      link.link_down_events = ss.link_down_events;
+      if (report && bus.state() == can::LinkState::kUp) {
+        const std::uint64_t bus_errors = tracker.stats().error_frames + ss.rx_overflow_drops;
+        std::uint8_t flags = bus_errors != seen_bus_errors ? can::kReportBusErrors : 0;
+        if (tracker.bus().bus_off) flags |= can::kReportBusOff;
+        can::Frame out;
+        if (reporter.poll(tracker.summary(now_us), flags, now_us, &out)) {
+          seen_bus_errors = bus_errors;
+          if (bus.send(out) == can::CanStatus::kOk) ++link.reports_sent;
+        }
+      }
+      if (watch) {
+        if (tty) {
+          if (now_us >= next_draw_us) {
+            print(snapshot(tracker, now_us, iface), tracker, link, now_us, true);
+            next_draw_us = now_us + 250000;
+          }
+        } else {
+          const LiveInventory inv = snapshot(tracker, now_us, iface);
+          const std::string key = view_key(inv, tracker, link);
+          if (key != last_key) {
+            print(inv, tracker, link, now_us, false);
+            last_key = key;
+          }
+        }
+      }
+      if (g_stop || (end_us && now_us >= end_us)) {
+        if (!watch) print(snapshot(tracker, now_us, iface), tracker, link, now_us, false);
+        return;
+      }
+    }
+#else
+    throw std::runtime_error(iface + ": this build has no SocketCAN (Linux only); use --replay FILE.log");
+#endif
+  }
+};
+
+}  // namespace
+
+std::string limits_text(const ModuleLimits& limits) {
+  return "leg=" + std::to_string(limits.limit(Module::kLeg)) + ",wheel=" + std::to_string(limits.limit(Module::kWheel)) +
+         ",legwheel=" + std::to_string(limits.limit(Module::kLegWheel));
+}
+
+std::vector<InventoryModule> LiveInventory::excluded() const {
+  std::vector<InventoryModule> out;
+  for (const InventoryModule& m : modules)
+    if (!m.available) out.push_back(m);
+  return out;
+}
+
+namespace {
+bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open: " + std::strerror(errno);
+    return false;
+  }
+  std::string line;
+  int number = 0;
+  *end_us = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    can::LogRecord rec;
+    const can::LogParseStatus st = can::parse_candump_line(line.data(), line.size(), &rec);
+    if (st == can::LogParseStatus::kBlank) continue;
+    if (st != can::LogParseStatus::kOk) {
+      std::string shown;
+      for (char c : line.substr(0, 60)) shown += (c >= 0x20 && c < 0x7F) ? c : '?';
+      *error = path + ":" + std::to_string(number) + ": not a candump -L line (" + can::to_string(st) + "): " + shown;
+      return false;
+    }
+    tracker->on_frame(rec.frame, rec.time_us);
+    if (rec.time_us > *end_us) *end_us = rec.time_us;
+  }
+  if (in.bad()) {
+    *error = path + ": read error: " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool read_inventory_log(const std::string& path, const InventoryOptions& options, LiveInventory* out,
+                        std::string* error) {
+  can::Tracker tracker(can::TrackerConfig{options.timeout_periods, 20});
+  can::TimeUs end_us = 0;
+  if (!replay_into(path, &tracker, &end_us, error)) return false;
+  *out = snapshot(tracker, end_us, path);
+  return true;
+}
+
+bool read_live_inventory(const std::string& iface, const InventoryOptions& options, LiveInventory* out,
+                         std::string* error) {
+#if ROBOGAN_HAVE_SOCKETCAN
+  can::CanSocket bus;
+  const can::CanStatus opened = bus.open(iface.c_str(), {});
+  if (opened != can::CanStatus::kOk) {
+    *error = iface + ": " + can::describe(opened);
+    return false;
+  }
+  can::Tracker tracker(can::TrackerConfig{options.timeout_periods, 20});
+  const can::TimeUs end_us = can::realtime_now_us() + options.listen_ms * 1000LL;
+  for (can::TimeUs now_us = can::realtime_now_us(); now_us < end_us; now_us = can::realtime_now_us()) {
+    can::Frame frame;
+    can::TimeUs t_us = 0;
+    const can::CanStatus st = bus.receive(&frame, &t_us, static_cast<int>((end_us - now_us) / 1000) + 1);
+    if (st == can::CanStatus::kOk) tracker.on_frame(frame, t_us);
+    else if (st != can::CanStatus::kTimeout) {
+      *error = iface + ": " + can::describe(st);
+      return false;
+    }
+  }
+  *out = snapshot(tracker, can::realtime_now_us(), iface);
+  return true;
+#else
+  (void)options;
+  (void)out;
+  *error = iface + ": this build has no SocketCAN (Linux only)";
+  return false;
+#endif
+}
+
+void register_inventory_command(CLI::App& app) {
+  auto cmd = std::make_shared<Cmd>();
+  CLI::App* sub = app.add_subcommand("inventory", "modules heard on the CAN bus (or in a candump -L log)");
+  sub->add_option("--iface", cmd->iface, "SocketCAN interface to listen on, e.g. can0");
+  sub->add_option("--replay", cmd->replay, "candump -L log to replay instead of a live bus");
+  sub->add_flag("--watch", cmd->watch, "keep listening: redraw in place on a terminal, reprint on changes when piped");
+  sub->add_flag("--json", cmd->json_out, "JSON (one object per line with --watch)");
+  sub->add_flag("--limits", cmd->limits_only, "print only the design limits, e.g. leg=4,wheel=2,legwheel=2");
+  sub->add_flag("--report", cmd->report, "publish the inventory report (0x6A0) periodically and on change");
+  sub->add_option("--report-period-ms", cmd->report_period_ms, "period of the inventory report")
+      ->check(CLI::Range(50, 10000));
+  sub->add_option("--listen-ms", cmd->listen_ms, "without --watch: listen this long, then print")
+      ->check(CLI::Range(1, 600000));
+  sub->add_option("--duration-ms", cmd->duration_ms, "with --watch: stop after this long (0 = until interrupted)")
+      ->check(CLI::Range(0, 86400000));
+  sub->add_option("--timeout-periods", cmd->timeout_periods,
+                  "a module unseen for this many heartbeat periods is unavailable")
+      ->check(CLI::Range(1, 100));
+  sub->callback([cmd] { cmd->run(); });
+}
+
+}  // namespace robogan::cli

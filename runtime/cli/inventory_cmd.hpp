@@ -1,0 +1,53 @@
+// robogan inventory: the module inventory heard on a CAN bus (live, SocketCAN) or in a candump -L
+// log, as a table, JSON, or the limits of a design request. Also the entry point for
+// `robogan design --iface IFACE`: read_live_inventory() returns the live limits and the modules
+// excluded, with reasons.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "robogan/design.hpp"
+#include "robogan/module_limits.hpp"
+
+namespace robogan::cli {
+
+// Adds `inventory` (--iface IFACE [--watch] [--json] [--report] | --replay FILE.log) to app.
+// Its callback throws CLI::ValidationError for usage errors (exit 2) and std::runtime_error with a
+// one-line message for failures (exit 1), like robogan-train's commands.
+void register_inventory_command(CLI::App& app);
+
+struct InventoryModule {
+  int node = 0;
+  Module type = Module::kNone;
+  std::string state;     // NMT state: operational, stopped, pre-operational, boot-up, unknown
+  bool available = false;
+  std::string reason;    // why it is excluded ("timed out: silent 412 ms > 3 x 100 ms"); empty when available
+  long long age_ms = 0;  // since its last heartbeat
+};
+
+struct LiveInventory {
+  std::string source;                    // the interface or the log file
+  ModuleLimits limits;                   // available modules per type (0 for a type never heard)
+  std::vector<InventoryModule> modules;  // every module heard, by node id
+  std::vector<InventoryModule> excluded() const;
+};
+
+struct InventoryOptions {
+  int listen_ms = 1000;      // how long to listen before answering
+  int timeout_periods = 3;   // unseen for this many heartbeat periods -> unavailable
+};
+
+// Listens on iface; false with a one-line message ("can9: no such CAN interface") on failure.
+bool read_live_inventory(const std::string& iface, const InventoryOptions& options, LiveInventory* out,
+                         std::string* error);
+// The inventory at the end of a candump -L log; false with "FILE:LINE: problem" on failure.
+bool read_inventory_log(const std::string& path, const InventoryOptions& options, LiveInventory* out,
+                        std::string* error);
+
+// "leg=4,wheel=2,legwheel=0": the text parse_module_limits() reads.
+std::string limits_text(const ModuleLimits& limits);
+
+}  // namespace robogan::cli
