@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(shared)
 add_subdirectory(trainer)
 add_subdirectory(runtime)
+add_subdirectory(tools)
 
 include(CTest)
 if(BUILD_TESTING)
