@@ -1,0 +1,151 @@
+#!/usr/bin/env bash
+# Real-bus scenarios for robogan inventory and robogan-kit on the vcan interface $IFACE (made by
+# real_socketcan.sh, directly or inside qemu). Prints PASS/FAIL lines, the measured removal
+# latency, and "vcan: N passed, N failed".
+#   usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT
+set -u
+R=${1:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT}
+K=${2:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT}
+IF=${IFACE:?IFACE must name a vcan interface that is up}
+d=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; ip link del rglink 2>/dev/null; ip link del rgdown 2>/dev/null; rm -rf "$d"; }
+trap cleanup EXIT
+pass=0 fail=0
+ok() { echo "PASS $1"; pass=$((pass+1)); }
+bad() { echo "FAIL $1: $2"; fail=$((fail+1)); }
+# expect NAME RC STDERR_SUBSTRING -- command...
+expect() {
+  local name=$1 want=$2 needle=$3; shift 4
+  "$@" >"$d/out" 2>"$d/err"; local rc=$?
+  if [ "$rc" -ne "$want" ]; then bad "$name" "exit $rc, want $want: $(head -c 300 "$d/err")"; return; fi
+  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$d/err"; then bad "$name" "stderr lacks '$needle': $(head -c 300 "$d/err")"; return; fi
+  if [ "$want" -ne 0 ] && [ "$(wc -l <"$d/err")" -ne 1 ]; then bad "$name" "error is not one line: $(cat "$d/err")"; return; fi
+  ok "$name"
+}
+# The first --watch --json line (time_us) at or after time T_US matching an extended regex.
+first_time_matching() {  # FILE REGEX [AFTER_US]
+  awk -v after="${3:-0}" -v re="$2" '$0 ~ re { if (match($0, /"time_us":[0-9]+/)) { t = substr($0, RSTART + 10, RLENGTH - 10); if (t + 0 >= after + 0) { print t; exit } } }' "$1"
+}
+kit_time() { awk -v what="$2" 'index($0, what) { printf "%.0f\n", $1 * 1000000; exit }' "$1"; }  # KITLOG TEXT -> us
+node_re() { echo "\"available\":$2,[^}]*\"node\":$1,[^}]*\"reason\":\"$3"; }
+
+echo "== errors: missing, down and non-CAN interfaces"
+expect missing-iface 1 "can9: no such CAN interface" -- "$R" inventory --iface can9
+ip link add dev rgdown type vcan
+expect down-iface 1 "rgdown: interface is down" -- "$R" inventory --iface rgdown --listen-ms 100
+expect not-can 1 "lo: not a CAN interface" -- "$R" inventory --iface lo
+expect kit-missing-iface 1 "can9: no such CAN interface" -- "$K" --iface can9 --kit leg:1
+expect kit-down-iface 1 "rgdown: interface is down" -- "$K" --iface rgdown --kit leg:1
+
+echo "== the kit's modules appear; failing, removing and stopping modules excludes them"
+cat >"$d/script" <<'S'
+sleep 900
+fail 3
+sleep 600
+remove 6
+sleep 700
+stop 7
+sleep 600
+restart 3
+sleep 2500
+quit
+S
+"$R" inventory --iface "$IF" --watch --json --report --report-period-ms 1000 --duration-ms 5200 >"$d/watch.jsonl" 2>"$d/watch.err" &
+pids+=($!); wpid=$!
+candump -L "$IF,6A0:7FF" >"$d/reports.log" 2>&1 &
+pids+=($!); cpid=$!
+sleep 0.3
+"$K" --iface "$IF" --kit leg:4,wheel:2,legwheel:2 --period-ms 100 --seed 7 --script "$d/script" >"$d/kit.log" 2>&1
+wait "$wpid"; wrc=$?
+sleep 0.2; kill "$cpid" 2>/dev/null
+[ "$wrc" -eq 0 ] && ok watch-exit || bad watch-exit "inventory --watch exited $wrc: $(cat "$d/watch.err")"
+grep -q '"limits_text":"leg=4,wheel=2,legwheel=2"' "$d/watch.jsonl" && ok all-eight-appear || bad all-eight-appear "never leg=4,wheel=2,legwheel=2: $(tail -2 "$d/watch.jsonl")"
+t_fail=$(kit_time "$d/kit.log" " fail 3")
+t_seen=$(first_time_matching "$d/watch.jsonl" "$(node_re 3 false 'fault: emergency 0x5000')" "$t_fail")
+if [ -n "$t_fail" ] && [ -n "$t_seen" ] && [ $((t_seen - t_fail)) -le 100000 ]; then
+  ok "fail-excludes (emergency to exclusion $(( (t_seen - t_fail) / 1000 )) ms)"
+else bad fail-excludes "fail at '$t_fail', exclusion at '$t_seen'"; fi
+t_last=$(awk '/ remove 6 / { sub(/.*last_heartbeat=/, ""); printf "%.0f\n", $1 * 1000000; exit }' "$d/kit.log")
+t_gone=$(first_time_matching "$d/watch.jsonl" "$(node_re 6 false 'timed out')" "${t_last:-0}")
+if [ -n "$t_last" ] && [ -n "$t_gone" ] && [ $((t_gone - t_last)) -le 400000 ]; then
+  ok "remove-excludes-within-timeout-plus-period"
+  echo "MEASURED removal latency (last heartbeat to exclusion, timeout 3 x 100 ms): $(( (t_gone - t_last) / 1000 )) ms"
+else bad remove-excludes-within-timeout-plus-period "last heartbeat '$t_last', exclusion '$t_gone' (limit 400 ms)"; fi
+grep -q "$(node_re 7 false 'not operational: stopped')" "$d/watch.jsonl" && ok stop-excludes || bad stop-excludes "node 7 never 'stopped'"
+last=$(tail -1 "$d/watch.jsonl")
+echo "$last" | grep -q '"limits_text":"leg=4,wheel=1,legwheel=1"' && ok restart-returns || bad restart-returns "final limits: $(echo "$last" | grep -o '"limits_text":"[^"]*"')"
+
+echo "== inventory reports on the bus (candump)"
+nrep=$(grep -c ' 6A0#' "$d/reports.log")
+[ "$nrep" -ge 9 ] && ok "reports-periodic-and-on-change ($nrep frames)" || bad reports-periodic-and-on-change "$nrep report frames in 5 s: $(head -3 "$d/reports.log")"
+# bytes 2-4 are the available leg, wheel, legwheel counts
+tail -1 "$d/reports.log" | grep -Eq ' 6A0#....040101' && ok report-counts || bad report-counts "last report $(tail -1 "$d/reports.log")"
+t_rep=$(awk -v after="$t_fail" '/ 6A0#....030202/ { t = substr($1, 2, length($1) - 2) * 1000000; if (t >= after) { printf "%.0f\n", t; exit } }' "$d/reports.log")
+if [ -n "$t_rep" ] && [ $((t_rep - t_fail)) -lt 300000 ]; then ok "report-on-change ($(( (t_rep - t_fail) / 1000 )) ms after the fault, period 1000 ms)"
+else bad report-on-change "fault at '$t_fail', first leg=3 report at '$t_rep'"; fi
+expect replay-own-reports 0 "" -- "$R" inventory --replay "$d/reports.log" --json
+grep -q "\"reports\":$nrep," "$d/out" && ok reports-decode || bad reports-decode "replay of the candump log: $(grep -o '"stats":{[^}]*}' "$d/out")"
+
+echo "== frames typed with cansend are understood; garbage is counted, not trusted"
+( for f in 714#0502000164000105 714#05020002640001BF 714#0502000364000122 714#05020004640001D6 \
+           714#050200056400014B 714#05020006640001F1 714#050200076400016C 714#0502000864000104; do
+    cansend "$IF" "$f"; sleep 0.1; done
+  cansend "$IF" 714#0102; cansend "$IF" 714#0502000964000100; cansend "$IF" 12345678#00; cansend "$IF" 714#R ) &
+"$R" inventory --iface "$IF" --listen-ms 700 --json >"$d/typed.json" 2>"$d/err"
+wait
+grep -q "$(node_re 20 true '')" "$d/typed.json" && grep -q '"type":"wheel"' "$d/typed.json" && ok cansend-heartbeat || bad cansend-heartbeat "$(cat "$d/typed.json" "$d/err")"
+"$R" inventory --iface "$IF" --listen-ms 1000 --json >"$d/garbage.json" 2>&1 &
+gp=$!; sleep 0.5
+cansend "$IF" 714#0102; cansend "$IF" 714#0502000964000100; cansend "$IF" 094#0050010200000013
+wait "$gp"
+grep -q '"bad_length":1,' "$d/garbage.json" && grep -q '"bad_checksum":2,' "$d/garbage.json" && ok garbage-counted ||
+  bad garbage-counted "$(grep -o '"stats":{[^}]*}' "$d/garbage.json")"
+
+echo "== duplicate node ids and conflicting types"
+printf 'sleep 500\nclone 2\nsleep 600\nunclone 2\nclone 4 wheel\nsleep 700\nquit\n' >"$d/dup"
+"$R" inventory --iface "$IF" --watch --json --duration-ms 2200 >"$d/dup.jsonl" 2>&1 &
+dp=$!; sleep 0.2
+"$K" --iface "$IF" --kit leg:4 --period-ms 100 --script "$d/dup" >/dev/null 2>&1
+wait "$dp"
+grep -q "$(node_re 2 false 'duplicate node id')" "$d/dup.jsonl" && ok duplicate-detected || bad duplicate-detected "node 2 never 'duplicate'"
+grep -q "$(node_re 4 false 'conflicting types: leg and wheel')" "$d/dup.jsonl" && ok conflict-detected || bad conflict-detected "node 4 never 'conflicting'"
+
+echo "== link down / up, interface removed / re-added, bus-off"
+ip link add dev rglink type vcan && ip link set rglink up
+"$R" inventory --iface rglink --watch --json --duration-ms 8000 >"$d/link.jsonl" 2>"$d/link.err" &
+lp=$!
+"$K" --iface rglink --kit wheel:2 --period-ms 100 --duration-ms 7800 >"$d/linkkit.log" 2>&1 &
+kp=$!
+sleep 1.0; ip link set rglink down; sleep 0.6; ip link set rglink up; sleep 1.2
+ip link del rglink; sleep 0.6; ip link add dev rglink type vcan && ip link set rglink up; sleep 1.2
+cansend rglink 20000040#0000000000000000; sleep 0.4; cansend rglink 20000100#0000000000000000
+wait "$lp"; lrc=$?; wait "$kp"
+[ "$lrc" -eq 0 ] && ok link-watch-survives || bad link-watch-survives "exit $lrc: $(cat "$d/link.err")"
+t_down=$(first_time_matching "$d/link.jsonl" '"link":"down"')
+t_up=$(first_time_matching "$d/link.jsonl" '"link":"up".*' "${t_down:-0}")
+t_gone=$(first_time_matching "$d/link.jsonl" '"link":"gone"' "${t_up:-0}")
+t_back=$(first_time_matching "$d/link.jsonl" '"limits_text":"leg=0,wheel=2,legwheel=0"' "${t_gone:-0}")
+[ -n "$t_down" ] && ok link-down-reported || bad link-down-reported "no \"link\":\"down\" line"
+[ -n "$t_up" ] && ok link-up-reconnected || bad link-up-reconnected "no \"link\":\"up\" after down"
+[ -n "$t_gone" ] && ok link-removed-reported || bad link-removed-reported "no \"link\":\"gone\" line"
+[ -n "$t_back" ] && ok modules-back-after-readd || bad modules-back-after-readd "modules not back after re-adding rglink"
+grep -q 'interface is down; retrying' "$d/linkkit.log" && grep -q 'link up' "$d/linkkit.log" && ok kit-reconnects || bad kit-reconnects "$(cat "$d/linkkit.log")"
+t_off=$(first_time_matching "$d/link.jsonl" '"bus_off":true')
+t_on=$(first_time_matching "$d/link.jsonl" '"bus_off":false.*"restarts":1' "${t_off:-0}")
+[ -n "$t_off" ] && [ -n "$t_on" ] && ok bus-off-and-restart || bad bus-off-and-restart "bus-off '$t_off', restarted '$t_on'"
+
+echo "== random frames (cangen: random ids, lengths, data) beside the kit"
+"$K" --iface "$IF" --kit leg:2,legwheel:1 --period-ms 100 --duration-ms 3000 >/dev/null 2>&1 &
+fk=$!
+"$R" inventory --iface "$IF" --listen-ms 2500 --json >"$d/flood.json" 2>&1 &
+fi_=$!
+sleep 0.3
+cangen "$IF" -g 0.2 -I r -L r -D r -n 5000 -i 2>/dev/null
+wait "$fi_"; frc=$?; wait "$fk"
+frames=$(grep -o '"frames":[0-9]*' "$d/flood.json" | cut -d: -f2)
+[ "$frc" -eq 0 ] && grep -q '"limits_text":"leg=2,wheel=0,legwheel=1"' "$d/flood.json" && ok "random-frames-state-exact ($frames frames)" ||
+  bad random-frames-state-exact "exit $frc: $(head -c 400 "$d/flood.json")"
+
+echo "vcan: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

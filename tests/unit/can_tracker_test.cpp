@@ -1,0 +1,226 @@
+// The inventory tracker: timeouts, faults, NMT states, duplicates, conflicting types, bus state,
+// the report publisher and the limits of a design request.
+#include <gtest/gtest.h>
+
+#include "robogan/can/limits.hpp"
+#include "robogan/can/tracker.hpp"
+
+namespace can = robogan::can;
+using can::Availability;
+
+namespace {
+
+constexpr can::TimeUs kMs = 1000;
+
+struct Bus {
+  can::Tracker tracker{can::TrackerConfig{3, 20}};
+  std::uint8_t counter[128] = {};
+  void beat(int node, can::TimeUs t, can::ModuleType type = can::ModuleType::kLeg,
+            can::NmtState state = can::NmtState::kOperational, can::Health health = can::Health::kOk,
+            std::uint16_t period_ms = 100) {
+    can::Heartbeat h{static_cast<std::uint8_t>(node), state, type, health, counter[node]++, period_ms};
+    EXPECT_EQ(tracker.on_frame(can::encode(h), t), can::DecodeStatus::kHeartbeat);
+  }
+  void emcy(int node, std::uint16_t code, can::TimeUs t, can::ModuleType type = can::ModuleType::kLeg) {
+    can::Emergency e{static_cast<std::uint8_t>(node), code, static_cast<std::uint8_t>(code ? 1 : 0), type, {}};
+    EXPECT_EQ(tracker.on_frame(can::encode(e), t), can::DecodeStatus::kEmergency);
+  }
+  Availability at(int node, can::TimeUs t) const { return tracker.availability(node, t); }
+};
+
+}  // namespace
+
+TEST(CanTracker, UnknownUntilHeard) {
+  Bus b;
+  EXPECT_EQ(b.at(1, 0), Availability::kUnknown);
+  EXPECT_EQ(b.at(0, 0), Availability::kUnknown);
+  EXPECT_EQ(b.at(500, 0), Availability::kUnknown);
+  EXPECT_FALSE(b.tracker.node(-3).known);
+  b.beat(1, 1000 * kMs);
+  EXPECT_EQ(b.at(1, 1000 * kMs), Availability::kAvailable);
+}
+
+TEST(CanTracker, TimesOutAfterTheConfiguredMultipleOfItsPeriod) {
+  Bus b;
+  b.beat(4, 0, can::ModuleType::kWheel, can::NmtState::kOperational, can::Health::kOk, 200);
+  EXPECT_EQ(b.at(4, 600 * kMs), Availability::kAvailable);      // exactly 3 periods: still there
+  EXPECT_EQ(b.at(4, 600 * kMs + 1), Availability::kTimedOut);  // just after
+  EXPECT_EQ(b.tracker.next_deadline_us(0), 600 * kMs + 1);
+  b.beat(4, 700 * kMs, can::ModuleType::kWheel, can::NmtState::kOperational, can::Health::kOk, 200);
+  EXPECT_EQ(b.at(4, 700 * kMs), Availability::kAvailable);  // heard again: back
+  can::Tracker patient(can::TrackerConfig{10, 20});
+  patient.on_frame(can::encode(can::Heartbeat{4, can::NmtState::kOperational, can::ModuleType::kLeg, can::Health::kOk, 0, 200}), 0);
+  EXPECT_EQ(patient.availability(4, 1900 * kMs), Availability::kAvailable);
+  EXPECT_EQ(patient.availability(4, 2001 * kMs), Availability::kTimedOut);
+}
+
+TEST(CanTracker, FaultsAndStatesMakeModulesUnavailable) {
+  Bus b;
+  b.beat(1, 0);
+  b.emcy(1, 0x5000, 10 * kMs);
+  EXPECT_EQ(b.at(1, 10 * kMs), Availability::kFault);
+  EXPECT_EQ(b.tracker.node(1).emcy_code, 0x5000);
+  b.beat(1, 100 * kMs);
+  EXPECT_EQ(b.at(1, 100 * kMs), Availability::kFault);  // a heartbeat does not clear an emergency
+  b.emcy(1, 0, 150 * kMs);                                // error reset
+  EXPECT_EQ(b.at(1, 150 * kMs), Availability::kAvailable);
+  b.beat(1, 200 * kMs, can::ModuleType::kLeg, can::NmtState::kOperational, can::Health::kFault);
+  EXPECT_EQ(b.at(1, 200 * kMs), Availability::kFault);  // health byte
+  b.beat(1, 300 * kMs, can::ModuleType::kLeg, can::NmtState::kStopped);
+  EXPECT_EQ(b.at(1, 300 * kMs), Availability::kNotOperational);
+  b.beat(1, 400 * kMs, can::ModuleType::kLeg, can::NmtState::kPreOperational);
+  EXPECT_EQ(b.at(1, 400 * kMs), Availability::kNotOperational);
+  b.emcy(1, 0x2310, 450 * kMs);
+  b.counter[1] = 0;
+  b.beat(1, 500 * kMs, can::ModuleType::kLeg, can::NmtState::kBootUp);  // restart clears the emergency
+  EXPECT_EQ(b.at(1, 500 * kMs), Availability::kNotOperational);
+  b.beat(1, 600 * kMs);
+  EXPECT_EQ(b.at(1, 600 * kMs), Availability::kAvailable);
+  EXPECT_EQ(b.tracker.stats().counter_anomalies, 0u);
+}
+
+TEST(CanTracker, EmergencyBeforeAnyHeartbeat) {
+  Bus b;
+  b.emcy(9, 0x1000, 0, can::ModuleType::kWheel);
+  EXPECT_EQ(b.at(9, 0), Availability::kNoHeartbeat);
+  b.beat(9, 10 * kMs, can::ModuleType::kWheel);
+  EXPECT_EQ(b.at(9, 10 * kMs), Availability::kFault);
+  Bus c;
+  c.emcy(9, 0x1000, 0, can::ModuleType::kWheel);
+  c.beat(9, 10 * kMs, can::ModuleType::kLeg);  // the emergency said wheel
+  EXPECT_EQ(c.at(9, 10 * kMs), Availability::kConflict);
+}
+
+TEST(CanTracker, DuplicateNodeIdsAreDetectedFromTheAliveCounter) {
+  Bus b;
+  for (int i = 0; i < 5; ++i) b.beat(2, i * 100 * kMs);
+  EXPECT_EQ(b.at(2, 450 * kMs), Availability::kAvailable);
+  // A second leg on node 2 with its own counter, interleaved.
+  can::Heartbeat twin{2, can::NmtState::kOperational, can::ModuleType::kLeg, can::Health::kOk, 100, 100};
+  b.tracker.on_frame(can::encode(twin), 450 * kMs);
+  EXPECT_EQ(b.at(2, 450 * kMs), Availability::kDuplicate);
+  EXPECT_EQ(b.tracker.stats().counter_anomalies, 1u);
+  // A repeated counter is evidence too.
+  Bus r;
+  r.beat(3, 0);
+  r.counter[3] = 0;
+  r.beat(3, 50 * kMs);
+  EXPECT_EQ(r.at(3, 50 * kMs), Availability::kDuplicate);
+  // The suspicion is held for hold_periods (20 x 100 ms) after the last evidence, then it ends.
+  for (int i = 1; i <= 25; ++i) r.beat(3, 50 * kMs + i * 100 * kMs);
+  EXPECT_EQ(r.at(3, 50 * kMs + 1900 * kMs), Availability::kDuplicate);
+  EXPECT_EQ(r.at(3, 50 * kMs + 2500 * kMs), Availability::kAvailable);
+  const can::InventorySummary s = b.tracker.summary(450 * kMs);
+  EXPECT_TRUE(s.duplicate);
+  EXPECT_EQ(s.excluded, 1);
+}
+
+TEST(CanTracker, LostFramesAreNotDuplicates) {
+  Bus b;
+  b.beat(5, 0);
+  b.counter[5] = static_cast<std::uint8_t>(b.counter[5] + 40);  // 40 heartbeats lost
+  b.beat(5, 4100 * kMs);
+  b.counter[5] = 255;
+  b.beat(5, 4200 * kMs);
+  b.beat(5, 4300 * kMs);  // wraps 255 -> 0
+  EXPECT_EQ(b.tracker.stats().counter_anomalies, 0u);
+}
+
+TEST(CanTracker, ConflictingTypesAreNeverTrusted) {
+  Bus b;
+  b.beat(6, 0, can::ModuleType::kLeg);
+  b.beat(6, 50 * kMs, can::ModuleType::kWheel);
+  EXPECT_EQ(b.at(6, 50 * kMs), Availability::kConflict);
+  EXPECT_EQ(b.tracker.node(6).type, can::ModuleType::kLeg);
+  EXPECT_EQ(b.tracker.node(6).other_type, can::ModuleType::kWheel);
+  EXPECT_EQ(b.tracker.stats().type_conflicts, 1u);
+  const can::InventorySummary s = b.tracker.summary(50 * kMs);
+  EXPECT_TRUE(s.conflict);
+  EXPECT_EQ(s.available[1], 0);
+  EXPECT_EQ(s.available[2], 0);
+  // An emergency with another type is a conflict too.
+  Bus e;
+  e.beat(7, 0, can::ModuleType::kLeg);
+  e.emcy(7, 0x5000, 10 * kMs, can::ModuleType::kLegWheel);
+  EXPECT_EQ(e.at(7, 10 * kMs), Availability::kConflict);
+}
+
+TEST(CanTracker, AModuleReplacedAfterATimeoutIsANewModule) {
+  Bus b;
+  b.beat(8, 0, can::ModuleType::kLeg);
+  b.emcy(8, 0x5000, 10 * kMs);
+  b.counter[8] = 0;
+  b.beat(8, 1000 * kMs, can::ModuleType::kWheel, can::NmtState::kBootUp);
+  b.beat(8, 1100 * kMs, can::ModuleType::kWheel);
+  EXPECT_EQ(b.at(8, 1100 * kMs), Availability::kAvailable);
+  EXPECT_EQ(b.tracker.node(8).type, can::ModuleType::kWheel);
+  EXPECT_EQ(b.tracker.stats().type_conflicts, 0u);
+}
+
+TEST(CanTracker, SummaryAndLimits) {
+  Bus b;
+  for (int n = 1; n <= 4; ++n) b.beat(n, 0, can::ModuleType::kLeg);
+  for (int n = 5; n <= 6; ++n) b.beat(n, 0, can::ModuleType::kWheel);
+  for (int n = 7; n <= 14; ++n) b.beat(n, 0, can::ModuleType::kLegWheel);  // more than six ports
+  b.emcy(2, 0x5000, 10 * kMs);
+  const can::InventorySummary s = b.tracker.summary(20 * kMs);
+  EXPECT_EQ(s.known, 14);
+  EXPECT_EQ(s.excluded, 1);
+  EXPECT_EQ(s.available, (can::TypeCounts{0, 3, 2, 8}));
+  const robogan::ModuleLimits limits = can::to_module_limits(s.available);
+  EXPECT_EQ(limits.limit(robogan::Module::kLeg), 3);
+  EXPECT_EQ(limits.limit(robogan::Module::kWheel), 2);
+  EXPECT_EQ(limits.limit(robogan::Module::kLegWheel), 6);
+  EXPECT_EQ(limits.limit(robogan::Module::kNone), robogan::ModuleLimits::kUnlimited);
+  EXPECT_TRUE(robogan::satisfies(*robogan::parse_design("lllwwn"), limits));
+  EXPECT_FALSE(robogan::satisfies(*robogan::parse_design("llllnn"), limits));
+  EXPECT_EQ(can::to_module_limits(b.tracker.summary(10000 * kMs).available).limit(robogan::Module::kLeg), 0);
+}
+
+TEST(CanTracker, BusStateFromErrorFrames) {
+  Bus b;
+  can::Frame e;
+  e.error = true;
+  e.len = 8;
+  e.id = can::err::kController;
+  e.data[1] = can::err::kCtrlRxPassive;
+  b.tracker.on_frame(e, 0);
+  EXPECT_TRUE(b.tracker.bus().error_passive);
+  e.id = can::err::kBusOff;
+  b.tracker.on_frame(e, 1);
+  b.tracker.on_frame(e, 2);
+  EXPECT_TRUE(b.tracker.bus().bus_off);
+  EXPECT_EQ(b.tracker.bus().bus_off_events, 1u);
+  e.id = can::err::kRestarted;
+  b.tracker.on_frame(e, 3);
+  EXPECT_FALSE(b.tracker.bus().bus_off);
+  EXPECT_FALSE(b.tracker.bus().error_passive);
+  EXPECT_EQ(b.tracker.stats().error_frames, 4u);
+}
+
+TEST(CanTracker, ReporterPublishesPeriodicallyAndOnChange) {
+  can::InventoryReporter rep(500);
+  can::InventorySummary s;
+  s.available = {0, 4, 2, 2};
+  can::Frame f;
+  ASSERT_TRUE(rep.poll(s, 0, 0, &f));  // first report at once
+  can::Decoded d = can::decode(f);
+  ASSERT_EQ(d.status, can::DecodeStatus::kInventoryReport);
+  EXPECT_EQ(d.report.sequence, 0);
+  EXPECT_EQ(d.report.generation, 0);
+  EXPECT_EQ(d.report.available, s.available);
+  EXPECT_FALSE(rep.poll(s, 0, 499 * kMs, &f));
+  ASSERT_TRUE(rep.poll(s, 0, 500 * kMs, &f));  // periodic
+  d = can::decode(f);
+  EXPECT_EQ(d.report.sequence, 1);
+  EXPECT_EQ(d.report.generation, 0);
+  s.available[1] = 3;
+  ASSERT_TRUE(rep.poll(s, 0, 510 * kMs, &f));  // on change, before the period
+  d = can::decode(f);
+  EXPECT_EQ(d.report.sequence, 2);
+  EXPECT_EQ(d.report.generation, 1);
+  EXPECT_EQ(d.report.available[1], 3);
+  ASSERT_TRUE(rep.poll(s, can::kReportBusOff, 520 * kMs, &f));  // flags are part of the content
+  EXPECT_EQ(can::decode(f).report.flags, can::kReportBusOff);
+  EXPECT_EQ(can::decode(f).report.generation, 2);
+}
