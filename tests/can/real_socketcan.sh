@@ -4,6 +4,7 @@
 # read-only over 9p and the guest chroots into it, so every host path (binaries, /usr, python3)
 # is the same inside; a vcan interface is created first.
 #   usage: real_socketcan.sh CACHE_DIR SCRIPT [ARGS...]   (the script finds the bus in $IFACE)
+# With REAL_SOCKETCAN_KEEP=DIR, files the script writes to $RG_KEEP are copied to DIR.
 # Exit: 0 pass, 1 fail, 77 skipped because the kernel package cannot be fetched (only that).
 set -u
 cache=${1:?usage: real_socketcan.sh CACHE_DIR SCRIPT [ARGS...]}
@@ -21,6 +22,7 @@ probe=rgprobe$$
 if [ "$(id -u)" -eq 0 ] && ip link add dev "$probe" type vcan 2>/dev/null; then
   ip link del "$probe"
   export IFACE=rgvcan$$
+  [ -n "${REAL_SOCKETCAN_KEEP:-}" ] && mkdir -p "$REAL_SOCKETCAN_KEEP" && export RG_KEEP=$(realpath "$REAL_SOCKETCAN_KEEP")
   ip link add dev "$IFACE" type vcan && ip link set "$IFACE" up
   say "this kernel has vcan: running $script on $IFACE directly"
   timeout --kill-after=5 "${REAL_SOCKETCAN_TIMEOUT_S:-150}" bash "$script" "$@"
@@ -107,7 +109,8 @@ flock -u 9
 out=$(mktemp -d "$cache/run.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 {
-  echo "export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin IFACE=vcan0 HOME=/tmp"
+  echo "export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin IFACE=vcan0 HOME=/tmp RG_KEEP=$out/keep"
+  echo "mkdir -p $out/keep"
   echo "ip link add dev vcan0 type vcan && ip link set vcan0 up || exit 3"
   printf 'cd %q && exec bash %q' "$PWD" "$script"
   printf ' %q' "$@"
@@ -125,5 +128,6 @@ say "qemu wall time $(echo "$(date +%s.%N) - $t0" | bc) s"
 if [ "$qrc" -eq 124 ] || [ "$qrc" -eq 137 ]; then say "FAIL: qemu did not finish within ${REAL_SOCKETCAN_TIMEOUT_S:-150} s"; exit 1; fi
 [ -f "$out/rc" ] || { say "FAIL: the guest never reported (qemu exit $qrc)"; exit 1; }
 rc=$(cat "$out/rc")
+if [ -n "${REAL_SOCKETCAN_KEEP:-}" ]; then mkdir -p "$REAL_SOCKETCAN_KEEP" && cp -r "$out/keep/." "$REAL_SOCKETCAN_KEEP/"; fi
 [ "$rc" -eq 0 ] || say "FAIL: the test script exited $rc in the guest"
 exit "$rc"

@@ -100,9 +100,9 @@ TEST(CanProtocol, RejectsMalformedFrames) {
   plain.len = 1;
   plain.data[0] = 5;
   EXPECT_EQ(can::decode(plain).status, can::DecodeStatus::kForeignHeartbeat);
-  for (std::uint8_t len : {0, 2, 7}) {
+  for (int len : {0, 2, 7}) {
     can::Frame f = can::encode(hb(5));
-    f.len = len;
+    f.len = static_cast<std::uint8_t>(len);
     EXPECT_EQ(can::decode(f).status, can::DecodeStatus::kBadLength);
   }
   for (int byte = 0; byte < 8; ++byte) {

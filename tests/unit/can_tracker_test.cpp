@@ -97,8 +97,10 @@ TEST(CanTracker, DuplicateNodeIdsAreDetectedFromTheAliveCounter) {
   EXPECT_EQ(b.at(2, 450 * kMs), Availability::kAvailable);
   // A second leg on node 2 with its own counter, interleaved.
   can::Heartbeat twin{2, can::NmtState::kOperational, can::ModuleType::kLeg, can::Health::kOk, 100, 100};
-  b.tracker.on_frame(can::encode(twin), 450 * kMs);
-  EXPECT_EQ(b.at(2, 450 * kMs), Availability::kDuplicate);
+  b.tracker.on_frame(can::encode(twin), 450 * kMs);  // 4 -> 100 could be lost frames
+  EXPECT_EQ(b.at(2, 450 * kMs), Availability::kAvailable);
+  b.beat(2, 500 * kMs);  // 100 -> 5: back, without a boot-up
+  EXPECT_EQ(b.at(2, 500 * kMs), Availability::kDuplicate);
   EXPECT_EQ(b.tracker.stats().counter_anomalies, 1u);
   // A repeated counter is evidence too.
   Bus r;
@@ -110,19 +112,21 @@ TEST(CanTracker, DuplicateNodeIdsAreDetectedFromTheAliveCounter) {
   for (int i = 1; i <= 25; ++i) r.beat(3, 50 * kMs + i * 100 * kMs);
   EXPECT_EQ(r.at(3, 50 * kMs + 1900 * kMs), Availability::kDuplicate);
   EXPECT_EQ(r.at(3, 50 * kMs + 2500 * kMs), Availability::kAvailable);
-  const can::InventorySummary s = b.tracker.summary(450 * kMs);
+  const can::InventorySummary s = b.tracker.summary(500 * kMs);
   EXPECT_TRUE(s.duplicate);
   EXPECT_EQ(s.excluded, 1);
 }
 
 TEST(CanTracker, LostFramesAreNotDuplicates) {
   Bus b;
-  b.beat(5, 0);
-  b.counter[5] = static_cast<std::uint8_t>(b.counter[5] + 40);  // 40 heartbeats lost
-  b.beat(5, 4100 * kMs);
-  b.counter[5] = 255;
-  b.beat(5, 4200 * kMs);
-  b.beat(5, 4300 * kMs);  // wraps 255 -> 0
+  for (int i = 0; i < 600; ++i) {  // every third heartbeat lost; the counter wraps twice
+    if (i % 3 == 2) {
+      ++b.counter[5];
+      continue;
+    }
+    b.beat(5, i * 100 * kMs);
+    EXPECT_EQ(b.at(5, i * 100 * kMs), Availability::kAvailable) << i;
+  }
   EXPECT_EQ(b.tracker.stats().counter_anomalies, 0u);
 }
 

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# robogan_can must not allocate, throw or use RTTI: its object code may not reference operator
+# new, malloc and friends, the exception runtime or typeinfo.
+set -u
+lib=${1:?usage: no_heap_symbols.sh librobogan_can.a}
+command -v nm >/dev/null || { echo "no_heap_symbols: nm not found: install binutils"; exit 1; }
+bad=$(nm -u --format=just-symbols "$lib" | grep -E '^(_Znw|_Zna|malloc$|calloc$|realloc$|free$|aligned_alloc$|posix_memalign$|__cxa_throw$|__cxa_allocate_exception$|__cxa_begin_catch$|_ZTI|_ZTS|__dynamic_cast$)' | sort -u)
+if [ -n "$bad" ]; then echo "no_heap_symbols: $lib references:"; echo "$bad"; exit 1; fi
+echo "no_heap_symbols: $(basename "$lib"): no allocation, exception or RTTI symbols; 1 passed, 0 failed"
