@@ -8,8 +8,10 @@ add_executable(unit_tests
   unit/evaluator_test.cpp
   unit/landscape_test.cpp
   unit/model_format_test.cpp
+  unit/nn_test.cpp
+  unit/trainer_test.cpp
 )
-target_link_libraries(unit_tests PRIVATE robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE robogan_gan robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
 robogan_warnings(unit_tests)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -26,6 +28,51 @@ add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
 robogan_warnings(bench_sim)
 
+# Training end to end: resume after kill -9 and SIGINT, damaged inputs.
+add_test(NAME train_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh $<TARGET_FILE:robogan-train>)
+set_tests_properties(train_cli PROPERTIES TIMEOUT 600)
+# Learning works with the quick preset (about two minutes).
+add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
+set_tests_properties(learning_quick PROPERTIES TIMEOUT 900)
+
+# The field runtime: loader, sampler, no-heap check, benchmark. Test models come from the model
+# writer with random weights; a double-precision reference forward pass checks the numbers.
+add_library(runtime_test_support STATIC support/model_fixtures.cpp)
+target_include_directories(runtime_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(runtime_test_support PUBLIC robogan_model_writer robogan_shared)
+robogan_warnings(runtime_test_support)
+
+add_executable(runtime_tests unit/runtime_loader_test.cpp unit/runtime_sampler_test.cpp)
+target_link_libraries(runtime_tests PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
+robogan_warnings(runtime_tests)
+gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Replaces malloc and operator new to count them, which sanitizers do themselves.
+if(NOT ROBOGAN_SANITIZE)
+  add_executable(runtime_no_heap_test unit/runtime_no_heap_test.cpp)
+  target_link_libraries(runtime_no_heap_test PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
+  robogan_warnings(runtime_no_heap_test)
+  gtest_discover_tests(runtime_no_heap_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+add_executable(bench_runtime bench/bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE robogan_runtime runtime_test_support benchmark::benchmark)
+robogan_warnings(bench_runtime)
+
+add_executable(make_test_model support/make_test_model.cpp)
+target_link_libraries(make_test_model PRIVATE runtime_test_support robogan_shared_io)
+robogan_warnings(make_test_model)
+
+# The field terminal, end to end.
+add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:make_test_model>)
+set_tests_properties(runtime_cli PROPERTIES TIMEOUT 300)
+
+# The loader's fuzzer, a bounded smoke run (when clang is installed, runtime/CMakeLists.txt).
+if(ROBOGAN_FUZZER)
+  add_test(NAME fuzz_model_loader_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_smoke.sh ${ROBOGAN_FUZZER} $<TARGET_FILE:make_test_model> 20)
+  set_tests_properties(fuzz_model_loader_smoke PROPERTIES TIMEOUT 120)
+endif()
+
 # ---- CAN inventory (runtime/can, robogan inventory, robogan-kit) ----
 add_executable(can_unit_tests unit/can_protocol_test.cpp unit/can_tracker_test.cpp unit/candump_log_test.cpp)
 target_link_libraries(can_unit_tests PRIVATE robogan_can robogan_shared GTest::gtest_main)
@@ -41,41 +88,31 @@ add_test(NAME can_no_heap_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/n
 
 # robogan inventory --replay on committed candump -L fixtures, and usage errors (any machine).
 add_test(NAME can_inventory_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/inventory_cli_test.sh
-         $<TARGET_FILE:robogan> ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
+         $<TARGET_FILE:robogan> ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures $<TARGET_FILE:make_test_model>)
 set_tests_properties(can_inventory_cli PROPERTIES TIMEOUT 120)
 
-# libFuzzer smoke run of the decoder, tracker and log parser (clang with -fsanitize=fuzzer).
-find_program(ROBOGAN_CLANGXX NAMES clang++ clang++-14)
-set(ROBOGAN_FUZZ_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/can_decoder_fuzz.cpp
-    ${PROJECT_SOURCE_DIR}/runtime/can/src/protocol.cpp ${PROJECT_SOURCE_DIR}/runtime/can/src/tracker.cpp
-    ${PROJECT_SOURCE_DIR}/runtime/can/src/candump_log.cpp)
-file(GLOB ROBOGAN_CAN_HEADERS ${PROJECT_SOURCE_DIR}/runtime/can/include/robogan/can/*.hpp)
-if(ROBOGAN_CLANGXX)
-  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decoder
-    COMMAND ${ROBOGAN_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-            -fno-exceptions -fno-rtti -I${PROJECT_SOURCE_DIR}/runtime/can/include ${ROBOGAN_FUZZ_SOURCES}
-            -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decoder
-    DEPENDS ${ROBOGAN_FUZZ_SOURCES} ${ROBOGAN_CAN_HEADERS}
-    COMMENT "clang++ -fsanitize=fuzzer fuzz_can_decoder" VERBATIM)
-  add_custom_target(fuzz_can_decoder_build ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decoder)
-  # New inputs go to the first corpus folder (in the build tree); the fixtures are read-only seeds.
-  add_test(NAME can_decoder_fuzz_smoke COMMAND sh -c "mkdir -p fuzz_corpus && exec ./fuzz_can_decoder -seed=1 -runs=300000 -max_len=400 fuzz_corpus $0"
-           ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
-else()
-  add_test(NAME can_decoder_fuzz_smoke COMMAND sh -c "echo 'clang++ not found: install Debian packages clang and libclang-rt-14-dev (tools/install-deps.sh)'; exit 1")
+# libFuzzer smoke run of the CAN decoder, tracker and log parser (built in runtime/CMakeLists.txt
+# with clang++); the committed candump -L fixtures are read-only seeds.
+if(ROBOGAN_CAN_FUZZER)
+  add_test(NAME can_decoder_fuzz_smoke COMMAND bash -c "c=$(mktemp -d) && trap 'rm -rf $c' EXIT && $0 -seed=1 -runs=300000 -max_len=400 $c $1"
+           ${ROBOGAN_CAN_FUZZER} ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
+elseif(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME can_decoder_fuzz_smoke COMMAND sh -c "echo 'can_decoder_fuzz_smoke: clang++ not found (or ROBOGAN_FUZZ=OFF): install Debian package clang (tools/install-deps.sh)'; exit 1")
 endif()
 set_tests_properties(can_decoder_fuzz_smoke PROPERTIES TIMEOUT 300)
 
 # Real SocketCAN: vcan directly where the kernel has it, else qemu with Debian's kernel (FACTS §6).
-# Skipped (exit 77) only when the kernel package cannot be fetched.
+# A missing prerequisite (qemu, busybox, can-utils, python3-can, the kernel package) fails, naming
+# what to install; nothing is skipped.
 if(TARGET robogan-kit)
   set(ROBOGAN_QEMU_CACHE ${CMAKE_BINARY_DIR}/qemu-cache)
   add_test(NAME can_vcan_integration COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/real_socketcan.sh ${ROBOGAN_QEMU_CACHE}
-           ${CMAKE_CURRENT_SOURCE_DIR}/can/vcan_scenarios.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>)
+           ${CMAKE_CURRENT_SOURCE_DIR}/can/vcan_scenarios.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>
+           $<TARGET_FILE:make_test_model>)
   add_test(NAME can_vcan_python_can COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/real_socketcan.sh ${ROBOGAN_QEMU_CACHE}
            ${CMAKE_CURRENT_SOURCE_DIR}/can/python_can_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>
            ${PROJECT_SOURCE_DIR}/runtime/can/robogan.dbc ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
-  set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77)
+  set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 240)
 endif()
 
 add_executable(bench_can bench/bench_can.cpp)

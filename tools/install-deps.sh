@@ -9,6 +9,12 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# CAN inventory (issue 5): real-bus tests boot Debian's kernel under qemu with vcan (FACTS §6);
+# can-utils and python3-can are the third-party clients; the kernel .deb itself is fetched by
+# the test with apt-get download and cached in the build tree (build/*/qemu-cache).
+packages+=(
+  qemu-system-x86 busybox-static can-utils python3-can iproute2 file bc
+)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,7 @@
 #include "inventory_cmd.hpp"
 
+#include "commands.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -103,7 +105,7 @@ json to_json(const LiveInventory& inv, const can::Tracker& tracker, const LinkIn
           {"time_us", now_us},
           {"limits", {{"leg", inv.limits.limit(Module::kLeg)}, {"wheel", inv.limits.limit(Module::kWheel)},
                       {"legwheel", inv.limits.limit(Module::kLegWheel)}}},
-          {"limits_text", limits_text(inv.limits)},
+          {"limits_text", max_arg_text(inv.limits)},
           {"modules", modules},
           {"bus", {{"link", link.state}, {"bus_off", bus.bus_off}, {"error_passive", bus.error_passive},
                    {"error_warning", bus.error_warning}, {"bus_off_events", bus.bus_off_events},
@@ -135,7 +137,7 @@ std::string to_table(const LiveInventory& inv, const can::Tracker& tracker, cons
   const can::TrackerStats& st = tracker.stats();
   const can::BusState& bus = tracker.bus();
   s << "available: leg " << inv.limits.limit(Module::kLeg) << ", wheel " << inv.limits.limit(Module::kWheel)
-    << ", legwheel " << inv.limits.limit(Module::kLegWheel) << "  (limits " << limits_text(inv.limits) << ")\n";
+    << ", legwheel " << inv.limits.limit(Module::kLegWheel) << "  (limits " << max_arg_text(inv.limits) << ")\n";
   s << inv.source << ": link " << link.state << (bus.bus_off ? ", BUS-OFF" : "")
     << (bus.error_passive ? ", error-passive" : bus.error_warning ? ", error-warning" : "") << "; frames "
     << st.frames << ", error frames " << st.error_frames << ", rx drops " << link.rx_overflow_drops << ", malformed "
@@ -162,7 +164,7 @@ struct Cmd {
   void print(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us,
              bool redraw) const {
     std::string out;
-    if (limits_only) out = limits_text(inv.limits) + "\n";
+    if (limits_only) out = max_arg_text(inv.limits) + "\n";
     else if (json_out) out = to_json(inv, tracker, link, now_us).dump() + "\n";
     else out = to_table(inv, tracker, link);
     if (redraw) out = "\x1b[H\x1b[J" + out;
@@ -171,8 +173,8 @@ struct Cmd {
   }
 
   void run() {
-    if (iface.empty() == replay.empty()) throw CLI::ValidationError("inventory: give one of --iface IFACE or --replay FILE");
-    if (!replay.empty() && (watch || report)) throw CLI::ValidationError("inventory: --watch and --report need --iface");
+    if (iface.empty() == replay.empty()) throw UsageError("inventory: give one of --iface IFACE or --replay FILE");
+    if (!replay.empty() && (watch || report)) throw UsageError("inventory: --watch and --report need --iface");
     if (!replay.empty()) return run_replay();
     run_live();
   }
@@ -181,7 +183,7 @@ struct Cmd {
     can::Tracker tracker(can::TrackerConfig{timeout_periods, 20});
     can::TimeUs end_us = 0;
     std::string error;
-    if (!replay_into(replay, &tracker, &end_us, &error)) throw std::runtime_error(error);
+    if (!replay_into(replay, &tracker, &end_us, &error)) throw Failure(error);
     LinkInfo link;
     link.state = "log";
     print(snapshot(tracker, end_us, replay), tracker, link, end_us, false);
@@ -194,7 +196,7 @@ struct Cmd {
     if (opened != can::CanStatus::kOk) {
       std::string msg = iface + ": " + can::describe(opened);
       if (opened == can::CanStatus::kSystemError) msg += std::string(" (") + std::strerror(bus.last_errno()) + ")";
-      throw std::runtime_error(msg);
+      throw Failure(msg);
     }
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
@@ -222,10 +224,10 @@ struct Cmd {
         case can::LinkEvent::kFrame: tracker.on_frame(frame, t_us); break;
         case can::LinkEvent::kDown:
         case can::LinkEvent::kGone:
-          if (!watch) throw std::runtime_error(iface + ": " + (bus.state() == can::LinkState::kGone ? "interface removed" : "interface went down"));
+          if (!watch) throw Failure(iface + ": " + (bus.state() == can::LinkState::kGone ? "interface removed" : "interface went down"));
           break;
         case can::LinkEvent::kError:
-          throw std::runtime_error(iface + ": receive failed: " + std::strerror(bus.last_errno()));
+          throw Failure(iface + ": receive failed: " + std::strerror(bus.last_errno()));
         case can::LinkEvent::kNone:
         case can::LinkEvent::kReconnected: break;
       }
@@ -266,14 +268,14 @@ struct Cmd {
       }
     }
 #else
-    throw std::runtime_error(iface + ": this build has no SocketCAN (Linux only); use --replay FILE.log");
+    throw Failure(iface + ": this build has no SocketCAN (Linux only); use --replay FILE.log");
 #endif
   }
 };
 
 }  // namespace
 
-std::string limits_text(const ModuleLimits& limits) {
+std::string max_arg_text(const ModuleLimits& limits) {
   return "leg=" + std::to_string(limits.limit(Module::kLeg)) + ",wheel=" + std::to_string(limits.limit(Module::kWheel)) +
          ",legwheel=" + std::to_string(limits.limit(Module::kLegWheel));
 }

@@ -4,8 +4,6 @@
 // excluded, with reasons.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 
@@ -13,11 +11,6 @@
 #include "robogan/module_limits.hpp"
 
 namespace robogan::cli {
-
-// Adds `inventory` (--iface IFACE [--watch] [--json] [--report] | --replay FILE.log) to app.
-// Its callback throws CLI::ValidationError for usage errors (exit 2) and std::runtime_error with a
-// one-line message for failures (exit 1), like robogan-train's commands.
-void register_inventory_command(CLI::App& app);
 
 struct InventoryModule {
   int node = 0;
@@ -48,6 +41,6 @@ bool read_inventory_log(const std::string& path, const InventoryOptions& options
                         std::string* error);
 
 // "leg=4,wheel=2,legwheel=0": the text parse_module_limits() reads.
-std::string limits_text(const ModuleLimits& limits);
+std::string max_arg_text(const ModuleLimits& limits);
 
 }  // namespace robogan::cli

@@ -5,7 +5,7 @@
 # is the same inside; a vcan interface is created first.
 #   usage: real_socketcan.sh CACHE_DIR SCRIPT [ARGS...]   (the script finds the bus in $IFACE)
 # With REAL_SOCKETCAN_KEEP=DIR, files the script writes to $RG_KEEP are copied to DIR.
-# Exit: 0 pass, 1 fail, 77 skipped because the kernel package cannot be fetched (only that).
+# Exit: 0 pass, 1 fail. A missing prerequisite is a failure naming what to install; never a skip.
 set -u
 cache=${1:?usage: real_socketcan.sh CACHE_DIR SCRIPT [ARGS...]}
 script=${2:?usage: real_socketcan.sh CACHE_DIR SCRIPT [ARGS...]}
@@ -15,7 +15,7 @@ mkdir -p "$cache"
 cache=$(realpath "$cache")
 say() { echo "real_socketcan: $*"; }
 need() { command -v "$1" >/dev/null 2>&1 || { say "FAIL: $1 not found: install Debian package $2 (tools/install-deps.sh)"; exit 1; }; }
-for tool in candump:can-utils cansend:can-utils ip:iproute2 timeout:coreutils; do need "${tool%%:*}" "${tool#*:}"; done
+for tool in candump:can-utils cansend:can-utils cangen:can-utils ip:iproute2 timeout:coreutils bc:bc file:file; do need "${tool%%:*}" "${tool#*:}"; done
 
 # 1. This kernel has vcan: run directly.
 probe=rgprobe$$
@@ -45,15 +45,15 @@ if [ -z "$pkg" ]; then
   apt-get update -qq >/dev/null 2>&1
   pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
 fi
-[ -n "$pkg" ] || { say "SKIP: apt-cache knows no linux-image-amd64 kernel package (no Debian package lists)"; exit 77; }
+[ -n "$pkg" ] || { say "FAIL: apt-cache knows no linux-image-amd64 kernel package: run apt-get update (Debian package lists are needed to fetch the kernel)"; exit 1; }
 kdir=$cache/$pkg
 if [ ! -f "$kdir/vmlinuz" ]; then
   deb=$(ls "$cache/$pkg"_*.deb 2>/dev/null | head -1)
   if [ -z "$deb" ]; then
     say "fetching $pkg (about 70 MB, once; cached in $cache)"
     if ! out=$(cd "$cache" && timeout 300 apt-get download "$pkg" 2>&1); then
-      say "SKIP: cannot fetch kernel package $pkg: $(echo "$out" | grep -v '^W:' | tail -1)"
-      exit 77
+      say "FAIL: cannot fetch kernel package $pkg with apt-get download (needs Debian's archive): $(echo "$out" | grep -v '^W:' | tail -1)"
+      exit 1
     fi
     deb=$(ls "$cache/$pkg"_*.deb | head -1)
   fi

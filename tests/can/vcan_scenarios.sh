@@ -2,10 +2,11 @@
 # Real-bus scenarios for robogan inventory and robogan-kit on the vcan interface $IFACE (made by
 # real_socketcan.sh, directly or inside qemu). Prints PASS/FAIL lines, the measured removal
 # latency, and "vcan: N passed, N failed".
-#   usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT
+#   usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT MAKE_TEST_MODEL
 set -u
-R=${1:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT}
-K=${2:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT}
+R=${1:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT MAKE_TEST_MODEL}
+K=${2:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT MAKE_TEST_MODEL}
+MAKE=${3:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT MAKE_TEST_MODEL}
 IF=${IFACE:?IFACE must name a vcan interface that is up}
 d=$(mktemp -d)
 pids=()
@@ -75,6 +76,32 @@ else bad remove-excludes-within-timeout-plus-period "last heartbeat '$t_last', e
 grep -q "$(node_re 7 false 'not operational: stopped')" "$d/watch.jsonl" && ok stop-excludes || bad stop-excludes "node 7 never 'stopped'"
 last=$(tail -1 "$d/watch.jsonl")
 echo "$last" | grep -q '"limits_text":"leg=4,wheel=1,legwheel=1"' && ok restart-returns || bad restart-returns "final limits: $(echo "$last" | grep -o '"limits_text":"[^"]*"')"
+
+echo "== robogan design --iface: the live counts are the limits"
+"$MAKE" "$d/m.rgm" 1 >/dev/null || bad make-test-model "make_test_model failed"
+printf 'sleep 1500\nfail 3\nremove 7\nsleep 1700\nquit\n' >"$d/dscript"
+"$K" --iface "$IF" --kit leg:4,wheel:2,legwheel:2 --period-ms 100 --script "$d/dscript" >"$d/dkit.log" 2>&1 &
+dk=$!
+sleep 0.2
+"$R" design --iface "$IF" --listen-ms 700 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design1.json" 2>"$d/design1.err"; d1=$?
+sleep 0.3
+"$R" design --iface "$IF" --listen-ms 1500 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design2.json" 2>"$d/design2.err"; d2=$?
+"$R" design --iface "$IF" --listen-ms 500 --model "$d/m.rgm" --terrain-seed 1 --count 3 >"$d/design3.txt" 2>&1; d3=$?
+wait "$dk"
+[ "$d1" -eq 0 ] && grep -q '"available":{"leg":4,"legwheel":2,"wheel":2},[^}]*"excluded":\[\]' "$d/design1.json" &&
+  ok design-iface-all-available || bad design-iface-all-available "exit $d1: $(head -c 400 "$d/design1.json") $(cat "$d/design1.err")"
+if [ "$d2" -eq 0 ] && grep -q '"available":{"leg":3,"legwheel":1,"wheel":2}' "$d/design2.json" &&
+   grep -q '{"node":3,"reason":"fault: emergency 0x5000","type":"leg"}' "$d/design2.json" &&
+   grep -q '{"node":7,"reason":"timed out: silent [0-9]* ms > 3 x 100 ms","type":"legwheel"}' "$d/design2.json"; then
+  ok design-iface-excludes-failed-and-removed
+else bad design-iface-excludes-failed-and-removed "exit $d2: $(head -c 600 "$d/design2.json") $(cat "$d/design2.err")"; fi
+# every design within the live limits (leg <= 3, legwheel <= 1)
+viol=$(grep -o '"inventory":{"leg":[0-9],"legwheel":[0-9],"wheel":[0-9]}' "$d/design2.json" | awk -F'[:,}]' '$3 > 3 || $5 > 1' | wc -l)
+ndes=$(grep -o '"rank":' "$d/design2.json" | wc -l)
+[ "$ndes" -ge 1 ] && [ "$viol" -eq 0 ] && ok "design-iface-respects-limits ($ndes designs)" || bad design-iface-respects-limits "$viol of $ndes designs exceed leg<=3,legwheel<=1"
+[ "$d3" -eq 0 ] && grep -q 'inventory from '"$IF"': ' "$d/design3.txt" && grep -q 'limits: leg <= 3, wheel <= 2, legwheel <= 1' "$d/design3.txt" &&
+  ok design-iface-text || bad design-iface-text "exit $d3: $(head -5 "$d/design3.txt")"
+expect design-missing-iface 1 "can9: no such CAN interface" -- "$R" design --iface can9 --model "$d/m.rgm" --terrain-seed 1
 
 echo "== inventory reports on the bus (candump)"
 nrep=$(grep -c ' 6A0#' "$d/reports.log")

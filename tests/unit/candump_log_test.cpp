@@ -51,6 +51,12 @@ TEST(CandumpLog, ParsesEveryKindOfLine) {
   EXPECT_TRUE(r.frame.fd);
   EXPECT_EQ(r.frame.len, 24);
   EXPECT_EQ(parse("  (1.0) can0 123#00  \r\n"), LogParseStatus::kOk);
+  // The direction flag newer candump and python-can's CanutilsLogWriter append.
+  ASSERT_EQ(parse("(1.0) vcan0 701#0501000064000164 R", &r), LogParseStatus::kOk);
+  EXPECT_EQ(r.frame.len, 8);
+  EXPECT_EQ(r.frame.data[7], 0x64);
+  ASSERT_EQ(parse("(1.0) vcan0 123#R T", &r), LogParseStatus::kOk);
+  EXPECT_TRUE(r.frame.remote);
   EXPECT_EQ(parse(""), LogParseStatus::kBlank);
   EXPECT_EQ(parse(" \t\r"), LogParseStatus::kBlank);
 }
@@ -72,6 +78,8 @@ TEST(CandumpLog, NamesEachKindOfGarbage) {
   EXPECT_EQ(parse("(1.0) can0 123#XY"), LogParseStatus::kBadData);
   EXPECT_EQ(parse("(1.0) can0 123#000000000000000000"), LogParseStatus::kBadData);  // 9 bytes
   EXPECT_EQ(parse("(1.0) can0 123#00 trailing"), LogParseStatus::kBadData);
+  EXPECT_EQ(parse("(1.0) can0 123#00 R R"), LogParseStatus::kBadData);
+  EXPECT_EQ(parse("(1.0) can0 123#00 X"), LogParseStatus::kBadData);
   EXPECT_EQ(parse("(1.0) can0 123#R00"), LogParseStatus::kBadData);
 }
 

@@ -115,6 +115,11 @@ LogParseStatus parse_candump_line(const char* s, std::size_t len, LogRecord* out
   }
   if (!f.remote) f.len = static_cast<std::uint8_t>(n);
   while (i < len && is_space(s[i])) ++i;
+  // An optional direction flag, T (sent) or R (received), as newer candump and python-can write.
+  if (i < len && (s[i] == 'T' || s[i] == 'R') && (i + 1 == len || is_space(s[i + 1]))) {
+    ++i;
+    while (i < len && is_space(s[i])) ++i;
+  }
   if (i != len) return LogParseStatus::kBadData;
   *out = rec;
   return LogParseStatus::kOk;
