@@ -1,18 +1,16 @@
 #!/usr/bin/env bash
-# Regenerates the candump -L fixtures in tests/can/fixtures from a real vcan bus:
-#   REAL_SOCKETCAN_KEEP=tests/can/fixtures tests/can/real_socketcan.sh build/release/qemu-cache \
-#     tests/can/capture_fixtures.sh build/release/tools/robogan-kit
+# Regenerates the candump -L fixtures in tests/can/fixtures with robogan-kit's virtual clock
+# (--log: the frames the kit would send, deterministic, no bus needed):
+#   tests/can/capture_fixtures.sh build/release/tools/robogan-kit tests/can/fixtures
 set -eu
-K=${1:?usage: capture_fixtures.sh ROBOGAN_KIT}
-: "${RG_KEEP:?RG_KEEP must name the output folder}" "${IFACE:?}"
+K=${1:?usage: capture_fixtures.sh ROBOGAN_KIT OUT_DIR}
+out=${2:?usage: capture_fixtures.sh ROBOGAN_KIT OUT_DIR}
+mkdir -p "$out"
+s=$(mktemp)
+trap 'rm -f "$s"' EXIT
 capture() {  # NAME KIT SCRIPT
-  printf '%b' "$3" >/tmp/script
-  candump -L "$IFACE" >"$RG_KEEP/$1.log" &
-  local c=$!
-  sleep 0.3
-  "$K" --iface "$IFACE" --kit "$2" --period-ms 100 --seed 3 --script /tmp/script >/dev/null
-  sleep 0.1
-  kill "$c"; wait "$c" 2>/dev/null || true
+  printf '%b' "$3" >"$s"
+  "$K" --iface can0 --kit "$2" --period-ms 100 --seed 3 --script "$s" --log "$out/$1.log" >/dev/null
 }
 capture healthy "leg:4,wheel:2,legwheel:2" 'sleep 650\nquit\n'
 capture faults "leg:4,wheel:2,legwheel:2" 'sleep 350\nfail 3 0x2310\nremove 6\nstop 7\nsleep 550\nquit\n'

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # robogan inventory --replay and robogan design --inventory-log on the committed candump -L
-# fixtures (captured from robogan-kit on a real vcan bus by capture_fixtures.sh), usage errors
+# fixtures (written by robogan-kit --log, capture_fixtures.sh), usage errors
 # and their exit codes; runs on any machine, with or without CAN in the kernel.
 #   usage: inventory_cli_test.sh ROBOGAN FIXTURES_DIR MAKE_TEST_MODEL
 set -u

@@ -2,6 +2,8 @@
 // modules speaking the robogan CAN protocol (runtime/can/PROTOCOL.md): a boot-up heartbeat, then
 // heartbeats every period, emergencies on faults. Commands, from stdin or a --script file, change
 // them while it runs; each executed command is logged on stdout with its time.
+// With --log FILE.log it sends nothing: it runs the --script on a virtual clock and writes the
+// frames as a candump -L log (deterministic, instant, no bus), for fixtures and demonstrations.
 // Exit codes: 0 success, 1 failure (interface, script file), 2 usage error.
 #include <CLI/CLI.hpp>
 #include <poll.h>
@@ -13,12 +15,14 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "robogan/can/candump_log.hpp"
 #include "robogan/can/protocol.hpp"
 #include "robogan/can/socketcan.hpp"
 #include "robogan/random.hpp"
@@ -222,6 +226,17 @@ class Kit {
   }
 
   bool send(const can::Frame& f) {
+    if (log_file_) {
+      can::LogRecord r;
+      r.time_us = log_now_us_;
+      std::snprintf(r.iface, sizeof r.iface, "%s", log_iface_.c_str());
+      r.frame = f;
+      char line[128];
+      const std::size_t n = can::format_candump_line(r, line, sizeof line);
+      std::fwrite(line, 1, n, log_file_);
+      std::fputc('\n', log_file_);
+      return true;
+    }
     const can::CanStatus s = link_.send(f);
     if (s == can::CanStatus::kOk || s == can::CanStatus::kTxQueueFull) return s == can::CanStatus::kOk;
     if (!link_lost_) log(can::realtime_now_us(), std::string(link_.iface()) + ": " + can::describe(s) + "; retrying");
@@ -231,6 +246,9 @@ class Kit {
 
  public:
   bool link_lost_ = false;
+  std::FILE* log_file_ = nullptr;  // --log: frames go here, stamped with log_now_us_
+  TimeUs log_now_us_ = 0;
+  std::string log_iface_;
 
  private:
   can::CanLink& link_;
@@ -240,7 +258,7 @@ class Kit {
 
 int run(int argc, char** argv) {
   CLI::App app{"robogan-kit: virtual robogan modules on a SocketCAN bus (for demonstrations and tests)"};
-  std::string iface, kit_spec, script_path;
+  std::string iface, kit_spec, script_path, log_path;
   int first_node = 1, period_ms = 100, duration_ms = 0;
   std::uint64_t seed = 1;
   app.add_option("--iface", iface, "SocketCAN interface, e.g. vcan0")->required();
@@ -250,6 +268,7 @@ int run(int argc, char** argv) {
   app.add_option("--script", script_path, "commands to run (one a line, 'sleep MS' between); default: read stdin");
   app.add_option("--duration-ms", duration_ms, "stop after this long (0 = until quit, SIGINT or SIGTERM)")->check(CLI::Range(0, 86400000));
   app.add_option("--seed", seed, "seed of the modules' heartbeat phases");
+  app.add_option("--log", log_path, "send nothing: run --script on a virtual clock from 1700000000 s and write the frames as a candump -L log");
   app.footer("commands: fail N [CODE] | recover N | stop N | start N | restart N | remove N | insert N |\n"
              "          clone N [TYPE] (a second module on node N) | unclone N | sleep MS | quit");
   try {
@@ -282,13 +301,17 @@ int run(int argc, char** argv) {
     }
   }
 
+  if (!log_path.empty() && script_path.empty()) throw UsageError("--log needs --script (the virtual clock runs the script)");
+  if (iface.size() > 15) throw UsageError("--iface \"" + iface + "\": interface names have at most 15 characters");
   can::CanLink link;
-  const can::CanStatus opened = link.open(iface.c_str(), {false, false});
-  if (opened != can::CanStatus::kOk) throw std::runtime_error(iface + ": " + can::describe(opened));
-  link.set_retry_ms(period_ms);
+  if (log_path.empty()) {
+    const can::CanStatus opened = link.open(iface.c_str(), {false, false});
+    if (opened != can::CanStatus::kOk) throw std::runtime_error(iface + ": " + can::describe(opened));
+    link.set_retry_ms(period_ms);
+  }
 
   robogan::Rng rng(seed);
-  const TimeUs start_us = can::realtime_now_us();
+  const TimeUs start_us = log_path.empty() ? can::realtime_now_us() : 1700000000LL * 1000000;
   std::vector<Module> modules;
   for (std::size_t i = 0; i < types.size(); ++i) {
     Module m;
@@ -310,6 +333,33 @@ int run(int argc, char** argv) {
   const TimeUs end_us = duration_ms ? start_us + duration_ms * 1000LL : 0;
   std::size_t script_pos = 0;
   TimeUs script_due_us = start_us;
+  if (!log_path.empty()) {  // virtual clock: jump from event to event
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::fopen(log_path.c_str(), "w"), std::fclose);
+    if (!out) throw std::runtime_error(log_path + ": cannot write: " + std::strerror(errno));
+    kit.log_file_ = out.get();
+    kit.log_iface_ = iface;
+    for (TimeUs now_us = start_us;;) {
+      kit.log_now_us_ = now_us;
+      while (script_pos < script.size() && now_us >= script_due_us) {
+        const Command& c = script[script_pos++];
+        if (c.verb == "sleep") {
+          script_due_us = now_us + c.value * 1000;
+          kit.log(now_us, c.text);
+        } else if (!kit.apply(c, now_us)) {
+          script_pos = script.size() + 1;
+          break;
+        }
+      }
+      if (script_pos > script.size() || (end_us && now_us >= end_us)) break;
+      TimeUs wake_us = kit.tick(now_us);
+      if (script_pos < script.size() && script_due_us < wake_us) wake_us = script_due_us;
+      if (script_pos >= script.size() && !end_us) break;  // script over without quit
+      if (end_us && end_us < wake_us) wake_us = end_us;
+      now_us = wake_us;
+    }
+    if (std::fflush(out.get()) != 0 || std::ferror(out.get())) throw std::runtime_error(log_path + ": write failed: " + std::strerror(errno));
+    return 0;
+  }
   bool read_stdin = script_path.empty();
   std::string pending;
   while (!g_stop) {
