@@ -333,6 +333,19 @@ int run(int argc, char** argv) {
   const TimeUs end_us = duration_ms ? start_us + duration_ms * 1000LL : 0;
   std::size_t script_pos = 0;
   TimeUs script_due_us = start_us;
+  // Runs the script commands due at now_us; false once it has quit.
+  auto run_due_commands = [&](TimeUs now_us) {
+    while (script_pos < script.size() && now_us >= script_due_us) {
+      const Command& c = script[script_pos++];
+      if (c.verb == "sleep") {
+        script_due_us = now_us + c.value * 1000;
+        kit.log(now_us, c.text);
+      } else if (!kit.apply(c, now_us)) {
+        return false;
+      }
+    }
+    return true;
+  };
   if (!log_path.empty()) {  // virtual clock: jump from event to event
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::fopen(log_path.c_str(), "w"), std::fclose);
     if (!out) throw std::runtime_error(log_path + ": cannot write: " + std::strerror(errno));
@@ -340,17 +353,7 @@ int run(int argc, char** argv) {
     kit.log_iface_ = iface;
     for (TimeUs now_us = start_us;;) {
       kit.log_now_us_ = now_us;
-      while (script_pos < script.size() && now_us >= script_due_us) {
-        const Command& c = script[script_pos++];
-        if (c.verb == "sleep") {
-          script_due_us = now_us + c.value * 1000;
-          kit.log(now_us, c.text);
-        } else if (!kit.apply(c, now_us)) {
-          script_pos = script.size() + 1;
-          break;
-        }
-      }
-      if (script_pos > script.size() || (end_us && now_us >= end_us)) break;
+      if (!run_due_commands(now_us) || (end_us && now_us >= end_us)) break;
       TimeUs wake_us = kit.tick(now_us);
       if (script_pos < script.size() && script_due_us < wake_us) wake_us = script_due_us;
       if (script_pos >= script.size() && !end_us) break;  // script over without quit
@@ -364,15 +367,7 @@ int run(int argc, char** argv) {
   std::string pending;
   while (!g_stop) {
     TimeUs now_us = can::realtime_now_us();
-    while (script_pos < script.size() && now_us >= script_due_us) {
-      const Command& c = script[script_pos++];
-      if (c.verb == "sleep") {
-        script_due_us = now_us + c.value * 1000;
-        kit.log(now_us, c.text);
-      } else if (!kit.apply(c, now_us)) {
-        return 0;
-      }
-    }
+    if (!run_due_commands(now_us)) return 0;
     const TimeUs next_us = kit.tick(now_us);
     if (end_us && now_us >= end_us) break;
     // Drive link-loss detection and reconnection (a send-only socket still sees ENETDOWN).
