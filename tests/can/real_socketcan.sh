@@ -2,7 +2,8 @@
 # Runs a test script against real SocketCAN. Directly, when this kernel has vcan and we are
 # root; otherwise inside qemu booting Debian's kernel (FACTS §6): the host's / is shared
 # read-only over 9p and the guest chroots into it, so every host path (binaries, /usr, python3)
-# is the same inside; a vcan interface is created first.
+# is the same inside; a vcan interface is created first. no_timer_check: a starved TCG guest
+# otherwise can panic with "IO-APIC + timer doesn't work".
 #   usage: real_socketcan.sh CACHE_DIR SCRIPT [ARGS...]   (the script finds the bus in $IFACE)
 # With REAL_SOCKETCAN_KEEP=DIR, files the script writes to $RG_KEEP are copied to DIR.
 # Exit: 0 pass, 1 fail. A missing prerequisite is a failure naming what to install; never a skip.
@@ -120,7 +121,7 @@ say "booting $pkg under qemu (no KVM) to run $(basename "$script")"
 t0=$(date +%s.%N)
 timeout --kill-after=5 "${REAL_SOCKETCAN_TIMEOUT_S:-150}" qemu-system-x86_64 -m 512M -smp 1 -nographic -no-reboot \
   -nodefaults -serial stdio -net none -device isa-debug-exit,iobase=0xf4,iosize=0x01 \
-  -kernel "$kdir/vmlinuz" -initrd "$initrd" -append "console=ttyS0 quiet loglevel=3 panic=-1 rg.out=$out" \
+  -kernel "$kdir/vmlinuz" -initrd "$initrd" -append "console=ttyS0 quiet loglevel=3 panic=-1 no_timer_check rg.out=$out" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
   -virtfs local,path="$out",mount_tag=out,security_model=none,multidevs=remap </dev/null
 qrc=$?
