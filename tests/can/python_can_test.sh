@@ -22,6 +22,23 @@ trap cleanup EXIT
 pass=0 fail=0
 ok() { echo "PASS $1"; pass=$((pass+1)); }
 bad() { echo "FAIL $1: $2"; fail=$((fail+1)); }
+# Python starts slowly on an emulated machine, so nothing here is timed by fixed sleeps: each
+# python-can script writes a ready file once its bus is open and runs until a done file (or its own
+# deadline); the shell polls with deadlines for those files and for the kernel's receive lists.
+now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
+wait_until() {  # SECONDS WHAT -- command...
+  local limit_ms=$(( $1 * 1000 )) what=$2 t0; t0=$(now_ms); shift 3
+  until "$@"; do
+    if [ $(( $(now_ms) - t0 )) -gt "$limit_ms" ]; then echo "FAIL waiting for $what (over $((limit_ms / 1000)) s)"; fail=$((fail+1)); return 1; fi
+    sleep 0.05
+  done
+}
+receivers() { cat /proc/net/can/rcvlist_* 2>/dev/null | awk -v i="$1" '$1 == i' | wc -l; }
+more_receivers() { [ "$(receivers "$1")" -gt "$2" ]; }
+listening() {  # IFACE BASELINE WHAT
+  if [ -r /proc/net/can/rcvlist_all ]; then wait_until 30 "$3 to listen on $1" -- more_receivers "$1" "$2"
+  else sleep 1; fi
+}
 
 # The protocol, as a third party reads it: the DBC's message ids and the prose's CRC-8.
 cat >"$d/rg.py" <<'PY'
@@ -43,20 +60,25 @@ def heartbeat(node, state, mtype, health, counter, period_ms):
     can_id = 0x700 + node
     d = [state, mtype, health, counter & 0xFF, period_ms & 0xFF, period_ms >> 8, 1]
     return can_id, bytes(d + [crc8(can_id, d)])
+def ready(path):
+    open(path, "w").close()
+def until(path, limit_s):  # True while the shell has not written PATH and the deadline is ahead
+    import os, time
+    global _deadline
+    if "_deadline" not in globals(): _deadline = time.time() + limit_s
+    return not os.path.exists(path) and time.time() < _deadline
 PY
 
 echo "== python-can receives the kit's heartbeats"
 cat >"$d/recv.py" <<'PY'
 import sys, can
 sys.path.insert(0, sys.argv[3]); import rg
-iface, dbc = sys.argv[1], sys.argv[2]
+iface, dbc, ready, done = sys.argv[1], sys.argv[2], sys.argv[4], sys.argv[5]
 ids = rg.dbc_ids(dbc)
 bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
+rg.ready(ready)
 seen, bad = {}, []
-end = None
-import time
-t_end = time.time() + 1.5
-while time.time() < t_end:
+while rg.until(done, 60):
     m = bus.recv(0.2)
     if m is None or m.is_error_frame or not (0x701 <= m.arbitration_id <= 0x77F): continue
     d = m.data
@@ -79,18 +101,23 @@ for n, v in seen.items():
     assert all((b - a) % 256 == 1 for a, b in zip(ops, ops[1:])), (n, ops)
 print("heartbeats per node:", {n: len(v) for n, v in seen.items()})
 PY
-"$K" --iface "$IF" --kit leg:2,wheel:1 --period-ms 100 --duration-ms 2200 >/dev/null 2>&1 &
-kp=$!; pids+=($kp)
-"$PY" "$d/recv.py" "$IF" "$DBC" "$d" >"$d/recv.out" 2>&1 && ok "python-can-receives-heartbeats ($(tail -1 "$d/recv.out"))" ||
+"$PY" "$d/recv.py" "$IF" "$DBC" "$d" "$d/recv.ready" "$d/recv.done" >"$d/recv.out" 2>&1 &
+pp=$!; pids+=($pp)
+wait_until 60 "python-can to open $IF" -- test -e "$d/recv.ready"
+"$K" --iface "$IF" --kit leg:2,wheel:1 --period-ms 100 --duration-ms 1500 >/dev/null 2>&1
+touch "$d/recv.done"
+wait "$pp" && ok "python-can-receives-heartbeats ($(tail -1 "$d/recv.out"))" ||
   bad python-can-receives-heartbeats "$(tail -5 "$d/recv.out")"
-wait "$kp"
 
 echo "== python-can sends heartbeats and an emergency; robogan inventory understands them"
 cat >"$d/send.py" <<'PY'
 import sys, time, can
 sys.path.insert(0, sys.argv[2]); import rg
 bus = can.Bus(interface="socketcan", channel=sys.argv[1])
-for i in range(12):
+rg.ready(sys.argv[3])
+while rg.until(sys.argv[4], 60): time.sleep(0.02)  # the go file: robogan inventory listens
+i = 0
+while rg.until(sys.argv[5], 60):  # until robogan inventory has printed
     for node, mtype in ((40, 2), (41, 3)):
         cid, data = rg.heartbeat(node, 5, mtype, 0, i, 100)
         bus.send(can.Message(arbitration_id=cid, data=data, is_extended_id=False))
@@ -98,13 +125,20 @@ for i in range(12):
         d = [0x10, 0x23, 0x01, 0x03, 0, 0, 0]
         bus.send(can.Message(arbitration_id=0x080 + 41, data=bytes(d + [rg.crc8(0x080 + 41, d)]), is_extended_id=False))
     time.sleep(0.1)
+    i += 1
 bus.shutdown()
 PY
-"$R" inventory --iface "$IF" --listen-ms 1500 --json >"$d/inv.json" 2>"$d/inv.err" &
+"$PY" "$d/send.py" "$IF" "$d" "$d/send.ready" "$d/send.go" "$d/send.done" >"$d/send.out" 2>&1 &
+pp=$!; pids+=($pp)
+wait_until 60 "python-can to open $IF" -- test -e "$d/send.ready"
+b=$(receivers "$IF")
+"$R" inventory --iface "$IF" --listen-ms 2500 --json >"$d/inv.json" 2>"$d/inv.err" &
 ip_=$!; pids+=($ip_)
-sleep 0.2
-"$PY" "$d/send.py" "$IF" "$d" >"$d/send.out" 2>&1 || bad python-can-send "$(tail -3 "$d/send.out")"
+listening "$IF" "$b" "robogan inventory"
+touch "$d/send.go"
 wait "$ip_"
+touch "$d/send.done"
+wait "$pp" || bad python-can-send "$(tail -3 "$d/send.out")"
 if grep -q '"available":true,[^}]*"node":40,[^}]*"type":"wheel"' "$d/inv.json" &&
    grep -q '"available":false,[^}]*"node":41,[^}]*"reason":"fault: emergency 0x2310"' "$d/inv.json" &&
    grep -q '"limits":{"leg":0,"legwheel":0,"wheel":1}' "$d/inv.json"; then
@@ -117,8 +151,9 @@ import sys, time, can
 sys.path.insert(0, sys.argv[2]); import rg
 bus = can.Bus(interface="socketcan", channel=sys.argv[1],
               can_filters=[{"can_id": 0x6A0, "can_mask": 0x7FF, "extended": False}])
-reports, t_end = [], time.time() + 2.0
-while time.time() < t_end:
+rg.ready(sys.argv[3])
+reports = []
+while rg.until(sys.argv[4], 60):
     m = bus.recv(0.2)
     if m is None: continue
     d = m.data
@@ -131,14 +166,17 @@ assert all((b - a) % 256 == 1 for a, b in zip(seqs, seqs[1:])), seqs
 assert reports[-1][1:] == (1, 1, 1, 0), reports[-1]
 print(len(reports), "reports, last legs/wheels/legwheels/excluded", reports[-1][1:])
 PY
-"$K" --iface "$IF" --kit leg:1,wheel:1,legwheel:1 --period-ms 100 --duration-ms 2800 >/dev/null 2>&1 &
+"$PY" "$d/report.py" "$IF" "$d" "$d/report.ready" "$d/report.done" >"$d/report.out" 2>&1 &
+pp=$!; pids+=($pp)
+wait_until 60 "python-can to open $IF" -- test -e "$d/report.ready"
+"$K" --iface "$IF" --kit leg:1,wheel:1,legwheel:1 --period-ms 100 >"$d/kit.log" 2>&1 &
 kp=$!; pids+=($kp)
-"$R" inventory --iface "$IF" --watch --report --report-period-ms 300 --duration-ms 2700 --json >/dev/null 2>&1 &
-rp=$!; pids+=($rp)
-sleep 0.5
-"$PY" "$d/report.py" "$IF" "$d" >"$d/report.out" 2>&1 && ok "python-can-receives-reports ($(tail -1 "$d/report.out"))" ||
+wait_until 30 "robogan-kit to start" -- grep -q 'period 100 ms' "$d/kit.log"
+"$R" inventory --iface "$IF" --watch --report --report-period-ms 300 --duration-ms 2700 --json >/dev/null 2>&1
+kill "$kp"; wait "$kp"
+touch "$d/report.done"
+wait "$pp" && ok "python-can-receives-reports ($(tail -1 "$d/report.out"))" ||
   bad python-can-receives-reports "$(tail -5 "$d/report.out")"
-wait "$kp" "$rp"
 
 echo "== python-can's candump -L reader and writer"
 cat >"$d/logs.py" <<'PY'
@@ -166,7 +204,7 @@ PY
 "$PY" "$d/logs.py" "$FIX" "$d" "$d/py.log" >"$d/logs.out" 2>&1 && ok "python-can-reads-our-logs ($(tail -1 "$d/logs.out"))" ||
   bad python-can-reads-our-logs "$(tail -5 "$d/logs.out")"
 "$R" inventory --replay "$d/py.log" --json >"$d/py.json" 2>"$d/py.err" &&
-  grep -q '"limits":{"leg":2,"legwheel":0,"wheel":0}' "$d/py.json" && grep -q '"node":3,"reason":"timed out' "$d/py.json" &&
+  grep -q '"limits":{"leg":2,"legwheel":0,"wheel":0}' "$d/py.json" && grep -q '"node":3,[^}]*"reason":"timed out' "$d/py.json" &&
   ok python-can-log-replayed || bad python-can-log-replayed "$(head -c 500 "$d/py.json") $(cat "$d/py.err")"
 
 echo "python-can: $pass passed, $fail failed"

@@ -26,7 +26,7 @@ if [ "$(id -u)" -eq 0 ] && ip link add dev "$probe" type vcan 2>/dev/null; then
   [ -n "${REAL_SOCKETCAN_KEEP:-}" ] && mkdir -p "$REAL_SOCKETCAN_KEEP" && export RG_KEEP=$(realpath "$REAL_SOCKETCAN_KEEP")
   ip link add dev "$IFACE" type vcan && ip link set "$IFACE" up
   say "this kernel has vcan: running $script on $IFACE directly"
-  timeout --kill-after=5 "${REAL_SOCKETCAN_TIMEOUT_S:-150}" bash "$script" "$@"
+  timeout --kill-after=5 "${REAL_SOCKETCAN_TIMEOUT_S:-280}" bash "$script" "$@"
   rc=$?
   ip link del "$IFACE" 2>/dev/null
   exit $rc
@@ -66,6 +66,19 @@ if [ ! -f "$kdir/vmlinuz" ]; then
   mv "$kdir.tmp"/boot/vmlinuz-* "$kdir.tmp/vmlinuz" && rm -rf "$kdir" && mv "$kdir.tmp" "$kdir"
   rm -f "$deb"
 fi
+# PVH: the uncompressed kernel (an ELF with the Xen PVH entry note) boots without the bzImage's
+# in-guest decompression, seconds under TCG (FACTS §6). Made once; the bzImage is the fallback.
+if [ ! -f "$kdir/vmlinux" ] && command -v xz >/dev/null 2>&1; then
+  off=$(LC_ALL=C grep -abo $'\xfd7zXZ' "$kdir/vmlinuz" 2>/dev/null | head -1 | cut -d: -f1)
+  if [ -n "$off" ] && tail -c +$((off + 1)) "$kdir/vmlinuz" | xz -dc 2>/dev/null >"$kdir/vmlinux.tmp"; [ -s "$kdir/vmlinux.tmp" ] &&
+     readelf -n "$kdir/vmlinux.tmp" 2>/dev/null | grep -q 'Xen.*(0x00000012)'; then
+    mv "$kdir/vmlinux.tmp" "$kdir/vmlinux"
+  else
+    rm -f "$kdir/vmlinux.tmp"
+  fi
+fi
+kernel=$kdir/vmlinuz
+[ -f "$kdir/vmlinux" ] && kernel=$kdir/vmlinux
 
 # The initramfs: static busybox, the modules, and an /init that mounts the host and runs the test.
 init=$(cat <<'INIT'
@@ -117,16 +130,16 @@ trap 'rm -rf "$out"' EXIT
   printf ' %q' "$@"
   echo
 } >"$out/run.sh"
-say "booting $pkg under qemu (no KVM) to run $(basename "$script")"
+say "booting $pkg ($(basename "$kernel")) under qemu (no KVM) to run $(basename "$script")"
 t0=$(date +%s.%N)
-timeout --kill-after=5 "${REAL_SOCKETCAN_TIMEOUT_S:-150}" qemu-system-x86_64 -m 512M -smp 1 -nographic -no-reboot \
+timeout --kill-after=5 "${REAL_SOCKETCAN_TIMEOUT_S:-280}" qemu-system-x86_64 -m 512M -smp 1 -nographic -no-reboot \
   -nodefaults -serial stdio -net none -device isa-debug-exit,iobase=0xf4,iosize=0x01 \
-  -kernel "$kdir/vmlinuz" -initrd "$initrd" -append "console=ttyS0 quiet loglevel=3 panic=-1 no_timer_check rg.out=$out" \
+  -kernel "$kernel" -initrd "$initrd" -append "console=ttyS0 quiet loglevel=3 panic=-1 no_timer_check rg.out=$out" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
   -virtfs local,path="$out",mount_tag=out,security_model=none,multidevs=remap </dev/null
 qrc=$?
 say "qemu wall time $(echo "$(date +%s.%N) - $t0" | bc) s"
-if [ "$qrc" -eq 124 ] || [ "$qrc" -eq 137 ]; then say "FAIL: qemu did not finish within ${REAL_SOCKETCAN_TIMEOUT_S:-150} s"; exit 1; fi
+if [ "$qrc" -eq 124 ] || [ "$qrc" -eq 137 ]; then say "FAIL: qemu did not finish within ${REAL_SOCKETCAN_TIMEOUT_S:-280} s"; exit 1; fi
 [ -f "$out/rc" ] || { say "FAIL: the guest never reported (qemu exit $qrc)"; exit 1; }
 rc=$(cat "$out/rc")
 if [ -n "${REAL_SOCKETCAN_KEEP:-}" ]; then mkdir -p "$REAL_SOCKETCAN_KEEP" && cp -r "$out/keep/." "$REAL_SOCKETCAN_KEEP/"; fi

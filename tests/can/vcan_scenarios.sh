@@ -12,6 +12,7 @@ d=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; ip link del rglink 2>/dev/null; ip link del rgdown 2>/dev/null; rm -rf "$d"; }
 trap cleanup EXIT
+trap "" PIPE  # a write to a dead kit's fifo fails the check, not the script
 pass=0 fail=0
 ok() { echo "PASS $1"; pass=$((pass+1)); }
 bad() { echo "FAIL $1: $2"; fail=$((fail+1)); }
@@ -29,6 +30,25 @@ first_time_matching() {  # FILE REGEX [AFTER_US]
   awk -v after="${3:-0}" -v re="$2" '$0 ~ re { if (match($0, /"time_us":[0-9]+/)) { t = substr($0, RSTART + 10, RLENGTH - 10); if (t + 0 >= after + 0) { print t; exit } } }' "$1"
 }
 kit_time() { awk -v what="$2" 'index($0, what) { printf "%.0f\n", $1 * 1000000; exit }' "$1"; }  # KITLOG TEXT -> us
+now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
+# wait_until SECONDS WHAT -- command...: poll (every 50 ms) until the command succeeds; a deadline,
+# not a fixed sleep, so a slow (emulated, loaded) machine only makes the test slower.
+wait_until() {
+  local limit_ms=$(( $1 * 1000 )) what=$2 t0; t0=$(now_ms); shift 3
+  until "$@"; do
+    if [ $(( $(now_ms) - t0 )) -gt "$limit_ms" ]; then echo "FAIL waiting for $what (over $((limit_ms / 1000)) s)"; fail=$((fail+1)); return 1; fi
+    sleep 0.05
+  done
+}
+# CAN_RAW receive filters registered on interface $1, from the kernel's lists: a process that
+# opened its socket adds at least one, so "more than before" means it is listening.
+receivers() { cat /proc/net/can/rcvlist_* 2>/dev/null | awk -v i="$1" '$1 == i' | wc -l; }
+more_receivers() { [ "$(receivers "$1")" -gt "$2" ]; }
+# listening IFACE BASELINE WHAT: wait until a process started after BASELINE was taken listens
+listening() {
+  if [ -r /proc/net/can/rcvlist_all ]; then wait_until 30 "$3 to listen on $1" -- more_receivers "$1" "$2"
+  else sleep 1; fi
+}
 node_re() { echo "\"available\":$2,[^}]*\"node\":$1,[^}]*\"reason\":\"$3"; }
 
 echo "== errors: missing, down and non-CAN interfaces"
@@ -49,14 +69,17 @@ sleep 700
 stop 7
 sleep 600
 restart 3
-sleep 2500
+sleep 3500
 quit
 S
-"$R" inventory --iface "$IF" --watch --json --report --report-period-ms 1000 --duration-ms 5200 >"$d/watch.jsonl" 2>"$d/watch.err" &
-pids+=($!); wpid=$!
+b=$(receivers "$IF")
 candump -L "$IF,6A0:7FF" >"$d/reports.log" 2>&1 &
 pids+=($!); cpid=$!
-sleep 0.3
+listening "$IF" "$b" candump
+b=$(receivers "$IF")
+"$R" inventory --iface "$IF" --watch --json --report --report-period-ms 1000 --duration-ms 5200 >"$d/watch.jsonl" 2>"$d/watch.err" &
+pids+=($!); wpid=$!
+listening "$IF" "$b" "robogan inventory --watch"
 "$K" --iface "$IF" --kit leg:4,wheel:2,legwheel:2 --period-ms 100 --seed 7 --script "$d/script" >"$d/kit.log" 2>&1
 wait "$wpid"; wrc=$?
 sleep 0.2; kill "$cpid" 2>/dev/null
@@ -79,14 +102,23 @@ echo "$last" | grep -q '"limits_text":"leg=4,wheel=1,legwheel=1"' && ok restart-
 
 echo "== robogan design --iface: the live counts are the limits"
 "$MAKE" "$d/m.rgm" 1 >/dev/null || bad make-test-model "make_test_model failed"
-printf 'sleep 1500\nfail 3\nremove 7\nsleep 1700\nquit\n' >"$d/dscript"
-"$K" --iface "$IF" --kit leg:4,wheel:2,legwheel:2 --period-ms 100 --script "$d/dscript" >"$d/dkit.log" 2>&1 &
-dk=$!
-sleep 0.2
+# The kit takes its commands on stdin (a fifo), sent once the design listening is known to listen.
+mkfifo "$d/kitin"
+"$K" --iface "$IF" --kit leg:4,wheel:2,legwheel:2 --period-ms 100 <"$d/kitin" >"$d/dkit.log" 2>&1 &
+dk=$!; pids+=($dk)
+exec 7>"$d/kitin"
+wait_until 30 "robogan-kit to start" -- grep -q 'period 100 ms' "$d/dkit.log"
 "$R" design --iface "$IF" --listen-ms 700 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design1.json" 2>"$d/design1.err"; d1=$?
-sleep 0.3
-"$R" design --iface "$IF" --listen-ms 1500 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design2.json" 2>"$d/design2.err"; d2=$?
+b=$(receivers "$IF")
+"$R" design --iface "$IF" --listen-ms 1500 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design2.json" 2>"$d/design2.err" &
+dp2=$!
+listening "$IF" "$b" "robogan design --iface"
+sleep 0.3  # node 7 is heard for three periods before it goes
+printf 'fail 3\nremove 7\n' >&7
+wait "$dp2"; d2=$?
 "$R" design --iface "$IF" --listen-ms 500 --model "$d/m.rgm" --terrain-seed 1 --count 3 >"$d/design3.txt" 2>&1; d3=$?
+echo quit >&7
+exec 7>&-
 wait "$dk"
 [ "$d1" -eq 0 ] && grep -q '"available":{"leg":4,"legwheel":2,"wheel":2},[^}]*"excluded":\[\]' "$d/design1.json" &&
   ok design-iface-all-available || bad design-iface-all-available "exit $d1: $(head -c 400 "$d/design1.json") $(cat "$d/design1.err")"
@@ -115,15 +147,20 @@ expect replay-own-reports 0 "" -- "$R" inventory --replay "$d/reports.log" --jso
 grep -q "\"reports\":$nrep," "$d/out" && ok reports-decode || bad reports-decode "replay of the candump log: $(grep -o '"stats":{[^}]*}' "$d/out")"
 
 echo "== frames typed with cansend are understood; garbage is counted, not trusted"
-( for f in 714#0502000164000105 714#05020002640001BF 714#0502000364000122 714#05020004640001D6 \
+b=$(receivers "$IF")
+"$R" inventory --iface "$IF" --listen-ms 2000 --json >"$d/typed.json" 2>"$d/err" &
+tp=$!
+listening "$IF" "$b" "robogan inventory"
+for f in 714#0502000164000105 714#05020002640001BF 714#0502000364000122 714#05020004640001D6 \
            714#050200056400014B 714#05020006640001F1 714#050200076400016C 714#0502000864000104; do
-    cansend "$IF" "$f"; sleep 0.1; done
-  cansend "$IF" 714#0102; cansend "$IF" 714#0502000964000100; cansend "$IF" 12345678#00; cansend "$IF" 714#R ) &
-"$R" inventory --iface "$IF" --listen-ms 700 --json >"$d/typed.json" 2>"$d/err"
-wait
+  cansend "$IF" "$f"; sleep 0.1; done
+cansend "$IF" 714#0102; cansend "$IF" 714#0502000964000100; cansend "$IF" 12345678#00; cansend "$IF" 714#R
+wait "$tp"
 grep -q "$(node_re 20 true '')" "$d/typed.json" && grep -q '"type":"wheel"' "$d/typed.json" && ok cansend-heartbeat || bad cansend-heartbeat "$(cat "$d/typed.json" "$d/err")"
-"$R" inventory --iface "$IF" --listen-ms 1000 --json >"$d/garbage.json" 2>&1 &
-gp=$!; sleep 0.5
+b=$(receivers "$IF")
+"$R" inventory --iface "$IF" --listen-ms 2000 --json >"$d/garbage.json" 2>&1 &
+gp=$!
+listening "$IF" "$b" "robogan inventory"
 cansend "$IF" 714#0102; cansend "$IF" 714#0502000964000100; cansend "$IF" 094#0050010200000013
 wait "$gp"
 grep -q '"bad_length":1,' "$d/garbage.json" && grep -q '"bad_checksum":2,' "$d/garbage.json" && ok garbage-counted ||
@@ -131,8 +168,10 @@ grep -q '"bad_length":1,' "$d/garbage.json" && grep -q '"bad_checksum":2,' "$d/g
 
 echo "== duplicate node ids and conflicting types"
 printf 'sleep 500\nclone 2\nsleep 600\nunclone 2\nclone 4 wheel\nsleep 700\nquit\n' >"$d/dup"
+b=$(receivers "$IF")
 "$R" inventory --iface "$IF" --watch --json --duration-ms 2200 >"$d/dup.jsonl" 2>&1 &
-dp=$!; sleep 0.2
+dp=$!
+listening "$IF" "$b" "robogan inventory --watch"
 "$K" --iface "$IF" --kit leg:4 --period-ms 100 --script "$d/dup" >/dev/null 2>&1
 wait "$dp"
 grep -q "$(node_re 2 false 'duplicate node id')" "$d/dup.jsonl" && ok duplicate-detected || bad duplicate-detected "node 2 never 'duplicate'"
@@ -140,14 +179,18 @@ grep -q "$(node_re 4 false 'conflicting types: leg and wheel')" "$d/dup.jsonl" &
 
 echo "== link down / up, interface removed / re-added, bus-off"
 ip link add dev rglink type vcan && ip link set rglink up
-"$R" inventory --iface rglink --watch --json --duration-ms 8000 >"$d/link.jsonl" 2>"$d/link.err" &
+"$R" inventory --iface rglink --watch --json >"$d/link.jsonl" 2>"$d/link.err" &
 lp=$!
-"$K" --iface rglink --kit wheel:2 --period-ms 100 --duration-ms 7800 >"$d/linkkit.log" 2>&1 &
+listening rglink 0 "robogan inventory --watch"
+"$K" --iface rglink --kit wheel:2 --period-ms 100 >"$d/linkkit.log" 2>&1 &
 kp=$!
-sleep 1.0; ip link set rglink down; sleep 0.6; ip link set rglink up; sleep 1.2
+wait_until 30 "robogan-kit to start" -- grep -q 'period 100 ms' "$d/linkkit.log"
+sleep 0.6; ip link set rglink down; sleep 0.6; ip link set rglink up; sleep 1.2
 ip link del rglink; sleep 0.6; ip link add dev rglink type vcan && ip link set rglink up; sleep 1.2
 cansend rglink 20000040#0000000000000000; sleep 0.4; cansend rglink 20000100#0000000000000000
-wait "$lp"; lrc=$?; wait "$kp"
+# both run until SIGINT, sent once the watch has shown the controller's restart (or a deadline)
+wait_until 30 "the watch to show the bus-off restart" -- grep -q '"restarts":1' "$d/link.jsonl"
+kill -INT "$lp" "$kp"; wait "$lp"; lrc=$?; wait "$kp"
 [ "$lrc" -eq 0 ] && ok link-watch-survives || bad link-watch-survives "exit $lrc: $(cat "$d/link.err")"
 t_down=$(first_time_matching "$d/link.jsonl" '"link":"down"')
 t_up=$(first_time_matching "$d/link.jsonl" '"link":"up".*' "${t_down:-0}")
@@ -163,13 +206,15 @@ t_on=$(first_time_matching "$d/link.jsonl" '"bus_off":false.*"restarts":1' "${t_
 [ -n "$t_off" ] && [ -n "$t_on" ] && ok bus-off-and-restart || bad bus-off-and-restart "bus-off '$t_off', restarted '$t_on'"
 
 echo "== random frames (cangen: random ids, lengths, data) beside the kit"
-"$K" --iface "$IF" --kit leg:2,legwheel:1 --period-ms 100 --duration-ms 3000 >/dev/null 2>&1 &
-fk=$!
+"$K" --iface "$IF" --kit leg:2,legwheel:1 --period-ms 100 >"$d/fkit.log" 2>&1 &
+fk=$!; pids+=($fk)
+wait_until 30 "robogan-kit to start" -- grep -q 'period 100 ms' "$d/fkit.log"
+b=$(receivers "$IF")
 "$R" inventory --iface "$IF" --listen-ms 2500 --json >"$d/flood.json" 2>&1 &
 fi_=$!
-sleep 0.3
-cangen "$IF" -g 0.2 -I r -L r -D r -n 5000 -i 2>/dev/null
-wait "$fi_"; frc=$?; wait "$fk"
+listening "$IF" "$b" "robogan inventory"
+timeout 2 cangen "$IF" -g 0.2 -I r -L r -D r -n 5000 -i 2>/dev/null
+wait "$fi_"; frc=$?; kill "$fk"; wait "$fk"
 frames=$(grep -o '"frames":[0-9]*' "$d/flood.json" | cut -d: -f2)
 [ "$frc" -eq 0 ] && grep -q '"limits_text":"leg=2,wheel=0,legwheel=1"' "$d/flood.json" && ok "random-frames-state-exact ($frames frames)" ||
   bad random-frames-state-exact "exit $frc: $(head -c 400 "$d/flood.json")"
