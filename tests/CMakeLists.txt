@@ -118,7 +118,9 @@ if(TARGET robogan-kit)
   add_test(NAME can_vcan_python_can COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/real_socketcan.sh ${ROBOGAN_QEMU_CACHE}
            ${CMAKE_CURRENT_SOURCE_DIR}/can/python_can_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>
            ${PROJECT_SOURCE_DIR}/runtime/can/robogan.dbc ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
-  set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 240)
+  # qemu is software emulation: alone (RUN_SERIAL, never beside CPU-heavy tests under ctest -j) and
+  # with room for a loaded machine (the guest itself is limited to 280 s by real_socketcan.sh).
+  set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 add_executable(bench_can bench/bench_can.cpp)

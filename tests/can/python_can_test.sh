@@ -22,8 +22,8 @@ trap cleanup EXIT
 pass=0 fail=0
 ok() { echo "PASS $1"; pass=$((pass+1)); }
 bad() { echo "FAIL $1: $2"; fail=$((fail+1)); }
-# Python starts slowly on an emulated machine, so nothing here is timed by fixed sleeps: each
-# python-can script writes a ready file once its bus is open and runs until a done file (or its own
+# Python starts slowly on an emulated machine, so nothing here is timed by fixed sleeps: the
+# python-can client writes a ready file once its bus is open and runs until a done file (or its own
 # deadline); the shell polls with deadlines for those files and for the kernel's receive lists.
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 wait_until() {  # SECONDS WHAT -- command...
@@ -40,9 +40,13 @@ listening() {  # IFACE BASELINE WHAT
   else sleep 1; fi
 }
 
-# The protocol, as a third party reads it: the DBC's message ids and the prose's CRC-8.
-cat >"$d/rg.py" <<'PY'
-import re, sys
+# One python-can process does every part (python's start costs tens of seconds on an emulated
+# machine): the protocol as a third party reads it (the DBC's message ids, the prose's CRC-8),
+# then one phase after another, each gated by files: PHASE.ready once it listens, PHASE.go /
+# PHASE.done from the shell, PHASE.result ("ok ..." or "bad ...") at its end.
+cat >"$d/client.py" <<'PY'
+import os, re, sys, time, glob, traceback, can
+iface, dbc, fix, d = sys.argv[1:5]
 def crc8(can_id, data7):
     crc = 0xFF
     for b in [can_id & 0xFF, (can_id >> 8) & 0xFF] + list(data7):
@@ -58,79 +62,115 @@ def dbc_ids(path):
     return ids
 def heartbeat(node, state, mtype, health, counter, period_ms):
     can_id = 0x700 + node
-    d = [state, mtype, health, counter & 0xFF, period_ms & 0xFF, period_ms >> 8, 1]
-    return can_id, bytes(d + [crc8(can_id, d)])
-def ready(path):
-    open(path, "w").close()
-def until(path, limit_s):  # True while the shell has not written PATH and the deadline is ahead
-    import os, time
-    global _deadline
-    if "_deadline" not in globals(): _deadline = time.time() + limit_s
-    return not os.path.exists(path) and time.time() < _deadline
+    b = [state, mtype, health, counter & 0xFF, period_ms & 0xFF, period_ms >> 8, 1]
+    return can_id, bytes(b + [crc8(can_id, b)])
+def mark(name): open(os.path.join(d, name), "w").close()
+def until(name, limit_s=90):  # an iterator: runs while the shell has not written NAME, within a deadline
+    end = time.time() + limit_s
+    while not os.path.exists(os.path.join(d, name)) and time.time() < end: yield
+
+def recv():  # the kit's heartbeats, field by field against robogan.dbc
+    ids = dbc_ids(dbc)
+    bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
+    mark("recv.ready")
+    seen, bad = {}, []
+    for _ in until("recv.done"):
+        m = bus.recv(0.2)
+        if m is None or m.is_error_frame or not (0x701 <= m.arbitration_id <= 0x77F): continue
+        b = m.data
+        if m.dlc != 8: bad.append("dlc %d" % m.dlc); continue
+        if crc8(m.arbitration_id, b[:7]) != b[7]: bad.append("crc %s" % b.hex()); continue
+        seen.setdefault(m.arbitration_id - 0x700, []).append((b[0], b[1], b[3], b[4] | b[5] << 8))
+    bus.shutdown()
+    hb = [k for k in ids if k.lower().startswith("heartbeat")]
+    assert hb, "robogan.dbc has no heartbeat message"
+    assert not bad, bad
+    assert sorted(seen) == [1, 2, 3], sorted(seen)
+    types = {n: v[-1][1] for n, v in seen.items()}
+    assert types == {1: 1, 2: 1, 3: 2}, types
+    for n, v in seen.items():
+        assert all(p == 100 for _, _, _, p in v), v
+        ops = [c for s, _, c, _ in v if s == 5]
+        assert len(ops) >= 8, (n, len(ops))
+        assert all((y - x) % 256 == 1 for x, y in zip(ops, ops[1:])), (n, ops)
+    return "heartbeats per node: %s" % {n: len(v) for n, v in seen.items()}
+
+def send():  # heartbeats built here and an emergency, for robogan inventory
+    bus = can.Bus(interface="socketcan", channel=iface)
+    mark("send.ready")
+    for _ in until("send.go"): time.sleep(0.02)
+    i = 0
+    for _ in until("send.done"):
+        for node, mtype in ((40, 2), (41, 3)):
+            cid, data = heartbeat(node, 5, mtype, 0, i, 100)
+            bus.send(can.Message(arbitration_id=cid, data=data, is_extended_id=False))
+        if i == 6:  # node 41 reports a fault: EMCY 0x080 + node, code 0x2310, error register 1, type 3
+            b = [0x10, 0x23, 0x01, 0x03, 0, 0, 0]
+            bus.send(can.Message(arbitration_id=0x080 + 41, data=bytes(b + [crc8(0x080 + 41, b)]), is_extended_id=False))
+        time.sleep(0.1)
+        i += 1
+    bus.shutdown()
+    return "%d rounds sent" % i
+
+def report():  # robogan inventory's report 0x6A0
+    bus = can.Bus(interface="socketcan", channel=iface,
+                  can_filters=[{"can_id": 0x6A0, "can_mask": 0x7FF, "extended": False}])
+    mark("report.ready")
+    reports = []
+    for _ in until("report.done"):
+        m = bus.recv(0.2)
+        if m is None: continue
+        b = m.data
+        assert m.dlc == 8 and crc8(0x6A0, b[:7]) == b[7], b.hex()
+        reports.append((b[0], b[2], b[3], b[4], b[5]))
+    bus.shutdown()
+    assert len(reports) >= 3, reports
+    seqs = [r[0] for r in reports]
+    assert all((y - x) % 256 == 1 for x, y in zip(seqs, seqs[1:])), seqs
+    assert reports[-1][1:] == (1, 1, 1, 0), reports[-1]
+    return "%d reports, last legs/wheels/legwheels/excluded %s" % (len(reports), reports[-1][1:])
+
+def logs():  # our candump -L fixtures through its reader; a log from its writer
+    n = 0
+    for path in sorted(glob.glob(fix + "/*.log")):
+        for m in can.CanutilsLogReader(path):
+            n += 1
+            if 0x701 <= m.arbitration_id <= 0x77F and m.dlc == 8:
+                assert crc8(m.arbitration_id, m.data[:7]) == m.data[7], (path, m)
+    assert n > 100, n
+    # two legs and a wheel; node 3 falls silent (times out) at the end
+    w = can.CanutilsLogWriter(os.path.join(d, "py.log"), channel="vcan0")
+    t = 1700000000.0
+    for i in range(10):
+        for node, mtype in ((1, 1), (2, 1), (3, 2)):
+            if node == 3 and i > 5: continue
+            cid, data = heartbeat(node, 5, mtype, 0, i, 100)
+            w.on_message_received(can.Message(timestamp=t + i * 0.1 + node * 0.001, arbitration_id=cid, data=data, is_extended_id=False))
+    w.stop()
+    return "%d fixture frames read" % n
+
+for phase in (recv, send, report, logs):
+    try: result = "ok " + phase()
+    except Exception: result = "bad " + " | ".join(traceback.format_exc().strip().splitlines()[-3:])
+    with open(os.path.join(d, phase.__name__ + ".result.tmp"), "w") as f: f.write(result + "\n")
+    os.rename(os.path.join(d, phase.__name__ + ".result.tmp"), os.path.join(d, phase.__name__ + ".result"))
 PY
+"$PY" "$d/client.py" "$IF" "$DBC" "$FIX" "$d" >"$d/client.out" 2>&1 &
+pp=$!; pids+=($pp)
+result() {  # PHASE CHECK_NAME
+  wait_until 90 "python-can's $1 part" -- test -e "$d/$1.result" || { bad "$2" "$(tail -3 "$d/client.out")"; return; }
+  local r; r=$(cat "$d/$1.result")
+  case $r in "ok "*) ok "$2 (${r#ok })" ;; *) bad "$2" "${r#bad }" ;; esac
+}
 
 echo "== python-can receives the kit's heartbeats"
-cat >"$d/recv.py" <<'PY'
-import sys, can
-sys.path.insert(0, sys.argv[3]); import rg
-iface, dbc, ready, done = sys.argv[1], sys.argv[2], sys.argv[4], sys.argv[5]
-ids = rg.dbc_ids(dbc)
-bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
-rg.ready(ready)
-seen, bad = {}, []
-while rg.until(done, 60):
-    m = bus.recv(0.2)
-    if m is None or m.is_error_frame or not (0x701 <= m.arbitration_id <= 0x77F): continue
-    d = m.data
-    if m.dlc != 8: bad.append("dlc %d" % m.dlc); continue
-    if rg.crc8(m.arbitration_id, d[:7]) != d[7]: bad.append("crc %s" % d.hex()); continue
-    period = d[4] | d[5] << 8
-    seen.setdefault(m.arbitration_id - 0x700, []).append((d[0], d[1], d[3], period))
-bus.shutdown()
-hb = [k for k in ids if k.lower().startswith("heartbeat")]
-print("dbc heartbeat messages:", hb, "nodes seen:", sorted(seen))
-assert hb, "robogan.dbc has no heartbeat message"
-assert not bad, bad
-assert sorted(seen) == [1, 2, 3], sorted(seen)
-types = {n: v[-1][1] for n, v in seen.items()}
-assert types == {1: 1, 2: 1, 3: 2}, types
-for n, v in seen.items():
-    assert all(p == 100 for _, _, _, p in v), v
-    ops = [c for s, _, c, _ in v if s == 5]
-    assert len(ops) >= 8, (n, len(ops))
-    assert all((b - a) % 256 == 1 for a, b in zip(ops, ops[1:])), (n, ops)
-print("heartbeats per node:", {n: len(v) for n, v in seen.items()})
-PY
-"$PY" "$d/recv.py" "$IF" "$DBC" "$d" "$d/recv.ready" "$d/recv.done" >"$d/recv.out" 2>&1 &
-pp=$!; pids+=($pp)
-wait_until 60 "python-can to open $IF" -- test -e "$d/recv.ready"
+wait_until 90 "python-can to open $IF (python3 starting)" -- test -e "$d/recv.ready"
 "$K" --iface "$IF" --kit leg:2,wheel:1 --period-ms 100 --duration-ms 1500 >/dev/null 2>&1
 touch "$d/recv.done"
-wait "$pp" && ok "python-can-receives-heartbeats ($(tail -1 "$d/recv.out"))" ||
-  bad python-can-receives-heartbeats "$(tail -5 "$d/recv.out")"
+result recv python-can-receives-heartbeats
 
 echo "== python-can sends heartbeats and an emergency; robogan inventory understands them"
-cat >"$d/send.py" <<'PY'
-import sys, time, can
-sys.path.insert(0, sys.argv[2]); import rg
-bus = can.Bus(interface="socketcan", channel=sys.argv[1])
-rg.ready(sys.argv[3])
-while rg.until(sys.argv[4], 60): time.sleep(0.02)  # the go file: robogan inventory listens
-i = 0
-while rg.until(sys.argv[5], 60):  # until robogan inventory has printed
-    for node, mtype in ((40, 2), (41, 3)):
-        cid, data = rg.heartbeat(node, 5, mtype, 0, i, 100)
-        bus.send(can.Message(arbitration_id=cid, data=data, is_extended_id=False))
-    if i == 6:  # node 41 reports a fault: EMCY 0x080 + node, code 0x2310, error register 1, type 3
-        d = [0x10, 0x23, 0x01, 0x03, 0, 0, 0]
-        bus.send(can.Message(arbitration_id=0x080 + 41, data=bytes(d + [rg.crc8(0x080 + 41, d)]), is_extended_id=False))
-    time.sleep(0.1)
-    i += 1
-bus.shutdown()
-PY
-"$PY" "$d/send.py" "$IF" "$d" "$d/send.ready" "$d/send.go" "$d/send.done" >"$d/send.out" 2>&1 &
-pp=$!; pids+=($pp)
-wait_until 60 "python-can to open $IF" -- test -e "$d/send.ready"
+wait_until 30 "python-can to open $IF" -- test -e "$d/send.ready"
 b=$(receivers "$IF")
 "$R" inventory --iface "$IF" --listen-ms 2500 --json >"$d/inv.json" 2>"$d/inv.err" &
 ip_=$!; pids+=($ip_)
@@ -138,7 +178,7 @@ listening "$IF" "$b" "robogan inventory"
 touch "$d/send.go"
 wait "$ip_"
 touch "$d/send.done"
-wait "$pp" || bad python-can-send "$(tail -3 "$d/send.out")"
+result send python-can-send
 if grep -q '"available":true,[^}]*"node":40,[^}]*"type":"wheel"' "$d/inv.json" &&
    grep -q '"available":false,[^}]*"node":41,[^}]*"reason":"fault: emergency 0x2310"' "$d/inv.json" &&
    grep -q '"limits":{"leg":0,"legwheel":0,"wheel":1}' "$d/inv.json"; then
@@ -146,66 +186,21 @@ if grep -q '"available":true,[^}]*"node":40,[^}]*"type":"wheel"' "$d/inv.json" &
 else bad python-can-sends-understood "$(head -c 600 "$d/inv.json") $(cat "$d/inv.err")"; fi
 
 echo "== python-can receives robogan's inventory report"
-cat >"$d/report.py" <<'PY'
-import sys, time, can
-sys.path.insert(0, sys.argv[2]); import rg
-bus = can.Bus(interface="socketcan", channel=sys.argv[1],
-              can_filters=[{"can_id": 0x6A0, "can_mask": 0x7FF, "extended": False}])
-rg.ready(sys.argv[3])
-reports = []
-while rg.until(sys.argv[4], 60):
-    m = bus.recv(0.2)
-    if m is None: continue
-    d = m.data
-    assert m.dlc == 8 and rg.crc8(0x6A0, d[:7]) == d[7], d.hex()
-    reports.append((d[0], d[2], d[3], d[4], d[5]))
-bus.shutdown()
-assert len(reports) >= 3, reports
-seqs = [r[0] for r in reports]
-assert all((b - a) % 256 == 1 for a, b in zip(seqs, seqs[1:])), seqs
-assert reports[-1][1:] == (1, 1, 1, 0), reports[-1]
-print(len(reports), "reports, last legs/wheels/legwheels/excluded", reports[-1][1:])
-PY
-"$PY" "$d/report.py" "$IF" "$d" "$d/report.ready" "$d/report.done" >"$d/report.out" 2>&1 &
-pp=$!; pids+=($pp)
-wait_until 60 "python-can to open $IF" -- test -e "$d/report.ready"
+wait_until 30 "python-can to open $IF" -- test -e "$d/report.ready"
 "$K" --iface "$IF" --kit leg:1,wheel:1,legwheel:1 --period-ms 100 >"$d/kit.log" 2>&1 &
 kp=$!; pids+=($kp)
 wait_until 30 "robogan-kit to start" -- grep -q 'period 100 ms' "$d/kit.log"
 "$R" inventory --iface "$IF" --watch --report --report-period-ms 300 --duration-ms 2700 --json >/dev/null 2>&1
 kill "$kp"; wait "$kp"
 touch "$d/report.done"
-wait "$pp" && ok "python-can-receives-reports ($(tail -1 "$d/report.out"))" ||
-  bad python-can-receives-reports "$(tail -5 "$d/report.out")"
+result report python-can-receives-reports
 
 echo "== python-can's candump -L reader and writer"
-cat >"$d/logs.py" <<'PY'
-import sys, glob, can
-sys.path.insert(0, sys.argv[2]); import rg
-fix, out = sys.argv[1], sys.argv[3]
-n = 0
-for path in sorted(glob.glob(fix + "/*.log")):
-    for m in can.CanutilsLogReader(path):
-        n += 1
-        if 0x701 <= m.arbitration_id <= 0x77F and m.dlc == 8:
-            assert rg.crc8(m.arbitration_id, m.data[:7]) == m.data[7], (path, m)
-assert n > 100, n
-# A log written by python-can: two legs and a wheel, node 3 times out at the end.
-w = can.CanutilsLogWriter(out, channel="vcan0")
-t = 1700000000.0
-for i in range(10):
-    for node, mtype in ((1, 1), (2, 1), (3, 2)):
-        if node == 3 and i > 5: continue
-        cid, data = rg.heartbeat(node, 5, mtype, 0, i, 100)
-        w.on_message_received(can.Message(timestamp=t + i * 0.1 + node * 0.001, arbitration_id=cid, data=data, is_extended_id=False))
-w.stop()
-print(n, "fixture frames read")
-PY
-"$PY" "$d/logs.py" "$FIX" "$d" "$d/py.log" >"$d/logs.out" 2>&1 && ok "python-can-reads-our-logs ($(tail -1 "$d/logs.out"))" ||
-  bad python-can-reads-our-logs "$(tail -5 "$d/logs.out")"
+result logs python-can-reads-our-logs
 "$R" inventory --replay "$d/py.log" --json >"$d/py.json" 2>"$d/py.err" &&
   grep -q '"limits":{"leg":2,"legwheel":0,"wheel":0}' "$d/py.json" && grep -q '"node":3,[^}]*"reason":"timed out' "$d/py.json" &&
   ok python-can-log-replayed || bad python-can-log-replayed "$(head -c 500 "$d/py.json") $(cat "$d/py.err")"
+wait "$pp"
 
 echo "python-can: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

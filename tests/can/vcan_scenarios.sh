@@ -169,11 +169,11 @@ grep -q '"bad_length":1,' "$d/garbage.json" && grep -q '"bad_checksum":2,' "$d/g
 echo "== duplicate node ids and conflicting types"
 printf 'sleep 500\nclone 2\nsleep 600\nunclone 2\nclone 4 wheel\nsleep 700\nquit\n' >"$d/dup"
 b=$(receivers "$IF")
-"$R" inventory --iface "$IF" --watch --json --duration-ms 2200 >"$d/dup.jsonl" 2>&1 &
+"$R" inventory --iface "$IF" --watch --json >"$d/dup.jsonl" 2>&1 &
 dp=$!
 listening "$IF" "$b" "robogan inventory --watch"
 "$K" --iface "$IF" --kit leg:4 --period-ms 100 --script "$d/dup" >/dev/null 2>&1
-wait "$dp"
+sleep 0.3; kill -INT "$dp"; wait "$dp"  # the watch runs until the kit's script is over
 grep -q "$(node_re 2 false 'duplicate node id')" "$d/dup.jsonl" && ok duplicate-detected || bad duplicate-detected "node 2 never 'duplicate'"
 grep -q "$(node_re 4 false 'conflicting types: leg and wheel')" "$d/dup.jsonl" && ok conflict-detected || bad conflict-detected "node 4 never 'conflicting'"
 

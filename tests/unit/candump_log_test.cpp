@@ -68,6 +68,10 @@ TEST(CandumpLog, NamesEachKindOfGarbage) {
   EXPECT_EQ(parse("(17.x) can0 123#00"), LogParseStatus::kBadTimestamp);
   EXPECT_EQ(parse("(1.0)"), LogParseStatus::kBadInterface);
   EXPECT_EQ(parse("(1.0) averyveryverylongname 123#00"), LogParseStatus::kBadInterface);
+  // found by the fuzzer: a NUL or control byte in the name would be cut off when written back
+  EXPECT_EQ(parse(std::string("(1.0) ca") + '\0' + "n0 123#00"), LogParseStatus::kBadInterface);
+  EXPECT_EQ(parse("(1.0) ca\x18n0 123#00"), LogParseStatus::kBadInterface);
+  EXPECT_EQ(parse("(1.0) can/0 123#00"), LogParseStatus::kBadInterface);
   EXPECT_EQ(parse("(1.0) can0"), LogParseStatus::kBadIdentifier);
   EXPECT_EQ(parse("(1.0) can0 12#00"), LogParseStatus::kBadIdentifier);
   EXPECT_EQ(parse("(1.0) can0 800#00"), LogParseStatus::kBadIdentifier);

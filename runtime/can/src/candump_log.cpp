@@ -13,6 +13,9 @@ int hex_value(char c) {
   return -1;
 }
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+// Interface names are printable (Linux allows no '/', ':' or whitespace; we also refuse control
+// bytes and NUL, which would cut the name short when the record is written back).
+bool is_name_char(char c) { return c > ' ' && c != '\x7f' && c != '/' && c != ':'; }
 
 constexpr std::uint32_t kErrFlag = 0x20000000;
 
@@ -62,7 +65,7 @@ LogParseStatus parse_candump_line(const char* s, std::size_t len, LogRecord* out
   while (i < len && is_space(s[i])) ++i;
   std::size_t name_len = 0;
   while (i < len && !is_space(s[i])) {
-    if (name_len == kInterfaceNameMax) return LogParseStatus::kBadInterface;
+    if (name_len == kInterfaceNameMax || !is_name_char(s[i])) return LogParseStatus::kBadInterface;
     rec.iface[name_len++] = s[i++];
   }
   if (name_len == 0) return LogParseStatus::kBadInterface;
