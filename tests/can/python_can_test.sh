@@ -13,40 +13,28 @@ R=${1:?usage: python_can_test.sh ROBOGAN ROBOGAN_KIT ROBOGAN_DBC FIXTURES_DIR}
 K=${2:?} DBC=${3:?} FIX=${4:?}
 IF=${IFACE:?IFACE must name a vcan interface that is up}
 PY=/usr/bin/python3  # Debian's python3, where python3-can is installed
-[ -x "$PY" ] && "$PY" -c 'import can' 2>/dev/null ||
-  { echo "FAIL python-can: $PY cannot import can: install Debian package python3-can (tools/install-deps.sh)"; exit 1; }
+[ -x "$PY" ] || { echo "FAIL python-can: no $PY: install Debian packages python3 and python3-can (tools/install-deps.sh)"; exit 1; }
 d=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$d"; }
 trap cleanup EXIT
-pass=0 fail=0
-ok() { echo "PASS $1"; pass=$((pass+1)); }
-bad() { echo "FAIL $1: $2"; fail=$((fail+1)); }
+. "$(dirname "${BASH_SOURCE[0]}")/bus_test_lib.sh"  # ok, bad, wait_until, receivers, listening
 # Python starts slowly on an emulated machine, so nothing here is timed by fixed sleeps: the
 # python-can client writes a ready file once its bus is open and runs until a done file (or its own
 # deadline); the shell polls with deadlines for those files and for the kernel's receive lists.
-now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
-wait_until() {  # SECONDS WHAT -- command...
-  local limit_ms=$(( $1 * 1000 )) what=$2 t0; t0=$(now_ms); shift 3
-  until "$@"; do
-    if [ $(( $(now_ms) - t0 )) -gt "$limit_ms" ]; then echo "FAIL waiting for $what (over $((limit_ms / 1000)) s)"; fail=$((fail+1)); return 1; fi
-    sleep 0.05
-  done
-}
-receivers() { cat /proc/net/can/rcvlist_* 2>/dev/null | awk -v i="$1" '$1 == i' | wc -l; }
-more_receivers() { [ "$(receivers "$1")" -gt "$2" ]; }
-listening() {  # IFACE BASELINE WHAT
-  if [ -r /proc/net/can/rcvlist_all ]; then wait_until 30 "$3 to listen on $1" -- more_receivers "$1" "$2"
-  else sleep 1; fi
-}
 
 # One python-can process does every part (python's start costs tens of seconds on an emulated
 # machine): the protocol as a third party reads it (the DBC's message ids, the prose's CRC-8),
 # then one phase after another, each gated by files: PHASE.ready once it listens, PHASE.go /
 # PHASE.done from the shell, PHASE.result ("ok ..." or "bad ...") at its end.
 cat >"$d/client.py" <<'PY'
-import os, re, sys, time, glob, traceback, can
+import os, re, sys, time, glob, traceback
 iface, dbc, fix, d = sys.argv[1:5]
+try:
+    import can
+except ImportError as e:  # the shell turns this into a FAIL naming the package
+    open(os.path.join(d, "import.failed"), "w").write(str(e))
+    sys.exit(1)
 def crc8(can_id, data7):
     crc = 0xFF
     for b in [can_id & 0xFF, (can_id >> 8) & 0xFF] + list(data7):
@@ -164,7 +152,9 @@ result() {  # PHASE CHECK_NAME
 }
 
 echo "== python-can receives the kit's heartbeats"
-wait_until 90 "python-can to open $IF (python3 starting)" -- test -e "$d/recv.ready"
+wait_until 90 "python-can to open $IF (python3 starting)" -- test -e "$d/recv.ready" -o -e "$d/import.failed"
+[ -e "$d/import.failed" ] &&
+  { echo "FAIL python-can: $PY cannot import can ($(cat "$d/import.failed")): install Debian package python3-can (tools/install-deps.sh)"; exit 1; }
 "$K" --iface "$IF" --kit leg:2,wheel:1 --period-ms 100 --duration-ms 1500 >/dev/null 2>&1
 touch "$d/recv.done"
 result recv python-can-receives-heartbeats

@@ -13,9 +13,7 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; ip link del rglink 2>/dev/null; ip link del rgdown 2>/dev/null; rm -rf "$d"; }
 trap cleanup EXIT
 trap "" PIPE  # a write to a dead kit's fifo fails the check, not the script
-pass=0 fail=0
-ok() { echo "PASS $1"; pass=$((pass+1)); }
-bad() { echo "FAIL $1: $2"; fail=$((fail+1)); }
+. "$(dirname "${BASH_SOURCE[0]}")/bus_test_lib.sh"  # ok, bad, wait_until, receivers, listening
 # expect NAME RC STDERR_SUBSTRING -- command...
 expect() {
   local name=$1 want=$2 needle=$3; shift 4
@@ -30,25 +28,6 @@ first_time_matching() {  # FILE REGEX [AFTER_US]
   awk -v after="${3:-0}" -v re="$2" '$0 ~ re { if (match($0, /"time_us":[0-9]+/)) { t = substr($0, RSTART + 10, RLENGTH - 10); if (t + 0 >= after + 0) { print t; exit } } }' "$1"
 }
 kit_time() { awk -v what="$2" 'index($0, what) { printf "%.0f\n", $1 * 1000000; exit }' "$1"; }  # KITLOG TEXT -> us
-now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
-# wait_until SECONDS WHAT -- command...: poll (every 50 ms) until the command succeeds; a deadline,
-# not a fixed sleep, so a slow (emulated, loaded) machine only makes the test slower.
-wait_until() {
-  local limit_ms=$(( $1 * 1000 )) what=$2 t0; t0=$(now_ms); shift 3
-  until "$@"; do
-    if [ $(( $(now_ms) - t0 )) -gt "$limit_ms" ]; then echo "FAIL waiting for $what (over $((limit_ms / 1000)) s)"; fail=$((fail+1)); return 1; fi
-    sleep 0.05
-  done
-}
-# CAN_RAW receive filters registered on interface $1, from the kernel's lists: a process that
-# opened its socket adds at least one, so "more than before" means it is listening.
-receivers() { cat /proc/net/can/rcvlist_* 2>/dev/null | awk -v i="$1" '$1 == i' | wc -l; }
-more_receivers() { [ "$(receivers "$1")" -gt "$2" ]; }
-# listening IFACE BASELINE WHAT: wait until a process started after BASELINE was taken listens
-listening() {
-  if [ -r /proc/net/can/rcvlist_all ]; then wait_until 30 "$3 to listen on $1" -- more_receivers "$1" "$2"
-  else sleep 1; fi
-}
 node_re() { echo "\"available\":$2,[^}]*\"node\":$1,[^}]*\"reason\":\"$3"; }
 
 echo "== errors: missing, down and non-CAN interfaces"
