@@ -36,6 +36,7 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   add_subdirectory(trainer)
 endif()
 add_subdirectory(runtime)
+add_subdirectory(tools)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -13,6 +13,9 @@ set_target_properties(robogan_runtime PROPERTIES CXX_STANDARD 17 CXX_STANDARD_RE
 target_compile_options(robogan_runtime PRIVATE -fno-exceptions -fno-rtti)
 robogan_warnings(robogan_runtime)
 
+# robogan_can: the module protocol on CAN (can/robogan.dbc, can/PROTOCOL.md), same rules.
+add_subdirectory(can)
+
 # robogan: the field terminal (start-up may allocate and throw; the queries do neither).
 # One file per command group, see cli/commands.hpp.
 add_executable(robogan
@@ -20,8 +23,9 @@ add_executable(robogan
   cli/model_store.cpp
   cli/design_cmd.cpp
   cli/model_cmd.cpp
+  cli/inventory_cmd.cpp
 )
-target_link_libraries(robogan PRIVATE robogan_runtime robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(robogan PRIVATE robogan_runtime robogan_can robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(robogan PRIVATE ROBOGAN_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/default.rgm")
 robogan_warnings(robogan)
 
@@ -48,6 +52,19 @@ if(ROBOGAN_FUZZ AND ROBOGAN_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
     COMMAND_EXPAND_LISTS
     COMMENT "clang++ fuzz_model_loader (libFuzzer)"
     VERBATIM)
-  add_custom_target(fuzzers ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_loader)
+  # The CAN decoder, tracker and candump -L parser.
+  set(can_fuzz_sources fuzz/fuzz_can_decoder.cpp can/src/protocol.cpp can/src/tracker.cpp can/src/candump_log.cpp)
+  list(TRANSFORM can_fuzz_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+  file(GLOB can_fuzz_headers ${CMAKE_CURRENT_SOURCE_DIR}/can/include/robogan/can/*.hpp)
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decoder
+    COMMAND ${ROBOGAN_CLANGXX} -std=c++17 -O1 -g -fno-exceptions -fno-rtti
+            -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+            -I${CMAKE_CURRENT_SOURCE_DIR}/can/include ${can_fuzz_sources} -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decoder
+    DEPENDS ${can_fuzz_sources} ${can_fuzz_headers}
+    COMMENT "clang++ fuzz_can_decoder (libFuzzer)"
+    VERBATIM)
+  add_custom_target(fuzzers ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_loader ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decoder)
   set(ROBOGAN_FUZZER ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_loader PARENT_SCOPE)
+  set(ROBOGAN_CAN_FUZZER ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_decoder PARENT_SCOPE)
 endif()

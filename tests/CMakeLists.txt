@@ -96,3 +96,51 @@ if(ROBOGAN_FUZZER)
   add_test(NAME fuzz_model_loader_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_smoke.sh ${ROBOGAN_FUZZER} $<TARGET_FILE:make_test_model> 20)
   set_tests_properties(fuzz_model_loader_smoke PROPERTIES TIMEOUT 120)
 endif()
+
+# ---- CAN inventory (runtime/can, robogan inventory, robogan-kit) ----
+add_executable(can_unit_tests unit/can_protocol_test.cpp unit/can_tracker_test.cpp unit/candump_log_test.cpp)
+target_link_libraries(can_unit_tests PRIVATE robogan_can robogan_shared GTest::gtest_main)
+robogan_warnings(can_unit_tests)
+gtest_discover_tests(can_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# 120,000 mixed frames: exact state, no heap allocation (own executable: it replaces operator new).
+add_executable(can_alloc_test alloc/can_alloc_test.cpp)
+target_link_libraries(can_alloc_test PRIVATE robogan_can robogan_shared)
+robogan_warnings(can_alloc_test)
+add_test(NAME can_alloc_flood COMMAND can_alloc_test)
+add_test(NAME can_no_heap_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/no_heap_symbols.sh $<TARGET_FILE:robogan_can>)
+
+# robogan inventory --replay on committed candump -L fixtures, and usage errors (any machine).
+add_test(NAME can_inventory_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/inventory_cli_test.sh
+         $<TARGET_FILE:robogan> ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures $<TARGET_FILE:make_test_model>)
+set_tests_properties(can_inventory_cli PROPERTIES TIMEOUT 120)
+
+# libFuzzer smoke run of the CAN decoder, tracker and log parser (built in runtime/CMakeLists.txt
+# with clang++); the committed candump -L fixtures are read-only seeds.
+if(ROBOGAN_CAN_FUZZER)
+  add_test(NAME can_decoder_fuzz_smoke COMMAND bash -c "c=$(mktemp -d) && trap 'rm -rf $c' EXIT && $0 -seed=1 -runs=300000 -max_len=400 $c $1"
+           ${ROBOGAN_CAN_FUZZER} ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
+elseif(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME can_decoder_fuzz_smoke COMMAND sh -c "echo 'can_decoder_fuzz_smoke: clang++ not found (or ROBOGAN_FUZZ=OFF): install Debian package clang (tools/install-deps.sh)'; exit 1")
+endif()
+set_tests_properties(can_decoder_fuzz_smoke PROPERTIES TIMEOUT 300)
+
+# Real SocketCAN: vcan directly where the kernel has it, else qemu with Debian's kernel (FACTS §6).
+# A missing prerequisite (qemu, busybox, can-utils, python3-can, the kernel package) fails, naming
+# what to install; nothing is skipped.
+if(TARGET robogan-kit)
+  set(ROBOGAN_QEMU_CACHE ${CMAKE_BINARY_DIR}/qemu-cache)
+  add_test(NAME can_vcan_integration COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/real_socketcan.sh ${ROBOGAN_QEMU_CACHE}
+           ${CMAKE_CURRENT_SOURCE_DIR}/can/vcan_scenarios.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>
+           $<TARGET_FILE:make_test_model>)
+  add_test(NAME can_vcan_python_can COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/real_socketcan.sh ${ROBOGAN_QEMU_CACHE}
+           ${CMAKE_CURRENT_SOURCE_DIR}/can/python_can_test.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>
+           ${PROJECT_SOURCE_DIR}/runtime/can/robogan.dbc ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
+  # qemu is software emulation: alone (RUN_SERIAL, never beside CPU-heavy tests under ctest -j) and
+  # with room for a loaded machine (the guest itself is limited to 280 s by real_socketcan.sh).
+  set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
+add_executable(bench_can bench/bench_can.cpp)
+target_link_libraries(bench_can PRIVATE robogan_can benchmark::benchmark)
+robogan_warnings(bench_can)

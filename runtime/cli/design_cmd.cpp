@@ -1,6 +1,10 @@
 // robogan design [--model FILE | --model-dir DIR] (--terrain FILE | --terrain-seed N)
 //                [--max leg=2,wheel=4,legwheel=0] [--count K] [--samples S] [--seed S]
 //                [--mode exact|filter] [--json]
+//                [--iface can0 [--listen-ms MS] | --inventory-log FILE.log] [--timeout-periods N]
+// With --iface (or a candump -L log), the modules available on the CAN bus are the limits (and
+// --max, if given, limits further); the modules excluded are listed with the reason.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -8,8 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "inventory_cmd.hpp"
 #include "model_store.hpp"
 #include "robogan/module_limits.hpp"
 #include "robogan/runtime/sampler.hpp"
@@ -79,6 +85,16 @@ std::string chassis_drawing(const Design& d, const char* indent) {
   return buf;
 }
 
+ModuleLimits tighter(const ModuleLimits& a, const ModuleLimits& b) {
+  ModuleLimits out;
+  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) out.set(m, std::min(a.limit(m), b.limit(m)));
+  return out;
+}
+
+std::string module_line(const InventoryModule& m) {
+  return "node " + std::to_string(m.node) + " " + module_name(m.type) + ": " + m.reason;
+}
+
 struct DesignCmd {
   ModelChoice model;
   std::string terrain_file;
@@ -89,11 +105,23 @@ struct DesignCmd {
   std::uint64_t seed = 0;
   std::string mode = "exact";
   bool as_json = false;
+  std::string iface, inventory_log;
+  InventoryOptions inventory_options;
 
   void run() const {
     // Inputs first, so a usage problem is reported before any file is read.
-    const ModuleLimits limits = parse_limits_or_throw(max);
+    ModuleLimits limits = parse_limits_or_throw(max);
     if (!terrain_seed && terrain_file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
+    std::optional<LiveInventory> inventory;
+    if (!iface.empty() || !inventory_log.empty()) {
+      LiveInventory inv;
+      std::string err;
+      const bool ok = iface.empty() ? read_inventory_log(inventory_log, inventory_options, &inv, &err)
+                                    : read_live_inventory(iface, inventory_options, &inv, &err);
+      if (!ok) throw Failure(err);
+      limits = tighter(limits, inv.limits);
+      inventory = std::move(inv);
+    }
     const auto lm = model.load();
     Terrain terrain;
     if (terrain_seed) {
@@ -145,7 +173,19 @@ struct DesignCmd {
       json lim = json::object();
       for (Module mm : {Module::kLeg, Module::kWheel, Module::kLegWheel})
         if (limits.limit(mm) < ModuleLimits::kUnlimited) lim[module_name(mm)] = limits.limit(mm);
+      json inv = nullptr;
+      if (inventory) {
+        json excluded = json::array();
+        for (const InventoryModule& e : inventory->excluded())
+          excluded.push_back({{"node", e.node}, {"type", module_name(e.type)}, {"reason", e.reason}});
+        const ModuleLimits& a = inventory->limits;
+        inv = {{"source", inventory->source},
+               {"available", {{"leg", a.limit(Module::kLeg)}, {"wheel", a.limit(Module::kWheel)}, {"legwheel", a.limit(Module::kLegWheel)}}},
+               {"modules", inventory->modules.size()},
+               {"excluded", excluded}};
+      }
       std::cout << json{{"model", lm->path},
+                        {"inventory", inv},
                         {"terrain", terrain_seed ? json(*terrain_seed) : json(terrain_file)},
                         {"limits", lim},
                         {"mode", mode},
@@ -159,6 +199,12 @@ struct DesignCmd {
                        .dump()
                 << "\n";
       return;
+    }
+    if (inventory) {
+      const std::vector<InventoryModule> excluded = inventory->excluded();
+      std::printf("inventory from %s: %zu modules heard, available %s; excluded %zu%s\n", inventory->source.c_str(),
+                  inventory->modules.size(), max_arg_text(inventory->limits).c_str(), excluded.size(), excluded.empty() ? "" : ":");
+      for (const InventoryModule& e : excluded) std::printf("  %s\n", module_line(e).c_str());
     }
     std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), limits_text(limits).c_str(),
                 samples, static_cast<unsigned long long>(seed), mode.c_str(), timing_us);
@@ -189,6 +235,14 @@ void register_design_commands(CLI::App& app) {
   c->add_option("--mode", cmd->mode, "exact: most probable designs within the limits; filter: the paper's filter and random fallback")
       ->check(CLI::IsMember({"exact", "filter"}));
   c->add_flag("--json", cmd->as_json, "print JSON: designs [{design, probability, ...}], timing_us");
+  auto* iface = c->add_option("--iface", cmd->iface, "take the limits from the modules available on this CAN bus, e.g. can0");
+  auto* log = c->add_option("--inventory-log", cmd->inventory_log, "take the limits from the inventory at the end of a candump -L log");
+  iface->excludes(log);
+  c->add_option("--listen-ms", cmd->inventory_options.listen_ms, "with --iface: listen this long before designing")
+      ->check(CLI::Range(1, 600000));
+  c->add_option("--timeout-periods", cmd->inventory_options.timeout_periods,
+                "a module unseen for this many heartbeat periods is unavailable")
+      ->check(CLI::Range(1, 100));
   c->callback([cmd] { cmd->run(); });
 }
 

@@ -2,6 +2,7 @@
 // model, within the modules on hand.
 //   design   ranked designs for a terrain (design_cmd.cpp)
 //   model    info, verify and install model files (model_cmd.cpp)
+//   inventory  modules heard on the CAN bus or in a candump -L log (inventory_cmd.cpp)
 // Exit codes: 0 success, 1 failure, 2 usage error.
 #include <iostream>
 
@@ -13,6 +14,7 @@ namespace {
 constexpr robogan::cli::RegisterCommands kCommandGroups[] = {
     robogan::cli::register_design_commands,
     robogan::cli::register_model_commands,
+    robogan::cli::register_inventory_command,
 };
 
 }  // namespace

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# robogan inventory --replay and robogan design --inventory-log on the committed candump -L
+# fixtures (written by robogan-kit --log, capture_fixtures.sh), usage errors
+# and their exit codes; runs on any machine, with or without CAN in the kernel.
+#   usage: inventory_cli_test.sh ROBOGAN FIXTURES_DIR MAKE_TEST_MODEL
+set -u
+R=${1:?usage: inventory_cli_test.sh ROBOGAN FIXTURES_DIR MAKE_TEST_MODEL}
+F=${2:?usage: inventory_cli_test.sh ROBOGAN FIXTURES_DIR MAKE_TEST_MODEL}
+MAKE=${3:?usage: inventory_cli_test.sh ROBOGAN FIXTURES_DIR MAKE_TEST_MODEL}
+d=$(mktemp -d)
+trap 'rm -rf "$d"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL $1: $2"; fail=$((fail+1)); }
+check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
+  local name=$1 want=$2 needle=$3; shift 4
+  "$@" >"$d/out" 2>"$d/err"; local rc=$?
+  if [ "$rc" -ne "$want" ]; then bad "$name" "exit $rc, want $want: $(head -c 300 "$d/err")"; return 1; fi
+  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$d/err"; then bad "$name" "stderr lacks '$needle': $(head -c 300 "$d/err")"; return 1; fi
+  if [ "$want" -ne 0 ] && [ "$(wc -l <"$d/err")" -ne 1 ]; then bad "$name" "error is not one line: $(cat "$d/err")"; return 1; fi
+  ok
+}
+out_has() {  # NAME FIXED_STRING
+  grep -qF -- "$2" "$d/out" && ok || bad "$1" "output lacks '$2': $(head -c 600 "$d/out")"
+}
+for f in healthy faults recovered duplicate; do
+  [ -s "$F/$f.log" ] || { echo "FAIL fixture $F/$f.log missing (regenerate with tests/can/capture_fixtures.sh)"; exit 1; }
+done
+
+check help 0 "" -- "$R" inventory --help && out_has help-replay "--replay"
+check no-source 2 "inventory: give one of --iface IFACE or --replay FILE" -- "$R" inventory
+check both-sources 2 "inventory: give one of --iface IFACE or --replay FILE" -- "$R" inventory --iface can0 --replay "$F/healthy.log"
+check replay-watch 2 "inventory: --watch and --report need --iface" -- "$R" inventory --replay "$F/healthy.log" --watch
+check bad-timeout 2 "--timeout-periods" -- "$R" inventory --replay "$F/healthy.log" --timeout-periods 0
+check missing-log 1 "$d/none.log: cannot open" -- "$R" inventory --replay "$d/none.log"
+{ head -3 "$F/healthy.log"; echo "(1700000000.5) can0 7O1#00"; } >"$d/garbage.log"
+check garbage-log 1 "$d/garbage.log:4: not a candump -L line" -- "$R" inventory --replay "$d/garbage.log"
+check missing-iface 1 "can9: no such CAN interface" -- "$R" inventory --iface can9
+
+check healthy 0 "" -- "$R" inventory --replay "$F/healthy.log" --limits && out_has healthy-limits "leg=4,wheel=2,legwheel=2"
+check healthy-table 0 "" -- "$R" inventory --replay "$F/healthy.log"
+[ "$(grep -c ' available$' "$d/out")" -eq 8 ] && ok || bad healthy-eight "not 8 available rows: $(cat "$d/out")"
+check faults 0 "" -- "$R" inventory --replay "$F/faults.log"
+out_has faults-emcy "excluded: fault: emergency 0x2310"
+out_has faults-removed "excluded: timed out: silent"
+out_has faults-stopped "excluded: not operational: stopped"
+out_has faults-counts "available: leg 3, wheel 1, legwheel 1"
+check recovered 0 "" -- "$R" inventory --replay "$F/recovered.log" --limits && out_has recovered-limits "leg=2,wheel=1,legwheel=0"
+check duplicate 0 "" -- "$R" inventory --replay "$F/duplicate.log"
+out_has duplicate-node "excluded: duplicate node id"
+out_has duplicate-conflict "excluded: conflicting types: leg and wheel"
+out_has duplicate-counts "available: leg 2, wheel 0, legwheel 0"
+check faults-json 0 "" -- "$R" inventory --replay "$F/faults.log" --json
+out_has json-fault '"fault":"0x2310"'
+out_has json-limits '"limits_text":"leg=3,wheel=1,legwheel=1"'
+# A shorter timeout makes the log's jitter matter less, a longer one keeps removed nodes longer.
+check long-timeout 0 "" -- "$R" inventory --replay "$F/faults.log" --timeout-periods 100 --limits
+out_has long-timeout-keeps-removed "leg=3,wheel=2,legwheel=1"
+# Deterministic: the same log gives the same bytes.
+"$R" inventory --replay "$F/duplicate.log" --json >"$d/a" 2>&1; "$R" inventory --replay "$F/duplicate.log" --json >"$d/b" 2>&1
+cmp -s "$d/a" "$d/b" && ok || bad deterministic "two replays differ"
+
+# robogan design takes the inventory of a log as its limits and names what it excluded.
+"$MAKE" "$d/m.rgm" 1 >/dev/null || { echo "FAIL make_test_model"; exit 1; }
+check design-log 0 "" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --count 3
+out_has design-log-summary "inventory from $F/faults.log: 8 modules heard, available leg=3,wheel=1,legwheel=1; excluded 3:"
+out_has design-log-node3 "node 3 leg: fault: emergency 0x2310"
+out_has design-log-node7 "node 7 legwheel: not operational: stopped"
+out_has design-log-limits "limits: leg <= 3, wheel <= 1, legwheel <= 1"
+check design-log-max 0 "" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --max leg=2 --json
+out_has design-log-max-tighter '"limits":{"leg":2,"legwheel":1,"wheel":1}'
+check design-log-missing 1 "$d/none.log: cannot open" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$d/none.log"
+check design-both 2 "excludes" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --iface can0
+check design-missing-iface 1 "can9: no such CAN interface" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --iface can9
+
+echo "inventory_cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
