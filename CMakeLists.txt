@@ -25,6 +25,24 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(FlatBuffers REQUIRED)
 find_package(Threads REQUIRED)
 
+# Scale-out over MPI (issue 7): AUTO builds the backend when CMake's FindMPI finds an MPI (Debian:
+# libopenmpi-dev), ON requires it, OFF leaves it out; without it nothing else changes.
+set(ROBOGAN_MPI AUTO CACHE STRING "MPI backend for robogan-train: AUTO, ON or OFF")
+set_property(CACHE ROBOGAN_MPI PROPERTY STRINGS AUTO ON OFF)
+set(ROBOGAN_HAVE_MPI OFF)
+if(NOT ROBOGAN_MPI STREQUAL "OFF")
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; the C++ bindings are deprecated
+  if(ROBOGAN_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI COMPONENTS CXX)
+  endif()
+  if(MPI_FOUND)
+    set(ROBOGAN_HAVE_MPI ON)
+  endif()
+endif()
+message(STATUS "robogan: MPI backend ${ROBOGAN_HAVE_MPI} (ROBOGAN_MPI=${ROBOGAN_MPI})")
+
 add_subdirectory(shared)
 add_subdirectory(trainer)
 add_subdirectory(runtime)

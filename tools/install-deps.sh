@@ -9,6 +9,11 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# Scale-out (issue 7): Open MPI for `mpirun -np N robogan-train ...`. Optional at build time
+# (ROBOGAN_MPI=AUTO builds without it when absent); installed here so the MPI tests run.
+packages+=(
+  libopenmpi-dev openmpi-bin
+)
 
 missing=()
 for p in "${packages[@]}"; do

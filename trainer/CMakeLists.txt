@@ -28,6 +28,17 @@ target_include_directories(robogan_gan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_gan PUBLIC robogan_sim robogan_shared Eigen3::Eigen robogan_model_format robogan_model_writer PRIVATE nlohmann_json::nlohmann_json)
 robogan_warnings(robogan_gan)
 
+# The MPI batch evaluator (sim/mpi_evaluator.hpp), only when MPI is built (top-level ROBOGAN_MPI).
+if(ROBOGAN_HAVE_MPI)
+  add_library(robogan_sim_mpi sim/mpi_evaluator.cpp)
+  target_link_libraries(robogan_sim_mpi PUBLIC robogan_sim MPI::MPI_CXX)
+  target_compile_definitions(robogan_sim_mpi PUBLIC ROBOGAN_HAVE_MPI)
+  robogan_warnings(robogan_sim_mpi)
+endif()
+
 add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/progress.cpp)
 target_link_libraries(robogan-train PRIVATE robogan_gan robogan_runtime robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)
+if(ROBOGAN_HAVE_MPI)
+  target_link_libraries(robogan-train PRIVATE robogan_sim_mpi)
+endif()

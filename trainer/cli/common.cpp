@@ -2,7 +2,33 @@
 
 #include <cstdio>
 
+#ifdef ROBOGAN_HAVE_MPI
+#include "sim/mpi_evaluator.hpp"
+#endif
+
 namespace robogan::cli {
+
+#ifdef ROBOGAN_HAVE_MPI
+namespace {
+double g_rank_timeout_s = 0;  // 0: the evaluator's default
+}
+
+void add_mpi_options(CLI::App* cmd) {
+  cmd->add_option("--rank-timeout", g_rank_timeout_s, "under mpirun: seconds without word from a working rank before it counts as hung (default 150)")
+      ->check(CLI::Range(0.5, 86400.0));
+}
+
+std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& config, int threads) {
+  if (sim::world_size() > 1) return std::make_unique<sim::MpiEvaluator>(config, 120.0, g_rank_timeout_s);
+  return std::make_unique<sim::ProcessPoolEvaluator>(config, threads);
+}
+#else
+void add_mpi_options(CLI::App*) {}
+
+std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& config, int threads) {
+  return std::make_unique<sim::ProcessPoolEvaluator>(config, threads);
+}
+#endif
 
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order) {
   std::string out = "rank,design,distance_m,stop,sim_time_s\n";

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "robogan/terrain.hpp"
 #include "robogan/terrain_file.hpp"
+#include "sim/evaluator.hpp"
 #include "sim/simulation.hpp"
 
 namespace robogan::cli {
@@ -68,6 +70,12 @@ struct SimOptions {
   }
 };
 
+// The batch evaluator of the commands that simulate many designs: across the ranks of the MPI job
+// when robogan-train runs under mpirun with two or more ranks (README: Scale-out; --threads does
+// not apply there), else `threads` forked local workers.
+std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& config, int threads);
+// Adds the options of that evaluator's MPI path (--rank-timeout) to cmd, in builds with MPI.
+void add_mpi_options(CLI::App* cmd);
 
 // The ranking of an exhaustive run as CSV (rank,design,distance_m,stop,sim_time_s):
 // results by design index, `order` best first.

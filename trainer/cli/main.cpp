@@ -24,6 +24,9 @@
 #include "robogan/terrain_file.hpp"
 #include "sim/evaluator.hpp"
 #include "sim/rank_correlation.hpp"
+#ifdef ROBOGAN_HAVE_MPI
+#include "sim/mpi_evaluator.hpp"
+#endif
 
 namespace {
 
@@ -121,6 +124,7 @@ struct ExhaustiveCmd {
     terrain.add_to(c);
     sim.add_to(c);
     c->add_option("--threads", threads, "worker processes (default: one per core)")->check(CLI::Range(1, 256));
+    add_mpi_options(c);
     c->add_option("--top", top, "designs to show (0 = all)")->check(CLI::Range(0, kDesignCount));
     c->add_flag("--json", as_json, "machine-readable output");
     c->add_option("--out", csv, "write the full ranking as CSV");
@@ -130,12 +134,12 @@ struct ExhaustiveCmd {
     const Terrain t = terrain.load();
     std::vector<sim::EvalJob> jobs;
     for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &t});
-    sim::ProcessPoolEvaluator pool(sim.config(), threads);
+    const auto pool = make_batch_evaluator(sim.config(), threads);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<sim::EvalResult> res;
     {
       cli::Progress progress("exhaustive");
-      res = pool.evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
+      res = pool->evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Best first; ties broken by design index so the ranking is a pure function of the results.
@@ -157,12 +161,12 @@ struct ExhaustiveCmd {
         ranking.push_back({{"design", to_string(design_from_index(i))}, {"distance_m", res[static_cast<std::size_t>(i)].distance_m}});
       }
       std::cout << json{{"terrain", terrain.describe()}, {"terrain_id", terrain_id(t)}, {"evaluations", kDesignCount},
-                        {"failures", failures}, {"seconds", seconds}, {"threads", pool.workers()}, {"ranking", ranking}}
+                        {"failures", failures}, {"seconds", seconds}, {"threads", pool->workers()}, {"ranking", ranking}}
                        .dump()
                 << "\n";
     } else {
       std::printf("%d designs on %s in %.1f s with %d workers (%d failed)\n", kDesignCount, terrain.describe().c_str(),
-                  seconds, pool.workers(), failures);
+                  seconds, pool->workers(), failures);
       for (int k = 0; k < shown; ++k) {
         const int i = order[static_cast<std::size_t>(k)];
         std::printf("%4d  %s  %7.3f m  %s\n", k + 1, to_string(design_from_index(i)).c_str(), res[static_cast<std::size_t>(i)].distance_m,
@@ -189,6 +193,7 @@ struct FidelityCmd {
     c->add_option("--terrain-seeds", terrain_seeds, "terrains (training distribution seeds)");
     c->add_option("--seed", seed, "seed for the design sample");
     c->add_option("--threads", threads, "worker processes (default: one per core)")->check(CLI::Range(1, 256));
+    add_mpi_options(c);
     c->add_option("--refine", refine, "reference step = shipped step / refine")->check(CLI::Range(1, 64));
     c->add_option("--min-rho", min_rho, "lowest acceptable rank correlation");
     sim.add_to(c);
@@ -213,15 +218,15 @@ struct FidelityCmd {
     for (const Terrain& t : terrains) {
       for (int i = 0; i < designs; ++i) jobs.push_back({design_from_index(pool_idx[static_cast<std::size_t>(i)]), &t});
     }
-    sim::ProcessPoolEvaluator fast(shipped, threads), slow(reference, threads);
+    const auto fast = make_batch_evaluator(shipped, threads), slow = make_batch_evaluator(reference, threads);
     std::vector<sim::EvalResult> a, b;
     {
       cli::Progress p("shipped");
-      a = fast.evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
+      a = fast->evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
     }
     {
       cli::Progress p("reference");
-      b = slow.evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
+      b = slow->evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
     }
     json per = json::array();
     double worst = 1.0;
@@ -250,12 +255,8 @@ struct FidelityCmd {
   }
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // A file-size limit (ulimit -f) then fails the write with EFBIG, reported and cleaned up,
-  // instead of killing the process.
-  std::signal(SIGXFSZ, SIG_IGN);
+// The command itself: exit status 0, 1 or 2.
+int run_command(int argc, char** argv) {
   CLI::App app{"robogan-train: simulate modular robot designs on block terrains and train RoboGAN"};
   app.require_subcommand(1);
   robogan::cli::add_training_commands(app);
@@ -284,4 +285,29 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, reported and cleaned up,
+  // instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
+#ifdef ROBOGAN_HAVE_MPI
+  // Under mpirun rank 0 runs the command and the other ranks evaluate for it (README: Scale-out).
+  if (sim::launched_by_mpi()) {
+    int rc = 0;
+    try {
+      rc = sim::mpi_init(&argc, &argv) == 0 ? run_command(argc, argv) : sim::mpi_worker_loop();
+    } catch (const std::exception& e) {
+      std::cerr << "robogan-train: " << e.what() << "\n";
+      rc = 1;
+    }
+    std::fflush(stdout);
+    if (sim::mpi_broken()) sim::mpi_abort(rc);
+    sim::mpi_finish();
+    return rc;
+  }
+#endif
+  return run_command(argc, argv);
 }

@@ -24,6 +24,9 @@
 #include "robogan/atomic_file.hpp"
 #include "robogan/model_writer.hpp"
 #include "robogan/runtime/model.hpp"
+#ifdef ROBOGAN_HAVE_MPI
+#include "sim/mpi_evaluator.hpp"
+#endif
 
 namespace robogan::cli {
 namespace {
@@ -53,7 +56,7 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir) {
 }
 
 std::unique_ptr<sim::CachedEvaluator> make_evaluator(const sim::SimConfig& c, int threads) {
-  return std::make_unique<sim::CachedEvaluator>(std::make_unique<sim::ProcessPoolEvaluator>(c, threads));
+  return std::make_unique<sim::CachedEvaluator>(make_batch_evaluator(c, threads));
 }
 
 // ---- train ------------------------------------------------------------------------------
@@ -72,6 +75,7 @@ struct TrainCmd {
     c->add_option("--run-dir", run_dir, "directory for config.json, checkpoint.bin, metrics.csv")->required();
     c->add_flag("--resume", resume, "continue the run in --run-dir from its checkpoint");
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
+    add_mpi_options(c);
     c->add_option("--iterations", iterations, "override the number of iterations")->check(CLI::Range(1, 10000000));
     c->add_option("--seed", seed, "override the training seed");
     c->add_flag("--json", as_json, "print a JSON summary at the end");
@@ -128,9 +132,11 @@ struct TrainCmd {
     auto trainer = resume ? resume_run(dir) : start_fresh(dir);
     const gan::TrainConfig& config = trainer->config();
     const std::string checkpoint_path = (dir / "checkpoint.bin").string();
+    int saved = trainer->iteration();  // the iteration the checkpoint on disk holds
     auto checkpoint = [&] {
       std::string err;
       if (!write_file_atomic(checkpoint_path, trainer->save_checkpoint(), &err)) throw Failure(err);
+      saved = trainer->iteration();
     };
     if (!resume) checkpoint();  // iteration 0, so --resume works from the first moment
 
@@ -144,14 +150,25 @@ struct TrainCmd {
     std::ofstream metrics(dir / "metrics.csv", std::ios::app);
     if (!metrics) throw Failure("metrics " + (dir / "metrics.csv").string() + ": cannot open for appending");
     const int start = trainer->iteration();
-    {
+    auto run_iterations = [&] {
       Progress progress("train");
       trainer->run(*evaluator, g_stop, [&](const gan::IterationMetrics& m) {
         metrics << gan::metrics_csv_row(m) << std::flush;
         if (m.iteration % config.checkpoint_every == 0 || m.iteration == config.iterations) checkpoint();
         progress.update(static_cast<std::size_t>(m.iteration - start), static_cast<std::size_t>(config.iterations - start));
       });
+    };
+#ifdef ROBOGAN_HAVE_MPI
+    try {
+      run_iterations();
+    } catch (const sim::RankFailure& e) {
+      // The state in memory is mid-iteration; the checkpoint on disk is the one to continue from.
+      throw sim::RankFailure(std::string(e.what()) + "; " + checkpoint_path + " holds iteration " + std::to_string(saved) +
+                             ": continue with --resume, with any number of ranks");
     }
+#else
+    run_iterations();
+#endif
     checkpoint();
     const bool stopped = !trainer->finished();
     if (as_json) {
@@ -313,6 +330,7 @@ struct QualityCmd {
     c->add_option("--sampled", sampled, "designs sampled per terrain for the mean-J comparison")->check(CLI::Range(1, 100000));
     c->add_option("--seed", seed, "seed of the latent samples and random designs");
     c->add_option("--threads", threads, "simulation worker processes")->check(CLI::Range(1, 256));
+    add_mpi_options(c);
     c->add_option("--min-ratio", min_ratio, "fail unless the mean of best-of-top / optimum reaches this");
     c->add_option("--near", near_m, "distinct near-optimal designs: within this many metres of the optimum (FACTS §2)");
     c->add_flag("--json", as_json, "machine-readable output");
