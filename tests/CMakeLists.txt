@@ -37,6 +37,17 @@ robogan_warnings(bench_sim)
 # Training end to end: resume after kill -9 and SIGINT, damaged inputs.
 add_test(NAME train_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh $<TARGET_FILE:robogan-train> $<TARGET_FILE:robogan>)
 set_tests_properties(train_cli PROPERTIES TIMEOUT 600)
+# Under mpirun (issue 7): evaluations per second on 1, 2, 3 ranks (bench_mpi.cpp says how to run).
+if(ROBOGAN_HAVE_MPI)
+  add_executable(bench_mpi bench/bench_mpi.cpp)
+  target_link_libraries(bench_mpi PRIVATE robogan_sim_mpi benchmark::benchmark)
+  robogan_warnings(bench_mpi)
+endif()
+# Under mpirun (issue 7): identical results on 2 and 3 ranks, a lost rank stops the job resumably.
+if(ROBOGAN_HAVE_MPI)
+  add_test(NAME mpi_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:robogan-train> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_cli PROPERTIES TIMEOUT 300)
+endif()
 # Learning works with the quick preset (about two minutes).
 add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
 set_tests_properties(learning_quick PROPERTIES TIMEOUT 900)

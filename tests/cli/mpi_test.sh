@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# robogan-train under mpirun (issue 7), on this machine over loopback: exhaustive search and a
+# short training run give bit-identical results with 2 and 3 ranks and in a single process; a
+# worker rank killed with -9 or stopped (hung) ends the job with a clear line and a checkpoint
+# that --resume continues, with fewer ranks, to the state of the uninterrupted run.
+set -u
+T=${1:?usage: mpi_test.sh path/to/robogan-train path/to/mpirun}
+MPIRUN=${2:?usage: mpi_test.sh path/to/robogan-train path/to/mpirun}
+dir=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL $*"; fail=$((fail+1)); }
+# Open MPI refuses root without these; as another user they change nothing.
+if [ "$(id -u)" -eq 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+# -np 2 talks over TCP on the loopback interface, -np 3 over shared memory: both transports.
+mpi() {
+  local n=$1; shift
+  local btl="self,vader"
+  [ "$n" -eq 2 ] && btl="self,tcp --mca btl_tcp_if_include lo"
+  # shellcheck disable=SC2086
+  "$MPIRUN" --oversubscribe -np "$n" --mca btl $btl --mca oob_tcp_if_include lo "$T" "$@"
+}
+digest() { sed -n 's/.*"state_digest":\([0-9]*\).*/\1/p' "$1"; }
+learning() { cut -d, -f1,5-12 "$1"; }
+rows() { [ -f "$1" ] && echo $(( $(wc -l <"$1") - 1 )) || echo 0; }
+# The pid of MPI rank $2 under the background job $1 (mpirun, or a subshell running it); a rank's
+# own forked evaluator shares its environment but sits one level further down.
+rank_pid() {
+  local p c
+  for p in "$1" $(pgrep -P "$1"); do
+    for c in $(pgrep -P "$p"); do
+      tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2" && { echo "$c"; return; }
+    done
+  done
+}
+
+# Exhaustive search: the same CSV (J to 17 digits, stop reasons) in one process and on 2 and 3 ranks.
+ex=(exhaustive --terrain-seed 3 --duration 1 --episodes 1 --top 3 --json)
+"$T" "${ex[@]}" --threads 2 --out "$dir/ex1.csv" >"$dir/ex1.json" 2>"$dir/err" || { bad "exhaustive local: $(cat "$dir/err")"; }
+for n in 2 3; do
+  if mpi "$n" "${ex[@]}" --out "$dir/ex$n.csv" >"$dir/ex$n.json" 2>"$dir/err"; then
+    cmp -s "$dir/ex1.csv" "$dir/ex$n.csv" && ok || bad "exhaustive on $n ranks differs from the local run: $(diff "$dir/ex1.csv" "$dir/ex$n.csv" | head -4)"
+    grep -q "\"threads\":$((n - 1))" "$dir/ex$n.json" && ok || bad "exhaustive on $n ranks: not $((n - 1)) evaluating ranks: $(cat "$dir/ex$n.json")"
+  else
+    bad "exhaustive on $n ranks failed: $(cat "$dir/err")"
+  fi
+done
+
+# Training: the same state digest and learning metrics in one process and on 2 and 3 ranks.
+cat >"$dir/tiny.json" <<'JSON'
+{"preset": "quick", "iterations": 8, "terrains_per_iteration": 2, "designs_per_terrain": 8,
+ "bgan_samples": 4, "feature_dim": 8, "hidden": 16, "duration_s": 3, "checkpoint_every": 2}
+JSON
+"$T" train --config "$dir/tiny.json" --run-dir "$dir/t1" --threads 2 --json >"$dir/t1.json" 2>"$dir/err" || bad "train local: $(cat "$dir/err")"
+[ -n "$(digest "$dir/t1.json")" ] && ok || bad "no state_digest in $(cat "$dir/t1.json")"
+for n in 2 3; do
+  if mpi "$n" train --config "$dir/tiny.json" --run-dir "$dir/t$n" --json >"$dir/t$n.json" 2>"$dir/err"; then
+    [ "$(digest "$dir/t$n.json")" = "$(digest "$dir/t1.json")" ] && ok || bad "train on $n ranks: digest $(digest "$dir/t$n.json") != $(digest "$dir/t1.json")"
+    diff <(learning "$dir/t1/metrics.csv") <(learning "$dir/t$n/metrics.csv") >/dev/null && ok || bad "train on $n ranks: metrics differ"
+  else
+    bad "train on $n ranks failed: $(cat "$dir/err")"
+  fi
+done
+
+# A failure: kill -9 (mpirun then ends the job) or SIGSTOP (rank 0's timeout notices) a worker
+# rank mid-run; one clear line from rank 0, then --resume on fewer ranks ends as the uninterrupted run.
+interrupt() {  # interrupt NAME SIGNAL EXPECTED_STDERR -- extra train options
+  local name=$1 sig=$2 needle=$3; shift 4
+  mpi 3 train --config "$dir/tiny.json" --run-dir "$dir/$name" "$@" >/dev/null 2>"$dir/$name.err" &
+  local launcher=$! victim="" rc
+  for _ in $(seq 1200); do [ "$(rows "$dir/$name/metrics.csv")" -ge 3 ] && break; sleep 0.05; done
+  victim=$(rank_pid "$launcher" 1)
+  [ -n "$victim" ] && kill "-$sig" "$victim"
+  wait "$launcher"; rc=$?
+  local at; at=$(rows "$dir/$name/metrics.csv")
+  [ -n "$victim" ] && [ "$at" -lt 8 ] && ok || bad "$name: the rank was not stopped mid-run (pid '$victim', rows $at)"
+  [ "$rc" -ne 0 ] && ok || bad "$name: mpirun exited 0"
+  local lines; lines=$(grep -c '^robogan-train: ' "$dir/$name.err")
+  grep -q "^robogan-train: $needle.*holds iteration [0-9]*: continue with --resume" "$dir/$name.err" && [ "$lines" -eq 1 ] && ok ||
+    { bad "$name: want one line 'robogan-train: $needle ... continue with --resume':"; cat "$dir/$name.err"; }
+  if mpi 2 train --run-dir "$dir/$name" --resume --json >"$dir/$name.json" 2>"$dir/err"; then
+    [ "$(digest "$dir/$name.json")" = "$(digest "$dir/t1.json")" ] && ok || bad "$name: resumed digest $(digest "$dir/$name.json") != $(digest "$dir/t1.json")"
+    diff <(learning "$dir/t1/metrics.csv") <(learning "$dir/$name/metrics.csv") >/dev/null && ok || bad "$name: metrics differ after resume"
+  else
+    bad "$name: resume on 2 ranks failed: $(cat "$dir/err")"
+  fi
+}
+interrupt killed KILL "MPI job ended by SIGTERM" --
+interrupt hung STOP "MPI rank [12] has sent nothing for" -- --rank-timeout 3
+
+# Usage errors keep exit 2 under mpirun, and the workers leave with rank 0.
+mpi 2 exhaustive --duration 1 >/dev/null 2>"$dir/err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q "^robogan-train: one of --terrain FILE or --terrain-seed N is required" "$dir/err" && ok ||
+  { bad "usage error under mpirun: exit $rc"; cat "$dir/err"; }
+
+echo "mpi_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
