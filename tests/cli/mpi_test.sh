@@ -18,8 +18,10 @@ mpi() {
   local n=$1; shift
   local btl="self,vader"
   [ "$n" -eq 2 ] && btl="self,tcp --mca btl_tcp_if_include lo"
+  # After a rank dies mpirun gives the others 1 s between SIGTERM and SIGKILL; on a loaded test
+  # machine rank 0 may not be scheduled in time to say why, so the test gives it 10 s.
   # shellcheck disable=SC2086
-  "$MPIRUN" --oversubscribe -np "$n" --mca btl $btl --mca oob_tcp_if_include lo "$T" "$@"
+  "$MPIRUN" --oversubscribe -np "$n" --mca btl $btl --mca oob_tcp_if_include lo --mca odls_base_sigkill_timeout 10 "$T" "$@"
 }
 digest() { sed -n 's/.*"state_digest":\([0-9]*\).*/\1/p' "$1"; }
 learning() { cut -d, -f1,5-12 "$1"; }
