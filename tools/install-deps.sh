@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libode-dev libflatbuffers-dev flatbuffers-compiler
   libcli11-dev nlohmann-json3-dev
+  python3  # test scripts (bit flips, JSON checks)
   libgtest-dev libgmock-dev libbenchmark-dev googletest
   # The loader's libFuzzer target (clang++ -fsanitize=fuzzer; the runtime library is a Recommends).
   clang libclang-rt-14-dev
@@ -18,6 +19,11 @@ packages=(
 # the test with apt-get download and cached in the build tree (build/*/qemu-cache).
 packages+=(
   qemu-system-x86 busybox-static can-utils python3-can iproute2 file bc
+)
+# Scale-out (issue 7): Open MPI for `mpirun -np N robogan-train ...`. Optional at build time
+# (ROBOGAN_MPI=AUTO builds without it when absent); installed here so the MPI tests run.
+packages+=(
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()
