@@ -135,7 +135,11 @@ for f in 714#0502000164000105 714#05020002640001BF 714#0502000364000122 714#0502
   cansend "$IF" "$f"; sleep 0.1; done
 cansend "$IF" 714#0102; cansend "$IF" 714#0502000964000100; cansend "$IF" 12345678#00; cansend "$IF" 714#R
 wait "$tp"
-grep -q "$(node_re 20 true '')" "$d/typed.json" && grep -q '"type":"wheel"' "$d/typed.json" && ok cansend-heartbeat || bad cansend-heartbeat "$(cat "$d/typed.json" "$d/err")"
+# Node 20 decoded as an operational wheel from all 8 typed heartbeats. Whether it is still
+# available when the 2-s listen ends depends on how fast cansend ran (it times out 300 ms after
+# the last one), so availability is not part of this check.
+grep -q '"node":20,"period_ms":100,[^}]*"state":"operational","type":"wheel"' "$d/typed.json" &&
+  grep -q '"heartbeats":8,' "$d/typed.json" && ok cansend-heartbeat || bad cansend-heartbeat "$(cat "$d/typed.json" "$d/err")"
 b=$(receivers "$IF")
 "$R" inventory --iface "$IF" --listen-ms 2000 --json >"$d/garbage.json" 2>&1 &
 gp=$!
