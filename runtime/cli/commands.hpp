@@ -9,16 +9,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include <stdexcept>
+#include "robogan/cli_errors.hpp"
 
 namespace robogan::cli {
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-struct Failure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 using RegisterCommands = void (*)(CLI::App& app);
 

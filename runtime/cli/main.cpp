@@ -23,21 +23,5 @@ int main(int argc, char** argv) {
   CLI::App app{"robogan: design a modular robot for a terrain, within the modules on hand"};
   app.require_subcommand(1);
   for (const auto add_group : kCommandGroups) add_group(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "robogan: " << e.what() << "\n";
-    return 2;
-  } catch (const robogan::cli::UsageError& e) {
-    std::cerr << "robogan: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "robogan: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return robogan::cli::parse_and_run(app, argc, argv, "robogan");
 }

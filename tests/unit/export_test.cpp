@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "gan/design_ranking.hpp"
@@ -52,26 +53,35 @@ struct alignas(16) ArenaBlock {
   unsigned char b[16];
 };
 
+// The fixture's generator, folded, loaded and ready to sample inside its arena.
 class ExportTest : public ::testing::Test {
  protected:
   ExportTest() : rng_(11), generator_(NetConfig{}, rng_) { perturb_norms(generator_, 12); }
+  void SetUp() override {
+    exported_ = std::make_unique<Exported>(fold_generator(generator_));
+    ASSERT_EQ(exported_->status, runtime::Status::kOk) << exported_->model.detail();
+    arena_.resize(exported_->model.arena_bytes(kSamples) / 16 + 1);
+    ASSERT_EQ(sampler_.init(exported_->model, arena_.data(), arena_.size() * 16, kSamples), runtime::Status::kOk);
+  }
+  void encode(const Terrain& terrain) {
+    const HeightMap map = rasterize(terrain);
+    const std::vector<float> heights(map.begin(), map.end());
+    ASSERT_EQ(sampler_.encode_terrain(heights.data(), HeightMapGeometry::kCellsX, HeightMapGeometry::kCellsY), runtime::Status::kOk);
+  }
   Rng rng_;
   Generator generator_;
+  std::unique_ptr<Exported> exported_;
+  std::vector<ArenaBlock> arena_;
+  runtime::Sampler sampler_;
 };
 
 TEST_F(ExportTest, FoldedModelAgreesWithTheReferenceForwardPass) {
-  Exported e(fold_generator(generator_));
-  ASSERT_EQ(e.status, runtime::Status::kOk) << e.model.detail();
-  std::vector<ArenaBlock> arena(e.model.arena_bytes(kSamples) / 16 + 1);
-  runtime::Sampler sampler;
-  ASSERT_EQ(sampler.init(e.model, arena.data(), arena.size() * 16, kSamples), runtime::Status::kOk);
+  runtime::Sampler& sampler = sampler_;
 
   double worst = 0;
   for (std::uint64_t terrain_seed : {5u, 77u, 1001u}) {
     const Terrain terrain = terrain_from_seed(terrain_seed);
-    const HeightMap map = rasterize(terrain);
-    std::vector<float> heights(map.begin(), map.end());
-    ASSERT_EQ(sampler.encode_terrain(heights.data(), HeightMapGeometry::kCellsX, HeightMapGeometry::kCellsY), runtime::Status::kOk);
+    encode(terrain);
     Rng zrng(terrain_seed);
     const Mat z = latent_batch(generator_.config.feature_dim, 16, zrng);
     std::vector<float> zf(static_cast<std::size_t>(z.size()));
@@ -92,15 +102,9 @@ TEST_F(ExportTest, FoldedModelAgreesWithTheReferenceForwardPass) {
 }
 
 TEST_F(ExportTest, RuntimeQueryHasTheTrainersLatentsAndProbabilityMass) {
-  Exported e(fold_generator(generator_));
-  ASSERT_EQ(e.status, runtime::Status::kOk) << e.model.detail();
-  std::vector<ArenaBlock> arena(e.model.arena_bytes(kSamples) / 16 + 1);
-  runtime::Sampler sampler;
-  ASSERT_EQ(sampler.init(e.model, arena.data(), arena.size() * 16, kSamples), runtime::Status::kOk);
+  runtime::Sampler& sampler = sampler_;
   const Terrain terrain = terrain_from_seed(1003);
-  const HeightMap map = rasterize(terrain);
-  std::vector<float> heights(map.begin(), map.end());
-  ASSERT_EQ(sampler.encode_terrain(heights.data(), HeightMapGeometry::kCellsX, HeightMapGeometry::kCellsY), runtime::Status::kOk);
+  encode(terrain);
 
   runtime::QueryOptions options;
   options.samples = kSamples;

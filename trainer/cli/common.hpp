@@ -1,4 +1,4 @@
-// Pieces shared by robogan-train's commands: errors that map to exit codes, and the terrain
+// Pieces shared by robogan-train's commands (errors and exit codes: robogan/cli_errors.hpp): the terrain
 // and simulation options of every command that simulates.
 #pragma once
 
@@ -11,21 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "robogan/cli_errors.hpp"
 #include "robogan/terrain.hpp"
 #include "robogan/terrain_file.hpp"
 #include "sim/evaluator.hpp"
 #include "sim/simulation.hpp"
 
 namespace robogan::cli {
-
-// Exit 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-// Exit 1.
-struct Failure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // --terrain FILE | --terrain-seed N, shared by the commands that simulate.
 struct TerrainChoice {

@@ -268,23 +268,7 @@ int run_command(int argc, char** argv) {
   eval_cmd.add(app);
   exhaustive_cmd.add(app);
   fidelity_cmd.add(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "robogan-train: " << e.what() << "\n";
-    return 2;
-  } catch (const UsageError& e) {
-    std::cerr << "robogan-train: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "robogan-train: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return robogan::cli::parse_and_run(app, argc, argv, "robogan-train");
 }
 
 }  // namespace
