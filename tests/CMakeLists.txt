@@ -121,7 +121,7 @@ add_test(NAME can_no_heap_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/n
 
 # robogan inventory --replay on committed candump -L fixtures, and usage errors (any machine).
 add_test(NAME can_inventory_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/inventory_cli_test.sh
-         $<TARGET_FILE:robogan> ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures $<TARGET_FILE:make_test_model>)
+         ${run_robogan} ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures ${run_make_test_model})
 set_tests_properties(can_inventory_cli PROPERTIES TIMEOUT 120)
 
 # libFuzzer smoke run of the CAN decoder, tracker and log parser (built in runtime/CMakeLists.txt
@@ -129,15 +129,15 @@ set_tests_properties(can_inventory_cli PROPERTIES TIMEOUT 120)
 if(ROBOGAN_CAN_FUZZER)
   add_test(NAME can_decoder_fuzz_smoke COMMAND bash -c "c=$(mktemp -d) && trap 'rm -rf $c' EXIT && $0 -seed=1 -runs=300000 -max_len=400 $c $1"
            ${ROBOGAN_CAN_FUZZER} ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
+  set_tests_properties(can_decoder_fuzz_smoke PROPERTIES TIMEOUT 300)
 elseif(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME can_decoder_fuzz_smoke COMMAND sh -c "echo 'can_decoder_fuzz_smoke: clang++ not found (or ROBOGAN_FUZZ=OFF): install Debian package clang (tools/install-deps.sh)'; exit 1")
 endif()
-set_tests_properties(can_decoder_fuzz_smoke PROPERTIES TIMEOUT 300)
 
 # Real SocketCAN: vcan directly where the kernel has it, else qemu with Debian's kernel (FACTS §6).
 # A missing prerequisite (qemu, busybox, can-utils, python3-can, the kernel package) fails, naming
-# what to install; nothing is skipped.
-if(TARGET robogan-kit)
+# what to install; nothing is skipped. The guest runs the host's binaries: not in cross builds.
+if(TARGET robogan-kit AND NOT CMAKE_CROSSCOMPILING)
   set(ROBOGAN_QEMU_CACHE ${CMAKE_BINARY_DIR}/qemu-cache)
   add_test(NAME can_vcan_integration COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/real_socketcan.sh ${ROBOGAN_QEMU_CACHE}
            ${CMAKE_CURRENT_SOURCE_DIR}/can/vcan_scenarios.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>
@@ -150,6 +150,8 @@ if(TARGET robogan-kit)
   set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
-add_executable(bench_can bench/bench_can.cpp)
-target_link_libraries(bench_can PRIVATE robogan_can benchmark::benchmark)
-robogan_warnings(bench_can)
+if(TARGET benchmark::benchmark)
+  add_executable(bench_can bench/bench_can.cpp)
+  target_link_libraries(bench_can PRIVATE robogan_can benchmark::benchmark)
+  robogan_warnings(bench_can)
+endif()
