@@ -44,9 +44,9 @@ Conv2d::Conv2d(std::string name, MapShape in, int out_channels, int kernel, int 
   fill_normal(w.value, std::sqrt(2.0 / (in.channels * k_ * k_)), rng);
 }
 
-Mat Conv2d::im2col(const double* map) const {
+template <typename F>
+void Conv2d::for_each_tap(F&& f) const {
   const int pad = k_ / 2;
-  Mat cols = Mat::Zero(in_.channels * k_ * k_, out_.height * out_.width);
   for (int c = 0; c < in_.channels; ++c)
     for (int ky = 0; ky < k_; ++ky)
       for (int kx = 0; kx < k_; ++kx) {
@@ -57,10 +57,15 @@ Mat Conv2d::im2col(const double* map) const {
           for (int ox = 0; ox < out_.width; ++ox) {
             const int ix = ox * stride_ - pad + kx;
             if (ix < 0 || ix >= in_.width) continue;
-            cols(row, oy * out_.width + ox) = map[(c * in_.height + iy) * in_.width + ix];
+            f(row, oy * out_.width + ox, (c * in_.height + iy) * in_.width + ix);
           }
         }
       }
+}
+
+Mat Conv2d::im2col(const double* map) const {
+  Mat cols = Mat::Zero(in_.channels * k_ * k_, out_.height * out_.width);
+  for_each_tap([&](int row, int col, int at) { cols(row, col) = map[at]; });
   return cols;
 }
 
@@ -84,7 +89,6 @@ Mat Conv2d::forward(const Mat& x) {
 Mat Conv2d::backward(const Mat& dy) {
   const Eigen::Index n = dy.cols();
   const int hw = out_.height * out_.width;
-  const int pad = k_ / 2;
   Mat dx = Mat::Zero(in_.size(), n);
   for (Eigen::Index s = 0; s < n; ++s) {
     const Mat g = ConstRowMajorMap(dy.col(s).data(), out_.channels, hw);
@@ -92,20 +96,7 @@ Mat Conv2d::backward(const Mat& dy) {
     b.grad.col(0) += g.rowwise().sum();
     const Mat dcols = w.value.transpose() * g;
     double* dmap = dx.col(s).data();
-    for (int c = 0; c < in_.channels; ++c)
-      for (int ky = 0; ky < k_; ++ky)
-        for (int kx = 0; kx < k_; ++kx) {
-          const int row = (c * k_ + ky) * k_ + kx;
-          for (int oy = 0; oy < out_.height; ++oy) {
-            const int iy = oy * stride_ - pad + ky;
-            if (iy < 0 || iy >= in_.height) continue;
-            for (int ox = 0; ox < out_.width; ++ox) {
-              const int ix = ox * stride_ - pad + kx;
-              if (ix < 0 || ix >= in_.width) continue;
-              dmap[(c * in_.height + iy) * in_.width + ix] += dcols(row, oy * out_.width + ox);
-            }
-          }
-        }
+    for_each_tap([&](int row, int col, int at) { dmap[at] += dcols(row, col); });
   }
   return dx;
 }

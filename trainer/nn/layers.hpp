@@ -71,6 +71,10 @@ class Conv2d {
 
  private:
   Mat im2col(const double* map) const;  // (in_c * k * k) x (out_h * out_w)
+  // Calls f(im2col row, im2col column, map index) for every tap inside the map: the one index
+  // walk behind im2col (forward) and its transpose (backward).
+  template <typename F>
+  void for_each_tap(F&& f) const;
   MapShape in_, out_;
   int k_ = 3, stride_ = 1;
   std::vector<Mat> cols_;  // per sample, from forward
