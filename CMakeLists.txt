@@ -24,6 +24,7 @@ include(RoboganWarnings)
 if(NOT ROBOGAN_RUNTIME_ONLY)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode>=0.16)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)  # the experiment report's pictures
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 endif()
 find_package(CLI11 REQUIRED)

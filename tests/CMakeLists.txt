@@ -13,6 +13,7 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     unit/nn_test.cpp
     unit/trainer_test.cpp
   )
+  target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(unit_tests PRIVATE robogan_gan robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
   robogan_warnings(unit_tests)
   gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -22,6 +23,13 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   target_link_libraries(export_tests PRIVATE robogan_gan robogan_runtime GTest::gtest_main)
   robogan_warnings(export_tests)
   gtest_discover_tests(export_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+  # The paper's comparison methods and the experiment suite's pieces (issue 6).
+  add_executable(experiment_tests unit/baselines_test.cpp unit/experiments_test.cpp)
+  target_include_directories(experiment_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(experiment_tests PRIVATE robogan_experiments robogan_baselines nlohmann_json::nlohmann_json GTest::gtest_main)
+  robogan_warnings(experiment_tests)
+  gtest_discover_tests(experiment_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
   # The command line, end to end: exit codes, messages, determinism across worker counts.
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)

@@ -26,6 +26,11 @@ packages+=(
   libopenmpi-dev openmpi-bin
 )
 
+# Experiments (issue 6): the report's pictures are drawn with cairo.
+packages+=(
+  libcairo2-dev
+)
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

@@ -16,10 +16,12 @@ add_library(robogan_gan
   nn/adam.cpp
   nn/port_softmax.cpp
   nn/serialize.cpp
+  nn/state_io.cpp
   gan/networks.cpp
   gan/bgan_loss.cpp
   gan/evolution.cpp
   gan/train_config.cpp
+  gan/terrain_batch.cpp
   gan/trainer.cpp
   gan/design_ranking.cpp
   gan/export.cpp
@@ -27,6 +29,31 @@ add_library(robogan_gan
 target_include_directories(robogan_gan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_gan PUBLIC robogan_sim robogan_shared Eigen3::Eigen robogan_model_format robogan_model_writer PRIVATE nlohmann_json::nlohmann_json)
 robogan_warnings(robogan_gan)
+
+# The paper's comparison methods (baselines/: random sampling, GA searches, the learned baselines).
+add_library(robogan_baselines
+  baselines/random_search.cpp
+  baselines/ga_search.cpp
+  baselines/learned_baseline.cpp
+  baselines/fit2form.cpp
+  baselines/molgan.cpp
+  baselines/q_learning.cpp
+)
+target_include_directories(robogan_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(robogan_baselines PUBLIC robogan_gan)
+robogan_warnings(robogan_baselines)
+
+# The experiment suite's pieces (experiments/): the paper's metrics, the runtime-backed generator
+# queries, the report and its pictures.
+add_library(robogan_experiments
+  experiments/solution_metrics.cpp
+  experiments/generator_proposer.cpp
+  experiments/report.cpp
+  experiments/plots.cpp
+)
+target_include_directories(robogan_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runtime robogan_model_writer PRIVATE PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+robogan_warnings(robogan_experiments)
 
 # The MPI batch evaluator (sim/mpi_evaluator.hpp), only when MPI is built (top-level ROBOGAN_MPI).
 if(ROBOGAN_HAVE_MPI)
@@ -36,8 +63,8 @@ if(ROBOGAN_HAVE_MPI)
   robogan_warnings(robogan_sim_mpi)
 endif()
 
-add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/progress.cpp)
-target_link_libraries(robogan-train PRIVATE robogan_gan robogan_runtime robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/ground_truth.cpp cli/experiment_command.cpp cli/progress.cpp)
+target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_baselines robogan_gan robogan_runtime robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)
 if(ROBOGAN_HAVE_MPI)
   target_link_libraries(robogan-train PRIVATE robogan_sim_mpi)

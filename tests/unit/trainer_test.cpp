@@ -8,24 +8,12 @@
 #include "gan/evolution.hpp"
 #include "gan/train_config.hpp"
 #include "gan/trainer.hpp"
+#include "toy_evaluator.hpp"
 
 namespace robogan::gan {
 namespace {
 
-// J = wheels on flat ground; legs are worth more on tall terrains. Deterministic, instant.
-class ToyEvaluator final : public sim::Evaluator {
- public:
-  std::vector<sim::EvalResult> evaluate(std::span<const sim::EvalJob> jobs, const sim::ProgressFn&) override {
-    std::vector<sim::EvalResult> out;
-    for (const auto& j : jobs) {
-      const auto c = module_counts(j.design);
-      const double h = max_block_height_m(*j.terrain);
-      out.push_back({c[2] * (1.0 - 5 * h) + c[1] * 5 * h + 0.5 * c[3], sim::StopReason::kTimeUp, 1.0f});
-    }
-    return out;
-  }
-  int workers() const override { return 1; }
-};
+using robogan::testing::ToyEvaluator;
 
 TrainConfig tiny_config() {
   TrainConfig c = *preset_config("quick");

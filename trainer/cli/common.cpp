@@ -1,6 +1,9 @@
 #include "common.hpp"
 
+#include <signal.h>
+
 #include <cstdio>
+#include <sstream>
 
 #ifdef ROBOGAN_HAVE_MPI
 #include "sim/mpi_evaluator.hpp"
@@ -29,6 +32,44 @@ std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& confi
   return std::make_unique<sim::ProcessPoolEvaluator>(config, threads);
 }
 #endif
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+}  // namespace
+
+const std::atomic<bool>& stop_on_signals() {
+  struct sigaction sa{};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  return g_stop;
+}
+
+std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option) {
+  std::vector<std::uint64_t> seeds;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto dash = item.find('-');
+    try {
+      std::size_t used = 0;
+      if (dash == std::string::npos) {
+        seeds.push_back(std::stoull(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      } else {
+        const std::uint64_t a = std::stoull(item.substr(0, dash)), b = std::stoull(item.substr(dash + 1));
+        if (b < a || b - a > 100000) throw std::invalid_argument(item);
+        for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
+      }
+    } catch (const std::exception&) {
+      throw UsageError(option + " \"" + text + "\": expected seeds and ranges such as 1001-1020,7");
+    }
+  }
+  if (seeds.empty()) throw UsageError(option + ": no seeds given");
+  return seeds;
+}
 
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order) {
   std::string out = "rank,design,distance_m,stop,sim_time_s\n";

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -72,6 +73,16 @@ void add_mpi_options(CLI::App* cmd);
 // The ranking of an exhaustive run as CSV (rank,design,distance_m,stop,sim_time_s):
 // results by design index, `order` best first.
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const std::vector<int>& order);
+
+// Seeds and ranges such as "1001-1020,7"; UsageError naming `option` otherwise.
+std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);
+
+// Installs SIGINT and SIGTERM handlers that set the returned flag: long jobs check it between
+// steps, checkpoint and exit instead of dying mid-write.
+const std::atomic<bool>& stop_on_signals();
+
+// Registers `experiment` (experiment_command.cpp).
+void add_experiment_command(CLI::App& app);
 
 // Registers train, export and quality (training_commands.cpp).
 void add_training_commands(CLI::App& app);

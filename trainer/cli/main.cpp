@@ -260,6 +260,7 @@ int run_command(int argc, char** argv) {
   CLI::App app{"robogan-train: simulate modular robot designs on block terrains and train RoboGAN"};
   app.require_subcommand(1);
   robogan::cli::add_training_commands(app);
+  robogan::cli::add_experiment_command(app);
   TerrainCmd terrain_cmd;
   EvalCmd eval_cmd;
   ExhaustiveCmd exhaustive_cmd;

@@ -2,7 +2,6 @@
 //   train    train a generator (presets, config file, checkpoints, resume)
 //   export   the frozen generator as the field runtime's model file
 //   quality  the trained generator against random designs and exhaustive ground truth
-#include <signal.h>
 
 #include <algorithm>
 #include <atomic>
@@ -17,6 +16,7 @@
 #include <sstream>
 
 #include "common.hpp"
+#include "ground_truth.hpp"
 #include "gan/design_ranking.hpp"
 #include "gan/export.hpp"
 #include "gan/trainer.hpp"
@@ -33,9 +33,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
 
 std::string read_or_fail(const std::string& path, const std::string& what) {
   std::string err;
@@ -140,11 +137,7 @@ struct TrainCmd {
     };
     if (!resume) checkpoint();  // iteration 0, so --resume works from the first moment
 
-    struct sigaction sa{};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    const std::atomic<bool>& stop = stop_on_signals();
 
     auto evaluator = make_evaluator(config.sim_config(), threads);
     std::ofstream metrics(dir / "metrics.csv", std::ios::app);
@@ -152,7 +145,7 @@ struct TrainCmd {
     const int start = trainer->iteration();
     auto run_iterations = [&] {
       Progress progress("train");
-      trainer->run(*evaluator, g_stop, [&](const gan::IterationMetrics& m) {
+      trainer->run(*evaluator, stop, [&](const gan::IterationMetrics& m) {
         metrics << gan::metrics_csv_row(m) << std::flush;
         if (m.iteration % config.checkpoint_every == 0 || m.iteration == config.iterations) checkpoint();
         progress.update(static_cast<std::size_t>(m.iteration - start), static_cast<std::size_t>(config.iterations - start));
@@ -230,88 +223,6 @@ struct ExportCmd {
 };
 
 // ---- quality ----------------------------------------------------------------------------
-std::vector<std::uint64_t> parse_seed_range(const std::string& text) {
-  std::vector<std::uint64_t> seeds;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto dash = item.find('-');
-    try {
-      std::size_t used = 0;
-      if (dash == std::string::npos) {
-        seeds.push_back(std::stoull(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
-      } else {
-        const std::uint64_t a = std::stoull(item.substr(0, dash)), b = std::stoull(item.substr(dash + 1));
-        if (b < a || b - a > 100000) throw std::invalid_argument(item);
-        for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
-      }
-    } catch (const std::exception&) {
-      throw UsageError("--terrain-seeds \"" + text + "\": expected seeds and ranges such as 1001-1020,7");
-    }
-  }
-  if (seeds.empty()) throw UsageError("--terrain-seeds: no seeds given");
-  return seeds;
-}
-
-// The exhaustive table of one terrain: J of every design, by design index.
-std::string table_name(std::uint64_t seed, const gan::TrainConfig& c) {
-  std::string name = "exhaustive-seed" + std::to_string(seed) + "-e" + std::to_string(c.episodes);
-  if (c.duration_s != 20.0 || c.dt_s != 0.02) {
-    char extra[64];
-    std::snprintf(extra, sizeof extra, "-d%g-dt%g", c.duration_s, c.dt_s);
-    name += extra;
-  }
-  return name + ".csv";
-}
-
-std::optional<std::vector<double>> read_table(const std::string& path) {
-  std::string err;
-  const auto text_read = read_file(path, &err);
-  if (!text_read) return std::nullopt;
-  const std::string& text = *text_read;
-  std::vector<double> j(kDesignCount, std::nan(""));
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  int rows = 0;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string rank, design, dist;
-    std::getline(ls, rank, ',');
-    std::getline(ls, design, ',');
-    std::getline(ls, dist, ',');
-    const auto d = parse_design(design);
-    if (!d) throw Failure("ground truth " + path + ": bad design \"" + design + "\"");
-    j[static_cast<std::size_t>(design_index(*d))] = std::atof(dist.c_str());
-    ++rows;
-  }
-  if (rows != kDesignCount) throw Failure("ground truth " + path + ": " + std::to_string(rows) + " rows, expected 4096");
-  return j;
-}
-
-std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed, const gan::TrainConfig& c,
-                                     const Terrain& terrain, sim::Evaluator& pool) {
-  const std::string path = (fs::path(dir) / table_name(seed, c)).string();
-  if (auto t = read_table(path)) return *t;
-  std::vector<sim::EvalJob> jobs;
-  for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &terrain});
-  std::vector<sim::EvalResult> res;
-  {
-    Progress progress("exhaustive seed " + std::to_string(seed));
-    res = pool.evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
-  }
-  std::vector<double> j(kDesignCount);
-  for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;
-  const std::string csv = exhaustive_csv(res, gan::rank_order(j));
-
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  std::string err;
-  if (!write_file_atomic(path, csv, &err)) throw Failure(err);
-  return j;
-}
-
 struct QualityCmd {
   std::string run_dir, terrain_seeds = "1001-1020", ground_truth;
   int top = 10, samples = 64, threads = 0, sampled = 32;
@@ -338,7 +249,7 @@ struct QualityCmd {
   }
 
   void run() {
-    const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds);
+    const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
     auto trainer = load_trainer(run_dir);
     const gan::TrainConfig& config = trainer->config();
     gan::Trainer untrained(config);  // the same initialisation, before any step

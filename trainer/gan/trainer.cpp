@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "gan/bgan_loss.hpp"
+#include "gan/terrain_batch.hpp"
 #include "nn/port_softmax.hpp"
+#include "nn/state_io.hpp"
 #include "robogan/model_format.hpp"
 
 namespace robogan::gan {
@@ -72,14 +74,10 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
   Rng rng(mix_seed(config_.seed, static_cast<std::uint64_t>(iteration_) + 1));
   const int n_terrains = config_.terrains_per_iteration, per = config_.designs_per_terrain, batch = config_.batch();
 
-  std::vector<Terrain> terrains;
-  Mat maps(kMapCells, n_terrains);
-  for (int k = 0; k < n_terrains; ++k) {
-    terrains.push_back(terrain_from_seed(training_terrain_seed(config_.seed, iteration_, k)));
-    maps.col(k) = encoder_input(terrains.back(), config_.net);
-  }
-  std::vector<int> terrain_of(static_cast<std::size_t>(batch));
-  for (int i = 0; i < batch; ++i) terrain_of[static_cast<std::size_t>(i)] = i / per;
+  const TerrainBatch tb = training_batch(config_.seed, iteration_, n_terrains, per, config_.net);
+  const std::vector<Terrain>& terrains = tb.terrains;
+  const Mat& maps = tb.maps;
+  const std::vector<int>& terrain_of = tb.terrain_of;
 
   // Generate.
   const Mat z = latent_batch(config_.net.feature_dim, batch, rng);
@@ -218,54 +216,24 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
 namespace {
 constexpr char kCheckpointMagic[] = "RGCK";
 constexpr std::uint32_t kCheckpointVersion = 1;
-
-void write_params(nn::ByteWriter& w, const std::vector<nn::Param*>& ps) {
-  for (const nn::Param* p : ps) w.mat(p->value);
-}
-void read_params(nn::ByteReader& r, const std::vector<nn::Param*>& ps) {
-  for (nn::Param* p : ps) r.mat_into(p->value, p->name);
-}
-void write_adam(nn::ByteWriter& w, const nn::Adam& a) {
-  w.i64(a.t);
-  for (std::size_t i = 0; i < a.m.size(); ++i) {
-    w.mat(a.m[i]);
-    w.mat(a.v[i]);
-  }
-}
-void read_adam(nn::ByteReader& r, nn::Adam& a) {
-  a.t = r.i64();
-  for (std::size_t i = 0; i < a.m.size(); ++i) {
-    r.mat_into(a.m[i], "optimiser moment of " + a.params()[i]->name);
-    r.mat_into(a.v[i], "optimiser moment of " + a.params()[i]->name);
-  }
-}
 }  // namespace
 
 void Trainer::write_state(nn::ByteWriter& w, bool with_counters) const {
   auto& self = const_cast<Trainer&>(*this);  // params() hands out mutable pointers; we only read
-  write_params(w, self.g_.params());
-  for (nn::BatchNorm* b : self.g_.norms()) {
-    w.mat(b->running_mean);
-    w.mat(b->running_var);
-  }
-  write_params(w, self.d_.params());
-  write_adam(w, g_opt_);
-  write_adam(w, d_opt_);
+  nn::write_params(w, self.g_.params());
+  nn::write_norm_stats(w, self.g_.norms());
+  nn::write_params(w, self.d_.params());
+  nn::write_adam(w, g_opt_);
+  nn::write_adam(w, d_opt_);
   if (with_counters) w.i64(iteration_);
 }
 
 void Trainer::read_state(nn::ByteReader& r) {
-  read_params(r, g_.params());
-  for (nn::BatchNorm* b : g_.norms()) {
-    Mat mean = b->running_mean, var = b->running_var;
-    r.mat_into(mean, "batch-norm running mean");
-    r.mat_into(var, "batch-norm running variance");
-    b->running_mean = mean.col(0);
-    b->running_var = var.col(0);
-  }
-  read_params(r, d_.params());
-  read_adam(r, g_opt_);
-  read_adam(r, d_opt_);
+  nn::read_params(r, g_.params());
+  nn::read_norm_stats(r, g_.norms());
+  nn::read_params(r, d_.params());
+  nn::read_adam(r, g_opt_);
+  nn::read_adam(r, d_opt_);
   iteration_ = static_cast<int>(r.i64());
 }
 

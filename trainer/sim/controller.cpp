@@ -35,4 +35,23 @@ void TripodController::command(const RobotState& state, std::array<PortCommand, 
   }
 }
 
+std::optional<ControllerKind> parse_controller(std::string_view name) {
+  if (name == "tripod") return ControllerKind::kTripod;
+  return std::nullopt;
+}
+
+const char* controller_name(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kTripod: return "tripod";
+  }
+  return "?";
+}
+
+std::unique_ptr<Controller> make_controller(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kTripod: return std::make_unique<TripodController>();
+  }
+  return nullptr;
+}
+
 }  // namespace robogan::sim

@@ -5,6 +5,8 @@
 
 #include <array>
 #include <memory>
+#include <optional>
+#include <string_view>
 
 #include "robogan/design.hpp"
 
@@ -64,5 +66,12 @@ class TripodController final : public Controller {
   TripodGait gait_;
   Design design_;
 };
+
+// The controllers a simulation can run, by name (SimConfig::controller; the experiment suite's
+// --controller, paper §V-D). A learned controller is one more entry here.
+enum class ControllerKind : std::uint8_t { kTripod };
+std::optional<ControllerKind> parse_controller(std::string_view name);
+const char* controller_name(ControllerKind kind);
+std::unique_ptr<Controller> make_controller(ControllerKind kind);
 
 }  // namespace robogan::sim

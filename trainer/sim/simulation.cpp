@@ -523,8 +523,8 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
 }
 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config) {
-  TripodController controller;
-  return simulate(design, terrain, config, controller);
+  const std::unique_ptr<Controller> controller = make_controller(config.controller);
+  return simulate(design, terrain, config, *controller);
 }
 
 }  // namespace robogan::sim

@@ -32,6 +32,7 @@ struct SimConfig {
   // start on the centre line).
   int start_pairs = 2;
   double start_spacing_m = 0.05;
+  ControllerKind controller = ControllerKind::kTripod;  // what simulate(design, terrain, config) drives with
 };
 
 // The --episodes N convention: 1 (one start), 2 (with the mirror image), 4 or 8 (and 1 or 2

@@ -1,0 +1,188 @@
+// The experiment suite's pieces: the paper's metrics, emergency constraints, the runtime-backed
+// generator queries, aggregation into the tables, the claims, and the pictures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "experiments/generator_proposer.hpp"
+#include "experiments/plots.hpp"
+#include "experiments/report.hpp"
+#include "experiments/solution_metrics.hpp"
+#include "gan/export.hpp"
+
+namespace robogan::experiments {
+namespace {
+
+Design d(const char* s) { return *parse_design(s); }
+
+TEST(DistinctSolutions, CountsSeedsWithinEpsilonOfTheBest) {
+  const std::vector<Design> designs{d("wwwwww"), d("wwwwwl"), d("llllll"), d("wwwwww")};
+  const std::vector<double> j{10.0, 9.7, 9.6, 10.0};
+  EXPECT_EQ(distinct_solutions(designs, j, 10.0), 3);           // delta 1: every different design counts, repeats do not
+  EXPECT_EQ(distinct_solutions(designs, j, 10.0, 0.35), 2);     // llllll is 0.4 m short
+  EXPECT_EQ(distinct_solutions(designs, j, 10.0, 0.5, 2), 2);   // wwwwwl is within distance 1 of the better wwwwww
+  EXPECT_EQ(distinct_solutions(designs, j, 12.0), 0);           // against a higher optimum none is near
+  EXPECT_EQ(distinct_solutions({}, {}, 1.0), 0);
+}
+
+TEST(EmergencyLimits, OneTypeLimitedToAtMostThree) {
+  std::set<std::string> seen;
+  for (std::uint64_t s = 0; s < 200; ++s) {
+    Rng rng(s);
+    const ModuleLimits l = random_emergency_limits(rng);
+    int limited = 0;
+    for (int t = 1; t < kModuleTypeCount; ++t)
+      if (l.max[static_cast<std::size_t>(t)] < ModuleLimits::kUnlimited) {
+        ++limited;
+        EXPECT_LE(l.max[static_cast<std::size_t>(t)], 3);
+      }
+    EXPECT_EQ(limited, 1);
+    seen.insert(limits_text(l));
+  }
+  EXPECT_EQ(seen.size(), 12u);  // 3 types x 4 counts all occur
+  EXPECT_EQ(limits_text(ModuleLimits{}), "");
+}
+
+TEST(EmergencyLimits, FilterKeepsFeasibleCandidatesElseFallsBack) {
+  ModuleLimits l;
+  l.set(Module::kWheel, 2);
+  Rng rng(1);
+  const std::vector<Design> c{d("wwwwww"), d("wwllll"), d("wnnnnw"), d("wwwnnn")};
+  const auto kept = filter_or_fallback(c, l, rng);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0], d("wwllll"));
+  EXPECT_EQ(kept[1], d("wnnnnw"));
+  const std::vector<Design> none{d("wwwwww")};
+  const auto fb = filter_or_fallback(none, l, rng);
+  ASSERT_EQ(fb.size(), 1u);
+  EXPECT_TRUE(satisfies(fb[0], l));
+}
+
+TEST(GeneratorProposer, AnswersThroughTheRuntimeWithinTheLimits) {
+  Rng rng(4);
+  gan::Generator g(gan::NetConfig{}, rng);
+  GeneratorProposer p(gan::fold_generator(g), 32);
+  const Terrain t = terrain_from_seed(1001);
+  double q = 0;
+  const auto free = p.propose(t, 10, 7, ModuleLimits{}, true, &q);
+  EXPECT_EQ(free.size(), 10u);
+  EXPECT_GT(q, 0.0);
+  EXPECT_EQ(p.propose(t, 10, 7, ModuleLimits{}, true), free);  // same seed, same answer
+  std::set<int> s;
+  for (const Design& x : free) s.insert(design_index(x));
+  EXPECT_EQ(s.size(), free.size());
+  ModuleLimits l;
+  l.set(Module::kLeg, 0);
+  l.set(Module::kLegWheel, 1);
+  for (const bool exact : {true, false})
+    for (const Design& x : p.propose(t, 10, 7, l, exact)) EXPECT_TRUE(satisfies(x, l)) << to_string(x);
+}
+
+RunRecord rec(const std::string& m, std::uint64_t terrain, int run, double j, double opt) {
+  RunRecord r;
+  r.method = m;
+  r.terrain_seed = terrain;
+  r.run = run;
+  r.max_j_m = j;
+  r.optimum_m = opt;
+  r.regret_m = opt - j;
+  r.distinct = run + 1;
+  r.emergency_optimum_m = opt;
+  r.emergency_filter_j_m = j / 2;
+  r.query_s = 0.001 * (run + 1);
+  r.top = {"wwwwww"};
+  return r;
+}
+
+TEST(Summary, MeansOverTerrainsThenSpreadOverRuns) {
+  // Run 0: terrains give 4 and 6 (mean 5); run 1: 6 and 8 (mean 7) -> 6 +- 1.
+  const std::vector<RunRecord> runs{rec("a", 1, 0, 4, 10), rec("a", 2, 0, 6, 10), rec("a", 1, 1, 6, 10), rec("a", 2, 1, 8, 10),
+                                    rec("b", 1, 0, 1, 10)};
+  const auto s = summarise({{"a", "A", true}, {"b", "B", false}, {"c", "C", true}}, runs);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_DOUBLE_EQ(s[0].max_j.mean, 6.0);
+  EXPECT_DOUBLE_EQ(s[0].max_j.sd, 1.0);
+  EXPECT_DOUBLE_EQ(s[0].regret.mean, 4.0);
+  EXPECT_DOUBLE_EQ(s[0].emergency_filter.mean, 3.0);
+  EXPECT_TRUE(std::isnan(s[0].emergency_constrained.mean));  // never measured
+  EXPECT_NEAR(s[0].query_s_median, 0.0015, 1e-12);
+  EXPECT_EQ(s[0].runs, 4);
+  EXPECT_EQ(s[1].max_j.n, 1);
+  EXPECT_EQ(s[2].runs, 0);
+  EXPECT_TRUE(std::isnan(s[2].max_j.mean));
+}
+
+TEST(Claims, HeldOrNotByTheFigures) {
+  auto make = [](const char* name, bool rt, double j, double distinct, double emergency, double q) {
+    MethodSummary m;
+    m.info = {name, name, rt};
+    m.max_j = {j, 0.1, 2};
+    m.distinct = {distinct, 0.1, 2};
+    m.emergency_filter = {emergency, 0.1, 2};
+    m.emergency_constrained = {emergency, 0.1, 2};
+    m.query_s_median = q;
+    return m;
+  };
+  std::vector<MethodSummary> s{make("ga-50", false, 5.6, 2, kNaN, 100), make("fit2form", true, 4, 1.2, 2.5, 1e-3),
+                               make("q-learning", true, 4.3, 2.7, 3.1, 1e-3), make("robogan-crowding", true, 5.7, 5.8, 5.3, 1e-3)};
+  auto claims = check_claims(s);
+  ASSERT_EQ(claims.size(), 5u);
+  for (const auto& c : claims) EXPECT_TRUE(c.held) << c.text << ": " << c.evidence;
+  s[3].max_j.mean = 5.5;   // below GA-50
+  s[3].distinct.mean = 5;  // less than twice Q-learning's 2.7
+  s[3].query_s_median = 0.02;
+  claims = check_claims(s);
+  EXPECT_FALSE(claims[0].held);
+  EXPECT_FALSE(claims[1].held);
+  EXPECT_TRUE(claims[2].held);
+  EXPECT_FALSE(claims[4].held);
+}
+
+TEST(Records, JsonRoundTripKeepsMissingFiguresMissing) {
+  RunRecord r = rec("ga-50", 1003, 2, 5.5, 6);
+  r.emergency_filter_j_m = kNaN;
+  r.limits = "wheel=1";
+  const RunRecord back = run_from_json(nlohmann::json::parse(to_json(r).dump()));
+  EXPECT_EQ(back.method, "ga-50");
+  EXPECT_EQ(back.terrain_seed, 1003u);
+  EXPECT_EQ(back.limits, "wheel=1");
+  EXPECT_DOUBLE_EQ(back.max_j_m, 5.5);
+  EXPECT_TRUE(std::isnan(back.emergency_filter_j_m));
+  EXPECT_EQ(back.top, r.top);
+  EXPECT_THROW(run_from_json(nlohmann::json{{"method", "x"}}), nlohmann::json::exception);
+  const std::string csv = runs_csv({r});
+  EXPECT_NE(csv.find("ga-50,1003,2,5.500000"), std::string::npos);
+}
+
+TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
+  ReportInputs in;
+  in.title = "t";
+  in.runs = {rec("robogan-crowding", 1, 0, 5, 6), rec("ga-50", 1, 0, 5.5, 6)};
+  in.summary = summarise({{"ga-50", "GA-50", false}, {"robogan-crowding", "RoboGAN-crowding", true}}, in.runs);
+  in.terrains = {{1, 0.05, "wwwwww", 6, 3}};
+  in.pictures = {"max_distance.png"};
+  const std::string md = report_markdown(in);
+  for (const char* s : {"## Table I", "## Table II", "GA-50", "RoboGAN-crowding", "| 1 | 0.050 | `wwwwww` | 6.00 | 3 |",
+                        "**Not held**", "![max_distance.png](max_distance.png)"})
+    EXPECT_NE(md.find(s), std::string::npos) << s;
+}
+
+bool is_png(const std::string& bytes) { return bytes.size() > 100 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }
+
+TEST(Plots, ChartsAreWrittenAsPngEvenWithMissingBars) {
+  BarChart bars;
+  bars.title = "t";
+  bars.categories = {"a", "b"};
+  bars.series = {{"s", {1.0, kNaN}, {0.1, kNaN}, 0x336699}};
+  bars.reference = 2;
+  EXPECT_TRUE(is_png(bar_chart_png(bars)));
+  LineChart lines;
+  lines.series = {{"x", {0, 1, 2}, {0, 1, 0.5}, 0x336699}, {"empty", {}, {}, 0}};
+  EXPECT_TRUE(is_png(line_chart_png(lines)));
+  EXPECT_TRUE(is_png(designs_png({{terrain_from_seed(1001), "c", {{d("wwwwww"), 3.0}, {d("lnlnln"), 1.0}}}})));
+  EXPECT_TRUE(is_png(designs_png({})));
+}
+
+}  // namespace
+}  // namespace robogan::experiments

@@ -1,0 +1,147 @@
+#include "baselines/learned_baseline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+
+#include "baselines/fit2form.hpp"
+#include "baselines/molgan.hpp"
+#include "baselines/q_learning.hpp"
+#include "gan/trainer.hpp"
+#include "nn/port_softmax.hpp"
+#include "robogan/model_format.hpp"
+
+namespace robogan::baselines {
+
+std::string baseline_metrics_csv_header() { return "iteration,evaluations,mean_j_m,best_j_m,loss,wall_s\n"; }
+
+std::string baseline_metrics_csv_row(const BaselineMetrics& m) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%d,%lld,%.6f,%.6f,%.6f,%.2f\n", m.iteration, m.evaluations, m.mean_j_m, m.best_j_m,
+                m.loss, m.wall_s);
+  return line;
+}
+
+std::vector<Design> LearnedBaseline::propose(const Terrain&, int, std::uint64_t, const ModuleLimits&) {
+  throw std::logic_error(std::string(name()) + " is a generator: query it through the runtime");
+}
+
+double LearnedBaseline::progress() const {
+  return std::min(1.0, static_cast<double>(evaluations_) / static_cast<double>(std::max(1LL, config_.budget_evaluations)));
+}
+
+BaselineMetrics LearnedBaseline::step(sim::CachedEvaluator& evaluator) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t misses0 = evaluator.misses();
+  Rng rng(mix_seed(config_.seed, static_cast<std::uint64_t>(iteration_) + 1));
+  const gan::TerrainBatch batch =
+      gan::training_batch(config_.seed, iteration_, config_.terrains_per_iteration, config_.designs_per_terrain, config_.net);
+  const StepResult r = train_step(batch, evaluator, rng);
+  ++iteration_;
+  evaluations_ += static_cast<long long>(evaluator.misses() - misses0);
+  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BaselineMetrics m;
+  m.iteration = iteration_;
+  m.evaluations = evaluations_;
+  m.loss = r.loss;
+  m.wall_s = wall_s_;
+  for (double j : r.j_m) {
+    m.mean_j_m += j / static_cast<double>(r.j_m.size());
+    m.best_j_m = std::max(m.best_j_m, j);
+  }
+  return m;
+}
+
+namespace {
+constexpr char kMagic[] = "RGBL";
+constexpr std::uint32_t kVersion = 1;
+}  // namespace
+
+std::string LearnedBaseline::save() const {
+  nn::ByteWriter w;
+  w.str(name());
+  w.u64(config_.seed);
+  w.i64(config_.budget_evaluations);
+  w.i64(iteration_);
+  w.i64(evaluations_);
+  w.f64(wall_s_);
+  write_state(w);
+  return nn::wrap_container(kMagic, kVersion, w.bytes());
+}
+
+void LearnedBaseline::load(std::string_view bytes) {
+  nn::ByteReader r(nn::unwrap_container(bytes, kMagic, kVersion, nullptr));
+  const std::string method = r.str();
+  if (method != name()) throw std::runtime_error("a checkpoint of " + method + ", not of " + std::string(name()));
+  const std::uint64_t seed = r.u64();
+  const long long budget = r.i64();
+  if (seed != config_.seed || budget != config_.budget_evaluations)
+    throw std::runtime_error("a checkpoint of seed " + std::to_string(seed) + " and budget " + std::to_string(budget) +
+                             ", not of seed " + std::to_string(config_.seed) + " and budget " +
+                             std::to_string(config_.budget_evaluations));
+  iteration_ = static_cast<int>(r.i64());
+  evaluations_ = r.i64();
+  wall_s_ = r.f64();
+  read_state(r);
+  if (!r.at_end()) throw nn::SerializeError("unexpected bytes after the training state");
+}
+
+std::uint32_t LearnedBaseline::state_digest() const {
+  nn::ByteWriter w;
+  w.i64(iteration_);
+  w.i64(evaluations_);
+  write_state(w);
+  return crc32(reinterpret_cast<const std::uint8_t*>(w.bytes().data()), w.bytes().size());
+}
+
+std::unique_ptr<LearnedBaseline> make_baseline(std::string_view name, const BaselineConfig& config) {
+  if (name == "fit2form") return std::make_unique<Fit2Form>(config);
+  if (name == "molgan") return std::make_unique<MolGan>(config);
+  if (name == "q-learning") return std::make_unique<QLearning>(config);
+  return nullptr;
+}
+
+nn::Mat policy_gradient_dlogits(const nn::Mat& probs, std::span<const Design> designs, std::span<const double> j_m,
+                                std::span<const int> terrain_of) {
+  const std::size_t n = designs.size();
+  std::vector<double> sum, count;
+  double mean = 0, sq = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto t = static_cast<std::size_t>(terrain_of[i]);
+    if (t >= sum.size()) sum.resize(t + 1, 0.0), count.resize(t + 1, 0.0);
+    sum[t] += j_m[i];
+    count[t] += 1;
+    mean += j_m[i] / static_cast<double>(n);
+  }
+  for (std::size_t i = 0; i < n; ++i) sq += (j_m[i] - mean) * (j_m[i] - mean) / static_cast<double>(n);
+  const double scale = 1.0 / (std::sqrt(sq) + 1e-6);
+  nn::Mat d = nn::Mat::Zero(nn::kLogits, static_cast<Eigen::Index>(n));
+  nn::Vec hot(nn::kLogits);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto t = static_cast<std::size_t>(terrain_of[i]);
+    const double advantage = (j_m[i] - sum[t] / count[t]) * scale;
+    nn::one_hot(designs[i], hot);
+    // d log P / d logits = one-hot - softmax, per port.
+    const auto c = static_cast<Eigen::Index>(i);
+    d.col(c) = -advantage / static_cast<double>(n) * (hot - probs.col(c));
+  }
+  return d;
+}
+
+gan::Generator seeded_generator(const BaselineConfig& config, std::uint64_t salt) {
+  Rng rng(mix_seed(config.seed, salt));
+  return gan::Generator(config.net, rng);
+}
+
+gan::Discriminator seeded_discriminator(const BaselineConfig& config, std::uint64_t salt) {
+  Rng rng(mix_seed(config.seed, salt));
+  return gan::Discriminator(config.net, rng);
+}
+
+std::vector<double> simulate_batch(sim::Evaluator& evaluator, std::span<const Design> designs, const gan::TerrainBatch& batch) {
+  return gan::score(evaluator, designs, batch.terrain_of, batch.terrains).j_m;
+}
+
+}  // namespace robogan::baselines

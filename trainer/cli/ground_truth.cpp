@@ -1,0 +1,74 @@
+#include "ground_truth.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "common.hpp"
+#include "progress.hpp"
+#include "robogan/atomic_file.hpp"
+
+namespace robogan::cli {
+
+namespace fs = std::filesystem;
+
+// The exhaustive table of one terrain: J of every design, by design index.
+std::string table_name(std::uint64_t seed, const gan::TrainConfig& c, sim::ControllerKind controller) {
+  std::string name = "exhaustive-seed" + std::to_string(seed) + "-e" + std::to_string(c.episodes);
+  if (c.duration_s != 20.0 || c.dt_s != 0.02) {
+    char extra[64];
+    std::snprintf(extra, sizeof extra, "-d%g-dt%g", c.duration_s, c.dt_s);
+    name += extra;
+  }
+  if (controller != sim::ControllerKind::kTripod) name += std::string("-") + sim::controller_name(controller);
+  return name + ".csv";
+}
+
+std::optional<std::vector<double>> read_table(const std::string& path) {
+  std::string err;
+  const auto text_read = read_file(path, &err);
+  if (!text_read) return std::nullopt;
+  const std::string& text = *text_read;
+  std::vector<double> j(kDesignCount, std::nan(""));
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string rank, design, dist;
+    std::getline(ls, rank, ',');
+    std::getline(ls, design, ',');
+    std::getline(ls, dist, ',');
+    const auto d = parse_design(design);
+    if (!d) throw Failure("ground truth " + path + ": bad design \"" + design + "\"");
+    j[static_cast<std::size_t>(design_index(*d))] = std::atof(dist.c_str());
+    ++rows;
+  }
+  if (rows != kDesignCount) throw Failure("ground truth " + path + ": " + std::to_string(rows) + " rows, expected 4096");
+  return j;
+}
+
+std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed, const gan::TrainConfig& c,
+                                     const Terrain& terrain, sim::Evaluator& pool, sim::ControllerKind controller) {
+  const std::string path = (fs::path(dir) / table_name(seed, c, controller)).string();
+  if (auto t = read_table(path)) return *t;
+  std::vector<sim::EvalJob> jobs;
+  for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &terrain});
+  std::vector<sim::EvalResult> res;
+  {
+    Progress progress("exhaustive seed " + std::to_string(seed));
+    res = pool.evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
+  }
+  std::vector<double> j(kDesignCount);
+  for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;
+  const std::string csv = exhaustive_csv(res, gan::rank_order(j));
+
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  std::string err;
+  if (!write_file_atomic(path, csv, &err)) throw Failure(err);
+  return j;
+}
+
+}  // namespace robogan::cli

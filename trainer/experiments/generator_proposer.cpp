@@ -1,0 +1,41 @@
+#include "experiments/generator_proposer.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+namespace robogan::experiments {
+
+GeneratorProposer::GeneratorProposer(const GeneratorWeights& weights, int samples) : samples_(samples) {
+  const std::string bytes = model_file_bytes(weights);
+  model_bytes_.resize((bytes.size() + 15) / 16);
+  std::memcpy(model_bytes_.data(), bytes.data(), bytes.size());
+  runtime::Status s = model_.load(reinterpret_cast<const std::uint8_t*>(model_bytes_.data()), bytes.size());
+  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime refuses the model: ") + runtime::status_message(s));
+  arena_.resize(model_.arena_bytes(samples) / 16 + 1);
+  s = sampler_.init(model_, arena_.data(), arena_.size() * 16, samples);
+  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime sampler: ") + runtime::status_message(s));
+}
+
+std::vector<Design> GeneratorProposer::propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits,
+                                               bool exact, double* query_s) {
+  const HeightMap map = rasterize(terrain);
+  std::vector<runtime::RankedDesign> ranked(static_cast<std::size_t>(k));
+  runtime::QueryOptions q;
+  q.samples = samples_;
+  q.limits = limits;
+  q.seed = seed;
+  q.mode = exact ? runtime::ConstraintMode::kExact : runtime::ConstraintMode::kFilterFallback;
+  int written = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  runtime::Status s = sampler_.encode_terrain(map.data(), kMapCellsX, kMapCellsY);
+  if (s == runtime::Status::kOk) s = sampler_.query(q, ranked.data(), k, &written);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime query: ") + runtime::status_message(s));
+  if (query_s) *query_s = std::chrono::duration<double>(t1 - t0).count();
+  std::vector<Design> out;
+  for (int i = 0; i < written; ++i) out.push_back(ranked[static_cast<std::size_t>(i)].design);
+  return out;
+}
+
+}  // namespace robogan::experiments

@@ -1,0 +1,37 @@
+// A trained generator queried the way the field queries it: frozen to model-file bytes, loaded by
+// the runtime's own loader, sampled by the runtime's Sampler in its arena. RoboGAN, its crowding
+// variant and the generator-shaped baselines (Fit2form, MolGAN) all answer through this.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robogan/design.hpp"
+#include "robogan/model_writer.hpp"
+#include "robogan/module_limits.hpp"
+#include "robogan/runtime/sampler.hpp"
+#include "robogan/terrain.hpp"
+
+namespace robogan::experiments {
+
+class GeneratorProposer {
+ public:
+  // Throws std::runtime_error when the runtime refuses the weights.
+  GeneratorProposer(const GeneratorWeights& weights, int samples);
+  // The `k` most probable designs within the limits. exact: the runtime's constrained sampler;
+  // otherwise its filter-and-fallback mode. Wall time of encode + query in *query_s.
+  std::vector<Design> propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits, bool exact,
+                              double* query_s = nullptr);
+
+ private:
+  struct alignas(16) Block {
+    unsigned char b[16];
+  };
+  std::vector<Block> model_bytes_, arena_;
+  runtime::Model model_;
+  runtime::Sampler sampler_;
+  int samples_;
+};
+
+}  // namespace robogan::experiments

@@ -1,0 +1,305 @@
+#include "experiments/report.hpp"
+
+// GCC 12 warns falsely on `"literal" + std::string` once inlined (GCC bug 105329).
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace robogan::experiments {
+
+using nlohmann::json;
+
+namespace {
+json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+double num_of(const json& j, const char* key) { return j.at(key).is_null() ? kNaN : j.at(key).get<double>(); }
+
+std::string fmt(const char* f, double x) {
+  if (!std::isfinite(x)) return "–";
+  char b[64];
+  std::snprintf(b, sizeof b, f, x);
+  return b;
+}
+std::string pm(const Stat& s, const char* f = "%.2f") {
+  if (s.n == 0 || !std::isfinite(s.mean)) return "–";
+  return fmt(f, s.mean) + " ± " + fmt(f, s.sd);
+}
+std::string seconds(double s) {
+  if (!std::isfinite(s)) return "–";
+  if (s < 1e-3) return fmt("%.0f µs", s * 1e6);
+  if (s < 1) return fmt("%.2f ms", s * 1e3);
+  return fmt("%.1f s", s);
+}
+}  // namespace
+
+json to_json(const RunRecord& r) {
+  return json{{"method", r.method},
+              {"terrain_seed", r.terrain_seed},
+              {"run", r.run},
+              {"max_j_m", r.max_j_m},
+              {"candidates", r.candidates},
+              {"distinct", r.distinct},
+              {"near_optimal_found", r.near_optimal_found},
+              {"optimum_m", r.optimum_m},
+              {"true_near_optimal", r.true_near_optimal},
+              {"regret_m", r.regret_m},
+              {"limits", r.limits},
+              {"emergency_optimum_m", r.emergency_optimum_m},
+              {"emergency_filter_j_m", num(r.emergency_filter_j_m)},
+              {"emergency_constrained_j_m", num(r.emergency_constrained_j_m)},
+              {"query_s", num(r.query_s)},
+              {"evaluations", r.evaluations},
+              {"top", r.top}};
+}
+
+RunRecord run_from_json(const json& j) {
+  RunRecord r;
+  r.method = j.at("method").get<std::string>();
+  r.terrain_seed = j.at("terrain_seed").get<std::uint64_t>();
+  r.run = j.at("run").get<int>();
+  r.max_j_m = j.at("max_j_m").get<double>();
+  r.candidates = j.at("candidates").get<int>();
+  r.distinct = j.at("distinct").get<int>();
+  r.near_optimal_found = j.at("near_optimal_found").get<int>();
+  r.optimum_m = j.at("optimum_m").get<double>();
+  r.true_near_optimal = j.at("true_near_optimal").get<int>();
+  r.regret_m = j.at("regret_m").get<double>();
+  r.limits = j.at("limits").get<std::string>();
+  r.emergency_optimum_m = j.at("emergency_optimum_m").get<double>();
+  r.emergency_filter_j_m = num_of(j, "emergency_filter_j_m");
+  r.emergency_constrained_j_m = num_of(j, "emergency_constrained_j_m");
+  r.query_s = num_of(j, "query_s");
+  r.evaluations = j.at("evaluations").get<long long>();
+  r.top = j.at("top").get<std::vector<std::string>>();
+  return r;
+}
+
+std::string runs_csv(const std::vector<RunRecord>& runs) {
+  std::string out =
+      "method,terrain_seed,run,max_j_m,candidates,distinct,near_optimal_found,optimum_m,true_near_optimal,regret_m,limits,"
+      "emergency_optimum_m,emergency_filter_j_m,emergency_constrained_j_m,query_s,evaluations,top\n";
+  char line[512];
+  for (const RunRecord& r : runs) {
+    std::string top;
+    for (const auto& t : r.top) {
+      if (!top.empty()) top += ' ';
+      top += t;
+    }
+    std::snprintf(line, sizeof line, "%s,%llu,%d,%.6f,%d,%d,%d,%.6f,%d,%.6f,%s,%.6f,%.6f,%.6f,%.9f,%lld,%s\n", r.method.c_str(),
+                  static_cast<unsigned long long>(r.terrain_seed), r.run, r.max_j_m, r.candidates, r.distinct,
+                  r.near_optimal_found, r.optimum_m, r.true_near_optimal, r.regret_m, r.limits.c_str(), r.emergency_optimum_m,
+                  r.emergency_filter_j_m, r.emergency_constrained_j_m, r.query_s, r.evaluations, top.c_str());
+    out += line;
+  }
+  return out;
+}
+
+namespace {
+// Per run index: the mean over terrains; then mean and sd over runs.
+Stat over_runs(const std::vector<const RunRecord*>& rs, double (*value)(const RunRecord&)) {
+  std::map<int, std::pair<double, int>> by_run;
+  for (const RunRecord* r : rs) {
+    const double v = value(*r);
+    if (!std::isfinite(v)) continue;
+    auto& [sum, n] = by_run[r->run];
+    sum += v;
+    ++n;
+  }
+  Stat s;
+  if (by_run.empty()) return s;
+  std::vector<double> means;
+  for (const auto& [run, sn] : by_run) means.push_back(sn.first / sn.second);
+  double m = 0, v = 0;
+  for (double x : means) m += x / static_cast<double>(means.size());
+  for (double x : means) v += (x - m) * (x - m) / static_cast<double>(means.size());
+  s.mean = m;
+  s.sd = std::sqrt(v);
+  s.n = static_cast<int>(means.size());
+  return s;
+}
+}  // namespace
+
+std::vector<MethodSummary> summarise(const std::vector<MethodInfo>& methods, const std::vector<RunRecord>& runs) {
+  std::vector<MethodSummary> out;
+  for (const MethodInfo& m : methods) {
+    MethodSummary s;
+    s.info = m;
+    std::vector<const RunRecord*> rs;
+    std::vector<double> q;
+    for (const RunRecord& r : runs)
+      if (r.method == m.name) {
+        rs.push_back(&r);
+        if (std::isfinite(r.query_s)) q.push_back(r.query_s);
+        s.evaluations_mean += static_cast<double>(r.evaluations);
+      }
+    s.runs = static_cast<int>(rs.size());
+    if (!rs.empty()) s.evaluations_mean /= static_cast<double>(rs.size());
+    s.max_j = over_runs(rs, [](const RunRecord& r) { return r.max_j_m; });
+    s.distinct = over_runs(rs, [](const RunRecord& r) { return static_cast<double>(r.distinct); });
+    s.near_optimal_found = over_runs(rs, [](const RunRecord& r) { return static_cast<double>(r.near_optimal_found); });
+    s.regret = over_runs(rs, [](const RunRecord& r) { return r.regret_m; });
+    s.emergency_filter = over_runs(rs, [](const RunRecord& r) { return r.emergency_filter_j_m; });
+    s.emergency_constrained = over_runs(rs, [](const RunRecord& r) { return r.emergency_constrained_j_m; });
+    s.emergency_filter_regret = over_runs(rs, [](const RunRecord& r) { return r.emergency_optimum_m - r.emergency_filter_j_m; });
+    s.emergency_constrained_regret =
+        over_runs(rs, [](const RunRecord& r) { return r.emergency_optimum_m - r.emergency_constrained_j_m; });
+    if (!q.empty()) {
+      std::sort(q.begin(), q.end());
+      const std::size_t h = q.size() / 2;
+      s.query_s_median = q.size() % 2 ? q[h] : 0.5 * (q[h - 1] + q[h]);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+namespace {
+const MethodSummary* find(const std::vector<MethodSummary>& s, const std::string& name) {
+  for (const auto& m : s)
+    if (m.info.name == name) return &m;
+  return nullptr;
+}
+}  // namespace
+
+std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
+  std::vector<Claim> out;
+  const MethodSummary* crowd = find(s, "robogan-crowding");
+  const MethodSummary* ga50 = find(s, "ga-50");
+  if (!crowd) return out;
+  if (ga50) {
+    Claim c{"RoboGAN-crowding's quality is at least GA-50's (paper: 5.73 vs 5.63 m)", crowd->max_j.mean >= ga50->max_j.mean,
+            "max distance " + pm(crowd->max_j) + " m against " + pm(ga50->max_j) + " m"};
+    out.push_back(c);
+  }
+  {
+    double single = 0;
+    std::string names;
+    for (const char* n : {"fit2form", "q-learning"})
+      if (const MethodSummary* m = find(s, n)) {
+        single = std::max(single, m->distinct.mean);
+        if (!names.empty()) names += ", ";
+        names += m->info.label;
+        names += " " + pm(m->distinct, "%.1f");
+      }
+    // "Far more": at least twice the best single-design learner (paper: 5.8 against 1.2 and 2.7).
+    out.push_back({"RoboGAN-crowding finds far more distinct solutions than the single-design learners (at least twice as "
+                   "many; paper: 5.8 against 1.2 and 2.7)",
+                   crowd->distinct.mean >= 2 * single, "RoboGAN-crowding " + pm(crowd->distinct, "%.1f") + "; " + names});
+  }
+  for (const bool exact : {false, true}) {
+    auto value = [&](const MethodSummary& m) { return exact ? m.emergency_constrained.mean : m.emergency_filter.mean; };
+    bool best = true;
+    std::string others;
+    for (const auto& m : s) {
+      if (!m.info.real_time || &m == crowd || !std::isfinite(value(m))) continue;
+      if (value(m) > value(*crowd)) best = false;
+      if (!others.empty()) others += ", ";
+      others += m.info.label;
+      others += " " + fmt("%.2f", value(m));
+    }
+    out.push_back({std::string("RoboGAN-crowding is the best real-time method under emergency constraints (") +
+                       (exact ? "each method queried with the limits: the runtime's constrained sampler" : "the paper's filter and random fallback") +
+                       "; paper: 5.36 m against at most 3.10 m)",
+                   best, "RoboGAN-crowding " + fmt("%.2f", value(*crowd)) + " m; " + others});
+  }
+  if (ga50) {
+    const double ratio = ga50->query_s_median / crowd->query_s_median;
+    out.push_back({"A RoboGAN query is at least 10,000x faster than a GA-50 search (paper: 0.003 min against 71.9 min)",
+                   std::isfinite(ratio) && ratio >= 1e4,
+                   "GA-50 " + seconds(ga50->query_s_median) + " (one core, measured), RoboGAN-crowding " +
+                       seconds(crowd->query_s_median) + " (runtime query, median): " + fmt("%.3g", ratio) + "x"});
+  }
+  return out;
+}
+
+std::string report_markdown(const ReportInputs& in) {
+  std::string md = "# " + in.title + "\n\n" + in.settings_md + "\n\n";
+  md += "Wall time of the whole suite on this machine: " + fmt("%.0f", in.wall_s) + " s (" + fmt("%.1f", in.wall_s / 60) +
+        " min), training and ground truth included.\n\n";
+
+  md += "## Table I: real-time methods\n\n";
+  md += "| Method | Max distance travelled (m) ↑ | # distinct solutions ↑ | Max dist., emergency constraints, filter (m) ↑ | "
+        "… constrained query (m) ↑ | Regret (m) ↓ | Regret, emergency, filter (m) ↓ | Near-optimal found ↑ | Query time ↓ |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& m : in.summary) {
+    if (!m.info.real_time) continue;
+    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + pm(m.distinct, "%.1f") + " | " + pm(m.emergency_filter) + " | " +
+          pm(m.emergency_constrained) + " | " + pm(m.regret) + " | " + pm(m.emergency_filter_regret) + " | " +
+          pm(m.near_optimal_found, "%.1f") + " | " + seconds(m.query_s_median) + " |\n";
+  }
+  md += "\n## Table II: all methods, with the searches\n\n";
+  md += "| Method | Max distance travelled (m) ↑ | # distinct solutions ↑ | Avg. runtime ↓ | Simulations per query | Regret (m) ↓ | "
+        "Near-optimal found ↑ |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& m : in.summary) {
+    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + pm(m.distinct, "%.1f") + " | " + seconds(m.query_s_median) + " | " +
+          fmt("%.0f", m.evaluations_mean) + " | " + pm(m.regret) + " | " + pm(m.near_optimal_found, "%.1f") + " |\n";
+  }
+  md += "\n## Training budget (simulator evaluations)\n\n| Method | Evaluations | Iterations | Wall time |\n|---|---|---|---|\n";
+  for (const auto& m : in.summary)
+    if (m.info.training_evaluations > 0)
+      md += "| " + m.info.label + " | " + std::to_string(m.info.training_evaluations) + " | " +
+            std::to_string(m.info.training_iterations) + " | " + seconds(m.info.training_wall_s) + " |\n";
+
+  md += "\n## Ground truth: each test terrain's exhaustive optimum\n\n| Terrain seed | Max block height (m) | Optimum | J (m) | "
+        "Designs within 0.5 m |";
+  for (const auto& m : in.summary) md += " " + m.info.label + " |";
+  md += "\n|---|---|---|---|---|";
+  for (std::size_t i = 0; i < in.summary.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& t : in.terrains) {
+    md += "| " + std::to_string(t.seed) + " | " + fmt("%.3f", t.max_height_m) + " | `" + t.optimum_design + "` | " +
+          fmt("%.2f", t.optimum_m) + " | " + std::to_string(t.near_optimal) + " |";
+    for (const auto& m : in.summary) {
+      double sum = 0;
+      int n = 0;
+      for (const auto& r : in.runs)
+        if (r.method == m.info.name && r.terrain_seed == t.seed) sum += r.max_j_m, ++n;
+      md += " " + (n ? fmt("%.2f", sum / n) : std::string("–")) + " |";
+    }
+    md += "\n";
+  }
+  md += "\nMethod columns: mean over runs of the best candidate's J on that terrain, m.\n";
+
+  md += "\n## The paper's claims on our simulator\n\n";
+  for (const Claim& c : check_claims(in.summary))
+    md += std::string("- **") + (c.held ? "Held" : "Not held") + "**: " + c.text + ". " + c.evidence + ".\n";
+  if (!in.pictures.empty()) {
+    md += "\n## Pictures\n\n";
+    for (const auto& p : in.pictures) md += "![" + p + "](" + p + ")\n\n";
+  }
+  return md;
+}
+
+json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
+  auto stat = [](const Stat& s) { return json{{"mean", num(s.mean)}, {"sd", num(s.sd)}, {"runs", s.n}}; };
+  json methods = json::array();
+  for (const auto& m : in.summary)
+    methods.push_back({{"method", m.info.name},
+                       {"label", m.info.label},
+                       {"real_time", m.info.real_time},
+                       {"runs", m.runs},
+                       {"max_j_m", stat(m.max_j)},
+                       {"distinct", stat(m.distinct)},
+                       {"near_optimal_found", stat(m.near_optimal_found)},
+                       {"regret_m", stat(m.regret)},
+                       {"emergency_filter_j_m", stat(m.emergency_filter)},
+                       {"emergency_constrained_j_m", stat(m.emergency_constrained)},
+                       {"emergency_filter_regret_m", stat(m.emergency_filter_regret)},
+                       {"emergency_constrained_regret_m", stat(m.emergency_constrained_regret)},
+                       {"query_s_median", num(m.query_s_median)},
+                       {"evaluations_per_query", m.evaluations_mean},
+                       {"training_evaluations", m.info.training_evaluations},
+                       {"training_wall_s", m.info.training_wall_s}});
+  json cl = json::array();
+  for (const Claim& c : claims) cl.push_back({{"claim", c.text}, {"held", c.held}, {"evidence", c.evidence}});
+  json terrains = json::array();
+  for (const auto& t : in.terrains)
+    terrains.push_back({{"seed", t.seed}, {"optimum_design", t.optimum_design}, {"optimum_m", t.optimum_m}, {"near_optimal", t.near_optimal}});
+  return json{{"wall_s", in.wall_s}, {"methods", methods}, {"claims", cl}, {"terrains", terrains}};
+}
+
+}  // namespace robogan::experiments

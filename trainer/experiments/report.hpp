@@ -1,0 +1,92 @@
+// The experiment suite's results: one record per (method, test terrain, run), their aggregation
+// into the paper's Tables I and II plus ground-truth columns, the paper's claims checked against
+// them, and the markdown report.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace robogan::experiments {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct RunRecord {
+  std::string method;
+  std::uint64_t terrain_seed = 0;
+  int run = 0;
+  double max_j_m = 0;              // best J among the method's candidates
+  int candidates = 0;
+  int distinct = 0;                // distinct solutions within 0.5 m of the set's own best (paper)
+  int near_optimal_found = 0;      // distinct candidates within 0.5 m of the terrain's optimum
+  double optimum_m = 0;            // exhaustive optimum of the terrain
+  int true_near_optimal = 0;       // designs within 0.5 m of it, of all 4096
+  double regret_m = 0;             // optimum - max_j
+  std::string limits;              // the run's random emergency constraint, e.g. "wheel=1"
+  double emergency_optimum_m = 0;  // the best design within those limits
+  double emergency_filter_j_m = kNaN;       // paper: candidates within limits, else a random feasible design
+  double emergency_constrained_j_m = kNaN;  // the method queried with the limits (runtime sampler, masked Q)
+  double query_s = kNaN;           // measured wall time of the query (GA: on its timed run only)
+  long long evaluations = 0;       // distinct designs simulated to answer the query
+  std::vector<std::string> top;    // the first candidates (up to 4), best guess first
+};
+nlohmann::json to_json(const RunRecord& r);
+RunRecord run_from_json(const nlohmann::json& j);  // throws nlohmann::json::exception on a bad record
+std::string runs_csv(const std::vector<RunRecord>& runs);
+
+struct MethodInfo {
+  std::string name;        // as in RunRecord::method
+  std::string label;       // as the paper's tables print it
+  bool real_time = false;  // Table I (constant query time) as opposed to a search
+  long long training_evaluations = 0;
+  double training_wall_s = 0;
+  int training_iterations = 0;
+};
+
+// Mean over runs of the terrain-averaged value, and its standard deviation over runs (the paper's
+// "averaged over 10 terrains, each with 20 independent runs", ± over the runs).
+struct Stat {
+  double mean = kNaN, sd = kNaN;
+  int n = 0;
+};
+
+struct MethodSummary {
+  MethodInfo info;
+  Stat max_j, distinct, near_optimal_found, regret, emergency_filter, emergency_constrained, emergency_filter_regret,
+      emergency_constrained_regret;
+  double query_s_median = kNaN;  // over the runs that measured it
+  double evaluations_mean = 0;
+  int runs = 0;
+};
+
+std::vector<MethodSummary> summarise(const std::vector<MethodInfo>& methods, const std::vector<RunRecord>& runs);
+
+struct Claim {
+  std::string text;      // the paper's claim
+  bool held = false;
+  std::string evidence;  // our figures
+};
+std::vector<Claim> check_claims(const std::vector<MethodSummary>& s);
+
+struct TerrainTruth {
+  std::uint64_t seed = 0;
+  double max_height_m = 0;
+  std::string optimum_design;
+  double optimum_m = 0;
+  int near_optimal = 0;
+};
+
+struct ReportInputs {
+  std::string title, settings_md;  // a paragraph on the protocol
+  std::vector<TerrainTruth> terrains;
+  std::vector<MethodSummary> summary;
+  std::vector<RunRecord> runs;
+  std::vector<std::string> pictures;  // file names beside report.md
+  double wall_s = 0;
+};
+std::string report_markdown(const ReportInputs& in);
+nlohmann::json summary_json(const ReportInputs& in, const std::vector<Claim>& claims);
+
+}  // namespace robogan::experiments

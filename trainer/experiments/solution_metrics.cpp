@@ -1,0 +1,49 @@
+#include "experiments/solution_metrics.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "baselines/random_search.hpp"
+#include "gan/evolution.hpp"
+
+namespace robogan::experiments {
+
+int distinct_solutions(std::span<const Design> designs, std::span<const double> j_m, double best_j_m, double epsilon_m,
+                       int delta) {
+  std::vector<std::size_t> order(designs.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return j_m[a] > j_m[b]; });
+  std::vector<std::size_t> seeds;
+  for (std::size_t i : order) {
+    const bool far = std::all_of(seeds.begin(), seeds.end(), [&](std::size_t s) { return gan::hamming(designs[i], designs[s]) >= delta; });
+    if (far) seeds.push_back(i);
+  }
+  return static_cast<int>(std::count_if(seeds.begin(), seeds.end(), [&](std::size_t s) { return j_m[s] >= best_j_m - epsilon_m; }));
+}
+
+ModuleLimits random_emergency_limits(Rng& rng) {
+  ModuleLimits limits;
+  const auto type = static_cast<Module>(1 + rng.below(3));
+  limits.set(type, static_cast<int>(rng.below(4)));
+  return limits;
+}
+
+std::string limits_text(const ModuleLimits& limits) {
+  std::string out;
+  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) {
+    if (limits.limit(m) >= ModuleLimits::kUnlimited) continue;
+    if (!out.empty()) out += ",";
+    out += std::string(module_name(m)) + "=" + std::to_string(limits.limit(m));
+  }
+  return out;
+}
+
+std::vector<Design> filter_or_fallback(std::span<const Design> candidates, const ModuleLimits& limits, Rng& rng) {
+  std::vector<Design> kept;
+  for (const Design& d : candidates)
+    if (satisfies(d, limits)) kept.push_back(d);
+  if (kept.empty()) kept.push_back(baselines::random_feasible_design(limits, rng));
+  return kept;
+}
+
+}  // namespace robogan::experiments
