@@ -56,6 +56,9 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     add_test(NAME mpi_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:robogan-train> ${MPIEXEC_EXECUTABLE})
     set_tests_properties(mpi_cli PROPERTIES TIMEOUT 300)
   endif()
+  # The experiment suite's --quick smoke run (issue 6): every method and figure, resume, bad input.
+  add_test(NAME experiment_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh $<TARGET_FILE:robogan-train>)
+  set_tests_properties(experiment_quick PROPERTIES TIMEOUT 900)
   # Learning works with the quick preset (about two minutes).
   add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
   set_tests_properties(learning_quick PROPERTIES TIMEOUT 900)

@@ -7,17 +7,7 @@ T=${1:?usage: train_test.sh path/to/robogan-train path/to/robogan}
 R=${2:?usage: train_test.sh path/to/robogan-train path/to/robogan}
 dir=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass+1)); }
-bad() { echo "FAIL $*"; fail=$((fail+1)); }
-check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
-  local name=$1 want=$2 needle=$3; shift 4
-  "$@" >"$dir/out" 2>"$dir/err"; local rc=$?
-  if [ "$rc" -ne "$want" ]; then bad "$name: exit $rc, want $want"; cat "$dir/err"; return; fi
-  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$dir/err"; then bad "$name: stderr lacks '$needle':"; cat "$dir/err"; return; fi
-  if [ "$want" -ne 0 ] && [ "$(wc -l <"$dir/err")" -ne 1 ]; then bad "$name: error is not one line"; cat "$dir/err"; return; fi
-  ok
-}
+source "$(dirname "$0")/check_lib.sh"
 digest() { sed -n 's/.*"state_digest":\([0-9]*\).*/\1/p' "$1"; }
 # The learning columns of metrics.csv (not evaluations, cache hits or wall time, which depend
 # on the cache and the machine).

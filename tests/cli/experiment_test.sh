@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# robogan-train experiment --quick end to end (issue 6): every method ran on every test terrain
+# and run, every figure is sane, every picture is a PNG; a rerun redoes nothing; a suite stopped
+# with SIGINT continues to the same results; bad input gets one line and exit 2.
+set -u
+T=${1:?usage: experiment_test.sh path/to/robogan-train}
+dir=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
+source "$(dirname "$0")/check_lib.sh"
+
+check help 0 "" -- "$T" experiment --help
+check bad-seeds 2 "--terrain-seeds" -- "$T" experiment --quick --out "$dir/x" --terrain-seeds 10x
+check bad-controller 2 "--controller" -- "$T" experiment --quick --out "$dir/x" --controller neural
+check no-out 2 "--out" -- "$T" experiment --quick
+
+check run-a 0 "" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2 --json
+python3 - "$dir/a" <<'PY' && ok || bad "suite a: figures not sane"
+import json, sys, os
+d = sys.argv[1]
+runs = json.load(open(f"{d}/runs.json"))
+methods = ["random", "ga-20", "ga-50", "ga-crowding", "fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"]
+real_time = {"random", "fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"}
+problems = []
+keys = {(r["method"], r["terrain_seed"], r["run"]) for r in runs}
+want = {(m, t, k) for m in methods for t in (1001, 1002) for k in (0, 1)}
+if keys != want or len(runs) != len(want):
+    problems.append(f"runs: {len(runs)} records, missing {sorted(want - keys)[:5]}")
+for r in runs:
+    tag = f'{r["method"]}/{r["terrain_seed"]}/{r["run"]}'
+    if not (0 <= r["max_j_m"] <= r["optimum_m"] + 1e-9): problems.append(f"{tag}: max J {r['max_j_m']} vs optimum {r['optimum_m']}")
+    if abs(r["regret_m"] - (r["optimum_m"] - r["max_j_m"])) > 1e-9: problems.append(f"{tag}: regret")
+    if not (1 <= r["distinct"] <= r["candidates"]): problems.append(f"{tag}: distinct {r['distinct']} of {r['candidates']}")
+    if not (r["true_near_optimal"] >= 1 and r["near_optimal_found"] <= r["true_near_optimal"]): problems.append(f"{tag}: near-optimal counts")
+    if not r["limits"]: problems.append(f"{tag}: no emergency constraint")
+    if r["method"] in real_time:
+        for k in ("emergency_filter_j_m", "emergency_constrained_j_m"):
+            if r[k] is None or not (0 <= r[k] <= r["emergency_optimum_m"] + 1e-9): problems.append(f"{tag}: {k} {r[k]}")
+        if not (r["query_s"] and r["query_s"] > 0): problems.append(f"{tag}: query time {r['query_s']}")
+        if r["candidates"] < 1 or r["candidates"] > 10: problems.append(f"{tag}: {r['candidates']} candidates")
+    else:
+        if r["emergency_filter_j_m"] is not None: problems.append(f"{tag}: a search has an emergency figure")
+        if r["evaluations"] < (20 if r["method"] == "ga-20" else 50): problems.append(f"{tag}: {r['evaluations']} evaluations")
+        timed = r["terrain_seed"] == 1001 and r["run"] == 0
+        if timed != (r["query_s"] is not None): problems.append(f"{tag}: query time on the wrong run")
+# Summary: every method, its runs; the learned methods' budgets; every claim decided.
+s = json.load(open(f"{d}/summary.json"))
+by = {m["method"]: m for m in s["methods"]}
+if sorted(by) != sorted(methods): problems.append(f"summary methods {sorted(by)}")
+budget = by["robogan"]["training_evaluations"]
+for m in ("fit2form", "q-learning", "molgan"):
+    if not (budget > 0 and by[m]["training_evaluations"] >= budget): problems.append(f"{m}: trained {by[m]['training_evaluations']} of {budget}")
+if len(s["claims"]) != 5 or any(type(c["held"]) is not bool for c in s["claims"]): problems.append("claims")
+report = open(f"{d}/report.md").read()
+for needle in ["## Table I", "## Table II", "## Ground truth", "Regret", "GA-50", "RoboGAN-crowding", "MolGAN", "Q-learning", "Fit2form"]:
+    if needle not in report: problems.append(f"report lacks {needle}")
+if report.count("held**") != 5: problems.append("report: not 5 claims")
+for png in ["max_distance.png", "distinct.png", "emergency.png", "regret.png", "learning_curves.png", "top_designs.png"]:
+    b = open(f"{d}/{png}", "rb").read()
+    if not (b.startswith(b"\x89PNG\r\n\x1a\n") and len(b) > 2000) or f"]({png})" not in report: problems.append(f"picture {png}")
+if open(f"{d}/runs.csv").read().count("\n") != len(want) + 1: problems.append("runs.csv rows")
+print("\n".join(problems))
+sys.exit(1 if problems else 0)
+PY
+
+# A rerun finds everything done: same records, nothing redone.
+cp "$dir/a/runs.json" "$dir/a-runs.json"
+check rerun 0 "" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2
+cmp -s "$dir/a/runs.json" "$dir/a-runs.json" && ok || bad "rerun changed runs.json"
+check other-settings 2 "other settings" -- "$T" experiment --quick --out "$dir/a" --runs 3
+
+# Stopped with SIGINT during training, then continued: the same results as the straight run.
+"$T" experiment --suite paper --quick --out "$dir/b" --threads 2 >"$dir/b.out" 2>"$dir/b.err" &
+pid=$!
+for _ in $(seq 1 200); do [ -f "$dir/b/train/robogan-crowding/checkpoint.bin" ] && break; sleep 0.1; done
+kill -INT "$pid"
+wait "$pid"; rc=$?
+if [ "$rc" -eq 1 ]; then
+  grep -qF "interrupted" "$dir/b.err" && ok || bad "SIGINT: no 'interrupted' message: $(cat "$dir/b.err")"
+  [ -f "$dir/b/report.md" ] && bad "SIGINT: the stopped suite wrote a report" || ok
+elif [ "$rc" -ne 0 ]; then
+  bad "SIGINT: exit $rc: $(cat "$dir/b.err")"
+fi
+check resume-b 0 "" -- "$T" experiment --suite paper --quick --out "$dir/b" --threads 2
+python3 - "$dir/a/runs.json" "$dir/b/runs.json" <<'PY' && ok || bad "interrupted suite differs from the straight one"
+import json, sys
+def load(p):
+    out = {}
+    for r in json.load(open(p)):
+        r.pop("query_s")  # wall time, the only figure that may differ
+        out[(r["method"], r["terrain_seed"], r["run"])] = r
+    return out
+a, b = load(sys.argv[1]), load(sys.argv[2])
+diff = [k for k in a if a[k] != b.get(k)]
+print(diff[:5])
+sys.exit(1 if diff or len(a) != len(b) else 0)
+PY
+
+echo "experiment_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
