@@ -153,6 +153,32 @@ TEST(Trainer, ResumeEquivalenceHoldsWithSeveralUpdatesAndImmigrants) {
   EXPECT_NE(plain.state_digest(), more.state_digest());
 }
 
+TEST(Trainer, RewardTermRaisesTheGeneratedJAndResumesExactly) {
+  TrainConfig c = tiny_config();
+  c.reward_weight = 0.5;
+  c.iterations = 40;
+  expect_resume_equivalence(c);
+  // The config round trip keeps it, and out-of-range values are refused.
+  TrainConfig back;
+  apply_config_json(config_to_json(c), "x", back);
+  EXPECT_EQ(back.reward_weight, 0.5);
+  EXPECT_THROW(apply_config_json(R"({"reward_weight": 1.5})", "x", back), std::runtime_error);
+  // On the toy J the reward term lifts the generated designs above the plain run's.
+  auto last_mean = [](TrainConfig config) {
+    sim::CachedEvaluator eval(std::make_unique<ToyEvaluator>());
+    Trainer t(config);
+    double sum = 0;
+    for (int i = 0; i < config.iterations; ++i) {
+      const IterationMetrics m = t.step(eval);
+      if (i >= config.iterations - 10) sum += m.generated_mean_j_m / 10;
+    }
+    return sum;
+  };
+  TrainConfig plain = c;
+  plain.reward_weight = 0;
+  EXPECT_GT(last_mean(c), last_mean(plain));
+}
+
 TEST(Trainer, DamagedCheckpointsAreRefused) {
   Trainer t(tiny_config());
   const std::string good = t.save_checkpoint();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gan/networks.hpp"
+#include "gan/policy_gradient.hpp"
 #include "gan/terrain_batch.hpp"
 #include "nn/adam.hpp"
 #include "nn/serialize.hpp"
@@ -23,6 +24,7 @@
 
 namespace robogan::baselines {
 
+using gan::policy_gradient_dlogits;
 using nn::Mat;
 
 struct BaselineConfig {
@@ -101,11 +103,6 @@ class LearnedBaseline {
 
 // "fit2form", "molgan" or "q-learning"; nullptr for another name.
 std::unique_ptr<LearnedBaseline> make_baseline(std::string_view name, const BaselineConfig& config);
-
-// Policy gradient (REINFORCE) on per-port softmax logits: dL/dlogits for
-// L = -mean_i a_i log P(x_i), a_i = (J_i - mean J of x_i's terrain) / (std of J over the batch).
-nn::Mat policy_gradient_dlogits(const nn::Mat& probs, std::span<const Design> designs, std::span<const double> j_m,
-                                std::span<const int> terrain_of);
 
 // Networks initialised from Rng(mix_seed(config.seed, salt)).
 gan::Generator seeded_generator(const BaselineConfig& config, std::uint64_t salt);

@@ -218,8 +218,9 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
 
 std::string report_markdown(const ReportInputs& in) {
   std::string md = "# " + in.title + "\n\n" + in.settings_md + "\n\n";
-  md += "Wall time of the whole suite on this machine: " + fmt("%.0f", in.wall_s) + " s (" + fmt("%.1f", in.wall_s / 60) +
-        " min), training and ground truth included.\n\n";
+  md += "Wall time of the suite's sessions on this machine: " + fmt("%.0f", in.wall_s) + " s (" + fmt("%.1f", in.wall_s / 60) +
+        " min). Each learned method's training time is in the budget table; a training run or exhaustive table that was "
+        "already in place when the suite started is not redone, and its time is not in the session figure.\n\n";
 
   md += "## Table I: real-time methods\n\n";
   md += "| Method | Max distance travelled (m) ↑ | # distinct solutions ↑ | Max dist., emergency constraints, filter (m) ↑ | "

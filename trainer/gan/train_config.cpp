@@ -79,7 +79,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   }
   if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object of training settings");
   static const char* known[] = {"preset", "seed", "iterations", "terrains_per_iteration", "designs_per_terrain",
-                                "bgan_samples", "updates_per_iteration", "immigrants_per_terrain", "crowding", "generations", "crossover_p", "mutation_rate",
+                                "bgan_samples", "updates_per_iteration", "immigrants_per_terrain", "reward_weight", "crowding", "generations", "crossover_p", "mutation_rate",
                                 "g_lr", "d_lr", "beta1", "feature_dim", "conv_channels", "conv_stride", "hidden",
                                 "hidden_layers", "episodes", "duration_s", "dt_s", "checkpoint_every"};
   for (const auto& [key, value] : j.items()) {
@@ -102,6 +102,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   take(j, "immigrants_per_terrain", c.immigrants_per_terrain, source, 0, 1023);
   if (c.immigrants_per_terrain >= c.designs_per_terrain)
     throw std::runtime_error(source + ": \"immigrants_per_terrain\" must be below \"designs_per_terrain\" (" + std::to_string(c.designs_per_terrain) + ")");
+  take(j, "reward_weight", c.reward_weight, source, 0, 1);
   take(j, "crowding", c.evolution.crowding, source, 0, 1);
   take(j, "generations", c.evolution.generations, source, 0, 100);
   take(j, "crossover_p", c.evolution.crossover_p, source, 0, 1);
@@ -133,6 +134,7 @@ std::string config_to_json(const TrainConfig& c) {
                   {"bgan_samples", c.bgan_samples},
                   {"updates_per_iteration", c.updates_per_iteration},
                   {"immigrants_per_terrain", c.immigrants_per_terrain},
+                  {"reward_weight", c.reward_weight},
                   {"crowding", c.evolution.crowding},
                   {"generations", c.evolution.generations},
                   {"crossover_p", c.evolution.crossover_p},

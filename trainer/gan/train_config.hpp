@@ -26,6 +26,10 @@ struct TrainConfig {
   // evolution (random immigrants): the generator's samples can collapse onto one family of
   // designs before evolution has seen a better one. 0 is the paper's method.
   int immigrants_per_terrain = 0;
+  // Weight w of a reward term in the generator's loss: (1 - w) BGAN + w policy gradient on the
+  // simulated J of the generated batch (gan/policy_gradient.hpp), which the batch has anyway.
+  // 0 is the paper's method.
+  double reward_weight = 0.0;
   EvolutionConfig evolution;
   nn::AdamConfig g_adam, d_adam;
   NetConfig net;

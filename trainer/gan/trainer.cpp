@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "gan/bgan_loss.hpp"
+#include "gan/policy_gradient.hpp"
 #include "gan/terrain_batch.hpp"
 #include "nn/port_softmax.hpp"
 #include "nn/state_io.hpp"
@@ -177,6 +178,8 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
     const Mat s_logits = d_.forward(maps, sample_terrain, one_hot_batch(samples));
     const std::vector<double> sl(s_logits.data(), s_logits.data() + s_logits.size());
     gl = bgan_generator_loss(g_logits, samples, sl, m_count);
+    if (const double w = config_.reward_weight; w > 0 && u == 0)  // the batch's own designs and J
+      gl.dlogits = (1 - w) * gl.dlogits + w * policy_gradient_dlogits(probs, generated, scored.j_m, terrain_of);
     nn::zero_grad(d_.params());
     g_.backward(gl.dlogits);
     g_opt_.step();
