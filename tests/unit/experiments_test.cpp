@@ -110,6 +110,12 @@ TEST(Summary, MeansOverTerrainsThenSpreadOverRuns) {
   EXPECT_EQ(s[0].runs, 4);
   EXPECT_EQ(s[1].max_j.n, 1);
   EXPECT_EQ(s[2].runs, 0);
+  // A search is timed on one run and scaled by simulations: run 1 took 2 ms for 4 simulations.
+  std::vector<RunRecord> search{rec("g", 1, 0, 4, 10), rec("g", 1, 1, 4, 10)};
+  search[0].query_s = kNaN;
+  search[0].evaluations = 8;
+  search[1].evaluations = 4;
+  EXPECT_NEAR(summarise({{"g", "G", false}}, search)[0].runtime_s, 0.002 / 4 * 6, 1e-12);
   EXPECT_TRUE(std::isnan(s[2].max_j.mean));
 }
 
@@ -122,6 +128,7 @@ TEST(Claims, HeldOrNotByTheFigures) {
     m.emergency_filter = {emergency, 0.1, 2};
     m.emergency_constrained = {emergency, 0.1, 2};
     m.query_s_median = q;
+    m.runtime_s = q;
     return m;
   };
   std::vector<MethodSummary> s{make("ga-50", false, 5.6, 2, kNaN, 100), make("fit2form", true, 4, 1.2, 2.5, 1e-3),
@@ -131,7 +138,7 @@ TEST(Claims, HeldOrNotByTheFigures) {
   for (const auto& c : claims) EXPECT_TRUE(c.held) << c.text << ": " << c.evidence;
   s[3].max_j.mean = 5.5;   // below GA-50
   s[3].distinct.mean = 5;  // less than twice Q-learning's 2.7
-  s[3].query_s_median = 0.02;
+  s[3].query_s_median = 0.02;  // 5,000x faster only
   claims = check_claims(s);
   EXPECT_FALSE(claims[0].held);
   EXPECT_FALSE(claims[1].held);

@@ -110,8 +110,8 @@ class SuiteRunner {
     const auto t0 = std::chrono::steady_clock::now();
     prepare_out_dir();
     ground_truth();
-    train_robogan("robogan", false);
-    train_robogan("robogan-crowding", true);
+    train_robogan("robogan", false, 0);
+    train_robogan("robogan-crowding", true, info_.at("robogan").evaluations);
     for (const char* name : {"fit2form", "q-learning", "molgan"}) train_baseline(name);
     run_queries();
     session_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -171,7 +171,9 @@ class SuiteRunner {
   }
 
   // ---- stage 2: training ---------------------------------------------------------------------
-  void train_robogan(const std::string& name, bool crowding) {
+  // budget > 0: the run also ends once it has spent that many simulator evaluations (crowding
+  // evaluates two children per pair, so at equal iterations it would spend twice RoboGAN's).
+  void train_robogan(const std::string& name, bool crowding, long long budget) {
     gan::TrainConfig config = s_.robogan;
     config.evolution.crowding = crowding;
     const fs::path dir = out_ / "train" / name;
@@ -192,18 +194,21 @@ class SuiteRunner {
       trainer = std::make_unique<gan::Trainer>(config);
     }
     std::vector<std::string> rows = kept_rows(dir / "metrics.csv", trainer->iteration());
-    if (!trainer->finished()) {
+    auto done = [&] { return trainer->finished() || (budget > 0 && trainer->total_evaluations() >= budget); };
+    if (!done()) {
       auto evaluator = training_evaluator();
       Progress progress("train " + name);
       const int start = trainer->iteration();
-      trainer->run(*evaluator, stop_, [&](const gan::IterationMetrics& m) {
+      while (!done() && !stop_.load()) {
+        const gan::IterationMetrics m = trainer->step(*evaluator);
         rows.push_back(gan::metrics_csv_row(m));
-        if (m.iteration % config.checkpoint_every == 0 || m.iteration == config.iterations) {
+        if (m.iteration % config.checkpoint_every == 0 || done()) {
           write_or_fail(dir / "metrics.csv", joined(gan::metrics_csv_header(), rows));
           write_or_fail(dir / "checkpoint.bin", trainer->save_checkpoint());
         }
-        progress.update(static_cast<std::size_t>(m.iteration - start), static_cast<std::size_t>(config.iterations - start));
-      });
+        if (budget > 0) progress.update(static_cast<std::size_t>(std::min(budget, trainer->total_evaluations())), static_cast<std::size_t>(budget));
+        else progress.update(static_cast<std::size_t>(m.iteration - start), static_cast<std::size_t>(config.iterations - start));
+      }
       write_or_fail(dir / "metrics.csv", joined(gan::metrics_csv_header(), rows));
       write_or_fail(dir / "checkpoint.bin", trainer->save_checkpoint());
       check_stop();
@@ -482,7 +487,8 @@ class SuiteRunner {
                   "50; GA-crowding: deterministic crowding, population 50). Every design is scored by the terrain's exhaustive "
                   "table (J of all 4096 designs by the same simulator), so regret = optimum - achieved is exact; the searches' "
                   "runtime is measured on the first run of the first terrain with the real simulator on one core. "
-                  "Learned methods train on fresh training terrains; their budget is RoboGAN's simulator evaluations (table below). "
+                  "Learned methods train on fresh training terrains; their budget is RoboGAN's simulator evaluations (table below; "
+                  "RoboGAN-crowding's run stops when it has spent it). "
                   "Distinct solutions: FACTS §2 (delta = 1, epsilon = 0.5 m of the set's best); near-optimal found: the same "
                   "within 0.5 m of the terrain's optimum. Emergency constraints: per (terrain, run) one random module type limited "
                   "to 0-3, the same for every method; \"filter\" keeps the proposals within the limits, else one random feasible "

@@ -152,6 +152,13 @@ std::vector<MethodSummary> summarise(const std::vector<MethodInfo>& methods, con
       const std::size_t h = q.size() / 2;
       s.query_s_median = q.size() % 2 ? q[h] : 0.5 * (q[h - 1] + q[h]);
     }
+    s.runtime_s = s.query_s_median;
+    if (!m.real_time) {
+      double timed_s = 0, timed_sims = 0;
+      for (const RunRecord* r : rs)
+        if (std::isfinite(r->query_s) && r->evaluations > 0) timed_s += r->query_s, timed_sims += static_cast<double>(r->evaluations);
+      s.runtime_s = timed_sims > 0 ? timed_s / timed_sims * s.evaluations_mean : kNaN;
+    }
     out.push_back(s);
   }
   return out;
@@ -207,10 +214,10 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
                    best, "RoboGAN-crowding " + fmt("%.2f", value(*crowd)) + " m; " + others});
   }
   if (ga50) {
-    const double ratio = ga50->query_s_median / crowd->query_s_median;
+    const double ratio = ga50->runtime_s / crowd->query_s_median;
     out.push_back({"A RoboGAN query is at least 10,000x faster than a GA-50 search (paper: 0.003 min against 71.9 min)",
                    std::isfinite(ratio) && ratio >= 1e4,
-                   "GA-50 " + seconds(ga50->query_s_median) + " (one core, measured), RoboGAN-crowding " +
+                   "GA-50 " + seconds(ga50->runtime_s) + " (one core; timed run scaled to the mean simulations), RoboGAN-crowding " +
                        seconds(crowd->query_s_median) + " (runtime query, median): " + fmt("%.3g", ratio) + "x"});
   }
   return out;
@@ -233,10 +240,12 @@ std::string report_markdown(const ReportInputs& in) {
           pm(m.near_optimal_found, "%.1f") + " | " + seconds(m.query_s_median) + " |\n";
   }
   md += "\n## Table II: all methods, with the searches\n\n";
+  md += "Avg. runtime of a search: its timed run's seconds per simulation (one core, the real simulator) times its mean "
+        "simulations per query; of a real-time method: the median query.\n\n";
   md += "| Method | Max distance travelled (m) ↑ | # distinct solutions ↑ | Avg. runtime ↓ | Simulations per query | Regret (m) ↓ | "
         "Near-optimal found ↑ |\n|---|---|---|---|---|---|---|\n";
   for (const auto& m : in.summary) {
-    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + pm(m.distinct, "%.1f") + " | " + seconds(m.query_s_median) + " | " +
+    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + pm(m.distinct, "%.1f") + " | " + seconds(m.runtime_s) + " | " +
           fmt("%.0f", m.evaluations_mean) + " | " + pm(m.regret) + " | " + pm(m.near_optimal_found, "%.1f") + " |\n";
   }
   md += "\n## Training budget (simulator evaluations)\n\n| Method | Evaluations | Iterations | Wall time |\n|---|---|---|---|\n";
@@ -292,6 +301,7 @@ json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
                        {"emergency_filter_regret_m", stat(m.emergency_filter_regret)},
                        {"emergency_constrained_regret_m", stat(m.emergency_constrained_regret)},
                        {"query_s_median", num(m.query_s_median)},
+                       {"runtime_s", num(m.runtime_s)},
                        {"evaluations_per_query", m.evaluations_mean},
                        {"training_evaluations", m.info.training_evaluations},
                        {"training_wall_s", m.info.training_wall_s}});

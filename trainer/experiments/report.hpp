@@ -57,6 +57,9 @@ struct MethodSummary {
   Stat max_j, distinct, near_optimal_found, regret, emergency_filter, emergency_constrained, emergency_filter_regret,
       emergency_constrained_regret;
   double query_s_median = kNaN;  // over the runs that measured it
+  // Mean wall time of a query: real-time methods, query_s_median; searches, their timed runs'
+  // seconds per simulation times their mean simulations per query.
+  double runtime_s = kNaN;
   double evaluations_mean = 0;
   int runs = 0;
 };
