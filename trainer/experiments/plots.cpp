@@ -257,7 +257,10 @@ std::string designs_png(const std::vector<DesignRow>& rows) {
   const double w = map_w + 40, h = 60 + row_h * static_cast<double>(rows.size()) + 30;
   Canvas c(static_cast<int>(w), static_cast<int>(h));
   c.colour(0x000000);
-  c.text("Top designs on their terrain (height map, darker is higher)", w / 2, 24, 15, 0.5);
+  char title[96];
+  std::snprintf(title, sizeof title, "Top designs on their terrain (height map: white 0 m, darkest %.2f m)",
+                TerrainDistribution::kMaxHeightCeiling_m);
+  c.text(title, w / 2, 24, 15, 0.5);
   double legend_x = 20;
   for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel, Module::kNone}) {
     cairo_new_sub_path(c.cr);
@@ -272,7 +275,7 @@ std::string designs_png(const std::vector<DesignRow>& rows) {
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const double top = 60 + row_h * static_cast<double>(r);
     const HeightMap map = rasterize(rows[r].terrain);
-    const double hmax = std::max(0.01f, *std::max_element(map.begin(), map.end()));
+    const double hmax = TerrainDistribution::kMaxHeightCeiling_m;  // one scale for every terrain
     for (int iy = 0; iy < kMapCellsY; ++iy)
       for (int ix = 0; ix < kMapCellsX; ++ix) {
         const double v = 1 - 0.75 * map[static_cast<std::size_t>(iy * kMapCellsX + ix)] / hmax;

@@ -40,7 +40,7 @@ struct LineChart {
 };
 std::string line_chart_png(const LineChart& chart);
 
-// One row per terrain: its height map (darker is higher) with designs drawn over it, each a
+// One row per terrain: its height map (darker is higher, on one scale for all terrains) with designs drawn over it, each a
 // chassis with its six ports coloured by module type and labelled with J.
 struct DesignRow {
   Terrain terrain;
