@@ -339,8 +339,10 @@ class SuiteRunner {
       baselines::GaSearchResult res = baselines::ga_search(t.terrain, c, *t.lookup, rng);
       std::vector<Design> distinct;
       std::set<int> seen;
-      for (std::size_t k : [&] { auto o = gan::rank_order(res.final_population.fitness); return std::vector<std::size_t>(o.begin(), o.end()); }())
-        if (seen.insert(design_index(res.final_population.designs[k])).second) distinct.push_back(res.final_population.designs[k]);
+      for (int k : gan::rank_order(res.final_population.fitness)) {  // best first
+        const Design& d = res.final_population.designs[static_cast<std::size_t>(k)];
+        if (seen.insert(design_index(d)).second) distinct.push_back(d);
+      }
       RunRecord r = record(method, t, run, distinct);
       r.evaluations = res.distinct_evaluations;
       // The first run on the first terrain is repeated with the real simulator on one core, as
