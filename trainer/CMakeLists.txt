@@ -19,6 +19,7 @@ add_library(robogan_gan
   nn/state_io.cpp
   gan/networks.cpp
   gan/bgan_loss.cpp
+  gan/adversarial_updates.cpp
   gan/policy_gradient.cpp
   gan/evolution.cpp
   gan/train_config.cpp

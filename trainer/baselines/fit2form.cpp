@@ -1,6 +1,6 @@
 #include "baselines/fit2form.hpp"
 
-#include "nn/port_softmax.hpp"
+#include "gan/adversarial_updates.hpp"
 #include "nn/state_io.hpp"
 
 namespace robogan::baselines {
@@ -9,16 +9,11 @@ Fit2Form::Fit2Form(const BaselineConfig& config)
     : LearnedBaseline(config), g_(seeded_generator(config_, 0xF17F0001)), opt_(g_.params(), config_.adam) {}
 
 LearnedBaseline::StepResult Fit2Form::train_step(const gan::TerrainBatch& batch, sim::Evaluator& evaluator, Rng& rng) {
-  const auto n = static_cast<int>(batch.terrain_of.size());
-  const Mat logits = g_.forward(batch.maps, batch.terrain_of, gan::latent_batch(config_.net.feature_dim, n, rng), true);
-  const Mat probs = nn::port_softmax(logits);
-  std::vector<Design> designs;
-  for (int i = 0; i < n; ++i) designs.push_back(nn::sample_design(probs, i, rng));
+  const gan::GeneratedBatch gen = gan::generate_batch(g_, batch.maps, batch.terrain_of, rng);
   StepResult r;
-  r.j_m = simulate_batch(evaluator, designs, batch);
-  const Mat d = policy_gradient_dlogits(probs, designs, r.j_m, batch.terrain_of);
-  for (int i = 0; i < n; ++i) r.loss -= r.j_m[static_cast<std::size_t>(i)] / n;  // -mean J
-  g_.backward(d);
+  r.j_m = simulate_batch(evaluator, gen.designs, batch);
+  for (double j : r.j_m) r.loss -= j / static_cast<double>(r.j_m.size());  // -mean J
+  g_.backward(policy_gradient_dlogits(gen.probs, gen.designs, r.j_m, batch.terrain_of));
   opt_.step();
   return r;
 }

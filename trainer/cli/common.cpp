@@ -1,8 +1,13 @@
 #include "common.hpp"
 
+#include "gan/trainer.hpp"
+#include "robogan/atomic_file.hpp"
+
 #include <signal.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 #ifdef ROBOGAN_HAVE_MPI
@@ -10,6 +15,8 @@
 #endif
 
 namespace robogan::cli {
+
+namespace fs = std::filesystem;
 
 #ifdef ROBOGAN_HAVE_MPI
 namespace {
@@ -69,6 +76,42 @@ std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::
   }
   if (seeds.empty()) throw UsageError(option + ": no seeds given");
   return seeds;
+}
+
+std::string read_or_fail(const std::filesystem::path& path, const std::string& what) {
+  std::string err;
+  auto bytes = read_file(path.string(), &err);
+  if (!bytes) throw Failure(what + " " + err);
+  return *bytes;
+}
+
+std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / "checkpoint.bin").string();
+  if (!fs::exists(path)) throw Failure("run dir " + run_dir + ": no checkpoint.bin (not a training run, or not started)");
+  const std::string bytes = read_or_fail(path, "checkpoint");
+  try {
+    return gan::Trainer::load_checkpoint(bytes);
+  } catch (const std::exception& e) {
+    throw Failure("checkpoint " + path + ": " + e.what());
+  }
+}
+
+void write_or_fail(const std::filesystem::path& path, std::string_view bytes) {
+  std::string err;
+  if (!write_file_atomic(path.string(), bytes, &err)) throw Failure(err);
+}
+
+std::vector<std::string> metrics_rows_up_to(const std::string& path, int up_to) {
+  std::vector<std::string> rows;
+  std::string err;
+  std::istringstream in(read_file(path, &err).value_or(""));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const int it = std::atoi(line.c_str());
+    if (!line.empty() && it >= 1 && it <= up_to) rows.push_back(line + "\n");
+  }
+  return rows;
 }
 
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order) {

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -17,6 +18,10 @@
 #include "robogan/terrain_file.hpp"
 #include "sim/evaluator.hpp"
 #include "sim/simulation.hpp"
+
+namespace robogan::gan {
+class Trainer;
+}
 
 namespace robogan::cli {
 
@@ -73,6 +78,17 @@ void add_mpi_options(CLI::App* cmd);
 // The ranking of an exhaustive run as CSV (rank,design,distance_m,stop,sim_time_s):
 // results by design index, `order` best first.
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const std::vector<int>& order);
+
+// Whole-file reads and atomic writes that throw Failure with the file named (`what` prefixes it).
+std::string read_or_fail(const std::filesystem::path& path, const std::string& what);
+void write_or_fail(const std::filesystem::path& path, std::string_view bytes);
+
+// The training run in run_dir (its checkpoint.bin); Failure naming the file when it is missing or damaged.
+std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir);
+
+// The rows of a metrics.csv (header dropped) whose iteration, the first column, is 1..up_to:
+// what a resumed run keeps; later rows are redone. A missing file has none.
+std::vector<std::string> metrics_rows_up_to(const std::string& path, int up_to);
 
 // Seeds and ranges such as "1001-1020,7"; UsageError naming `option` otherwise.
 std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);

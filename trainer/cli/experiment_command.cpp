@@ -71,30 +71,6 @@ struct Suite {
   }
 };
 
-void write_or_fail(const fs::path& path, std::string_view bytes) {
-  std::string err;
-  if (!write_file_atomic(path.string(), bytes, &err)) throw Failure(err);
-}
-
-std::string read_or_fail(const fs::path& path) {
-  std::string err;
-  auto bytes = read_file(path.string(), &err);
-  if (!bytes) throw Failure(err);
-  return *bytes;
-}
-
-// Keeps metrics.csv's rows up to the checkpoint's iteration (later rows are redone on resume).
-std::vector<std::string> kept_rows(const fs::path& metrics, int up_to) {
-  std::vector<std::string> rows;
-  std::string err;
-  std::istringstream in(read_file(metrics.string(), &err).value_or(""));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line))
-    if (!line.empty() && std::atoi(line.c_str()) >= 1 && std::atoi(line.c_str()) <= up_to) rows.push_back(line + "\n");
-  return rows;
-}
-
 std::string joined(const std::string& header, const std::vector<std::string>& rows) {
   std::string s = header;
   for (const auto& r : rows) s += r;
@@ -132,7 +108,7 @@ class SuiteRunner {
     if (fs::exists(settings)) {
       json theirs;
       try {
-        theirs = json::parse(read_or_fail(settings));
+        theirs = json::parse(read_or_fail(settings, "suite settings"));
       } catch (const json::exception&) {
         throw Failure("suite settings " + settings.string() + ": not valid JSON");
       }
@@ -144,12 +120,12 @@ class SuiteRunner {
     const fs::path runs = out_ / "runs.json";
     if (fs::exists(runs)) {
       try {
-        for (const json& j : json::parse(read_or_fail(runs))) runs_.push_back(experiments::run_from_json(j));
+        for (const json& j : json::parse(read_or_fail(runs, "runs"))) runs_.push_back(experiments::run_from_json(j));
       } catch (const json::exception& e) {
         throw Failure("runs " + runs.string() + ": damaged (" + e.what() + "); remove it to redo the queries");
       }
     }
-    if (fs::exists(out_ / "wall_s")) previous_s_ = std::atof(read_or_fail(out_ / "wall_s").c_str());
+    if (fs::exists(out_ / "wall_s")) previous_s_ = std::atof(read_or_fail(out_ / "wall_s", "suite wall time").c_str());
   }
 
   // ---- stage 1: exhaustive optimum of every test terrain --------------------------------------
@@ -179,13 +155,7 @@ class SuiteRunner {
     const fs::path dir = out_ / "train" / name;
     std::unique_ptr<gan::Trainer> trainer;
     if (fs::exists(dir / "checkpoint.bin")) {
-      try {
-        trainer = gan::Trainer::load_checkpoint(read_or_fail(dir / "checkpoint.bin"));
-      } catch (const Failure&) {
-        throw;
-      } catch (const std::exception& e) {
-        throw Failure("checkpoint " + (dir / "checkpoint.bin").string() + ": " + e.what());
-      }
+      trainer = load_trainer(dir.string());
       if (gan::config_to_json(trainer->config()) != gan::config_to_json(config))
         throw Failure("training run " + dir.string() + " has other settings than the suite's (its config.json); remove it to retrain");
     } else {
@@ -193,7 +163,7 @@ class SuiteRunner {
       write_or_fail(dir / "config.json", gan::config_to_json(config));
       trainer = std::make_unique<gan::Trainer>(config);
     }
-    std::vector<std::string> rows = kept_rows(dir / "metrics.csv", trainer->iteration());
+    std::vector<std::string> rows = metrics_rows_up_to((dir / "metrics.csv").string(), trainer->iteration());
     auto done = [&] { return trainer->finished() || (budget > 0 && trainer->total_evaluations() >= budget); };
     if (!done()) {
       auto evaluator = training_evaluator();
@@ -231,7 +201,7 @@ class SuiteRunner {
     const fs::path checkpoint = dir / "checkpoint.bin";
     if (fs::exists(checkpoint)) {
       try {
-        method->load(read_or_fail(checkpoint));
+        method->load(read_or_fail(checkpoint, "checkpoint"));
       } catch (const Failure&) {
         throw;
       } catch (const std::exception& e) {
@@ -240,7 +210,7 @@ class SuiteRunner {
     } else {
       fs::create_directories(dir);
     }
-    std::vector<std::string> rows = kept_rows(dir / "metrics.csv", method->iteration());
+    std::vector<std::string> rows = metrics_rows_up_to((dir / "metrics.csv").string(), method->iteration());
     if (!method->finished()) {
       auto evaluator = training_evaluator();
       Progress progress("train " + name);

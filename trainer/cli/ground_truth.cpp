@@ -66,8 +66,7 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
 
   std::error_code ec;
   fs::create_directories(dir, ec);
-  std::string err;
-  if (!write_file_atomic(path, csv, &err)) throw Failure(err);
+  write_or_fail(path, csv);
   return j;
 }
 

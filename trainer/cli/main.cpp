@@ -71,8 +71,7 @@ struct TerrainCmd {
     if (spacing_m) p.min_spacing_m = *spacing_m;
     p.flat = flat;
     const Terrain t = generate_terrain(p);
-    std::string err;
-    if (!write_file_atomic(out, terrain_to_json(t), &err)) throw Failure(err);
+    write_or_fail(out, terrain_to_json(t));
     if (as_json) {
       std::cout << json{{"file", out}, {"blocks", t.blocks.size()}, {"max_height_m", p.max_height_m},
                         {"min_spacing_m", p.min_spacing_m}, {"terrain_id", terrain_id(t)}}
@@ -150,8 +149,7 @@ struct ExhaustiveCmd {
     });
     const int failures = static_cast<int>(std::count_if(res.begin(), res.end(), [](const sim::EvalResult& r) { return sim::is_failure(r.reason); }));
     if (!csv.empty()) {
-      std::string err;
-      if (!write_file_atomic(csv, exhaustive_csv(res, order), &err)) throw Failure(err);
+      write_or_fail(csv, exhaustive_csv(res, order));
     }
     const int shown = top == 0 ? kDesignCount : top;
     if (as_json) {

@@ -7,7 +7,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,6 +15,7 @@
 #include <sstream>
 
 #include "common.hpp"
+#include "experiments/generator_proposer.hpp"
 #include "ground_truth.hpp"
 #include "gan/design_ranking.hpp"
 #include "gan/export.hpp"
@@ -33,24 +33,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string read_or_fail(const std::string& path, const std::string& what) {
-  std::string err;
-  auto bytes = read_file(path, &err);
-  if (!bytes) throw Failure(what + " " + err);
-  return *bytes;
-}
-
-std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir) {
-  const std::string path = (fs::path(run_dir) / "checkpoint.bin").string();
-  if (!fs::exists(path)) throw Failure("run dir " + run_dir + ": no checkpoint.bin (not a training run, or not started)");
-  const std::string bytes = read_or_fail(path, "checkpoint");
-  try {
-    return gan::Trainer::load_checkpoint(bytes);
-  } catch (const std::exception& e) {
-    throw Failure("checkpoint " + path + ": " + e.what());
-  }
-}
 
 std::unique_ptr<sim::CachedEvaluator> make_evaluator(const sim::SimConfig& c, int threads) {
   return std::make_unique<sim::CachedEvaluator>(make_batch_evaluator(c, threads));
@@ -98,10 +80,8 @@ struct TrainCmd {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
-    std::string err;
-    if (!write_file_atomic((dir / "config.json").string(), gan::config_to_json(config), &err) ||
-        !write_file_atomic((dir / "metrics.csv").string(), gan::metrics_csv_header(), &err))
-      throw Failure(err);
+    write_or_fail(dir / "config.json", gan::config_to_json(config));
+    write_or_fail(dir / "metrics.csv", gan::metrics_csv_header());
     return std::make_unique<gan::Trainer>(config);
   }
 
@@ -111,16 +91,9 @@ struct TrainCmd {
     auto trainer = load_trainer(run_dir);
     // Keep the metrics of the iterations the checkpoint holds; later rows are redone.
     const std::string metrics_path = (dir / "metrics.csv").string();
-    std::string err;
-    std::istringstream in(read_file(metrics_path, &err).value_or(""));
-    std::string line, kept = gan::metrics_csv_header();
-    std::getline(in, line);  // header
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      const int it = std::atoi(line.c_str());
-      if (it >= 1 && it <= trainer->iteration()) kept += line + "\n";
-    }
-    if (!write_file_atomic(metrics_path, kept, &err)) throw Failure(err);
+    std::string kept = gan::metrics_csv_header();
+    for (const std::string& row : metrics_rows_up_to(metrics_path, trainer->iteration())) kept += row;
+    write_or_fail(metrics_path, kept);
     return trainer;
   }
 
@@ -131,8 +104,7 @@ struct TrainCmd {
     const std::string checkpoint_path = (dir / "checkpoint.bin").string();
     int saved = trainer->iteration();  // the iteration the checkpoint on disk holds
     auto checkpoint = [&] {
-      std::string err;
-      if (!write_file_atomic(checkpoint_path, trainer->save_checkpoint(), &err)) throw Failure(err);
+      write_or_fail(checkpoint_path, trainer->save_checkpoint());
       saved = trainer->iteration();
     };
     if (!resume) checkpoint();  // iteration 0, so --resume works from the first moment
@@ -201,15 +173,14 @@ struct ExportCmd {
     auto trainer = load_trainer(run_dir);
     const std::string bytes = model_file_bytes(gan::export_weights(*trainer));
     // The runtime's own loader is the check: nothing it would refuse gets written.
-    struct alignas(16) Block { unsigned char b[16]; };
-    std::vector<Block> aligned((bytes.size() + 15) / 16);
-    std::memcpy(aligned.data(), bytes.data(), bytes.size());
-    runtime::Model model;
-    const runtime::Status s = model.load(reinterpret_cast<const std::uint8_t*>(aligned.data()), bytes.size());
-    if (s != runtime::Status::kOk)
-      throw Failure(std::string("export: the runtime refuses the exported model: ") + runtime::status_message(s) + " (" + model.detail() + ")");
-    std::string err;
-    if (!write_file_atomic(out, bytes, &err)) throw Failure(err);
+    std::unique_ptr<experiments::GeneratorProposer> loaded;
+    try {
+      loaded = std::make_unique<experiments::GeneratorProposer>(bytes, 1);
+    } catch (const std::exception& e) {
+      throw Failure(std::string("export: ") + e.what());
+    }
+    const runtime::Model& model = loaded->model();
+    write_or_fail(out, bytes);
     char crc[9];
     std::snprintf(crc, sizeof crc, "%08x", model.crc32());
     if (as_json) {

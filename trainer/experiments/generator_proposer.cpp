@@ -6,12 +6,12 @@
 
 namespace robogan::experiments {
 
-GeneratorProposer::GeneratorProposer(const GeneratorWeights& weights, int samples) : samples_(samples) {
-  const std::string bytes = model_file_bytes(weights);
-  model_bytes_.resize((bytes.size() + 15) / 16);
-  std::memcpy(model_bytes_.data(), bytes.data(), bytes.size());
-  runtime::Status s = model_.load(reinterpret_cast<const std::uint8_t*>(model_bytes_.data()), bytes.size());
-  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime refuses the model: ") + runtime::status_message(s));
+GeneratorProposer::GeneratorProposer(std::string_view model_file, int samples) : samples_(samples) {
+  model_bytes_.resize((model_file.size() + 15) / 16);
+  std::memcpy(model_bytes_.data(), model_file.data(), model_file.size());
+  runtime::Status s = model_.load(reinterpret_cast<const std::uint8_t*>(model_bytes_.data()), model_file.size());
+  if (s != runtime::Status::kOk)
+    throw std::runtime_error(std::string("the runtime refuses the model: ") + runtime::status_message(s) + " (" + model_.detail() + ")");
   arena_.resize(model_.arena_bytes(samples) / 16 + 1);
   s = sampler_.init(model_, arena_.data(), arena_.size() * 16, samples);
   if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime sampler: ") + runtime::status_message(s));

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "robogan/design.hpp"
@@ -17,8 +18,13 @@ namespace robogan::experiments {
 
 class GeneratorProposer {
  public:
-  // Throws std::runtime_error when the runtime refuses the weights.
-  GeneratorProposer(const GeneratorWeights& weights, int samples);
+  // Throws std::runtime_error, with the runtime's status and detail, when the runtime refuses the
+  // model file bytes (or the weights written as one).
+  GeneratorProposer(std::string_view model_file, int samples);
+  GeneratorProposer(const GeneratorWeights& weights, int samples) : GeneratorProposer(model_file_bytes(weights), samples) {}
+  GeneratorProposer(const GeneratorProposer&) = delete;  // the sampler points into the buffers
+  GeneratorProposer& operator=(const GeneratorProposer&) = delete;
+  const runtime::Model& model() const { return model_; }
   // The `k` most probable designs within the limits. exact: the runtime's constrained sampler;
   // otherwise its filter-and-fallback mode. Wall time of encode + query in *query_s.
   std::vector<Design> propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits, bool exact,

@@ -7,7 +7,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "gan/bgan_loss.hpp"
+#include "gan/adversarial_updates.hpp"
 #include "gan/policy_gradient.hpp"
 #include "gan/terrain_batch.hpp"
 #include "nn/port_softmax.hpp"
@@ -81,11 +81,10 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
   const std::vector<int>& terrain_of = tb.terrain_of;
 
   // Generate.
-  const Mat z = latent_batch(config_.net.feature_dim, batch, rng);
-  const Mat logits = g_.forward(maps, terrain_of, z, /*training=*/true);
-  const Mat probs = nn::port_softmax(logits);
-  std::vector<Design> generated;
-  for (int i = 0; i < batch; ++i) generated.push_back(nn::sample_design(probs, i, rng));
+  const GeneratedBatch gen = generate_batch(g_, maps, terrain_of, rng);
+  const Mat& logits = gen.logits;
+  const Mat& probs = gen.probs;
+  const std::vector<Design>& generated = gen.designs;
   Scored scored = score(evaluator, generated, terrain_of, terrains);
   long long failures = scored.failures;
 
@@ -146,41 +145,21 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
     evolved_j.insert(evolved_j.end(), p.fitness.begin(), p.fitness.end());
   }
 
-  // Discriminator steps: evolved designs are real, generated ones fake (one batch: D has no
-  // batch norm). Generator steps: M samples per z from the current generator, weighted by the
-  // updated discriminator; the first step uses the batch's own z and logits.
-  std::vector<Design> both = evolved;
-  both.insert(both.end(), generated.begin(), generated.end());
-  std::vector<int> both_terrain = terrain_of;
-  both_terrain.insert(both_terrain.end(), terrain_of.begin(), terrain_of.end());
-  const Mat both_one_hot = one_hot_batch(both);
-  const int m_count = config_.bgan_samples;
-  std::vector<int> sample_terrain;
-  for (int i = 0; i < batch; ++i) sample_terrain.insert(sample_terrain.end(), static_cast<std::size_t>(m_count), terrain_of[static_cast<std::size_t>(i)]);
+  // Discriminator steps: evolved designs are real, generated ones fake. Generator steps: M
+  // samples per z from the current generator, weighted by the updated discriminator; the first
+  // step uses the batch's own z and logits.
   BceLoss bce;
   BganGeneratorLoss gl;
   Mat g_logits = logits, g_probs = probs;
   for (int u = 0; u < config_.updates_per_iteration; ++u) {
-    const Mat d_logits = d_.forward(maps, both_terrain, both_one_hot);
-    bce = discriminator_bce(d_logits.leftCols(batch), d_logits.rightCols(batch));
-    Mat d_grad(1, 2 * batch);
-    d_grad << bce.dreal, bce.dfake;
-    d_.backward(d_grad);
-    d_opt_.step();
-
+    bce = discriminator_step(d_, d_opt_, maps, terrain_of, evolved, generated);
     if (u > 0) {
       g_logits = g_.forward(maps, terrain_of, latent_batch(config_.net.feature_dim, batch, rng), /*training=*/true);
       g_probs = nn::port_softmax(g_logits);
     }
-    std::vector<Design> samples;
-    for (int i = 0; i < batch; ++i)
-      for (int m = 0; m < m_count; ++m) samples.push_back(nn::sample_design(g_probs, i, rng));
-    const Mat s_logits = d_.forward(maps, sample_terrain, one_hot_batch(samples));
-    const std::vector<double> sl(s_logits.data(), s_logits.data() + s_logits.size());
-    gl = bgan_generator_loss(g_logits, samples, sl, m_count);
+    gl = bgan_generator_gradient(d_, maps, terrain_of, g_logits, g_probs, config_.bgan_samples, rng);
     if (const double w = config_.reward_weight; w > 0 && u == 0)  // the batch's own designs and J
       gl.dlogits = (1 - w) * gl.dlogits + w * policy_gradient_dlogits(probs, generated, scored.j_m, terrain_of);
-    nn::zero_grad(d_.params());
     g_.backward(gl.dlogits);
     g_opt_.step();
   }
