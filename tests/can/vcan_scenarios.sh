@@ -89,7 +89,7 @@ exec 7>"$d/kitin"
 wait_until 30 "robogan-kit to start" -- grep -q 'period 100 ms' "$d/dkit.log"
 "$R" design --iface "$IF" --listen-ms 700 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design1.json" 2>"$d/design1.err"; d1=$?
 b=$(receivers "$IF")
-"$R" design --iface "$IF" --listen-ms 1500 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design2.json" 2>"$d/design2.err" &
+"$R" design --iface "$IF" --listen-ms 3000 --model "$d/m.rgm" --terrain-seed 1 --count 5 --json >"$d/design2.json" 2>"$d/design2.err" &
 dp2=$!
 listening "$IF" "$b" "robogan design --iface"
 sleep 0.3  # node 7 is heard for three periods before it goes
@@ -127,7 +127,9 @@ grep -q "\"reports\":$nrep," "$d/out" && ok reports-decode || bad reports-decode
 
 echo "== frames typed with cansend are understood; garbage is counted, not trusted"
 b=$(receivers "$IF")
-"$R" inventory --iface "$IF" --listen-ms 2000 --json >"$d/typed.json" 2>"$d/err" &
+# 10 s, not 2: under qemu without KVM each cansend is a slow process start, and on CI twelve of
+# them once took longer than 2 s, so the listen ended after seven heartbeats.
+"$R" inventory --iface "$IF" --listen-ms 10000 --json >"$d/typed.json" 2>"$d/err" &
 tp=$!
 listening "$IF" "$b" "robogan inventory"
 for f in 714#0502000164000105 714#05020002640001BF 714#0502000364000122 714#05020004640001D6 \
@@ -141,7 +143,7 @@ wait "$tp"
 grep -q '"node":20,"period_ms":100,[^}]*"state":"operational","type":"wheel"' "$d/typed.json" &&
   grep -q '"heartbeats":8,' "$d/typed.json" && ok cansend-heartbeat || bad cansend-heartbeat "$(cat "$d/typed.json" "$d/err")"
 b=$(receivers "$IF")
-"$R" inventory --iface "$IF" --listen-ms 2000 --json >"$d/garbage.json" 2>&1 &
+"$R" inventory --iface "$IF" --listen-ms 5000 --json >"$d/garbage.json" 2>&1 &
 gp=$!
 listening "$IF" "$b" "robogan inventory"
 cansend "$IF" 714#0102; cansend "$IF" 714#0502000964000100; cansend "$IF" 094#0050010200000013
