@@ -82,5 +82,37 @@ check export-no-run 1 "no checkpoint.bin" -- "$T" export --run-dir "$dir/empty" 
 check export-no-out 2 "--out" -- "$T" export --run-dir "$dir/a"
 [ -z "$(find "$dir" -name '*.tmp.*')" ] && ok || bad "temp files left behind: $(find "$dir" -name '*.tmp.*')"
 
+# Model selection on validation terrains: every checkpoint scored as `quality` scores it, the best
+# kept as best.bin; training itself is unchanged, and a killed validating run resumes exactly.
+check run-v 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/v" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" --json
+cp "$dir/out" "$dir/v.json"
+[ "$(digest "$dir/v.json")" = "$(digest "$dir/a.json")" ] && ok || bad "validation changed training: digest $(digest "$dir/v.json")"
+[ "$(rows "$dir/v/validation.csv")" -eq 7 ] && ok || bad "validation.csv has $(rows "$dir/v/validation.csv") rows, want 7 (every 2nd of 14)"
+[ -s "$dir/v/best.bin" ] && ls "$dir/gt"/exhaustive-seed2001-e1-d3*.csv >/dev/null 2>&1 && ok || bad "no best.bin or no table: $(ls "$dir/v" "$dir/gt")"
+check quality-best 0 "" -- "$T" quality --run-dir "$dir/v" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --sampled 2 --json
+python3 - "$dir/v/validation.csv" "$dir/v.json" "$dir/out" <<'PY' && ok || bad "best.bin is not the best-scoring checkpoint"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+best = max(rows, key=lambda r: float(r["mean_ratio"]))
+summary, quality = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
+assert summary["best_iteration"] == int(best["iteration"]), (summary, best)
+assert abs(quality["mean_ratio"] - float(best["mean_ratio"])) < 1e-12, (quality["mean_ratio"], best)
+PY
+"$T" train --config "$dir/tiny.json" --run-dir "$dir/w" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 600); do [ "$(rows "$dir/w/metrics.csv")" -ge 7 ] && break; sleep 0.05; done
+kill -9 $pid; wait $pid 2>/dev/null
+check resume-w 0 "" -- "$T" train --run-dir "$dir/w" --resume --threads 1 --json
+# (best.bin's bytes also hold wall time and cache counts; what it proposes must be the same.)
+"$T" quality --run-dir "$dir/v" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --sampled 2 --json >"$dir/qv.json" 2>&1
+"$T" quality --run-dir "$dir/w" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --sampled 2 --json >"$dir/qw.json" 2>&1
+cmp -s "$dir/v/validation.csv" "$dir/w/validation.csv" && diff <(sed 's/"run_dir":"[^"]*"//' "$dir/qv.json") <(sed 's/"run_dir":"[^"]*"//' "$dir/qw.json") >/dev/null && ok ||
+  bad "validating run resumed after kill -9 differs: $(diff "$dir/v/validation.csv" "$dir/w/validation.csv"; diff "$dir/qv.json" "$dir/qw.json" | head -c 300)"
+check export-best 0 "" -- "$T" export --run-dir "$dir/v" --best --out "$dir/v.rgm" --json
+grep -q "\"iteration\":$(python3 -c "import json; print(json.load(open('$dir/v.json'))['best_iteration'])")," "$dir/out" && ok || bad "export --best: $(cat "$dir/out")"
+check export-best-none 1 "no best.bin" -- "$T" export --run-dir "$dir/a" --best --out "$dir/x.rgm"
+check validate-alone 2 "go together" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/x" --validate-seeds 2001
+check resume-with-validate 2 "--resume continues" -- "$T" train --run-dir "$dir/v" --resume --validate-seeds 2001 --ground-truth "$dir/gt"
+
 echo "train_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -80,6 +80,48 @@ TEST(Evolution, MutationRateZeroAndOneBehave) {
   EXPECT_GT(seen.size(), 40u);
 }
 
+TEST(Evolution, TypeSwapChangesOneWholeModuleTypeAndKeepsThePortPattern) {
+  Rng rng(5);
+  std::set<std::string> seen;
+  for (int i = 0; i < 200; ++i) {
+    Design d = *parse_design("wnwwwn");
+    swap_module_type(d, rng);
+    const std::string s = to_string(d);
+    seen.insert(s);
+    // Either the four wheels or the two empty ports changed, all alike, to another type.
+    const bool wheels_changed = s[0] != 'w';
+    for (int p : {0, 2, 3, 4}) EXPECT_EQ(s[static_cast<std::size_t>(p)], wheels_changed ? s[0] : 'w') << s;
+    for (int p : {1, 5}) EXPECT_EQ(s[static_cast<std::size_t>(p)], wheels_changed ? 'n' : s[1]) << s;
+    EXPECT_NE(s, "wnwwwn");
+  }
+  // 3 types for the wheels and 3 for the empty ports: all six outcomes appear.
+  EXPECT_EQ(seen.size(), 6u);
+  EXPECT_TRUE(seen.count("wwwwww"));
+  EXPECT_TRUE(seen.count("bnbbbn"));
+}
+
+TEST(Evolution, TypeSwapRateAppliesToEveryChildOfBothEAsAndIsAConfigKey) {
+  Population p;
+  p.designs.assign(8, *parse_design("wnwwwn"));
+  p.fitness = {0, 1, 2, 3, 4, 5, 6, 7};
+  for (bool crowding : {false, true}) {
+    EvolutionConfig c;
+    c.crowding = crowding;
+    c.mutation_rate = 0;  // children of identical parents are copies until swapped
+    Rng rng(9);
+    for (const Design& kid : propose_offspring(p, c, rng).designs) EXPECT_EQ(to_string(kid), "wnwwwn");
+    c.type_swap_rate = 1.0;
+    for (const Design& kid : propose_offspring(p, c, rng).designs) EXPECT_NE(to_string(kid), "wnwwwn");
+  }
+  TrainConfig t;
+  apply_config_json(R"({"type_swap_rate": 0.25})", "x", t);
+  EXPECT_EQ(t.evolution.type_swap_rate, 0.25);
+  TrainConfig back;
+  apply_config_json(config_to_json(t), "round trip", back);
+  EXPECT_EQ(back.evolution.type_swap_rate, 0.25);
+  EXPECT_THROW(apply_config_json(R"({"type_swap_rate": -0.1})", "x", t), std::runtime_error);
+}
+
 TEST(TrainConfig, PresetsAndConfigErrorsNameTheSourceAndKey) {
   EXPECT_TRUE(preset_config("default"));
   EXPECT_TRUE(preset_config("quick"));

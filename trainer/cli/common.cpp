@@ -85,9 +85,12 @@ std::string read_or_fail(const std::filesystem::path& path, const std::string& w
   return *bytes;
 }
 
-std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir) {
-  const std::string path = (fs::path(run_dir) / "checkpoint.bin").string();
-  if (!fs::exists(path)) throw Failure("run dir " + run_dir + ": no checkpoint.bin (not a training run, or not started)");
+std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std::string& file) {
+  const std::string path = (fs::path(run_dir) / file).string();
+  if (!fs::exists(path)) {
+    if (file == "best.bin") throw Failure("run dir " + run_dir + ": no best.bin (train it with --validate-seeds)");
+    throw Failure("run dir " + run_dir + ": no checkpoint.bin (not a training run, or not started)");
+  }
   const std::string bytes = read_or_fail(path, "checkpoint");
   try {
     return gan::Trainer::load_checkpoint(bytes);

@@ -83,8 +83,9 @@ std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const s
 std::string read_or_fail(const std::filesystem::path& path, const std::string& what);
 void write_or_fail(const std::filesystem::path& path, std::string_view bytes);
 
-// The training run in run_dir (its checkpoint.bin); Failure naming the file when it is missing or damaged.
-std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir);
+// The training run in run_dir (its checkpoint.bin, or another checkpoint file there such as
+// best.bin); Failure naming the file when it is missing or damaged.
+std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std::string& file = "checkpoint.bin");
 
 // The rows of a metrics.csv (header dropped) whose iteration, the first column, is 1..up_to:
 // what a resumed run keeps; later rows are redone. A missing file has none.

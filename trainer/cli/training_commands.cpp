@@ -39,8 +39,45 @@ std::unique_ptr<sim::CachedEvaluator> make_evaluator(const sim::SimConfig& c, in
 }
 
 // ---- train ------------------------------------------------------------------------------
+// Round-trips exactly, so a resumed run compares with the same numbers.
+std::string format_ratio(double r) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", r);
+  return buf;
+}
+
+void append_or_fail(const fs::path& path, const std::string& line) {
+  std::ofstream out(path, std::ios::app);
+  out << line << std::flush;
+  if (!out) throw Failure(path.string() + ": cannot append");
+}
+
+// Quality figure settings, shared by `quality` and by train's validation (the same numbers).
+constexpr int kQualityTop = 10, kQualitySamples = 64;
+constexpr std::uint64_t kQualitySeed = 1;
+
+// Train's model selection: every checkpoint is scored on validation terrains by the quality
+// figure (best of the top 10 over the exhaustive optimum); the best scoring one is kept as
+// best.bin. Its settings live in the run dir (validation.json), so --resume keeps validating.
+struct Validation {
+  std::string seeds_text, ground_truth;
+  std::vector<std::uint64_t> seeds;
+  std::vector<Terrain> terrains;
+  std::vector<std::vector<double>> tables;
+  double best_ratio = -1;
+  int best_iteration = 0, last_iteration = 0;
+
+  double score(gan::Generator& g) const {
+    double sum = 0;
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      sum += gan::best_of_top_ratio(gan::design_mass(g, terrains[i], kQualitySamples, mix_seed(kQualitySeed, seeds[i])),
+                                    kQualityTop, tables[i]);
+    return sum / static_cast<double>(seeds.size());
+  }
+};
+
 struct TrainCmd {
-  std::string preset = "default", config_file, run_dir;
+  std::string preset = "default", config_file, run_dir, validate_seeds, ground_truth;
   bool crowding = false, resume = false, as_json = false;
   int threads = 0;
   std::optional<int> iterations;
@@ -57,6 +94,10 @@ struct TrainCmd {
     add_mpi_options(c);
     c->add_option("--iterations", iterations, "override the number of iterations")->check(CLI::Range(1, 10000000));
     c->add_option("--seed", seed, "override the training seed");
+    c->add_option("--validate-seeds", validate_seeds,
+                  "score each checkpoint on these terrains as `quality` does and keep the best as best.bin, e.g. 2001-2015");
+    c->add_option("--ground-truth", ground_truth,
+                  "with --validate-seeds: directory of exhaustive tables; missing ones are computed and written there");
     c->add_flag("--json", as_json, "print a JSON summary at the end");
     c->callback([this] { run(); });
   }
@@ -82,36 +123,94 @@ struct TrainCmd {
     if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
     write_or_fail(dir / "config.json", gan::config_to_json(config));
     write_or_fail(dir / "metrics.csv", gan::metrics_csv_header());
+    fs::remove(dir / "validation.json");
+    fs::remove(dir / "best.bin");
+    if (!validate_seeds.empty()) {
+      write_or_fail(dir / "validation.json", json{{"seeds", validate_seeds}, {"ground_truth", ground_truth}}.dump() + "\n");
+      write_or_fail(dir / "validation.csv", "iteration,mean_ratio\n");
+    }
     return std::make_unique<gan::Trainer>(config);
   }
 
   std::unique_ptr<gan::Trainer> resume_run(const fs::path& dir) {
-    if (!config_file.empty() || crowding || iterations || seed)
-      throw UsageError("--resume continues with the run's own settings: drop --config, --crowding, --iterations and --seed");
+    if (!config_file.empty() || crowding || iterations || seed || !validate_seeds.empty() || !ground_truth.empty())
+      throw UsageError("--resume continues with the run's own settings: drop --config, --crowding, --iterations, --seed, "
+                       "--validate-seeds and --ground-truth");
     auto trainer = load_trainer(run_dir);
     // Keep the metrics of the iterations the checkpoint holds; later rows are redone.
     const std::string metrics_path = (dir / "metrics.csv").string();
     std::string kept = gan::metrics_csv_header();
     for (const std::string& row : metrics_rows_up_to(metrics_path, trainer->iteration())) kept += row;
     write_or_fail(metrics_path, kept);
+    if (fs::exists(dir / "validation.json")) {
+      const std::string path = (dir / "validation.json").string();
+      const json v = json::parse(read_or_fail(path, "validation settings"), nullptr, false);
+      if (!v.is_object() || !v.contains("seeds") || !v["seeds"].is_string() || !v.contains("ground_truth") || !v["ground_truth"].is_string())
+        throw Failure("validation settings " + path + ": expected {\"seeds\": \"...\", \"ground_truth\": \"...\"}");
+      validate_seeds = v["seeds"].get<std::string>();
+      ground_truth = v["ground_truth"].get<std::string>();
+    }
     return trainer;
+  }
+
+  // The validation terrains and tables, and the scores of the checkpoints so far (a resumed run
+  // keeps those up to its checkpoint; later ones are redone, bit for bit).
+  Validation load_validation(const fs::path& dir, const gan::TrainConfig& config, sim::Evaluator& pool, int iteration) {
+    Validation v;
+    v.seeds_text = validate_seeds;
+    v.ground_truth = ground_truth;
+    v.seeds = parse_seed_range(validate_seeds, "--validate-seeds");
+    for (std::uint64_t s : v.seeds) {
+      v.terrains.push_back(terrain_from_seed(s));
+      v.tables.push_back(exhaustive_table(ground_truth, s, config, v.terrains.back(), pool));
+    }
+    const std::string path = (dir / "validation.csv").string();
+    std::string kept = "iteration,mean_ratio\n";
+    for (const std::string& row : metrics_rows_up_to(path, iteration)) {
+      kept += row;
+      const int it = std::atoi(row.c_str());
+      const double r = std::atof(row.c_str() + row.find(',') + 1);
+      if (r > v.best_ratio) v.best_ratio = r, v.best_iteration = it;
+      v.last_iteration = it;
+    }
+    write_or_fail(path, kept);
+    return v;
   }
 
   void run() {
     const fs::path dir(run_dir);
+    if (!resume && validate_seeds.empty() != ground_truth.empty())
+      throw UsageError("--validate-seeds and --ground-truth go together");
+    if (!resume && !validate_seeds.empty()) parse_seed_range(validate_seeds, "--validate-seeds");  // before the run dir exists
     auto trainer = resume ? resume_run(dir) : start_fresh(dir);
     const gan::TrainConfig& config = trainer->config();
     const std::string checkpoint_path = (dir / "checkpoint.bin").string();
+    auto evaluator = make_evaluator(config.sim_config(), threads);
+    std::optional<Validation> validation;
+    if (!validate_seeds.empty()) validation = load_validation(dir, config, *evaluator, trainer->iteration());
     int saved = trainer->iteration();  // the iteration the checkpoint on disk holds
     auto checkpoint = [&] {
-      write_or_fail(checkpoint_path, trainer->save_checkpoint());
-      saved = trainer->iteration();
+      const std::string bytes = trainer->save_checkpoint();
+      const int it = trainer->iteration();
+      if (validation && it > validation->last_iteration) {
+        // best.bin before checkpoint.bin: a run killed between the two redoes this iteration
+        // and writes the same best.bin again.
+        const double r = validation->score(trainer->generator());
+        append_or_fail(dir / "validation.csv", std::to_string(it) + "," + format_ratio(r) + "\n");
+        validation->last_iteration = it;
+        if (r > validation->best_ratio) {
+          write_or_fail(dir / "best.bin", bytes);
+          validation->best_ratio = r;
+          validation->best_iteration = it;
+        }
+      }
+      write_or_fail(checkpoint_path, bytes);
+      saved = it;
     };
     if (!resume) checkpoint();  // iteration 0, so --resume works from the first moment
 
     const std::atomic<bool>& stop = stop_on_signals();
 
-    auto evaluator = make_evaluator(config.sim_config(), threads);
     std::ofstream metrics(dir / "metrics.csv", std::ios::app);
     if (!metrics) throw Failure("metrics " + (dir / "metrics.csv").string() + ": cannot open for appending");
     const int start = trainer->iteration();
@@ -144,12 +243,17 @@ struct TrainCmd {
                         {"cache_hits", trainer->total_cache_hits()},
                         {"wall_s", trainer->wall_s()},
                         {"generated_mean_j_m", trainer->last_generated_mean_j()},
-                        {"state_digest", trainer->state_digest()}}
+                        {"state_digest", trainer->state_digest()},
+                        {"best_iteration", validation ? json(validation->best_iteration) : json()},
+                        {"best_validation_ratio", validation ? json(validation->best_ratio) : json()}}
                        .dump()
                 << "\n";
     } else if (!stopped) {
       std::printf("trained %d iterations in %.0f s: %lld evaluations, %lld cache hits; run dir %s\n", trainer->iteration(),
                   trainer->wall_s(), trainer->total_evaluations(), trainer->total_cache_hits(), run_dir.c_str());
+      if (validation)
+        std::printf("best on validation terrains %s: iteration %d, ratio %.3f (best.bin)\n", validation->seeds_text.c_str(),
+                    validation->best_iteration, validation->best_ratio);
     }
     if (stopped)
       throw Failure("interrupted after iteration " + std::to_string(trainer->iteration()) + "; checkpoint saved, continue with --resume");
@@ -157,20 +261,24 @@ struct TrainCmd {
 };
 
 // ---- export -----------------------------------------------------------------------------
+constexpr const char* kBestHelp = "use best.bin, the checkpoint that scored best on train's --validate-seeds, not the last";
+const char* checkpoint_file(bool best) { return best ? "best.bin" : "checkpoint.bin"; }
+
 struct ExportCmd {
   std::string run_dir, out;
-  bool as_json = false;
+  bool as_json = false, best = false;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("export", "Freeze the run's generator (batch norm folded) into a model file for the field runtime.");
     c->add_option("--run-dir", run_dir, "training run (its checkpoint)")->required();
     c->add_option("--out", out, "model file to write (.rgm); replaced atomically")->required();
+    c->add_flag("--best", best, kBestHelp);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
   }
 
   void run() {
-    auto trainer = load_trainer(run_dir);
+    auto trainer = load_trainer(run_dir, checkpoint_file(best));
     const std::string bytes = model_file_bytes(gan::export_weights(*trainer));
     // The runtime's own loader is the check: nothing it would refuse gets written.
     std::unique_ptr<experiments::GeneratorProposer> loaded;
@@ -196,10 +304,10 @@ struct ExportCmd {
 // ---- quality ----------------------------------------------------------------------------
 struct QualityCmd {
   std::string run_dir, terrain_seeds = "1001-1020", ground_truth;
-  int top = 10, samples = 64, threads = 0, sampled = 32;
-  std::uint64_t seed = 1;
+  int top = kQualityTop, samples = kQualitySamples, threads = 0, sampled = 32;
+  std::uint64_t seed = kQualitySeed;
   double min_ratio = 0, near_m = 0.5;
-  bool as_json = false;
+  bool as_json = false, best = false;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("quality", "A trained generator on unseen terrains: its top designs against random designs and, "
@@ -215,13 +323,14 @@ struct QualityCmd {
     add_mpi_options(c);
     c->add_option("--min-ratio", min_ratio, "fail unless the mean of best-of-top / optimum reaches this");
     c->add_option("--near", near_m, "distinct near-optimal designs: within this many metres of the optimum (FACTS §2)");
+    c->add_flag("--best", best, kBestHelp);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
   }
 
   void run() {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
-    auto trainer = load_trainer(run_dir);
+    auto trainer = load_trainer(run_dir, checkpoint_file(best));
     const gan::TrainConfig& config = trainer->config();
     gan::Trainer untrained(config);  // the same initialisation, before any step
     auto evaluator = make_evaluator(config.sim_config(), threads);

@@ -1,6 +1,7 @@
 #include "gan/design_ranking.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include "nn/port_softmax.hpp"
@@ -34,6 +35,13 @@ std::vector<Design> top_designs(const DesignMass& m, int k) {
   std::vector<Design> out;
   for (int i = 0; i < k && i < kDesignCount; ++i) out.push_back(design_from_index(order[static_cast<std::size_t>(i)]));
   return out;
+}
+
+double best_of_top_ratio(const DesignMass& m, int k, const std::vector<double>& table) {
+  const double opt = *std::max_element(table.begin(), table.end());
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Design& d : top_designs(m, k)) best = std::max(best, table[static_cast<std::size_t>(design_index(d))]);
+  return opt > 0 ? best / opt : 1.0;
 }
 
 std::vector<Design> sample_designs(Generator& g, const Terrain& terrain, int n, std::uint64_t seed) {

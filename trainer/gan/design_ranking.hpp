@@ -21,6 +21,9 @@ struct DesignMass {
 DesignMass design_mass(Generator& g, const Terrain& terrain, int latent_samples, std::uint64_t seed);
 // The k designs of largest mass, largest first (ties by index).
 std::vector<Design> top_designs(const DesignMass& m, int k);
+// The quality figure on one terrain: the best J among the k designs of largest mass over the
+// terrain's optimum, J taken from its exhaustive table (J by design index).
+double best_of_top_ratio(const DesignMass& m, int k, const std::vector<double>& table);
 // n designs, one per latent sample, each drawn from its per-port softmax.
 std::vector<Design> sample_designs(Generator& g, const Terrain& terrain, int n, std::uint64_t seed);
 

@@ -22,6 +22,14 @@ void mutate(Design& d, double rate, Rng& rng) {
     if (rng.bernoulli(rate)) m = static_cast<Module>(rng.below(kModuleTypeCount));
 }
 
+void swap_module_type(Design& d, Rng& rng) {
+  const Module from = d.ports[rng.below(kPortCount)];
+  auto to = static_cast<Module>(rng.below(kModuleTypeCount - 1));
+  if (to >= from) to = static_cast<Module>(static_cast<int>(to) + 1);  // any type but `from`
+  for (auto& m : d.ports)
+    if (m == from) m = to;
+}
+
 std::vector<int> rank_order(const std::vector<double>& fitness) {
   std::vector<int> order(fitness.size());
   std::iota(order.begin(), order.end(), 0);
@@ -32,6 +40,13 @@ std::vector<int> rank_order(const std::vector<double>& fitness) {
 }
 
 namespace {
+
+// Per-port mutation, then the type swap; no draw for the swap when its rate is 0, so the
+// paper's method keeps its random stream.
+void vary(Design& d, const EvolutionConfig& c, Rng& rng) {
+  mutate(d, c.mutation_rate, rng);
+  if (c.type_swap_rate > 0 && rng.bernoulli(c.type_swap_rate)) swap_module_type(d, rng);
+}
 
 // Rank roulette: the k-th best of n is drawn with weight n - k.
 int rank_roulette(const std::vector<int>& order, Rng& rng) {
@@ -52,7 +67,7 @@ Offspring ga_offspring(const Population& parents, const EvolutionConfig& c, Rng&
     const Design& a = parents.designs[static_cast<std::size_t>(rank_roulette(order, rng))];
     const Design& b = parents.designs[static_cast<std::size_t>(rank_roulette(order, rng))];
     Design child = uniform_crossover(a, b, c.crossover_p, rng);
-    mutate(child, c.mutation_rate, rng);
+    vary(child, c, rng);
     out.designs.push_back(child);
   }
   return out;
@@ -70,8 +85,8 @@ Offspring crowding_offspring(const Population& parents, const EvolutionConfig& c
     const Design& p2 = parents.designs[static_cast<std::size_t>(i2)];
     Design c1 = uniform_crossover(p1, p2, c.crossover_p, rng);
     Design c2 = uniform_crossover(p1, p2, c.crossover_p, rng);
-    mutate(c1, c.mutation_rate, rng);
-    mutate(c2, c.mutation_rate, rng);
+    vary(c1, c, rng);
+    vary(c2, c, rng);
     const bool straight = hamming(p1, c1) + hamming(p2, c2) <= hamming(p1, c2) + hamming(p2, c1);
     out.designs.push_back(c1);
     out.rival.push_back(straight ? i1 : i2);

@@ -9,6 +9,12 @@
 // Deterministic crowding (Mahfoud): random pairs; two children per pair by the same crossover and
 // mutation; each child is matched with the parent it is closer to (min of d11 + d22 and
 // d12 + d21, Hamming distance over ports) and replaces it only when strictly fitter.
+//
+// Type swap (ours, off in the paper's method): with probability type_swap_rate a child then has
+// every port of one module type it holds changed to another type, keeping the port pattern.
+// Per-port mutation walks one port at a time, and one foreign module in an otherwise uniform
+// design is usually much worse than either (J of bbbbbb 13.7 m, of wbbbbb 3.5 m on terrain
+// 1001), so the GA alone rarely crosses from one module family to another.
 #pragma once
 
 #include <vector>
@@ -23,6 +29,7 @@ struct EvolutionConfig {
   double crossover_p = 0.5;
   double mutation_rate = 0.1;
   int generations = 1;
+  double type_swap_rate = 0.0;
 };
 
 struct Population {
@@ -39,6 +46,8 @@ struct Offspring {
 int hamming(const Design& a, const Design& b);
 Design uniform_crossover(const Design& a, const Design& b, double p, Rng& rng);
 void mutate(Design& d, double rate, Rng& rng);
+// Every port holding a type drawn from those in d changes to a different drawn type.
+void swap_module_type(Design& d, Rng& rng);
 
 // Parents' indices, best first (ties by index, so the order is a function of the values).
 std::vector<int> rank_order(const std::vector<double>& fitness);

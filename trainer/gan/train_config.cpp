@@ -79,7 +79,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   }
   if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object of training settings");
   static const char* known[] = {"preset", "seed", "iterations", "terrains_per_iteration", "designs_per_terrain",
-                                "bgan_samples", "updates_per_iteration", "immigrants_per_terrain", "reward_weight", "crowding", "generations", "crossover_p", "mutation_rate",
+                                "bgan_samples", "updates_per_iteration", "immigrants_per_terrain", "reward_weight", "crowding", "generations", "crossover_p", "mutation_rate", "type_swap_rate",
                                 "g_lr", "d_lr", "beta1", "feature_dim", "conv_channels", "conv_stride", "hidden",
                                 "hidden_layers", "episodes", "duration_s", "dt_s", "checkpoint_every"};
   for (const auto& [key, value] : j.items()) {
@@ -107,6 +107,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   take(j, "generations", c.evolution.generations, source, 0, 100);
   take(j, "crossover_p", c.evolution.crossover_p, source, 0, 1);
   take(j, "mutation_rate", c.evolution.mutation_rate, source, 0, 1);
+  take(j, "type_swap_rate", c.evolution.type_swap_rate, source, 0, 1);
   take(j, "g_lr", c.g_adam.lr, source, 1e-7, 1);
   take(j, "d_lr", c.d_adam.lr, source, 1e-7, 1);
   double beta1 = c.g_adam.beta1;
@@ -139,6 +140,7 @@ std::string config_to_json(const TrainConfig& c) {
                   {"generations", c.evolution.generations},
                   {"crossover_p", c.evolution.crossover_p},
                   {"mutation_rate", c.evolution.mutation_rate},
+                  {"type_swap_rate", c.evolution.type_swap_rate},
                   {"g_lr", c.g_adam.lr},
                   {"d_lr", c.d_adam.lr},
                   {"beta1", c.g_adam.beta1},
