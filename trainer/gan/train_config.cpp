@@ -22,14 +22,18 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
   // Tuned on this machine (models/default.md): three GA generations make the "real" batch
   // clearly better than the generated one; five network updates per evaluated batch learn from
   // it faster; four random immigrants per terrain keep the wheel designs in sight, which the
-  // generator's own samples had lost by the time evolution could find them.
+  // generator's own samples had lost by the time evolution could find them; a type swap in a
+  // quarter of the children lets evolution cross between module families (evolution.hpp).
   c.iterations = 300;
   c.evolution.generations = 3;
   c.updates_per_iteration = 5;
   c.immigrants_per_terrain = 4;
   c.g_adam.lr = 5e-4;
   c.d_adam.lr = 5e-4;
-  if (name == "default") return c;
+  if (name == "default") {
+    c.evolution.type_swap_rate = 0.25;
+    return c;
+  }
   if (name == "quick") {
     // A smoke-sized run: short single episodes, a faster learning rate.
     c.iterations = 120;
