@@ -185,6 +185,8 @@ struct TrainCmd {
     auto trainer = resume ? resume_run(dir) : start_fresh(dir);
     const gan::TrainConfig& config = trainer->config();
     const std::string checkpoint_path = (dir / "checkpoint.bin").string();
+    // Before the evaluator: under MPI it installs its own SIGTERM handler, which must win.
+    const std::atomic<bool>& stop = stop_on_signals();
     auto evaluator = make_evaluator(config.sim_config(), threads);
     std::optional<Validation> validation;
     if (!validate_seeds.empty()) validation = load_validation(dir, config, *evaluator, trainer->iteration());
@@ -208,8 +210,6 @@ struct TrainCmd {
       saved = it;
     };
     if (!resume) checkpoint();  // iteration 0, so --resume works from the first moment
-
-    const std::atomic<bool>& stop = stop_on_signals();
 
     std::ofstream metrics(dir / "metrics.csv", std::ios::app);
     if (!metrics) throw Failure("metrics " + (dir / "metrics.csv").string() + ": cannot open for appending");
