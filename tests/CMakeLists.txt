@@ -54,7 +54,9 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     target_link_libraries(bench_mpi PRIVATE robogan_sim_mpi benchmark::benchmark)
     robogan_warnings(bench_mpi)
     add_test(NAME mpi_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:robogan-train> ${MPIEXEC_EXECUTABLE})
-    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 300)
+    # LeakSanitizer off for this one under the asan preset: Open MPI's plugins leak at exit from
+    # modules already unloaded, so no suppression can name them; every other test checks our leaks.
+    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
   # The experiment suite's --quick smoke run (issue 6): every method and figure, resume, bad input.
   add_test(NAME experiment_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh $<TARGET_FILE:robogan-train>)
