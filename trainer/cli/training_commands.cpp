@@ -60,7 +60,7 @@ constexpr std::uint64_t kQualitySeed = 1;
 // figure (best of the top 10 over the exhaustive optimum); the best scoring one is kept as
 // best.bin. Its settings live in the run dir (validation.json), so --resume keeps validating.
 struct Validation {
-  std::string seeds_text, ground_truth;
+  std::string seeds_text;
   std::vector<std::uint64_t> seeds;
   std::vector<Terrain> terrains;
   std::vector<std::vector<double>> tables;
@@ -126,7 +126,9 @@ struct TrainCmd {
     fs::remove(dir / "validation.json");
     fs::remove(dir / "best.bin");
     if (!validate_seeds.empty()) {
-      write_or_fail(dir / "validation.json", json{{"seeds", validate_seeds}, {"ground_truth", ground_truth}}.dump() + "\n");
+      // Absolute, so that --resume from another directory finds the same tables.
+      write_or_fail(dir / "validation.json",
+                    json{{"seeds", validate_seeds}, {"ground_truth", fs::absolute(ground_truth).string()}}.dump() + "\n");
       write_or_fail(dir / "validation.csv", "iteration,mean_ratio\n");
     }
     return std::make_unique<gan::Trainer>(config);
@@ -158,7 +160,6 @@ struct TrainCmd {
   Validation load_validation(const fs::path& dir, const gan::TrainConfig& config, sim::Evaluator& pool, int iteration) {
     Validation v;
     v.seeds_text = validate_seeds;
-    v.ground_truth = ground_truth;
     v.seeds = parse_seed_range(validate_seeds, "--validate-seeds");
     for (std::uint64_t s : v.seeds) {
       v.terrains.push_back(terrain_from_seed(s));
