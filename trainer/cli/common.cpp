@@ -104,7 +104,7 @@ void write_or_fail(const std::filesystem::path& path, std::string_view bytes) {
   if (!write_file_atomic(path.string(), bytes, &err)) throw Failure(err);
 }
 
-std::vector<std::string> metrics_rows_up_to(const std::string& path, int up_to) {
+std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to) {
   std::vector<std::string> rows;
   std::string err;
   std::istringstream in(read_file(path, &err).value_or(""));

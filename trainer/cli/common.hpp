@@ -87,9 +87,10 @@ void write_or_fail(const std::filesystem::path& path, std::string_view bytes);
 // best.bin); Failure naming the file when it is missing or damaged.
 std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std::string& file = "checkpoint.bin");
 
-// The rows of a metrics.csv (header dropped) whose iteration, the first column, is 1..up_to:
-// what a resumed run keeps; later rows are redone. A missing file has none.
-std::vector<std::string> metrics_rows_up_to(const std::string& path, int up_to);
+// The rows of a per-iteration CSV such as metrics.csv or validation.csv (header dropped) whose
+// iteration, the first column, is 1..up_to: what a resumed run keeps; later rows are redone. A
+// missing file has none.
+std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to);
 
 // Seeds and ranges such as "1001-1020,7"; UsageError naming `option` otherwise.
 std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);

@@ -163,7 +163,7 @@ class SuiteRunner {
       write_or_fail(dir / "config.json", gan::config_to_json(config));
       trainer = std::make_unique<gan::Trainer>(config);
     }
-    std::vector<std::string> rows = metrics_rows_up_to((dir / "metrics.csv").string(), trainer->iteration());
+    std::vector<std::string> rows = iteration_rows_up_to((dir / "metrics.csv").string(), trainer->iteration());
     auto done = [&] { return trainer->finished() || (budget > 0 && trainer->total_evaluations() >= budget); };
     if (!done()) {
       auto evaluator = training_evaluator();
@@ -210,7 +210,7 @@ class SuiteRunner {
     } else {
       fs::create_directories(dir);
     }
-    std::vector<std::string> rows = metrics_rows_up_to((dir / "metrics.csv").string(), method->iteration());
+    std::vector<std::string> rows = iteration_rows_up_to((dir / "metrics.csv").string(), method->iteration());
     if (!method->finished()) {
       auto evaluator = training_evaluator();
       Progress progress("train " + name);

@@ -142,7 +142,7 @@ struct TrainCmd {
     // Keep the metrics of the iterations the checkpoint holds; later rows are redone.
     const std::string metrics_path = (dir / "metrics.csv").string();
     std::string kept = gan::metrics_csv_header();
-    for (const std::string& row : metrics_rows_up_to(metrics_path, trainer->iteration())) kept += row;
+    for (const std::string& row : iteration_rows_up_to(metrics_path, trainer->iteration())) kept += row;
     write_or_fail(metrics_path, kept);
     if (fs::exists(dir / "validation.json")) {
       const std::string path = (dir / "validation.json").string();
@@ -167,7 +167,7 @@ struct TrainCmd {
     }
     const std::string path = (dir / "validation.csv").string();
     std::string kept = "iteration,mean_ratio\n";
-    for (const std::string& row : metrics_rows_up_to(path, iteration)) {
+    for (const std::string& row : iteration_rows_up_to(path, iteration)) {
       kept += row;
       const int it = std::atoi(row.c_str());
       const double r = std::atof(row.c_str() + row.find(',') + 1);
@@ -376,7 +376,7 @@ struct QualityCmd {
         const double opt = *std::max_element(table->begin(), table->end());
         const int true_near = static_cast<int>(std::count_if(table->begin(), table->end(), [&](double j) { return j >= opt - near_m; }));
         const int model_near = static_cast<int>(std::count_if(j_prop.begin(), j_prop.end(), [&](double j) { return j >= opt - near_m; }));
-        const double ratio = opt > 0 ? best_model / opt : 1.0;
+        const double ratio = gan::best_of_top_ratio(mass, top, *table);  // best_model / opt, the one definition
         row["optimum_m"] = opt;
         row["optimum_design"] = to_string(design_from_index(static_cast<int>(std::max_element(table->begin(), table->end()) - table->begin())));
         row["ratio"] = ratio;
