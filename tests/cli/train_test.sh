@@ -34,6 +34,8 @@ for _ in $(seq 600); do [ "$(rows "$dir/b/metrics.csv")" -ge 5 ] && break; sleep
 kill -9 $pid; wait $pid 2>/dev/null
 killed_at=$(rows "$dir/b/metrics.csv")
 [ "$killed_at" -ge 5 ] && [ "$killed_at" -lt 14 ] && ok || bad "kill -9 did not land mid-run (rows $killed_at)"
+# What a kill -9 inside an atomic write leaves behind; the resumed run removes it (checked at the end).
+printf 'partial' >"$dir/b/checkpoint.bin.tmp.AbC123"
 check resume-b 0 "" -- "$T" train --run-dir "$dir/b" --resume --threads 1 --json
 [ "$(digest "$dir/out")" = "$(digest "$dir/a.json")" ] && ok || bad "resumed after kill -9: digest $(digest "$dir/out") != $(digest "$dir/a.json")"
 diff <(learning "$dir/a/metrics.csv") <(learning "$dir/b/metrics.csv") >/dev/null && ok || bad "metrics differ after kill -9 and resume"

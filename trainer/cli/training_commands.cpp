@@ -139,6 +139,7 @@ struct TrainCmd {
       throw UsageError("--resume continues with the run's own settings: drop --config, --crowding, --iterations, --seed, "
                        "--validate-seeds and --ground-truth");
     auto trainer = load_trainer(run_dir);
+    remove_interrupted_writes(dir);
     // Keep the metrics of the iterations the checkpoint holds; later rows are redone.
     const std::string metrics_path = (dir / "metrics.csv").string();
     std::string kept = gan::metrics_csv_header();

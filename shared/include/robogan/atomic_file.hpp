@@ -1,6 +1,7 @@
 // Whole-file reads and crash-safe writes: a write goes to a temporary file beside the target,
 // is fsync'd, renamed over the target, and the directory is fsync'd, so a reader sees either
-// the old file or the new one, never a part.
+// the old file or the new one, never a part. The temporary is "<path>.tmp.XXXXXX"; a process
+// killed mid-write (kill -9) leaves it behind for whoever resumes to remove.
 #pragma once
 
 #include <optional>
