@@ -31,6 +31,21 @@ TEST(Simulation, WheelsOutrunLegsOnFlatGround) {
   EXPECT_GT(simulate(D("wwwwww"), flat()).distance_m, 2 * simulate(D("llllll"), flat()).distance_m);
 }
 
+// On flat ground wheels roll at the drive's top speed (ramped up over the gait's first half
+// second) without slipping or creeping sideways: the drive, its limits and the tyre friction agree.
+TEST(Simulation, WheelsRollAtTheDrivesTopSpeedOnFlatGround) {
+  SimConfig one;
+  set_episodes(one, 1);
+  const TripodGait gait;
+  const double rim_m_s = kWheelDrive.speed_rad_s * kWheelRadius_m;
+  const double expected_m = rim_m_s * (one.duration_s - gait.ramp_s / 2);
+  for (const char* d : {"wwwwww", "nwnnwn", "wnwwnw"}) {
+    const EvalResult r = simulate(D(d), flat(), one);
+    EXPECT_EQ(r.reason, StopReason::kTimeUp) << d;
+    EXPECT_NEAR(r.distance_m, expected_m, 0.02 * expected_m) << d;
+  }
+}
+
 TEST(Simulation, SameInputsGiveBitIdenticalResults) {
   const Terrain t = terrain_from_seed(3);
   const EvalResult a = simulate(D("lwblwb"), t);
