@@ -80,7 +80,13 @@ if [ "$rc" -eq 1 ]; then
 elif [ "$rc" -ne 0 ]; then
   bad "SIGINT: exit $rc: $(cat "$dir/b.err")"
 fi
+# What a kill -9 inside an atomic write leaves behind; the continued suite removes it.
+mkdir -p "$dir/b/train/robogan" "$dir/b/ground-truth"
+printf 'partial' >"$dir/b/runs.json.tmp.AbC123"
+printf 'partial' >"$dir/b/train/robogan/checkpoint.bin.tmp.AbC123"
+printf 'partial' >"$dir/b/ground-truth/exhaustive-seed1001-e1.csv.tmp.AbC123"
 check resume-b 0 "" -- "$T" experiment --suite paper --quick --out "$dir/b" --threads 2
+[ -z "$(find "$dir/b" -name '*.tmp.*')" ] && ok || bad "temporaries left in the suite dir: $(find "$dir/b" -name '*.tmp.*')"
 python3 - "$dir/a/runs.json" "$dir/b/runs.json" <<'PY' && ok || bad "interrupted suite differs from the straight one"
 import json, sys
 def load(p):

@@ -126,6 +126,13 @@ class SuiteRunner {
       }
     }
     if (fs::exists(out_ / "wall_s")) previous_s_ = std::atof(read_or_fail(out_ / "wall_s", "suite wall time").c_str());
+    // What a kill -9 inside an atomic write left behind, in the suite's own directories only: a
+    // --ground-truth directory elsewhere may be another process's, mid-write.
+    remove_interrupted_writes(out_);
+    if (truth_dir_ == out_ / "ground-truth") remove_interrupted_writes(truth_dir_);
+    for (const auto& entry : fs::directory_iterator(out_ / "train", ec)) {
+      if (entry.is_directory()) remove_interrupted_writes(entry.path());
+    }
   }
 
   // ---- stage 1: exhaustive optimum of every test terrain --------------------------------------
