@@ -82,14 +82,10 @@ void apply_config_json(const std::string& text, const std::string& source, Train
     throw std::runtime_error(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
   }
   if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object of training settings");
-  static const char* known[] = {"preset", "seed", "iterations", "terrains_per_iteration", "designs_per_terrain",
-                                "bgan_samples", "updates_per_iteration", "immigrants_per_terrain", "reward_weight", "crowding", "generations", "crossover_p", "mutation_rate", "type_swap_rate",
-                                "g_lr", "d_lr", "beta1", "feature_dim", "conv_channels", "conv_stride", "hidden",
-                                "hidden_layers", "episodes", "duration_s", "dt_s", "checkpoint_every"};
+  // The settings are the keys config_to_json writes, so every config.json a run wrote reads back.
+  static const json known = json::parse(config_to_json(TrainConfig{}));
   for (const auto& [key, value] : j.items()) {
-    bool ok = false;
-    for (const char* k : known) ok = ok || key == k;
-    if (!ok) throw std::runtime_error(source + ": unknown setting \"" + key + "\"");
+    if (!known.contains(key)) throw std::runtime_error(source + ": unknown setting \"" + key + "\"");
   }
   if (j.contains("preset")) {
     if (!j["preset"].is_string()) throw std::runtime_error(source + ": \"preset\" must be a string");
