@@ -6,10 +6,14 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace robogan {
+namespace {
+constexpr std::string_view kTempSuffix = ".tmp.XXXXXX";  // mkstemp fills in the X's
+}  // namespace
 
 std::optional<std::string> read_file(const std::string& path, std::string* error) {
   std::ifstream in(path, std::ios::binary);
@@ -27,7 +31,7 @@ std::optional<std::string> read_file(const std::string& path, std::string* error
 }
 
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error) {
-  std::string tmp = path + ".tmp.XXXXXX";
+  std::string tmp = path + std::string(kTempSuffix);
   // Reports errno of the failed call, not of the cleanup after it.
   auto fail = [&](const std::string& what, int fd) {
     const int err = errno;
@@ -56,6 +60,17 @@ bool write_file_atomic(const std::string& path, std::string_view data, std::stri
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd >= 0) { ::fsync(dfd); ::close(dfd); }
   return true;
+}
+
+void remove_interrupted_writes(const std::string& dir) {
+  namespace fs = std::filesystem;
+  constexpr std::size_t kStem = kTempSuffix.size() - 6;  // ".tmp." before the six random characters
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const auto at = name.rfind(kTempSuffix.substr(0, kStem));
+    if (at != std::string::npos && name.size() == at + kTempSuffix.size() && entry.is_regular_file(ec)) fs::remove(entry.path(), ec);
+  }
 }
 
 }  // namespace robogan

@@ -104,15 +104,6 @@ void write_or_fail(const std::filesystem::path& path, std::string_view bytes) {
   if (!write_file_atomic(path.string(), bytes, &err)) throw Failure(err);
 }
 
-void remove_interrupted_writes(const std::filesystem::path& dir) {
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    const auto at = name.rfind(".tmp.");
-    if (at != std::string::npos && name.size() == at + 11 && entry.is_regular_file()) fs::remove(entry.path(), ec);
-  }
-}
-
 std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to) {
   std::vector<std::string> rows;
   std::string err;

@@ -87,10 +87,6 @@ void write_or_fail(const std::filesystem::path& path, std::string_view bytes);
 // best.bin); Failure naming the file when it is missing or damaged.
 std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std::string& file = "checkpoint.bin");
 
-// Removes the temporaries ("<file>.tmp.XXXXXX", atomic_file.hpp) that writes interrupted by
-// kill -9 left in dir: a resumed run's first step.
-void remove_interrupted_writes(const std::filesystem::path& dir);
-
 // The rows of a per-iteration CSV such as metrics.csv or validation.csv (header dropped) whose
 // iteration, the first column, is 1..up_to: what a resumed run keeps; later rows are redone. A
 // missing file has none.

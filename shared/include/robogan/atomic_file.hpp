@@ -1,7 +1,7 @@
 // Whole-file reads and crash-safe writes: a write goes to a temporary file beside the target,
 // is fsync'd, renamed over the target, and the directory is fsync'd, so a reader sees either
 // the old file or the new one, never a part. The temporary is "<path>.tmp.XXXXXX"; a process
-// killed mid-write (kill -9) leaves it behind for whoever resumes to remove.
+// killed mid-write (kill -9) leaves it behind for remove_interrupted_writes.
 #pragma once
 
 #include <optional>
@@ -12,5 +12,8 @@ namespace robogan {
 
 std::optional<std::string> read_file(const std::string& path, std::string* error);
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error);
+// Removes the temporaries that interrupted writes left in dir (not its subdirectories): a
+// resumed job's first step. Only for a directory no other process is writing to.
+void remove_interrupted_writes(const std::string& dir);
 
 }  // namespace robogan
