@@ -59,5 +59,24 @@ rows = list(csv.DictReader(open(sys.argv[3])))
 assert [r["design"] for r in rows] == [e["design"] for e in r2["ranking"]]
 PY
 
+# fidelity: --out has every design's J at both steps; the shipped column is eval's J, and
+# --reference-episodes sets the reference's ensemble alone.
+check fidelity-bad-ref-episodes 2 "--reference-episodes" -- "$T" fidelity --designs 4 --reference-episodes 3
+"$T" fidelity --designs 6 --terrain-seeds 2 5 --duration 1.5 --episodes 1 --reference-episodes 2 --min-rho -1 --json \
+  --out "$dir/fid.csv" >"$dir/fid.json" 2>/dev/null
+first=$(sed -n 2p "$dir/fid.csv" | cut -d, -f2)
+one=$("$T" eval --design "$first" --terrain-seed 2 --duration 1.5 --episodes 1 --json)
+python3 - "$dir/fid.json" "$dir/fid.csv" "$one" <<'PY' && pass=$((pass+1)) || fail=$((fail+1))
+import json, sys, csv
+f = json.load(open(sys.argv[1]))
+assert f["episodes"] == 1 and f["reference_episodes"] == 2, f
+assert f["reference_dt_s"] == f["shipped_dt_s"] / 4
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert len(rows) == 12 and [r["terrain_seed"] for r in rows] == ["2"] * 6 + ["5"] * 6, rows
+assert len({r["design"] for r in rows[:6]}) == 6
+assert float(rows[0]["shipped_m"]) == json.loads(sys.argv[3])["distance_m"], (rows[0], sys.argv[3])
+PY
+[ -z "$(ls "$dir" | grep '\.tmp\.')" ] && pass=$((pass+1)) || { echo "FAIL temp file left behind"; fail=$((fail+1)); }
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -181,8 +181,10 @@ struct FidelityCmd {
   std::uint64_t seed = 1;
   int threads = 0;
   int refine = 4;
+  int reference_episodes = 0;  // 0: as --episodes
   double min_rho = 0.9;
   bool as_json = false;
+  std::string csv;
   SimOptions sim;
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("fidelity", "Rank random designs at the shipped step and against a finer "
@@ -193,9 +195,13 @@ struct FidelityCmd {
     c->add_option("--threads", threads, "worker processes (default: one per core)")->check(CLI::Range(1, 256));
     add_mpi_options(c);
     c->add_option("--refine", refine, "reference step = shipped step / refine")->check(CLI::Range(1, 64));
+    c->add_option("--reference-episodes", reference_episodes,
+                  "episodes averaged per reference J (default: as --episodes); more asks whether a cheap J ranks like an accurate one")
+        ->check(CLI::IsMember({1, 2, 4, 8}));
     c->add_option("--min-rho", min_rho, "lowest acceptable rank correlation");
     sim.add_to(c);
     c->add_flag("--json", as_json, "machine-readable output");
+    c->add_option("--out", csv, "write every design's J at both steps as CSV");
     c->callback([this] { run(); });
   }
   void run() {
@@ -203,6 +209,7 @@ struct FidelityCmd {
     sim::SimConfig reference = shipped;
     reference.dt_s = shipped.dt_s / refine;
     reference.stepper = sim::Stepper::kAccurate;
+    if (reference_episodes > 0) sim::set_episodes(reference, reference_episodes);
     // Sample designs without repetition (partial Fisher-Yates).
     std::vector<int> pool_idx(kDesignCount);
     std::iota(pool_idx.begin(), pool_idx.end(), 0);
@@ -226,6 +233,18 @@ struct FidelityCmd {
       cli::Progress p("reference");
       b = slow->evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
     }
+    if (!csv.empty()) {
+      std::string out = "terrain_seed,design,shipped_m,reference_m,shipped_stop,reference_stop\n";
+      char line[200];
+      for (std::size_t j = 0; j < jobs.size(); ++j) {
+        std::snprintf(line, sizeof line, "%llu,%s,%.17g,%.17g,%s,%s\n",
+                      static_cast<unsigned long long>(terrain_seeds[j / static_cast<std::size_t>(designs)]),
+                      to_string(jobs[j].design).c_str(), a[j].distance_m, b[j].distance_m, sim::stop_reason_name(a[j].reason),
+                      sim::stop_reason_name(b[j].reason));
+        out += line;
+      }
+      write_or_fail(csv, out);
+    }
     json per = json::array();
     double worst = 1.0;
     for (std::size_t k = 0; k < terrains.size(); ++k) {
@@ -244,7 +263,8 @@ struct FidelityCmd {
     }
     if (as_json) {
       std::cout << json{{"designs", designs}, {"shipped_dt_s", shipped.dt_s}, {"reference_dt_s", reference.dt_s},
-                        {"reference_stepper", "dWorldStep"}, {"terrains", per}, {"min_spearman", worst}}.dump()
+                        {"reference_stepper", "dWorldStep"}, {"episodes", sim::episodes_of(shipped)},
+                        {"reference_episodes", sim::episodes_of(reference)}, {"terrains", per}, {"min_spearman", worst}}.dump()
                 << "\n";
     } else {
       std::printf("min spearman %.4f (threshold %.2f): %s\n", worst, min_rho, worst >= min_rho ? "ok" : "FAIL");
