@@ -105,13 +105,4 @@ TEST(Simulation, NoNonFiniteResultsAcrossModuleMixes) {
   }
 }
 
-// fidelity's JSON reports each side's ensemble as the --episodes number that set it.
-TEST(Simulation, EpisodesOfInvertsSetEpisodes) {
-  for (int e : {1, 2, 4, 8}) {
-    SimConfig c;
-    set_episodes(c, e);
-    EXPECT_EQ(episodes_of(c), e);
-  }
-}
-
 }  // namespace robogan::sim

@@ -209,7 +209,8 @@ struct FidelityCmd {
     sim::SimConfig reference = shipped;
     reference.dt_s = shipped.dt_s / refine;
     reference.stepper = sim::Stepper::kAccurate;
-    if (reference_episodes > 0) sim::set_episodes(reference, reference_episodes);
+    const int ref_episodes = reference_episodes > 0 ? reference_episodes : sim.episodes;
+    sim::set_episodes(reference, ref_episodes);
     // Sample designs without repetition (partial Fisher-Yates).
     std::vector<int> pool_idx(kDesignCount);
     std::iota(pool_idx.begin(), pool_idx.end(), 0);
@@ -263,8 +264,8 @@ struct FidelityCmd {
     }
     if (as_json) {
       std::cout << json{{"designs", designs}, {"shipped_dt_s", shipped.dt_s}, {"reference_dt_s", reference.dt_s},
-                        {"reference_stepper", "dWorldStep"}, {"episodes", sim::episodes_of(shipped)},
-                        {"reference_episodes", sim::episodes_of(reference)}, {"terrains", per}, {"min_spearman", worst}}.dump()
+                        {"reference_stepper", "dWorldStep"}, {"episodes", sim.episodes},
+                        {"reference_episodes", ref_episodes}, {"terrains", per}, {"min_spearman", worst}}.dump()
                 << "\n";
     } else {
       std::printf("min spearman %.4f (threshold %.2f): %s\n", worst, min_rho, worst >= min_rho ? "ok" : "FAIL");

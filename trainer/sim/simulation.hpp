@@ -41,9 +41,6 @@ inline void set_episodes(SimConfig& c, int episodes) {
   c.mirror_average = episodes >= 2;
   c.start_pairs = episodes / 4;
 }
-inline int episodes_of(const SimConfig& c) {
-  return (c.start_pairs == 0 ? 1 : 2 * c.start_pairs) * (c.mirror_average ? 2 : 1);
-}
 
 enum class StopReason : std::uint8_t {
   kTimeUp = 0,    // ran the full duration
