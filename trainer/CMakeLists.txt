@@ -4,6 +4,7 @@ add_library(robogan_sim
   sim/simulation.cpp
   sim/evaluator.cpp
   sim/rank_correlation.cpp
+  sim/j_identity.cpp
 )
 target_include_directories(robogan_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_sim PUBLIC robogan_shared PRIVATE PkgConfig::ODE)
@@ -52,6 +53,7 @@ add_library(robogan_experiments
   experiments/generator_proposer.cpp
   experiments/report.cpp
   experiments/plots.cpp
+  experiments/landscape.cpp
 )
 target_include_directories(robogan_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runtime robogan_model_writer PRIVATE PkgConfig::CAIRO nlohmann_json::nlohmann_json)
@@ -65,7 +67,7 @@ if(ROBOGAN_HAVE_MPI)
   robogan_warnings(robogan_sim_mpi)
 endif()
 
-add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/ground_truth.cpp cli/experiment_command.cpp cli/progress.cpp)
+add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/ground_truth.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/progress.cpp)
 target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_baselines robogan_gan robogan_runtime robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)
 if(ROBOGAN_HAVE_MPI)

@@ -36,6 +36,7 @@ json model_json(const LoadedModel& lm) {
          {"bytes", m.file_bytes()},
          {"crc32", crc},
          {"schema_version", m.schema_version()},
+         {"terrain_version", m.flatbuffer()->terrain_version()},
          {"height_map", {{"cells_x", m.cells_x()}, {"cells_y", m.cells_y()}, {"input_scale_per_m", m.input_scale_per_m()}}},
          {"convs", convs},
          {"encoder", {{"in_features", m.encoder().in_features}, {"out_features", m.encoder().out_features}}},
@@ -53,6 +54,7 @@ json model_json(const LoadedModel& lm) {
                      {"wall_s", t->wall_s()},
                      {"final_mean_j_m", t->final_mean_j_m()},
                      {"crowding", t->crowding()},
+                     {"j_identity", t->j_identity() ? t->j_identity()->str() : ""},
                      {"config_json", t->config_json() ? t->config_json()->str() : ""}};
   }
   return j;
@@ -62,6 +64,7 @@ void print_info(const LoadedModel& lm) {
   const runtime::Model& m = lm.model;
   std::printf("%s: robogan model, %zu bytes, CRC32 %08x, schema version %u\n", lm.path.c_str(), m.file_bytes(), m.crc32(),
               m.schema_version());
+  std::printf("  terrains      version %u\n", m.flatbuffer()->terrain_version());
   std::printf("  height map    %d x %d cells, input scale %g per m\n", m.cells_x(), m.cells_y(),
               static_cast<double>(m.input_scale_per_m()));
   for (int i = 0; i < m.conv_count(); ++i) {
@@ -78,6 +81,7 @@ void print_info(const LoadedModel& lm) {
                 static_cast<unsigned long long>(t->seed()), t->preset() ? t->preset()->c_str() : "", t->iterations(),
                 static_cast<long long>(t->evaluations()), static_cast<long long>(t->cache_hits()), t->wall_s());
     std::printf("  final mean J  %.3f m%s\n", t->final_mean_j_m(), t->crowding() ? " (crowding)" : "");
+    if (t->j_identity()) std::printf("  J             %s\n", t->j_identity()->c_str());
   }
 }
 

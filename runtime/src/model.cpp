@@ -118,6 +118,12 @@ Status Model::check_root() {
     return fail(Status::kNewerSchemaVersion, "schema version %u, this runtime reads up to %u", schema_version_,
                 kModelSchemaVersion);
 
+  // Models made before the field existed were trained on version 1.
+  const std::uint32_t terrain_version = m.terrain_version() == 0 ? 1u : m.terrain_version();
+  if (terrain_version != static_cast<std::uint32_t>(kTerrainVersion))
+    return fail(Status::kTerrainVersionMismatch, "trained on terrain version %u, this build's terrains are version %d",
+                terrain_version, kTerrainVersion);
+
   const auto* types = m.module_types();
   if (types == nullptr) return fail(Status::kMissingField, "module_types missing");
   if (types->size() != kModuleTypeCount)

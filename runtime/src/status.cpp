@@ -46,6 +46,7 @@ StatusText text(Status s) {
     case Status::kTerrainNotEncoded: return {"terrain_not_encoded", "no terrain encoded before sampling"};
     case Status::kBadLimits: return {"bad_limits", "module limits must be counts from 0 to 6"};
     case Status::kBadCount: return {"bad_count", "design count must not be negative"};
+    case Status::kTerrainVersionMismatch: return {"terrain_version_mismatch", "model was trained on another terrain version than this build's"};
   }
   return {"unknown", "unknown status"};
 }

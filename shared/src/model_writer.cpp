@@ -28,9 +28,10 @@ std::string model_payload(const GeneratorWeights& g) {
   const auto spec = fm::CreateHeightMapSpec(fbb, h.cells_x, h.cells_y, h.cell_m, h.x_min_m, h.y_min_m, h.input_scale_per_m);
   const TrainingRecord& t = g.training;
   const auto training = fm::CreateTrainingInfoDirect(fbb, t.seed, t.preset.c_str(), t.config_json.c_str(), t.iterations,
-                                                     t.evaluations, t.cache_hits, t.wall_s, t.final_mean_j_m, t.crowding);
+                                                     t.evaluations, t.cache_hits, t.wall_s, t.final_mean_j_m, t.crowding,
+                                                     t.j_identity.c_str());
   const auto root = fm::CreateModelDirect(fbb, g.schema_version, &types, g.port_count, spec, &convs, encoder,
-                                          g.feature_dim, g.latent_dim, &mlp, training);
+                                          g.feature_dim, g.latent_dim, &mlp, training, g.terrain_version);
   fm::FinishModelBuffer(fbb, root);
   return std::string(reinterpret_cast<const char*>(fbb.GetBufferPointer()), fbb.GetSize());
 }

@@ -16,6 +16,9 @@ TerrainParams draw_terrain_params(std::uint64_t seed) {
   p.seed = seed;
   p.max_height_m = rng.uniform(0.0, D::kMaxHeightCeiling_m);
   p.min_spacing_m = rng.uniform(D::kSpacingMin_m, D::kSpacingMax_m);
+  p.min_height_fraction = D::kMinHeightFraction;
+  p.block_side_min_m = D::kBlockSideMin_m;
+  p.block_side_max_m = D::kBlockSideMax_m;
   return p;
 }
 
@@ -36,7 +39,7 @@ Terrain generate_terrain(const TerrainParams& params) {
     const double y = rng.uniform(D::kFieldYMin_m, D::kFieldYMax_m);
     const double sx = rng.uniform(params.block_side_min_m, params.block_side_max_m);
     const double sy = rng.uniform(params.block_side_min_m, params.block_side_max_m);
-    const double h = rng.uniform(0.0, params.max_height_m);
+    const double h = rng.uniform(params.min_height_fraction * params.max_height_m, params.max_height_m);
     bool far = true;
     for (const Block& b : t.blocks) {
       const double dx = b.x_m - x, dy = b.y_m - y;

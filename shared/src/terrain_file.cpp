@@ -33,7 +33,8 @@ bool parse_params(const json& j, TerrainParams* p, std::string* err) {
     if (!j["seed"].is_number_unsigned()) { *err = w + "\"seed\" must be a non-negative integer"; return false; }
     p->seed = j["seed"].get<std::uint64_t>();
   }
-  for (auto [key, field] : {std::pair{"max_height_m", &p->max_height_m}, {"min_spacing_m", &p->min_spacing_m},
+  for (auto [key, field] : {std::pair{"max_height_m", &p->max_height_m}, {"min_height_fraction", &p->min_height_fraction},
+                            {"min_spacing_m", &p->min_spacing_m},
                             {"block_side_min_m", &p->block_side_min_m}, {"block_side_max_m", &p->block_side_max_m}}) {
     if (j.contains(key) && !get_number(j, key, field, err, w)) return false;
   }
@@ -133,8 +134,10 @@ std::string terrain_to_json(const Terrain& t) {
   json j;
   j["format"] = "robogan-terrain";
   j["version"] = 1;
+  j["terrain_version"] = kTerrainVersion;  // the distribution that --seed draws from
   const TerrainParams& p = t.params;
-  j["params"] = {{"seed", p.seed}, {"max_height_m", p.max_height_m}, {"min_spacing_m", p.min_spacing_m},
+  j["params"] = {{"seed", p.seed}, {"max_height_m", p.max_height_m}, {"min_height_fraction", p.min_height_fraction},
+                 {"min_spacing_m", p.min_spacing_m},
                  {"block_side_min_m", p.block_side_min_m}, {"block_side_max_m", p.block_side_max_m}, {"flat", p.flat}};
   json blocks = json::array();
   for (const Block& b : t.blocks) {

@@ -55,7 +55,9 @@ assert r1["failures"] == 0
 d = [e["distance_m"] for e in r1["ranking"]]
 assert all(isinstance(x, float) and math.isfinite(x) for x in d), "non-finite distance"
 assert d == sorted(d, reverse=True)
-rows = list(csv.DictReader(open(sys.argv[3])))
+lines = open(sys.argv[3]).read().splitlines()
+assert lines[0].startswith("# j: terrain 2, robot 2, tripod 2, 2 episodes x 1.5 s"), lines[0]  # the J it holds
+rows = list(csv.DictReader(lines[1:]))
 assert [r["design"] for r in rows] == [e["design"] for e in r2["ranking"]]
 PY
 
@@ -77,6 +79,33 @@ assert len({r["design"] for r in rows[:6]}) == 6
 assert float(rows[0]["shipped_m"]) == json.loads(sys.argv[3])["distance_m"], (rows[0], sys.argv[3])
 PY
 [ -z "$(ls "$dir" | grep '\.tmp\.')" ] && pass=$((pass+1)) || { echo "FAIL temp file left behind"; fail=$((fail+1)); }
+
+# landscape: the tables it computes name their J; the figures follow from the tables; bad input
+# is a usage error.
+check landscape-help 0 "" -- "$T" landscape --help
+check landscape-seeds 2 "--terrain-seeds" -- "$T" landscape --terrain-seeds 3-x
+check landscape-episodes 2 "--episodes" -- "$T" landscape --episodes 3
+check landscape-run 0 "" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --threads 2 --ground-truth "$dir/lgt" --json --picture "$dir/land.png"
+python3 - "$dir/out" "$dir/lgt" "$dir/land.png" <<'PY' && pass=$((pass+1)) || { echo "FAIL landscape figures do not follow from its tables"; fail=$((fail+1)); }
+import json, sys, glob
+out = json.load(open(sys.argv[1]))
+assert out["j_identity"].startswith("terrain 2, ") and "1 episodes x 1.5 s" in out["j_identity"], out["j_identity"]
+assert [t["terrain_seed"] for t in out["terrains"]] == [2, 5]
+ratios = {}
+for t in out["terrains"]:
+    path = glob.glob(f'{sys.argv[2]}/exhaustive-seed{t["terrain_seed"]}-e1-d1.5*.csv')[0]
+    lines = open(path).read().splitlines()
+    assert lines[0] == "# j: " + out["j_identity"], lines[0]
+    j = {l.split(",")[1]: float(l.split(",")[2]) for l in lines[2:]}
+    assert len(j) == 4096
+    assert max(j.values()) == t["optimum_m"] and j[t["optimum_design"]] == t["optimum_m"]
+    assert t["within_0_5_m"] == sum(v >= t["optimum_m"] - 0.5 for v in j.values())
+    assert j[out["best_fixed_design"]] == t["fixed_design_m"]
+    assert 0 < t["random_best_of_10_m"] <= t["optimum_m"]
+assert sum(out["families"].values()) == 2
+assert 0 < out["best_fixed_mean_ratio"] <= 1 and 0 < out["random_best_of_10_mean_ratio"] < out["best_fixed_mean_ratio"]
+assert open(sys.argv[3], "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+PY
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

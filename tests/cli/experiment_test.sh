@@ -101,5 +101,12 @@ print(diff[:5])
 sys.exit(1 if diff or len(a) != len(b) else 0)
 PY
 
+# A table of another J (here: one recorded as terrain version 1) is never used: it is recomputed.
+table=$(ls "$dir/a/ground-truth"/exhaustive-seed1001-*.csv | head -1)
+want=$(head -1 "$table")
+sed -i '1s/^# j: terrain [0-9]*/# j: terrain 1/' "$table"
+check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$dir/c" --ground-truth "$dir/a/ground-truth" --threads 2
+[ "$(head -1 "$table")" = "$want" ] && ok || bad "table of another J was not recomputed: $(head -1 "$table")"
+
 echo "experiment_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "experiments/generator_proposer.hpp"
+#include "experiments/landscape.hpp"
 #include "experiments/plots.hpp"
 #include "experiments/report.hpp"
 #include "experiments/solution_metrics.hpp"
@@ -15,6 +16,43 @@ namespace robogan::experiments {
 namespace {
 
 Design d(const char* s) { return *parse_design(s); }
+
+TEST(Landscape, FamilyIsTheMostCommonModuleType) {
+  EXPECT_EQ(module_family(*parse_design("wnwwnw")), "wheel");
+  EXPECT_EQ(module_family(*parse_design("llwwll")), "leg");
+  EXPECT_EQ(module_family(*parse_design("bbbbbn")), "legwheel");
+  EXPECT_EQ(module_family(*parse_design("lwbnnn")), "mixed");
+  EXPECT_EQ(module_family(*parse_design("llwwnn")), "mixed");
+  EXPECT_EQ(module_family(*parse_design("nnnnnn")), "none");
+}
+
+TEST(Landscape, ExpectedBestOfRandomIsExact) {
+  // Two designs, J 0 and 1: the best of k draws is 1 unless all k draw the 0.
+  const std::vector<double> two{0.0, 1.0};
+  EXPECT_NEAR(expected_best_of_random(two, 1), 0.5, 1e-12);
+  EXPECT_NEAR(expected_best_of_random(two, 10), 1.0 - std::pow(0.5, 10), 1e-12);
+  const std::vector<double> same(4096, 3.0);
+  EXPECT_NEAR(expected_best_of_random(same, 10), 3.0, 1e-9);
+}
+
+TEST(Landscape, SummaryFindsOptimaFamiliesAndTheBestFixedDesign) {
+  // Terrain A: six wheels best; terrain B: six legs best; "bbbbbb" is second on both.
+  const int w = design_index(*parse_design("wwwwww")), l = design_index(*parse_design("llllll")),
+            b = design_index(*parse_design("bbbbbb"));
+  std::vector<double> a(kDesignCount, 0.0), c(kDesignCount, 0.0);
+  a[static_cast<std::size_t>(w)] = 10, a[static_cast<std::size_t>(b)] = 8, a[static_cast<std::size_t>(l)] = 1;
+  c[static_cast<std::size_t>(l)] = 4, c[static_cast<std::size_t>(b)] = 3.8, c[static_cast<std::size_t>(w)] = 0.5;
+  const LandscapeSummary s = summarize_landscape({a, c});
+  ASSERT_EQ(s.terrains.size(), 2u);
+  EXPECT_EQ(s.terrains[0].optimum_index, w);
+  EXPECT_EQ(s.terrains[1].optimum_index, l);
+  EXPECT_EQ(s.terrains[1].within_half_metre, 2);  // llllll and bbbbbb
+  EXPECT_EQ(s.best_fixed_index, b);
+  EXPECT_NEAR(s.best_fixed_mean_ratio, (0.8 + 0.95) / 2, 1e-12);
+  const std::vector<std::pair<std::string, int>> families{{"leg", 1}, {"wheel", 1}};
+  EXPECT_EQ(s.family_histogram, families);
+  EXPECT_LT(s.random_best_of_10_mean_ratio, 0.05);
+}
 
 TEST(DistinctSolutions, CountsSeedsWithinEpsilonOfTheBest) {
   const std::vector<Design> designs{d("wwwwww"), d("wwwwwl"), d("llllll"), d("wwwwww")};

@@ -191,6 +191,9 @@ TEST(RuntimeLoader, WrongShapesEachHaveTheirStatus) {
       {"map scale", [](GeneratorWeights& g) { g.height_map.input_scale_per_m = 0.0f; }, Status::kHeightMapMismatch},
       {"nan weight", [](GeneratorWeights& g) { g.mlp[1].weight[7] = std::nanf(""); }, Status::kNonFiniteWeight},
       {"inf bias", [](GeneratorWeights& g) { g.convs[0].bias[0] = std::numeric_limits<float>::infinity(); }, Status::kNonFiniteWeight},
+      {"terrain version 1", [](GeneratorWeights& g) { g.terrain_version = 1; }, Status::kTerrainVersionMismatch},
+      {"no terrain version", [](GeneratorWeights& g) { g.terrain_version = 0; }, Status::kTerrainVersionMismatch},
+      {"newer terrain version", [](GeneratorWeights& g) { g.terrain_version = kTerrainVersion + 1; }, Status::kTerrainVersionMismatch},
   };
   for (const Case& c : cases) {
     GeneratorWeights g = weights();

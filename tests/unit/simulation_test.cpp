@@ -31,6 +31,35 @@ TEST(Simulation, WheelsOutrunLegsOnFlatGround) {
   EXPECT_GT(simulate(D("wwwwww"), flat()).distance_m, 2 * simulate(D("llllll"), flat()).distance_m);
 }
 
+// A wall across the course, `height_m` high and 0.6 m deep, 1.2 m ahead.
+static Terrain wall(double height_m) {
+  Terrain t;
+  t.blocks.push_back({1.5, 0.0, 0.6, 4.0, height_m});
+  return t;
+}
+
+// The terrain decides the design (README, Terrains): a wheel of 0.105 m climbs a low step but
+// not a 0.12-m one; legs step over 0.12 m and 0.16 m; leg-wheels roll like wheels on flat ground
+// and walk over the 0.12-m step when rolling stalls.
+TEST(Simulation, LegsClimbWhatStopsWheels) {
+  for (double h : {0.12, 0.16}) {
+    const double legs = simulate(D("llllll"), wall(h)).distance_m;
+    const double wheels = simulate(D("wwwwww"), wall(h)).distance_m;
+    EXPECT_LT(wheels, 1.2) << h;  // stopped at the wall's face
+    EXPECT_GT(legs, 3.0) << h;    // on and over it
+  }
+  EXPECT_GT(simulate(D("wwwwww"), wall(0.06)).distance_m, 10.0);
+}
+
+TEST(Simulation, LegWheelsRollAndClimb) {
+  const double on_flat = simulate(D("bbbbbb"), flat()).distance_m;
+  EXPECT_GT(on_flat, 2 * simulate(D("llllll"), flat()).distance_m);
+  EXPECT_GT(on_flat, 0.9 * simulate(D("wwwwww"), flat()).distance_m);
+  const double over_step = simulate(D("bbbbbb"), wall(0.12)).distance_m;
+  EXPECT_GT(over_step, 3.0);
+  EXPECT_GT(over_step, 2 * simulate(D("wwwwww"), wall(0.12)).distance_m);
+}
+
 // On flat ground wheels roll at the drive's top speed (ramped up over the gait's first half
 // second) without slipping or creeping sideways: the drive, its limits and the tyre friction agree.
 TEST(Simulation, WheelsRollAtTheDrivesTopSpeedOnFlatGround) {
@@ -39,7 +68,7 @@ TEST(Simulation, WheelsRollAtTheDrivesTopSpeedOnFlatGround) {
   const TripodGait gait;
   const double rim_m_s = kWheelDrive.speed_rad_s * kWheelRadius_m;
   const double expected_m = rim_m_s * (one.duration_s - gait.ramp_s / 2);
-  for (const char* d : {"wwwwww", "nwnnwn", "wnwwnw"}) {
+  for (const char* d : {"wwwwww", "wnwwnw", "nwwwwn"}) {
     const EvalResult r = simulate(D(d), flat(), one);
     EXPECT_EQ(r.reason, StopReason::kTimeUp) << d;
     EXPECT_NEAR(r.distance_m, expected_m, 0.02 * expected_m) << d;

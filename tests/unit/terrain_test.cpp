@@ -27,6 +27,20 @@ TEST(Terrain, DistributionSpansFlatToRough) {
   EXPECT_GT(hi, 0.9 * TerrainDistribution::kMaxHeightCeiling_m);
 }
 
+// Version 2: a terrain is as rough as its highest block says (every block at least half that
+// high), with the authors' block sides.
+TEST(Terrain, DrawnTerrainsHaveBlocksOfTheirOwnRoughness) {
+  for (std::uint64_t s = 0; s < 20; ++s) {
+    const Terrain t = terrain_from_seed(s);
+    for (const Block& b : t.blocks) {
+      EXPECT_GE(b.height_m, TerrainDistribution::kMinHeightFraction * t.params.max_height_m);
+      EXPECT_LE(b.height_m, t.params.max_height_m);
+      EXPECT_GE(std::min(b.size_x_m, b.size_y_m), TerrainDistribution::kBlockSideMin_m);
+      EXPECT_LE(std::max(b.size_x_m, b.size_y_m), TerrainDistribution::kBlockSideMax_m);
+    }
+  }
+}
+
 TEST(Terrain, BlocksRespectParametersAndLeaveTheStartClear) {
   TerrainParams p;
   p.seed = 3;

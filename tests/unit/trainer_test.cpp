@@ -8,6 +8,8 @@
 #include "gan/evolution.hpp"
 #include "gan/train_config.hpp"
 #include "gan/trainer.hpp"
+#include "nn/serialize.hpp"
+#include "sim/j_identity.hpp"
 #include "toy_evaluator.hpp"
 
 namespace robogan::gan {
@@ -239,6 +241,29 @@ TEST(Trainer, DamagedCheckpointsAreRefused) {
   EXPECT_EQ(error_of(flipped), "corrupted (CRC mismatch)");
   EXPECT_EQ(error_of("garbage"), "truncated (7 bytes)");
   EXPECT_EQ(error_of(std::string(64, 'x')), "not a robogan file of this kind (bad magic)");
+}
+
+// A checkpoint trained against another J (another terrain version, robot, controller or
+// ensemble) is refused with both identities named, never continued on this one.
+TEST(Trainer, CheckpointOfAnotherJIsRefused) {
+  Trainer t(tiny_config());
+  const std::string here = sim::j_identity(tiny_config().sim_config());
+  const std::string saved = t.save_checkpoint();
+  std::string payload(nn::unwrap_container(saved, "RGCK", 2, nullptr));
+  const std::size_t at = payload.find(here);
+  ASSERT_NE(at, std::string::npos);
+  std::string other = here;
+  other[other.find("terrain 2") + 8] = '1';
+  payload.replace(at, here.size(), other);
+  try {
+    Trainer::load_checkpoint(nn::wrap_container("RGCK", 2, payload));
+    FAIL() << "loaded";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(other), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(here), std::string::npos) << e.what();
+  }
+  // Format 1 predates the record: those were all terrain version 1.
+  EXPECT_THROW(Trainer::load_checkpoint(nn::wrap_container("RGCK", 1, payload)), std::exception);
 }
 
 TEST(Trainer, StopFlagEndsTheRunBetweenIterations) {

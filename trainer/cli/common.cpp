@@ -117,8 +117,9 @@ std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to
   return rows;
 }
 
-std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order) {
-  std::string out = "rank,design,distance_m,stop,sim_time_s\n";
+std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order,
+                           const std::string& j_identity) {
+  std::string out = kTableIdentityPrefix + j_identity + "\nrank,design,distance_m,stop,sim_time_s\n";
   char line[160];
   for (std::size_t k = 0; k < order.size(); ++k) {
     const auto& r = res[static_cast<std::size_t>(order[k])];

@@ -17,6 +17,7 @@
 #include "robogan/terrain.hpp"
 #include "robogan/terrain_file.hpp"
 #include "sim/evaluator.hpp"
+#include "sim/j_identity.hpp"
 #include "sim/simulation.hpp"
 
 namespace robogan::gan {
@@ -50,7 +51,7 @@ struct SimOptions {
   double dt_s = sim::SimConfig{}.dt_s;
   double duration_s = sim::SimConfig{}.duration_s;
   bool quick = false;
-  int episodes = 8;
+  int episodes = sim::episodes_of(sim::SimConfig{});  // the one J (README)
   void add_to(CLI::App* cmd) {
     cmd->add_option("--episodes", episodes, "episodes averaged per J: 1, 2 (with the mirror image), 4 or 8 (and 2 or 4 side-shifted starts)")
         ->check(CLI::IsMember({1, 2, 4, 8}));
@@ -77,7 +78,10 @@ void add_mpi_options(CLI::App* cmd);
 
 // The ranking of an exhaustive run as CSV (rank,design,distance_m,stop,sim_time_s):
 // results by design index, `order` best first.
-std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const std::vector<int>& order);
+// The first line, "# j: <identity>", names the J (sim/j_identity.hpp).
+inline constexpr const char* kTableIdentityPrefix = "# j: ";
+std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const std::vector<int>& order,
+                           const std::string& j_identity);
 
 // Whole-file reads and atomic writes that throw Failure with the file named (`what` prefixes it).
 std::string read_or_fail(const std::filesystem::path& path, const std::string& what);
@@ -101,6 +105,9 @@ const std::atomic<bool>& stop_on_signals();
 
 // Registers `experiment` (experiment_command.cpp).
 void add_experiment_command(CLI::App& app);
+
+// Registers `landscape` (landscape_command.cpp).
+void add_landscape_command(CLI::App& app);
 
 // Registers train, export and quality (training_commands.cpp).
 void add_training_commands(CLI::App& app);

@@ -140,7 +140,8 @@ class SuiteRunner {
     std::unique_ptr<sim::Evaluator> pool;  // only when a table must be computed
     for (std::uint64_t seed : s_.terrains) {
       check_stop();
-      if (auto t = read_table((truth_dir_ / table_name(seed, s_.robogan, s_.controller)).string())) {
+      if (auto t = current_table((truth_dir_ / table_name(seed, s_.robogan, s_.controller)).string(),
+                                 table_identity(s_.robogan, s_.controller))) {
         tables_[seed] = std::move(*t);
         continue;
       }

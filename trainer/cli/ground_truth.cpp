@@ -1,6 +1,8 @@
 #include "ground_truth.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <string_view>
 #include <filesystem>
 #include <sstream>
 
@@ -24,15 +26,19 @@ std::string table_name(std::uint64_t seed, const gan::TrainConfig& c, sim::Contr
   return name + ".csv";
 }
 
-std::optional<std::vector<double>> read_table(const std::string& path) {
+std::optional<Table> read_table(const std::string& path) {
   std::string err;
   const auto text_read = read_file(path, &err);
   if (!text_read) return std::nullopt;
   const std::string& text = *text_read;
-  std::vector<double> j(kDesignCount, std::nan(""));
+  Table t{std::vector<double>(kDesignCount, std::nan("")), ""};
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
+  if (line.rfind(kTableIdentityPrefix, 0) == 0) {
+    t.j_identity = line.substr(std::string_view(kTableIdentityPrefix).size());
+    std::getline(in, line);  // the column header
+  }
   int rows = 0;
   while (std::getline(in, line)) {
     std::stringstream ls(line);
@@ -42,17 +48,33 @@ std::optional<std::vector<double>> read_table(const std::string& path) {
     std::getline(ls, dist, ',');
     const auto d = parse_design(design);
     if (!d) throw Failure("ground truth " + path + ": bad design \"" + design + "\"");
-    j[static_cast<std::size_t>(design_index(*d))] = std::atof(dist.c_str());
+    t.j[static_cast<std::size_t>(design_index(*d))] = std::atof(dist.c_str());
     ++rows;
   }
   if (rows != kDesignCount) throw Failure("ground truth " + path + ": " + std::to_string(rows) + " rows, expected 4096");
-  return j;
+  return t;
+}
+
+std::optional<std::vector<double>> current_table(const std::string& path, const std::string& identity) {
+  auto t = read_table(path);
+  if (!t) return std::nullopt;
+  if (t->j_identity == identity) return std::move(t->j);
+  std::fprintf(stderr, "robogan-train: ground truth %s holds J of \"%s\", not \"%s\": recomputing it\n", path.c_str(),
+               t->j_identity.empty() ? "an unrecorded simulator" : t->j_identity.c_str(), identity.c_str());
+  return std::nullopt;
+}
+
+std::string table_identity(const gan::TrainConfig& c, sim::ControllerKind controller) {
+  sim::SimConfig s = c.sim_config();
+  s.controller = controller;
+  return sim::j_identity(s);
 }
 
 std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed, const gan::TrainConfig& c,
                                      const Terrain& terrain, sim::Evaluator& pool, sim::ControllerKind controller) {
   const std::string path = (fs::path(dir) / table_name(seed, c, controller)).string();
-  if (auto t = read_table(path)) return *t;
+  const std::string identity = table_identity(c, controller);
+  if (auto t = current_table(path, identity)) return *t;
   std::vector<sim::EvalJob> jobs;
   for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &terrain});
   std::vector<sim::EvalResult> res;
@@ -62,7 +84,7 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
   }
   std::vector<double> j(kDesignCount);
   for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;
-  const std::string csv = exhaustive_csv(res, gan::rank_order(j));
+  const std::string csv = exhaustive_csv(res, gan::rank_order(j), identity);
 
   std::error_code ec;
   fs::create_directories(dir, ec);

@@ -149,7 +149,7 @@ struct ExhaustiveCmd {
     });
     const int failures = static_cast<int>(std::count_if(res.begin(), res.end(), [](const sim::EvalResult& r) { return sim::is_failure(r.reason); }));
     if (!csv.empty()) {
-      write_or_fail(csv, exhaustive_csv(res, order));
+      write_or_fail(csv, exhaustive_csv(res, order, sim::j_identity(sim.config())));
     }
     const int shown = top == 0 ? kDesignCount : top;
     if (as_json) {
@@ -280,6 +280,7 @@ int run_command(int argc, char** argv) {
   app.require_subcommand(1);
   robogan::cli::add_training_commands(app);
   robogan::cli::add_experiment_command(app);
+  robogan::cli::add_landscape_command(app);
   TerrainCmd terrain_cmd;
   EvalCmd eval_cmd;
   ExhaustiveCmd exhaustive_cmd;

@@ -1,5 +1,7 @@
 #include "gan/export.hpp"
 
+#include "sim/j_identity.hpp"
+
 namespace robogan::gan {
 namespace {
 
@@ -64,6 +66,7 @@ GeneratorWeights export_weights(Trainer& trainer) {
   w.training.wall_s = trainer.wall_s();
   w.training.final_mean_j_m = trainer.last_generated_mean_j();
   w.training.crowding = c.evolution.crowding;
+  w.training.j_identity = sim::j_identity(c.sim_config());
   return w;
 }
 

@@ -8,6 +8,7 @@
 #include "gan/evolution.hpp"
 #include "gan/networks.hpp"
 #include "nn/adam.hpp"
+#include "sim/j_identity.hpp"
 #include "sim/simulation.hpp"
 
 namespace robogan::gan {
@@ -34,7 +35,7 @@ struct TrainConfig {
   nn::AdamConfig g_adam, d_adam;
   NetConfig net;
   // J during training: episodes 1, 2 (with the mirror image), 4 or 8; see the simulator.
-  int episodes = 2;
+  int episodes = sim::episodes_of(sim::SimConfig{});  // the one J, as eval and exhaustive use
   double duration_s = 20.0;
   double dt_s = 0.02;
   int checkpoint_every = 10;

@@ -13,6 +13,8 @@
 #include "nn/port_softmax.hpp"
 #include "nn/state_io.hpp"
 #include "robogan/model_format.hpp"
+#include "robogan/terrain.hpp"
+#include "sim/j_identity.hpp"
 
 namespace robogan::gan {
 
@@ -197,7 +199,8 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
 // ---- checkpoint ----
 namespace {
 constexpr char kCheckpointMagic[] = "RGCK";
-constexpr std::uint32_t kCheckpointVersion = 1;
+// Version 2 records the J identity after the configuration; version 1 predates terrain version 2.
+constexpr std::uint32_t kCheckpointVersion = 2;
 }  // namespace
 
 void Trainer::write_state(nn::ByteWriter& w, bool with_counters) const {
@@ -222,6 +225,7 @@ void Trainer::read_state(nn::ByteReader& r) {
 std::string Trainer::save_checkpoint() const {
   nn::ByteWriter w;
   w.str(config_to_json(config_));
+  w.str(sim::j_identity(config_.sim_config()));
   w.i64(total_evaluations_);
   w.i64(total_hits_);
   w.f64(wall_s_);
@@ -231,9 +235,17 @@ std::string Trainer::save_checkpoint() const {
 }
 
 std::unique_ptr<Trainer> Trainer::load_checkpoint(std::string_view bytes) {
-  nn::ByteReader r(nn::unwrap_container(bytes, kCheckpointMagic, kCheckpointVersion, nullptr));
+  std::uint32_t version = 0;
+  nn::ByteReader r(nn::unwrap_container(bytes, kCheckpointMagic, kCheckpointVersion, &version));
+  if (version < kCheckpointVersion)
+    throw nn::SerializeError("trained against J of terrain version 1 (checkpoint format " + std::to_string(version) +
+                             "); this build's terrains are version " + std::to_string(kTerrainVersion));
   TrainConfig config;
   apply_config_json(r.str(), "the configuration inside it", config);
+  const std::string trained_on = r.str();
+  const std::string here = sim::j_identity(config.sim_config());
+  if (trained_on != here)
+    throw nn::SerializeError("trained against J \"" + trained_on + "\"; this build's J is \"" + here + "\"");
   auto t = std::make_unique<Trainer>(config);
   t->total_evaluations_ = r.i64();
   t->total_hits_ = r.i64();

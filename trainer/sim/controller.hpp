@@ -22,6 +22,7 @@ struct PortState {
 struct RobotState {
   double t_s = 0;
   std::array<double, 3> chassis_pos_m{};
+  double chassis_yaw_rad = 0;        // heading about +z, 0 = along +x
   std::array<PortState, kPortCount> ports{};
 };
 
@@ -36,35 +37,67 @@ class Controller {
   // Called once before an episode, and for each port's command before the first step.
   virtual void reset(const Design& design) = 0;
   virtual void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) = 0;
-  // True when every command keeps the knees (J3) at their neutral pi/2: the simulator then
-  // builds them rigid, which is cheaper and gives the same motion.
-  virtual bool holds_knees_fixed() const { return false; }
+  // The J3 angle every command holds, when there is one: the simulator then builds the knees
+  // rigid at that angle, which is cheaper and gives the same motion.
+  virtual std::optional<double> fixed_knee_rad() const { return std::nullopt; }
 };
 
-// The paper's §V-D hand-crafted controller (FACTS §1): alternating tripod gait for legs
-// (amplitude pi/12, period 1 s, corner legs splayed by pi/8), wheels driven forward, leg-wheels
-// both. Tripod A = ports {0, 2, 4}, tripod B = {1, 3, 5}, half a period apart.
+// The paper's §V-D hand-crafted controller: an alternating tripod for legs, wheels driven
+// forward, leg-wheels both. Tripod A = ports {0, 2, 4}, tripod B = {1, 3, 5}, half a period apart.
+// Unlike the authors' pi/12 sine (a 7-cm foot lift), the swing raises J2 to its pi/4 limit, a
+// 0.27-m foot lift with the knee held at pi/2, and the stance holds J2 below level so the chassis
+// rides higher: legs step onto blocks that stop a 0.105-m wheel. The period is what J2's 1.571
+// rad/s needs to lift and lower the foot within the swing.
 struct TripodGait {
-  double amplitude_rad = 3.14159265358979323846 / 12;
-  double period_s = 1.0;
-  double base_offset_rad = 3.14159265358979323846 / 8;
+  double period_s = 1.2;
+  double swing_fraction = 0.35;      // of the period, per leg; the tripods' swings alternate
+  double sweep_rad = 0.6;          // J1 amplitude about the leg's base direction
+  double legwheel_lift_rad = 0.55;
+  double base_offset_rad = 3.14159265358979323846 / 8;  // corner legs splayed
+  double lift_rad = 0.55;         // J2 at the top of the swing
+  double stance_rad = -0.2;         // J2 while the foot carries the chassis (- lowers the foot)
+  // J3, held: opened by -stance_rad so that the lower link stands vertical in the stance; the
+  // swing then tilts it outward and lifts the foot higher.
+  double knee_rad = 3.14159265358979323846 / 2;
   double wheel_rate_rad_s = 8.796;  // the X8-3 drive's top speed: 0.92 m/s on a 0.105 m wheel
-  double ramp_s = 0.5;            // amplitudes ramp up from zero to avoid a jolt at t = 0
+  double ramp_s = 0.5;              // amplitudes ramp up from zero to avoid a jolt at t = 0
+  // Steering back to the centre line (as the authors' learned policy is asked to): the turn
+  // command slows one side's wheels and shortens its strides. Without it a robot keeps whatever
+  // heading its first steps or first block gave it, and J measures that luck.
+  double heading_gain_1_rad = 3.0;  // turn per rad of heading error
+  double lateral_gain_rad_m = 0.5;  // heading error per m off the centre line
+  double max_turn = 0.5;            // at most half the speed or stride taken from one side
+  // Leg-wheels roll, and step only as far as rolling stalls: stepping at full amplitude below
+  // zero forward speed, not at all from stall_speed_m_s up (the chassis' speed, filtered).
+  double stall_speed_m_s = 0.4;
+  double speed_filter_s = 0.5;
 };
 
-// Pure function of the gait, port, module and time: the whole controller.
-PortCommand tripod_command(const TripodGait& gait, int port, Module module, double t_s);
+// The turn command in [-max_turn, max_turn], + turns left (slows the left side).
+double steering_turn(const TripodGait& gait, double yaw_rad, double y_m);
+
+// How much leg-wheels step, in [0, 1], at a forward speed.
+double stall_amount(const TripodGait& gait, double forward_speed_m_s);
+
+// Pure function of the gait, port, module, time, turn command and stall amount: the whole
+// controller but for the two feedbacks above.
+PortCommand tripod_command(const TripodGait& gait, int port, Module module, double t_s, double turn = 0.0,
+                           double stall = 1.0);
 
 class TripodController final : public Controller {
  public:
   explicit TripodController(TripodGait gait = {}) : gait_(gait) {}
-  void reset(const Design& design) override { design_ = design; }
+  void reset(const Design& design) override {
+    design_ = design;
+    last_x_m_ = last_t_s_ = speed_m_s_ = 0;
+  }
   void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) override;
-  bool holds_knees_fixed() const override { return true; }
+  std::optional<double> fixed_knee_rad() const override { return gait_.knee_rad; }
 
  private:
   TripodGait gait_;
   Design design_;
+  double last_x_m_ = 0, last_t_s_ = 0, speed_m_s_ = 0;  // forward speed, low-pass filtered
 };
 
 // The controllers a simulation can run, by name (SimConfig::controller; the experiment suite's
@@ -72,6 +105,9 @@ class TripodController final : public Controller {
 enum class ControllerKind : std::uint8_t { kTripod };
 std::optional<ControllerKind> parse_controller(std::string_view name);
 const char* controller_name(ControllerKind kind);
+// Bumped whenever a controller's behaviour changes (j_identity.hpp). Tripod version 2: the
+// climbing swing, steering, leg-wheels that walk when rolling stalls.
+int controller_version(ControllerKind kind);
 std::unique_ptr<Controller> make_controller(ControllerKind kind);
 
 }  // namespace robogan::sim

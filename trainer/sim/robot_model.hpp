@@ -10,6 +10,10 @@
 
 namespace robogan::sim {
 
+// Bumped whenever a number or shape below changes what a design scores (j_identity.hpp).
+// Version 2: the URDF's masses, hip height, leg-wheel lower link and axle, wheel mount, losses.
+inline constexpr int kRobotModelVersion = 2;
+
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kGravity_m_s2 = 9.81;
 
@@ -51,10 +55,19 @@ inline constexpr JointSpec kLegJ2{-kPi / 4, kPi / 4, 38.0, 1.571};     // X8-16
 inline constexpr JointSpec kLegJ3{0.785, 2.356, 13.0, 1.466};          // X5-9
 inline constexpr double kLegJ1Neutral_rad = kPi / 2;
 inline constexpr double kLegJ3Neutral_rad = kPi / 2;
-inline constexpr double kLegLink_m = 0.275;  // both links
-inline constexpr double kLegLinkRadius_m = 0.02;     // assumed (collision-free capsules)
-inline constexpr double kUpperLinkMass_kg = 0.60;    // assumed: tube + X8-16 near the hip
-inline constexpr double kLowerLinkMass_kg = 0.45;    // assumed: X5-9 at the knee + tube + foot
+// Geometry and masses read from the authors' URDF (urdf/llllll.urdf, bbbbbb.urdf, wwwwww.urdf of
+// JiahengHu/simulator_full_legwheel): J1's output and the shoulder bracket put the J2 axis 0.10 m
+// above the port; the leg's upper link and lower link are 0.275 m, the leg-wheel's lower link
+// 0.175 m (then the wheel's axle). Masses per module: leg 2.329 kg, leg-wheel 3.237 kg, wheel
+// 1.533 kg, so llllll weighs 17.37 kg, bbbbbb 22.82 kg, wwwwww 12.60 kg with the 3.4-kg chassis.
+inline constexpr double kHipAbovePort_m = 0.10;
+inline constexpr double kLegLink_m = 0.275;           // upper link, and a leg's lower link
+inline constexpr double kLegWheelLowerLink_m = 0.175; // knee to wheel axle
+inline constexpr double kLegLinkRadius_m = 0.02;      // assumed (collision-free capsules)
+inline constexpr double kHipActuatorMass_kg = 0.48;   // X8-9 (J1), on the chassis at the port
+inline constexpr double kUpperLinkMass_kg = 0.215 + 0.50 + 0.382;  // bracket, X8-16 (J2), tube
+inline constexpr double kLowerLinkMass_kg = 0.36 + 0.382 + 0.01;   // X5-9 (J3), tube, foot
+inline constexpr double kLegWheelLowerLinkMass_kg = 0.36 + 0.342 + 0.46;  // X5-9, tube, X8-3 drive
 inline constexpr double kFootRadius_m = 0.02;
 inline constexpr double kFootFriction = 1.2;
 
@@ -65,9 +78,9 @@ inline constexpr JointSpec kWheelDrive{-1e9, 1e9, 7.0, 8.796};  // X8-3, continu
 inline constexpr double kWheelRadius_m = 0.105;
 inline constexpr double kWheelWidth_m = 0.0254;
 inline constexpr double kWheelMass_kg = 0.498;
-inline constexpr double kWheelSteerMass_kg = 0.36;   // assumed: the X5-9, lumped into the chassis
-inline constexpr double kWheelOutward_m = 0.09;      // assumed: port to wheel centre, outward
-inline constexpr double kWheelDrop_m = 0.04;         // assumed: port to wheel centre, downward
+inline constexpr double kWheelSteerMass_kg = 0.36 + 0.215 + 0.46;  // X5-9, bracket, X8-3: on the chassis
+inline constexpr double kWheelOutward_m = 0.0975;    // URDF: port to wheel centre, outward
+inline constexpr double kWheelDrop_m = 0.086;        // URDF: port to wheel centre, downward
 // Anisotropic friction [0.8, 0.8, 1.8]: rolling direction 0.8, along the axle 1.8.
 inline constexpr double kWheelFrictionRolling = 0.8;
 inline constexpr double kWheelFrictionAxial = 1.8;
@@ -75,6 +88,16 @@ inline constexpr double kWheelFrictionAxial = 1.8;
 inline constexpr double kGroundFriction = 0.8;
 inline constexpr double kBlockFriction = 0.7;
 inline constexpr double kChassisFriction = 0.5;      // assumed
-inline constexpr double kTorqueScale = 0.8;          // FACTS §1: limits scaled by 0.8
+inline constexpr double kTorqueScale = 0.8;          // the authors' simulator scales limits by 0.8
+
+// Joint damping (N m s/rad) and Coulomb friction (N m) of the URDF's <dynamics>: 0.5 on X8
+// actuators (J1, J2, wheel drive), 0.1 on X5 (J3, wheel steer). They take their share of the
+// actuator's torque: at the drive's top speed damping alone costs 4.4 of its 5.6 N m.
+struct JointLosses {
+  double damping_Nms_rad;
+  double friction_Nm;
+};
+inline constexpr JointLosses kX8Losses{0.5, 0.5};
+inline constexpr JointLosses kX5Losses{0.1, 0.1};
 
 }  // namespace robogan::sim

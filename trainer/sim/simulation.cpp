@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace robogan::sim {
@@ -37,8 +38,8 @@ void init_once() {
 // ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)), so that changing dt keeps the same physics.
 // Contacts are compliant (1 kN/m: a 6 kg robot sinks about a centimetre, like rubber feet on
 // soil); stiffer contacts made the design ranking depend on the step size (fidelity command).
-constexpr double kContactStiffness_N_m = 1.0e3;
-constexpr double kContactDamping_Ns_m = 1.2e2;
+constexpr double kContactStiffness_N_m = 4.0e3;
+constexpr double kContactDamping_Ns_m = 3.0e2;
 constexpr double kJointStiffness_N_m = 1.0e6;
 constexpr double kJointDamping_Ns_m = 1.0e4;
 double erp(double h, double kp, double kd) { return h * kp / (h * kp + kd); }
@@ -76,6 +77,7 @@ struct Joint1 {  // a position- or velocity-servoed joint axis
   double sign = 1.0;        // module convention angle = neutral + sign * ODE angle
   double neutral_rad = 0.0;
   double max_torque_Nm = 0, max_speed_rad_s = 0;
+  JointLosses losses{0, 0};
 };
 
 double joint_angle(const Joint1& j) {
@@ -98,6 +100,13 @@ void set_motor(const Joint1& j, double ode_velocity, double fmax) {
   set_param(j, dParamVel, ode_velocity);
   set_param(j, dParamFMax, fmax);
 }
+// What the actuator has left for the load: its limit minus the joint's damping at the current
+// rate and its Coulomb friction (the URDF's <dynamics>). Taken from the limit rather than applied
+// as an explicit torque, which would be unstable for the light wheel at a 20 ms step.
+double servo_torque_Nm(const Joint1& j, double rate_rad_s, double torque_scale) {
+  const double loss = j.losses.damping_Nms_rad * std::abs(rate_rad_s) + j.losses.friction_Nm;
+  return std::max(0.0, j.max_torque_Nm * torque_scale - loss);
+}
 void set_stops(const Joint1& j, const JointSpec& spec) {
   // Module range [lo, hi] -> ODE range, flipped when the ODE angle runs the other way.
   double lo = (spec.lo_rad - j.neutral_rad) * j.sign, hi = (spec.hi_rad - j.neutral_rad) * j.sign;
@@ -115,7 +124,9 @@ struct PortParts {
 // Everything one episode owns; destroyed with the episode.
 class World {
  public:
-  World(const Design& design, const Terrain& terrain, const SimConfig& cfg, bool rigid_knees);
+  // fixed_knee_rad: the J3 angle a controller holds throughout (the knee is then built rigid), or
+  // nothing for a knee that moves (built at J3 = pi/2).
+  World(const Design& design, const Terrain& terrain, const SimConfig& cfg, std::optional<double> fixed_knee_rad);
   ~World() {
     dJointGroupDestroy(contacts_);
     dSpaceDestroy(robot_space_);
@@ -131,7 +142,8 @@ class World {
   dBodyID add_body(const dMass& m, double x, double y, double z);
   void build_leg(int port, bool with_wheel);
   void build_wheel(int port);
-  Joint1 add_wheel(dBodyID parent, double x, double y, double z);  // drive hinge along chassis y
+  // Drive hinge along the chassis y axis turned by yaw_rad about +z.
+  Joint1 add_wheel(dBodyID parent, double x, double y, double z, double yaw_rad);
   void read_state(double t, RobotState* s) const;
   void apply(const RobotState& state, const std::array<PortCommand, kPortCount>& cmd);
   bool state_is_sane() const;
@@ -160,21 +172,25 @@ class World {
   double chassis_z0_m_ = 0;
   double contact_erp_ = 0, contact_cfm_ = 0;
   bool rigid_knees_ = false;
+  double knee_tilt_rad_ = 0;  // lower link's outward tilt from vertical at J2 = 0, as built
 };
 
-// Depth of a module's lowest point below its port at the neutral pose.
-double module_depth_m(Module m) {
+// Depth of a module's lowest point below its port as built (J2 = 0, the lower link tilted
+// outward by knee_tilt_rad).
+double module_depth_m(Module m, double knee_tilt_rad) {
+  const double c = std::cos(knee_tilt_rad);
   switch (m) {
     case Module::kNone: return 0.0;
-    case Module::kLeg: return kLegLink_m + kFootRadius_m;
+    case Module::kLeg: return kLegLink_m * c + kFootRadius_m - kHipAbovePort_m;
     case Module::kWheel: return kWheelDrop_m + kWheelRadius_m;
-    case Module::kLegWheel: return kLegLink_m + kWheelRadius_m;
+    case Module::kLegWheel: return kLegWheelLowerLink_m * c + kWheelRadius_m - kHipAbovePort_m;
   }
   return 0.0;
 }
 
-World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg, bool rigid_knees)
-    : design_(design), cfg_(cfg), rigid_knees_(rigid_knees) {
+World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg, std::optional<double> fixed_knee_rad)
+    : design_(design), cfg_(cfg), rigid_knees_(fixed_knee_rad.has_value()),
+      knee_tilt_rad_(fixed_knee_rad.value_or(kLegJ3Neutral_rad) - kLegJ3Neutral_rad) {
   world_ = dWorldCreate();
   dWorldSetGravity(world_, 0, 0, -kGravity_m_s2);
   dWorldSetERP(world_, erp(cfg.dt_s, kJointStiffness_N_m, kJointDamping_Ns_m));
@@ -204,12 +220,13 @@ World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg,
 
   // Start with the lowest point 5 mm above the ground.
   double depth_m = kChassisSizeZ_m / 2;
-  for (Module m : design.ports) depth_m = std::max(depth_m, module_depth_m(m) - kPortZ_m);
+  for (Module m : design.ports) depth_m = std::max(depth_m, module_depth_m(m, knee_tilt_rad_) - kPortZ_m);
   chassis_z0_m_ = depth_m + 0.005;
   dMass m;
   double chassis_mass = kChassisMass_kg;
   for (Module mod : design.ports) {
     if (mod == Module::kWheel) chassis_mass += kWheelSteerMass_kg;
+    if (mod == Module::kLeg || mod == Module::kLegWheel) chassis_mass += kHipActuatorMass_kg;
   }
   dMassSetBoxTotal(&m, chassis_mass, kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
   chassis_ = add_body(m, 0, 0, chassis_z0_m_);
@@ -239,8 +256,10 @@ void World::build_leg(int port, bool with_wheel) {
   const PortMount& pm = kPorts[static_cast<std::size_t>(port)];
   PortParts& parts = parts_[static_cast<std::size_t>(port)];
   const double ux = std::cos(pm.outward_rad), uy = std::sin(pm.outward_rad);
-  const double hx = pm.x_m, hy = pm.y_m, hz = chassis_z0_m_ + kPortZ_m;
+  const double hx = pm.x_m, hy = pm.y_m, hz = chassis_z0_m_ + kPortZ_m + kHipAbovePort_m;
   const double L = kLegLink_m;
+  const double L2 = with_wheel ? kLegWheelLowerLink_m : kLegLink_m;
+  const double lower_mass_kg = with_wheel ? kLegWheelLowerLinkMass_kg : kLowerLinkMass_kg;
 
   // Upper link level, straight out of the port (J1 = pi/2, J2 = 0); lower link vertical,
   // hanging from the knee (J3 = pi/2). A knee the controller never moves is built rigid: the two
@@ -250,18 +269,23 @@ void World::build_leg(int port, bool with_wheel) {
   dMatrix3 R;
   dRFromAxisAndAngle(R, 0, 0, 1, pm.outward_rad);
   dMassRotate(&upper_m, R);
-  dMassSetCapsuleTotal(&lower_m, kLowerLinkMass_kg, 3, kLegLinkRadius_m, L);
+  dMassSetCapsuleTotal(&lower_m, lower_mass_kg, 3, kLegLinkRadius_m, L2);
+  // The lower link leaves the knee tilted outward by knee_tilt_rad_ (0 for a moving knee).
+  const double tilt = rigid_knees_ ? knee_tilt_rad_ : 0.0;
+  const double down_x = ux * std::sin(tilt), down_y = uy * std::sin(tilt), down_z = -std::cos(tilt);
+  dRFromAxisAndAngle(R, uy, -ux, 0, tilt);
+  dMassRotate(&lower_m, R);
   dBodyID upper, lower;
   if (rigid_knees_) {
     dMassTranslate(&upper_m, ux * L / 2, uy * L / 2, 0);
-    dMassTranslate(&lower_m, ux * L, uy * L, -L / 2);
+    dMassTranslate(&lower_m, ux * L + down_x * L2 / 2, uy * L + down_y * L2 / 2, down_z * L2 / 2);
     dMassAdd(&upper_m, &lower_m);
     const double cx = upper_m.c[0], cy = upper_m.c[1], cz = upper_m.c[2];
     dMassTranslate(&upper_m, -cx, -cy, -cz);  // ODE wants the centre of mass at the body origin
     upper = lower = add_body(upper_m, hx + cx, hy + cy, hz + cz);
   } else {
     upper = add_body(upper_m, hx + ux * L / 2, hy + uy * L / 2, hz);
-    lower = add_body(lower_m, hx + ux * L, hy + uy * L, hz - L / 2);
+    lower = add_body(lower_m, hx + ux * L, hy + uy * L, hz - L2 / 2);
   }
 
   // J1 (yaw, about +z) and J2 (pitch, about the horizontal axis across the leg) share the hip
@@ -279,24 +303,27 @@ void World::build_leg(int port, bool with_wheel) {
     dJointSetHingeAxis(knee, uy, -ux, 0);  // + swings the foot outward (opens the knee)
   }
 
-  parts.leg[0] = {hip, 0, -1.0, kLegJ1Neutral_rad, kLegJ1.torque_Nm, kLegJ1.speed_rad_s};
-  parts.leg[1] = {hip, 1, -1.0, 0.0, kLegJ2.torque_Nm, kLegJ2.speed_rad_s};
-  parts.leg[2] = {knee, 0, -1.0, kLegJ3Neutral_rad, kLegJ3.torque_Nm, kLegJ3.speed_rad_s};
+  parts.leg[0] = {hip, 0, -1.0, kLegJ1Neutral_rad, kLegJ1.torque_Nm, kLegJ1.speed_rad_s, kX8Losses};
+  parts.leg[1] = {hip, 1, -1.0, 0.0, kLegJ2.torque_Nm, kLegJ2.speed_rad_s, kX8Losses};
+  parts.leg[2] = {knee, 0, -1.0, kLegJ3Neutral_rad, kLegJ3.torque_Nm, kLegJ3.speed_rad_s, kX5Losses};
   set_stops(parts.leg[0], kLegJ1);
   set_stops(parts.leg[1], kLegJ2);
   if (knee) set_stops(parts.leg[2], kLegJ3);
 
-  const double foot_z = hz - L;
+  const double foot_x = hx + ux * L + down_x * L2, foot_y = hy + uy * L + down_y * L2, foot_z = hz + down_z * L2;
   if (!with_wheel) {
     dGeomID foot = dCreateSphere(robot_space_, kFootRadius_m);
     dGeomSetBody(foot, lower);
     const double* lp = dBodyGetPosition(lower);  // body frames start aligned with the world
-    dGeomSetOffsetPosition(foot, hx + ux * L - lp[0], hy + uy * L - lp[1], foot_z - lp[2]);
+    dGeomSetOffsetPosition(foot, foot_x - lp[0], foot_y - lp[1], foot_z - lp[2]);
     dGeomSetData(foot, const_cast<GeomInfo*>(&kFootInfo));
     robot_geoms_.push_back(foot);
     return;
   }
-  parts.drive = add_wheel(lower, hx + ux * L, hy + uy * L, foot_z);
+  // The leg-wheel's axle is the lower link's, along the leg (URDF): it rolls across the leg's
+  // direction, so it rolls forward only when J1 points the leg sideways.
+  parts.drive = add_wheel(lower, foot_x, foot_y, foot_z, pm.outward_rad - kPi / 2);
+  if (!port_is_left(port)) parts.drive.sign = -1.0;  // a right leg's axle points the other way
 }
 
 void World::build_wheel(int port) {
@@ -304,13 +331,16 @@ void World::build_wheel(int port) {
   const double ux = std::cos(pm.outward_rad), uy = std::sin(pm.outward_rad);
   const double x = pm.x_m + ux * kWheelOutward_m, y = pm.y_m + uy * kWheelOutward_m;
   const double z = chassis_z0_m_ + kPortZ_m - kWheelDrop_m;
-  parts_[static_cast<std::size_t>(port)].drive = add_wheel(chassis_, x, y, z);
+  parts_[static_cast<std::size_t>(port)].drive = add_wheel(chassis_, x, y, z, 0.0);
 }
 
-Joint1 World::add_wheel(dBodyID parent, double x, double y, double z) {
+Joint1 World::add_wheel(dBodyID parent, double x, double y, double z, double yaw_rad) {
   dMass m;
-  dMassSetCylinderTotal(&m, kWheelMass_kg, 2, kWheelRadius_m, kWheelWidth_m);  // inertia of the disc, axle along y
+  dMassSetCylinderTotal(&m, kWheelMass_kg, 2, kWheelRadius_m, kWheelWidth_m);  // inertia of the disc, axle along body y
   dBodyID wheel = add_body(m, x, y, z);
+  dMatrix3 R;
+  dRFromAxisAndAngle(R, 0, 0, 1, yaw_rad);
+  dBodySetRotation(wheel, R);
   // Collides as a sphere of the wheel's radius: exact single-point contacts with the ground and
   // block edges, where ODE's cylinder contacts jitter and cost more solver rows.
   dGeomID g = dCreateSphere(robot_space_, kWheelRadius_m);
@@ -320,8 +350,8 @@ Joint1 World::add_wheel(dBodyID parent, double x, double y, double z) {
   dJointID drive = dJointCreateHinge(world_, nullptr);
   dJointAttach(drive, wheel, parent);
   dJointSetHingeAnchor(drive, x, y, z);
-  dJointSetHingeAxis(drive, 0, 1, 0);
-  return {drive, 0, 1.0, 0.0, kWheelDrive.torque_Nm, kWheelDrive.speed_rad_s};
+  dJointSetHingeAxis(drive, -std::sin(yaw_rad), std::cos(yaw_rad), 0);
+  return {drive, 0, 1.0, 0.0, kWheelDrive.torque_Nm, kWheelDrive.speed_rad_s, kX8Losses};
 }
 
 void World::collide() {
@@ -381,6 +411,8 @@ void World::read_state(double t, RobotState* s) const {
   s->t_s = t;
   const double* p = dBodyGetPosition(chassis_);
   s->chassis_pos_m = {p[0], p[1], p[2]};
+  const double* R = dBodyGetRotation(chassis_);  // row-major 3x4: body x axis is column 0
+  s->chassis_yaw_rad = std::atan2(R[4], R[0]);
   for (std::size_t i = 0; i < kPortCount; ++i) {
     const PortParts& parts = parts_[i];
     PortState& ps = s->ports[i];
@@ -406,13 +438,13 @@ void World::apply(const RobotState& state, const std::array<PortCommand, kPortCo
         const double q = state.ports[i].q_rad[k];  // read this step by read_state
         const double v = std::clamp(cfg_.servo_gain_1_s * (cmd[i].q_target_rad[k] - q), -j.max_speed_rad_s,
                                     j.max_speed_rad_s);
-        set_motor(j, j.sign * v, j.max_torque_Nm * cfg_.torque_scale);
+        set_motor(j, j.sign * v, servo_torque_Nm(j, state.ports[i].qd_rad_s[k], cfg_.torque_scale));
       }
     }
     if (parts.drive.joint) {
       const Joint1& j = parts.drive;
       const double v = std::clamp(cmd[i].wheel_rate_rad_s, -j.max_speed_rad_s, j.max_speed_rad_s);
-      set_motor(j, j.sign * v, j.max_torque_Nm * cfg_.torque_scale);
+      set_motor(j, j.sign * v, servo_torque_Nm(j, state.ports[i].wheel_rate_rad_s, cfg_.torque_scale));
     }
   }
 }
@@ -482,7 +514,7 @@ void init_physics() {
 EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
   init_physics();
   dRandSetSeed(0);  // QuickStep shuffles rows with the global dRand: same start, same result
-  World world(design, terrain, config, controller.holds_knees_fixed());
+  World world(design, terrain, config, controller.fixed_knee_rad());
   return world.run(controller);
 }
 

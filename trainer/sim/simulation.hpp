@@ -29,8 +29,9 @@ struct SimConfig {
   // halves its variance (the authors averaged 3 environments per design).
   bool mirror_average = true;
   // And over starts shifted sideways by +-k * start_spacing_m, k = 1..start_pairs (0 pairs: one
-  // start on the centre line).
-  int start_pairs = 2;
+  // start on the centre line). The default J is the pair alone (2 episodes): what every command
+  // uses unless told otherwise (README, Simulation: the J).
+  int start_pairs = 0;
   double start_spacing_m = 0.05;
   ControllerKind controller = ControllerKind::kTripod;  // what simulate(design, terrain, config) drives with
 };

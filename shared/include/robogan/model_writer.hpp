@@ -58,6 +58,7 @@ struct TrainingRecord {
   double wall_s = 0;
   double final_mean_j_m = 0;
   bool crowding = false;
+  std::string j_identity;
 };
 
 // The frozen generator: height map -> convs -> flatten [c][y][x] -> encoder_dense (feature t,
@@ -74,6 +75,7 @@ struct GeneratorWeights {
   int latent_dim = 0;
   std::vector<DenseWeights> mlp;  // hidden layers (relu) then the output layer (relu = false)
   TrainingRecord training;
+  std::uint32_t terrain_version = kTerrainVersion;
 };
 
 // The FlatBuffer alone (file_identifier "RGM1"), weight vectors 16-byte aligned.

@@ -44,24 +44,35 @@ struct Block {
 // `draw_terrain_params` draws them from the distribution instead.
 struct TerrainParams {
   std::uint64_t seed = 0;
-  double max_height_m = 0.08;     // block heights ~ U(0, max_height_m)
+  double max_height_m = 0.08;     // block heights ~ U(min_height_fraction * max, max)
+  double min_height_fraction = 0.0;
   double min_spacing_m = 0.7;     // Poisson-disc minimum distance between block centres
   double block_side_min_m = 0.1;  // block sides ~ U(min, max)
   double block_side_max_m = 1.0;
   bool flat = false;              // no blocks at all
   friend bool operator==(const TerrainParams& a, const TerrainParams& b) {
-    return a.seed == b.seed && a.max_height_m == b.max_height_m && a.min_spacing_m == b.min_spacing_m &&
+    return a.seed == b.seed && a.max_height_m == b.max_height_m && a.min_height_fraction == b.min_height_fraction &&
+           a.min_spacing_m == b.min_spacing_m &&
            a.block_side_min_m == b.block_side_min_m && a.block_side_max_m == b.block_side_max_m && a.flat == b.flat;
   }
   friend bool operator!=(const TerrainParams& a, const TerrainParams& b) { return !(a == b); }
 };
 
-// The training distribution of terrains (FACTS §1, height widened so that the roughest terrains
-// stop wheels): max height ~ U(0, kMaxHeightCeiling_m), spacing ~ U(0.4, 1.0) m, sides U(0.1, 1.0).
+// The training distribution of terrains, version kTerrainVersion. Version 2 spans flat ground
+// (wheels best) to blocks a 0.105-m wheel cannot climb but a leg steps onto: the highest block
+// ~ U(0, 0.22) m, every block at least half that high (so a terrain is as rough as its
+// maximum says), minimum spacing ~ U(0.3, 0.7) m, sides ~ U(0.1, 1.0) m / sqrt 2 (the authors'
+// half-side draw, U(0.1, 1.0) / (2 sqrt 2)). The parameters were chosen by measuring which
+// design family wins across them (README, Terrains). Version 1 was U(0, 0.16) m heights from 0,
+// spacing U(0.4, 1.0) m, sides U(0.1, 1.0) m.
+inline constexpr int kTerrainVersion = 2;
 struct TerrainDistribution {
-  static constexpr double kMaxHeightCeiling_m = 0.16;
-  static constexpr double kSpacingMin_m = 0.4;
-  static constexpr double kSpacingMax_m = 1.0;
+  static constexpr double kMaxHeightCeiling_m = 0.22;
+  static constexpr double kMinHeightFraction = 0.5;
+  static constexpr double kSpacingMin_m = 0.3;
+  static constexpr double kSpacingMax_m = 0.7;
+  static constexpr double kBlockSideMin_m = 0.070710678118654752;  // 0.1 / sqrt 2
+  static constexpr double kBlockSideMax_m = 0.70710678118654752;   // 1.0 / sqrt 2
   // Blocks are placed with centres in this field; the start area x < 0.6 m stays clear. The
   // field runs past the height map's 9 m because a wheeled robot covers ~18 m in an episode;
   // the distribution is the same everywhere, so the map's first 10 m stand for the rest.

@@ -47,6 +47,8 @@ enum class Status : std::uint8_t {
   kTerrainNotEncoded,
   kBadLimits,
   kBadCount,
+  // Model loading, checked after the structure (added later: codes keep their numbers).
+  kTerrainVersionMismatch,  // trained on another terrain distribution than this build draws
 };
 
 // Identifier-like name, e.g. "crc_mismatch" (for --json and tests).

@@ -1,0 +1,23 @@
+#include "j_identity.hpp"
+
+#include <cstdio>
+
+#include "robogan/terrain.hpp"
+
+namespace robogan::sim {
+
+int episodes_of(const SimConfig& c) {
+  const int starts = c.start_pairs > 0 ? 2 * c.start_pairs : 1;
+  return starts * (c.mirror_average ? 2 : 1);
+}
+
+std::string j_identity(const SimConfig& c) {
+  char line[200];
+  std::snprintf(line, sizeof line, "terrain %d, robot %d, %s %d, %d episodes x %g s, dt %g s, %s%s", kTerrainVersion,
+                kRobotModelVersion, controller_name(c.controller), controller_version(c.controller), episodes_of(c),
+                c.duration_s, c.dt_s, c.stepper == Stepper::kQuick ? "quick" : "exact",
+                c.early_stops ? "" : ", no early stops");
+  return line;
+}
+
+}  // namespace robogan::sim
