@@ -53,7 +53,7 @@ if len(s["claims"]) != 5 or any(type(c["held"]) is not bool for c in s["claims"]
 report = open(f"{d}/report.md").read()
 for needle in ["## Table I", "## Table II", "## Ground truth", "Regret", "GA-50", "RoboGAN-crowding", "MolGAN", "Q-learning", "Fit2form"]:
     if needle not in report: problems.append(f"report lacks {needle}")
-if report.count("held**") != 5: problems.append("report: not 5 claims")
+if report.lower().count("held**") != 5: problems.append("report: not 5 claims")  # "**Held**" and "**Not held**"
 for png in ["max_distance.png", "distinct.png", "emergency.png", "regret.png", "learning_curves.png", "top_designs.png"]:
     b = open(f"{d}/{png}", "rb").read()
     if not (b.startswith(b"\x89PNG\r\n\x1a\n") and len(b) > 2000) or f"]({png})" not in report: problems.append(f"picture {png}")

@@ -49,7 +49,7 @@ PortCommand tripod_command(const TripodGait& gait, int port, Module module, doub
     const double sweep_rad = rolls ? gait.sweep_rad * stall : gait.sweep_rad;
     const double j1 = kLegJ1Neutral_rad + forward_sign * (base_forward + sweep_rad * side * ramp * sweep);
     c.q_target_rad[0] = std::clamp(j1, kLegJ1.lo_rad, kLegJ1.hi_rad);
-    const double lift_rad = rolls ? gait.stance_rad + (gait.legwheel_lift_rad - gait.stance_rad) * stall : gait.lift_rad;
+    const double lift_rad = rolls ? gait.stance_rad + (gait.lift_rad - gait.stance_rad) * stall : gait.lift_rad;
     c.q_target_rad[1] = ramp * (gait.stance_rad + (lift_rad - gait.stance_rad) * lift);
     c.q_target_rad[2] = gait.knee_rad;
   }

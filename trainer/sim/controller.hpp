@@ -44,20 +44,19 @@ class Controller {
 
 // The paper's §V-D hand-crafted controller: an alternating tripod for legs, wheels driven
 // forward, leg-wheels both. Tripod A = ports {0, 2, 4}, tripod B = {1, 3, 5}, half a period apart.
-// Unlike the authors' pi/12 sine (a 7-cm foot lift), the swing raises J2 to its pi/4 limit, a
-// 0.27-m foot lift with the knee held at pi/2, and the stance holds J2 below level so the chassis
-// rides higher: legs step onto blocks that stop a 0.105-m wheel. The period is what J2's 1.571
-// rad/s needs to lift and lower the foot within the swing.
+// Unlike the authors' pi/12 sine (a 7-cm foot lift), the swing raises J2 towards 0.55 rad and the
+// stance holds it below level so the chassis rides higher: legs step onto blocks that stop a
+// 0.105-m wheel (README, Terrains, has the figures). Slower swings that reach the full lift
+// walked worse over random block fields than this quick one (a probe over period, sweep, lift).
 struct TripodGait {
   double period_s = 1.2;
   double swing_fraction = 0.35;      // of the period, per leg; the tripods' swings alternate
   double sweep_rad = 0.6;          // J1 amplitude about the leg's base direction
-  double legwheel_lift_rad = 0.55;
   double base_offset_rad = 3.14159265358979323846 / 8;  // corner legs splayed
   double lift_rad = 0.55;         // J2 at the top of the swing
   double stance_rad = -0.2;         // J2 while the foot carries the chassis (- lowers the foot)
-  // J3, held: opened by -stance_rad so that the lower link stands vertical in the stance; the
-  // swing then tilts it outward and lifts the foot higher.
+  // J3, held throughout (the knee is built rigid). Opening it by -stance_rad, which stands the
+  // lower link vertical in the stance, walked no better on rough ground and slower on flat.
   double knee_rad = 3.14159265358979323846 / 2;
   double wheel_rate_rad_s = 8.796;  // the X8-3 drive's top speed: 0.92 m/s on a 0.105 m wheel
   double ramp_s = 0.5;              // amplitudes ramp up from zero to avoid a jolt at t = 0
