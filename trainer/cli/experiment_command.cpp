@@ -138,15 +138,13 @@ class SuiteRunner {
   // ---- stage 1: exhaustive optimum of every test terrain --------------------------------------
   void ground_truth() {
     std::unique_ptr<sim::Evaluator> pool;  // only when a table must be computed
+    auto lazy_pool = [&]() -> sim::Evaluator& {
+      if (!pool) pool = make_batch_evaluator(s_.sim(), s_.threads);
+      return *pool;
+    };
     for (std::uint64_t seed : s_.terrains) {
       check_stop();
-      if (auto t = current_table((truth_dir_ / table_name(seed, s_.robogan, s_.controller)).string(),
-                                 table_identity(s_.robogan, s_.controller))) {
-        tables_[seed] = std::move(*t);
-        continue;
-      }
-      if (!pool) pool = make_batch_evaluator(s_.sim(), s_.threads);
-      tables_[seed] = exhaustive_table(truth_dir_.string(), seed, s_.robogan, terrain_from_seed(seed), *pool, s_.controller);
+      tables_[seed] = exhaustive_table(truth_dir_.string(), seed, s_.robogan, terrain_from_seed(seed), lazy_pool, s_.controller);
     }
   }
 

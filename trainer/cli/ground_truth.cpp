@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string_view>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "common.hpp"
@@ -26,6 +27,16 @@ std::string table_name(std::uint64_t seed, const gan::TrainConfig& c, sim::Contr
   return name + ".csv";
 }
 
+namespace {
+
+// J by design index and the identity of the J it holds, from the first line "# j: ..." (tables
+// written before identities were recorded have none).
+struct Table {
+  std::vector<double> j;
+  std::string j_identity;
+};
+
+// nullopt when the file does not exist; throws Failure on a damaged table.
 std::optional<Table> read_table(const std::string& path) {
   std::string err;
   const auto text_read = read_file(path, &err);
@@ -55,6 +66,7 @@ std::optional<Table> read_table(const std::string& path) {
   return t;
 }
 
+// nullopt when missing or of another J (said on stderr).
 std::optional<std::vector<double>> current_table(const std::string& path, const std::string& identity) {
   auto t = read_table(path);
   if (!t) return std::nullopt;
@@ -64,6 +76,9 @@ std::optional<std::vector<double>> current_table(const std::string& path, const 
   return std::nullopt;
 }
 
+}  // namespace
+
+
 std::string table_identity(const gan::TrainConfig& c, sim::ControllerKind controller) {
   sim::SimConfig s = c.sim_config();
   s.controller = controller;
@@ -71,7 +86,8 @@ std::string table_identity(const gan::TrainConfig& c, sim::ControllerKind contro
 }
 
 std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed, const gan::TrainConfig& c,
-                                     const Terrain& terrain, sim::Evaluator& pool, sim::ControllerKind controller) {
+                                     const Terrain& terrain, const std::function<sim::Evaluator&()>& pool,
+                                     sim::ControllerKind controller) {
   const std::string path = (fs::path(dir) / table_name(seed, c, controller)).string();
   const std::string identity = table_identity(c, controller);
   if (auto t = current_table(path, identity)) return *t;
@@ -80,7 +96,7 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
   std::vector<sim::EvalResult> res;
   {
     Progress progress("exhaustive seed " + std::to_string(seed));
-    res = pool.evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
+    res = pool().evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
   }
   std::vector<double> j(kDesignCount);
   for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;

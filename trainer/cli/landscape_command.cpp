@@ -45,15 +45,11 @@ struct LandscapeCmd {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
     std::unique_ptr<sim::Evaluator> pool;  // only when a table must be computed
     std::vector<std::vector<double>> tables;
-    for (std::uint64_t s : seeds) {
-      const std::string path = ground_truth + "/" + table_name(s, config, sim::ControllerKind::kTripod);
-      if (auto t = current_table(path, table_identity(config, sim::ControllerKind::kTripod))) {
-        tables.push_back(std::move(*t));
-        continue;
-      }
+    auto lazy_pool = [&]() -> sim::Evaluator& {
       if (!pool) pool = make_batch_evaluator(config.sim_config(), threads);
-      tables.push_back(exhaustive_table(ground_truth, s, config, terrain_from_seed(s), *pool));
-    }
+      return *pool;
+    };
+    for (std::uint64_t s : seeds) tables.push_back(exhaustive_table(ground_truth, s, config, terrain_from_seed(s), lazy_pool));
     const experiments::LandscapeSummary sum = experiments::summarize_landscape(tables);
     const Design fixed = design_from_index(sum.best_fixed_index);
     if (!picture.empty()) draw(seeds, tables, sum);

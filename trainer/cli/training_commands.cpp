@@ -164,7 +164,7 @@ struct TrainCmd {
     v.seeds = parse_seed_range(validate_seeds, "--validate-seeds");
     for (std::uint64_t s : v.seeds) {
       v.terrains.push_back(terrain_from_seed(s));
-      v.tables.push_back(exhaustive_table(ground_truth, s, config, v.terrains.back(), pool));
+      v.tables.push_back(exhaustive_table(ground_truth, s, config, v.terrains.back(), [&]() -> sim::Evaluator& { return pool; }));
     }
     const std::string path = (dir / "validation.csv").string();
     std::string kept = "iteration,mean_ratio\n";
@@ -344,7 +344,7 @@ struct QualityCmd {
       std::vector<sim::EvalJob> probe;
       std::optional<std::vector<double>> table;
       if (!ground_truth.empty()) {
-        table = exhaustive_table(ground_truth, s, config, terrain, *evaluator);
+        table = exhaustive_table(ground_truth, s, config, terrain, [&]() -> sim::Evaluator& { return *evaluator; });
         for (int i = 0; i < kDesignCount; ++i) evaluator->insert({design_from_index(i), &terrain}, {(*table)[static_cast<std::size_t>(i)], sim::StopReason::kTimeUp, 0.f});
       }
       const gan::DesignMass mass = gan::design_mass(trainer->generator(), terrain, samples, mix_seed(seed, s));

@@ -1,23 +1,16 @@
 #include "experiments/landscape.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 namespace robogan::experiments {
 
 std::string module_family(const Design& d) {
-  std::array<int, 4> count{};
-  for (Module m : d.ports) ++count[static_cast<std::size_t>(m)];
-  int best = 1, ties = 0;
-  for (int t = 1; t < 4; ++t) {
-    if (count[static_cast<std::size_t>(t)] > count[static_cast<std::size_t>(best)]) best = t;
-  }
-  for (int t = 1; t < 4; ++t) ties += count[static_cast<std::size_t>(t)] == count[static_cast<std::size_t>(best)];
-  if (count[static_cast<std::size_t>(best)] == 0) return "none";
-  if (ties > 1) return "mixed";
-  static const char* const kNames[] = {"none", "leg", "wheel", "legwheel"};
-  return kNames[best];
+  const auto count = module_counts(d);
+  const auto most = std::max_element(count.begin() + 1, count.end());  // index 0 is "none"
+  if (*most == 0) return "none";
+  if (std::count(count.begin() + 1, count.end(), *most) > 1) return "mixed";
+  return module_name(static_cast<Module>(most - count.begin()));
 }
 
 double expected_best_of_random(std::span<const double> j_m, int k) {

@@ -51,7 +51,7 @@ PortCommand tripod_command(const TripodGait& gait, int port, Module module, doub
     c.q_target_rad[0] = std::clamp(j1, kLegJ1.lo_rad, kLegJ1.hi_rad);
     const double lift_rad = rolls ? gait.stance_rad + (gait.lift_rad - gait.stance_rad) * stall : gait.lift_rad;
     c.q_target_rad[1] = ramp * (gait.stance_rad + (lift_rad - gait.stance_rad) * lift);
-    c.q_target_rad[2] = gait.knee_rad;
+    c.q_target_rad[2] = kLegJ3Neutral_rad;
   }
   if (module == Module::kWheel) c.wheel_rate_rad_s = gait.wheel_rate_rad_s * side * ramp;
   // A walking leg-wheel holds its wheel, which then stands like a foot.

@@ -37,9 +37,9 @@ class Controller {
   // Called once before an episode, and for each port's command before the first step.
   virtual void reset(const Design& design) = 0;
   virtual void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) = 0;
-  // The J3 angle every command holds, when there is one: the simulator then builds the knees
-  // rigid at that angle, which is cheaper and gives the same motion.
-  virtual std::optional<double> fixed_knee_rad() const { return std::nullopt; }
+  // True when every command keeps the knees (J3) at their neutral pi/2: the simulator then
+  // builds them rigid, which is cheaper and gives the same motion.
+  virtual bool holds_knees_fixed() const { return false; }
 };
 
 // The paper's §V-D hand-crafted controller: an alternating tripod for legs, wheels driven
@@ -55,9 +55,6 @@ struct TripodGait {
   double base_offset_rad = 3.14159265358979323846 / 8;  // corner legs splayed
   double lift_rad = 0.55;         // J2 at the top of the swing
   double stance_rad = -0.2;         // J2 while the foot carries the chassis (- lowers the foot)
-  // J3, held throughout (the knee is built rigid). Opening it by -stance_rad, which stands the
-  // lower link vertical in the stance, walked no better on rough ground and slower on flat.
-  double knee_rad = 3.14159265358979323846 / 2;
   double wheel_rate_rad_s = 8.796;  // the X8-3 drive's top speed: 0.92 m/s on a 0.105 m wheel
   double ramp_s = 0.5;              // amplitudes ramp up from zero to avoid a jolt at t = 0
   // Steering back to the centre line (as the authors' learned policy is asked to): the turn
@@ -91,7 +88,7 @@ class TripodController final : public Controller {
     last_x_m_ = last_t_s_ = speed_m_s_ = 0;
   }
   void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) override;
-  std::optional<double> fixed_knee_rad() const override { return gait_.knee_rad; }
+  bool holds_knees_fixed() const override { return true; }
 
  private:
   TripodGait gait_;

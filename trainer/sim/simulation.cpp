@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <mutex>
-#include <optional>
 #include <vector>
 
 namespace robogan::sim {
@@ -36,8 +35,9 @@ void init_once() {
 
 // Contact and joint softness as a physical spring-damper, converted per step size (FACTS §3:
 // ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)), so that changing dt keeps the same physics.
-// Contacts are compliant (1 kN/m: a 6 kg robot sinks about a centimetre, like rubber feet on
-// soil); stiffer contacts made the design ranking depend on the step size (fidelity command).
+// Contacts are compliant (4 kN/m: a 17-kg six-legged robot sinks about 1.4 cm on a tripod, like
+// rubber feet on soil); at 1 kN/m the URDF-weight robots sank 7 cm, and stiffer contacts made the
+// design ranking depend on the step size (fidelity command).
 constexpr double kContactStiffness_N_m = 4.0e3;
 constexpr double kContactDamping_Ns_m = 3.0e2;
 constexpr double kJointStiffness_N_m = 1.0e6;
@@ -124,9 +124,7 @@ struct PortParts {
 // Everything one episode owns; destroyed with the episode.
 class World {
  public:
-  // fixed_knee_rad: the J3 angle a controller holds throughout (the knee is then built rigid), or
-  // nothing for a knee that moves (built at J3 = pi/2).
-  World(const Design& design, const Terrain& terrain, const SimConfig& cfg, std::optional<double> fixed_knee_rad);
+  World(const Design& design, const Terrain& terrain, const SimConfig& cfg, bool rigid_knees);
   ~World() {
     dJointGroupDestroy(contacts_);
     dSpaceDestroy(robot_space_);
@@ -172,25 +170,21 @@ class World {
   double chassis_z0_m_ = 0;
   double contact_erp_ = 0, contact_cfm_ = 0;
   bool rigid_knees_ = false;
-  double knee_tilt_rad_ = 0;  // lower link's outward tilt from vertical at J2 = 0, as built
 };
 
-// Depth of a module's lowest point below its port as built (J2 = 0, the lower link tilted
-// outward by knee_tilt_rad).
-double module_depth_m(Module m, double knee_tilt_rad) {
-  const double c = std::cos(knee_tilt_rad);
+// Depth of a module's lowest point below its port at the neutral pose.
+double module_depth_m(Module m) {
   switch (m) {
     case Module::kNone: return 0.0;
-    case Module::kLeg: return kLegLink_m * c + kFootRadius_m - kHipAbovePort_m;
+    case Module::kLeg: return kLegLink_m + kFootRadius_m - kHipAbovePort_m;
     case Module::kWheel: return kWheelDrop_m + kWheelRadius_m;
-    case Module::kLegWheel: return kLegWheelLowerLink_m * c + kWheelRadius_m - kHipAbovePort_m;
+    case Module::kLegWheel: return kLegWheelLowerLink_m + kWheelRadius_m - kHipAbovePort_m;
   }
   return 0.0;
 }
 
-World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg, std::optional<double> fixed_knee_rad)
-    : design_(design), cfg_(cfg), rigid_knees_(fixed_knee_rad.has_value()),
-      knee_tilt_rad_(fixed_knee_rad.value_or(kLegJ3Neutral_rad) - kLegJ3Neutral_rad) {
+World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg, bool rigid_knees)
+    : design_(design), cfg_(cfg), rigid_knees_(rigid_knees) {
   world_ = dWorldCreate();
   dWorldSetGravity(world_, 0, 0, -kGravity_m_s2);
   dWorldSetERP(world_, erp(cfg.dt_s, kJointStiffness_N_m, kJointDamping_Ns_m));
@@ -220,7 +214,7 @@ World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg,
 
   // Start with the lowest point 5 mm above the ground.
   double depth_m = kChassisSizeZ_m / 2;
-  for (Module m : design.ports) depth_m = std::max(depth_m, module_depth_m(m, knee_tilt_rad_) - kPortZ_m);
+  for (Module m : design.ports) depth_m = std::max(depth_m, module_depth_m(m) - kPortZ_m);
   chassis_z0_m_ = depth_m + 0.005;
   dMass m;
   double chassis_mass = kChassisMass_kg;
@@ -270,15 +264,10 @@ void World::build_leg(int port, bool with_wheel) {
   dRFromAxisAndAngle(R, 0, 0, 1, pm.outward_rad);
   dMassRotate(&upper_m, R);
   dMassSetCapsuleTotal(&lower_m, lower_mass_kg, 3, kLegLinkRadius_m, L2);
-  // The lower link leaves the knee tilted outward by knee_tilt_rad_ (0 for a moving knee).
-  const double tilt = rigid_knees_ ? knee_tilt_rad_ : 0.0;
-  const double down_x = ux * std::sin(tilt), down_y = uy * std::sin(tilt), down_z = -std::cos(tilt);
-  dRFromAxisAndAngle(R, uy, -ux, 0, tilt);
-  dMassRotate(&lower_m, R);
   dBodyID upper, lower;
   if (rigid_knees_) {
     dMassTranslate(&upper_m, ux * L / 2, uy * L / 2, 0);
-    dMassTranslate(&lower_m, ux * L + down_x * L2 / 2, uy * L + down_y * L2 / 2, down_z * L2 / 2);
+    dMassTranslate(&lower_m, ux * L, uy * L, -L2 / 2);
     dMassAdd(&upper_m, &lower_m);
     const double cx = upper_m.c[0], cy = upper_m.c[1], cz = upper_m.c[2];
     dMassTranslate(&upper_m, -cx, -cy, -cz);  // ODE wants the centre of mass at the body origin
@@ -310,7 +299,7 @@ void World::build_leg(int port, bool with_wheel) {
   set_stops(parts.leg[1], kLegJ2);
   if (knee) set_stops(parts.leg[2], kLegJ3);
 
-  const double foot_x = hx + ux * L + down_x * L2, foot_y = hy + uy * L + down_y * L2, foot_z = hz + down_z * L2;
+  const double foot_x = hx + ux * L, foot_y = hy + uy * L, foot_z = hz - L2;
   if (!with_wheel) {
     dGeomID foot = dCreateSphere(robot_space_, kFootRadius_m);
     dGeomSetBody(foot, lower);
@@ -514,7 +503,7 @@ void init_physics() {
 EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
   init_physics();
   dRandSetSeed(0);  // QuickStep shuffles rows with the global dRand: same start, same result
-  World world(design, terrain, config, controller.fixed_knee_rad());
+  World world(design, terrain, config, controller.holds_knees_fixed());
   return world.run(controller);
 }
 
