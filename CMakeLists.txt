@@ -18,6 +18,10 @@ endif()
 # armhf) build only what runs there: the runtime, its terminal and their tests.
 option(ROBOGAN_RUNTIME_ONLY "build only the field runtime, the robogan terminal and their tests (no ODE, Eigen, trainer)" OFF)
 
+# Warnings fail the build in the presets (and so in CI); a plain configure only warns, so that a
+# newer compiler's new warning does not stop someone building a release.
+option(ROBOGAN_WERROR "treat the project's compiler warnings as errors" OFF)
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RoboganWarnings)
 
@@ -32,7 +36,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(FlatBuffers REQUIRED)
 find_package(Threads REQUIRED)
 
-# Scale-out over MPI (issue 7): AUTO builds the backend when CMake's FindMPI finds an MPI (Debian:
+# Scale-out over MPI: AUTO builds the backend when CMake's FindMPI finds an MPI (Debian:
 # libopenmpi-dev), ON requires it, OFF leaves it out; without it nothing else changes.
 set(ROBOGAN_MPI AUTO CACHE STRING "MPI backend for robogan-train: AUTO, ON or OFF")
 set_property(CACHE ROBOGAN_MPI PROPERTY STRINGS AUTO ON OFF)

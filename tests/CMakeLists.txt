@@ -1,5 +1,24 @@
 include(GoogleTest)
 
+# ctest labels: sim (simulation-heavy cases), cli (commands end to end), qemu (real SocketCAN in a
+# VM), fuzz, and fast on everything that takes seconds (`ctest --preset fast` runs those while you
+# work; `ctest --preset release` runs all). A GoogleTest executable's cases are fast, except those
+# SLOW names (a --gtest_filter pattern).
+function(robogan_gtests target timeout_s)
+  cmake_parse_arguments(A "" "SLOW" "" ${ARGN})
+  if(A_SLOW)
+    gtest_discover_tests(${target} TEST_FILTER "-${A_SLOW}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT ${timeout_s} LABELS fast)
+    gtest_discover_tests(${target} TEST_FILTER "${A_SLOW}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT ${timeout_s} LABELS sim)
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout_s} LABELS fast)
+  endif()
+endfunction()
+function(robogan_label label)
+  set_tests_properties(${ARGN} PROPERTIES LABELS ${label})
+endfunction()
+
 # The trainer's tests (not in runtime-only cross builds).
 if(NOT ROBOGAN_RUNTIME_ONLY)
   add_executable(unit_tests
@@ -16,29 +35,29 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(unit_tests PRIVATE robogan_gan robogan_sim robogan_shared_io robogan_model_format GTest::gtest_main)
   robogan_warnings(unit_tests)
-  gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  robogan_gtests(unit_tests 600 SLOW "Landscape.*:Simulation.NoNonFiniteResultsAcrossModuleMixes:Simulation.MirroredDesignOnMirroredTerrainTravelsTheSame:ProcessPool.ResultsDoNotDependOnWorkerCountOrOrder:Trainer.RewardTermRaisesTheGeneratedJAndResumesExactly")
 
   # The exported model in the runtime against the trainer's reference forward pass.
   add_executable(export_tests unit/export_test.cpp)
   target_link_libraries(export_tests PRIVATE robogan_gan robogan_runtime GTest::gtest_main)
   robogan_warnings(export_tests)
-  gtest_discover_tests(export_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  robogan_gtests(export_tests 300)
 
-  # The paper's comparison methods and the experiment suite's pieces (issue 6).
+  # The paper's comparison methods and the experiment suite's pieces.
   add_executable(experiment_tests unit/baselines_test.cpp unit/experiments_test.cpp)
   target_include_directories(experiment_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(experiment_tests PRIVATE robogan_experiments robogan_baselines nlohmann_json::nlohmann_json GTest::gtest_main)
   robogan_warnings(experiment_tests)
-  gtest_discover_tests(experiment_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  robogan_gtests(experiment_tests 300 SLOW "*EachBaseline.*:QLearning.*")
 
   # The command line, end to end: exit codes, messages, determinism across worker counts.
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
-  set_tests_properties(cli PROPERTIES TIMEOUT 600)
+  set_tests_properties(cli PROPERTIES TIMEOUT 600 LABELS cli)
 
   # The shipped step ranks designs as a 4x finer exact reference does (a small sample; the full
   # 200-design check is `robogan-train fidelity`, see README).
   add_test(NAME fidelity_smoke COMMAND robogan-train fidelity --designs 40 --terrain-seeds 2 --min-rho 0.85)
-  set_tests_properties(fidelity_smoke PROPERTIES TIMEOUT 600)
+  set_tests_properties(fidelity_smoke PROPERTIES TIMEOUT 600 LABELS sim)
 
   add_executable(bench_sim bench/bench_sim.cpp)
   target_link_libraries(bench_sim PRIVATE robogan_sim benchmark::benchmark)
@@ -46,8 +65,8 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
 
   # Training end to end: resume after kill -9 and SIGINT, damaged inputs.
   add_test(NAME train_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh $<TARGET_FILE:robogan-train> $<TARGET_FILE:robogan>)
-  set_tests_properties(train_cli PROPERTIES TIMEOUT 600)
-  # Under mpirun (issue 7): evaluations per second on 1, 2, 3 ranks (bench_mpi.cpp says how to run),
+  set_tests_properties(train_cli PROPERTIES TIMEOUT 600 LABELS cli)
+  # Under mpirun: evaluations per second on 1, 2, 3 ranks (bench_mpi.cpp says how to run),
   # identical results on 2 and 3 ranks, a lost rank stops the job resumably.
   if(ROBOGAN_HAVE_MPI)
     add_executable(bench_mpi bench/bench_mpi.cpp)
@@ -56,14 +75,14 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     add_test(NAME mpi_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:robogan-train> ${MPIEXEC_EXECUTABLE})
     # LeakSanitizer off for this one under the asan preset: Open MPI's plugins leak at exit from
     # modules already unloaded, so no suppression can name them; every other test checks our leaks.
-    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 300 LABELS cli ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  # The experiment suite's --quick smoke run (issue 6): every method and figure, resume, bad input.
+  # The experiment suite's --quick smoke run: every method and figure, resume, bad input.
   add_test(NAME experiment_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh $<TARGET_FILE:robogan-train>)
-  set_tests_properties(experiment_quick PROPERTIES TIMEOUT 900)
+  set_tests_properties(experiment_quick PROPERTIES TIMEOUT 900 LABELS cli)
   # Learning works with the quick preset (about two minutes).
   add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
-  set_tests_properties(learning_quick PROPERTIES TIMEOUT 900)
+  set_tests_properties(learning_quick PROPERTIES TIMEOUT 900 LABELS cli)
 endif()
 
 # The field runtime: loader, sampler, no-heap check, benchmark. Test models come from the model
@@ -76,14 +95,14 @@ robogan_warnings(runtime_test_support)
 add_executable(runtime_tests unit/runtime_loader_test.cpp unit/runtime_sampler_test.cpp)
 target_link_libraries(runtime_tests PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
 robogan_warnings(runtime_tests)
-gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+robogan_gtests(runtime_tests 300)
 
 # Replaces malloc and operator new to count them, which sanitizers do themselves.
 if(NOT ROBOGAN_SANITIZE)
   add_executable(runtime_no_heap_test unit/runtime_no_heap_test.cpp)
   target_link_libraries(runtime_no_heap_test PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
   robogan_warnings(runtime_no_heap_test)
-  gtest_discover_tests(runtime_no_heap_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  robogan_gtests(runtime_no_heap_test 300)
 endif()
 
 if(TARGET benchmark::benchmark)
@@ -111,19 +130,19 @@ else()
   set(run_make_test_model $<TARGET_FILE:make_test_model>)
 endif()
 add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh ${run_robogan} ${run_make_test_model})
-set_tests_properties(runtime_cli PROPERTIES TIMEOUT 600)
+set_tests_properties(runtime_cli PROPERTIES TIMEOUT 600 LABELS "cli;fast")
 
 # The loader's fuzzer, a bounded smoke run (when clang is installed, runtime/CMakeLists.txt).
 if(ROBOGAN_FUZZER)
   add_test(NAME fuzz_model_loader_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_smoke.sh ${ROBOGAN_FUZZER} $<TARGET_FILE:make_test_model> 20)
-  set_tests_properties(fuzz_model_loader_smoke PROPERTIES TIMEOUT 120)
+  set_tests_properties(fuzz_model_loader_smoke PROPERTIES TIMEOUT 120 LABELS fuzz)
 endif()
 
 # ---- CAN inventory (runtime/can, robogan inventory, robogan-kit) ----
 add_executable(can_unit_tests unit/can_protocol_test.cpp unit/can_tracker_test.cpp unit/candump_log_test.cpp)
 target_link_libraries(can_unit_tests PRIVATE robogan_can robogan_shared GTest::gtest_main)
 robogan_warnings(can_unit_tests)
-gtest_discover_tests(can_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+robogan_gtests(can_unit_tests 60)
 
 # 120,000 mixed frames: exact state, no heap allocation (own executable: it replaces operator new).
 add_executable(can_alloc_test alloc/can_alloc_test.cpp)
@@ -131,23 +150,25 @@ target_link_libraries(can_alloc_test PRIVATE robogan_can robogan_shared)
 robogan_warnings(can_alloc_test)
 add_test(NAME can_alloc_flood COMMAND can_alloc_test)
 add_test(NAME can_no_heap_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/no_heap_symbols.sh $<TARGET_FILE:robogan_can>)
+robogan_label(fast can_alloc_flood can_no_heap_symbols)
 
 # robogan inventory --replay on committed candump -L fixtures, and usage errors (any machine).
 add_test(NAME can_inventory_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/inventory_cli_test.sh
          ${run_robogan} ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures ${run_make_test_model})
-set_tests_properties(can_inventory_cli PROPERTIES TIMEOUT 120)
+set_tests_properties(can_inventory_cli PROPERTIES TIMEOUT 120 LABELS "cli;fast")
 
 # libFuzzer smoke run of the CAN decoder, tracker and log parser (built in runtime/CMakeLists.txt
 # with clang++); the committed candump -L fixtures are read-only seeds.
 if(ROBOGAN_CAN_FUZZER)
   add_test(NAME can_decoder_fuzz_smoke COMMAND bash -c "c=$(mktemp -d) && trap 'rm -rf $c' EXIT && $0 -seed=1 -runs=300000 -max_len=400 $c $1"
            ${ROBOGAN_CAN_FUZZER} ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
-  set_tests_properties(can_decoder_fuzz_smoke PROPERTIES TIMEOUT 300)
+  set_tests_properties(can_decoder_fuzz_smoke PROPERTIES TIMEOUT 300 LABELS fuzz)
 elseif(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME can_decoder_fuzz_smoke COMMAND sh -c "echo 'can_decoder_fuzz_smoke: clang++ not found (or ROBOGAN_FUZZ=OFF): install Debian package clang (tools/install-deps.sh)'; exit 1")
+  robogan_label(fuzz can_decoder_fuzz_smoke)
 endif()
 
-# Real SocketCAN: vcan directly where the kernel has it, else qemu with Debian's kernel (FACTS §6).
+# Real SocketCAN: vcan directly where the kernel has it, else qemu with Debian's kernel (tests/can/real_socketcan.sh).
 # A missing prerequisite (qemu, busybox, can-utils, python3-can, the kernel package) fails, naming
 # what to install; nothing is skipped. The guest runs the host's binaries: not in cross builds.
 if(TARGET robogan-kit AND NOT CMAKE_CROSSCOMPILING)
@@ -160,7 +181,7 @@ if(TARGET robogan-kit AND NOT CMAKE_CROSSCOMPILING)
            ${PROJECT_SOURCE_DIR}/runtime/can/robogan.dbc ${CMAKE_CURRENT_SOURCE_DIR}/can/fixtures)
   # qemu is software emulation: alone (RUN_SERIAL, never beside CPU-heavy tests under ctest -j) and
   # with room for a loaded machine (the guest itself is limited to 280 s by real_socketcan.sh).
-  set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(can_vcan_integration can_vcan_python_can PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS qemu)
 endif()
 
 if(TARGET benchmark::benchmark)

@@ -14,19 +14,19 @@ packages=(
   # Field computers: cross compilers for the aarch64 and armhf presets, qemu-user to run their tests.
   crossbuild-essential-arm64 crossbuild-essential-armhf qemu-user
 )
-# CAN inventory (issue 5): real-bus tests boot Debian's kernel under qemu with vcan (FACTS §6);
+# CAN inventory: real-bus tests boot Debian's kernel under qemu with vcan (tests/can/real_socketcan.sh);
 # can-utils and python3-can are the third-party clients; the kernel .deb itself is fetched by
 # the test with apt-get download and cached in the build tree (build/*/qemu-cache).
 packages+=(
   qemu-system-x86 busybox-static can-utils python3-can iproute2 file bc
 )
-# Scale-out (issue 7): Open MPI for `mpirun -np N robogan-train ...`. Optional at build time
+# Scale-out: Open MPI for `mpirun -np N robogan-train ...`. Optional at build time
 # (ROBOGAN_MPI=AUTO builds without it when absent); installed here so the MPI tests run.
 packages+=(
   libopenmpi-dev openmpi-bin
 )
 
-# Experiments (issue 6): the report's pictures are drawn with cairo.
+# Experiments: the report's pictures are drawn with cairo.
 packages+=(
   libcairo2-dev
 )

@@ -50,7 +50,7 @@ Status Model::fail(Status s, const char* format, ...) {
 Status Model::load(const std::uint8_t* file, std::size_t size) {
   *this = Model();
   if (file == nullptr) return fail(Status::kNullBuffer, "no buffer");
-  // FlatBuffers checks alignment relative to the buffer start only (FACTS §4): check the base.
+  // FlatBuffers' Verifier checks alignment relative to the buffer start only: check the base.
   if (!aligned16(file)) return fail(Status::kMisalignedBuffer, "buffer address mod 16 = %u",
                                     static_cast<unsigned>(reinterpret_cast<std::uintptr_t>(file) % kModelAlignment));
   if (size < kModelHeaderBytes) return fail(Status::kTruncated, "%zu bytes, the header alone is 16", size);

@@ -11,7 +11,7 @@ namespace fm = robogan::model;
 std::string model_payload(const GeneratorWeights& g) {
   flatbuffers::FlatBufferBuilder fbb(1 << 16);
   // The Create...Direct helpers call ForceVectorAlignment for the force_align: 16 weight
-  // vectors; a plain CreateVector would leave them 8 bytes off (FACTS §4).
+  // vectors; a plain CreateVector would leave them 8 bytes off (measured with FlatBuffers 2.0.8).
   std::vector<flatbuffers::Offset<fm::Conv2d>> convs;
   for (const ConvWeights& c : g.convs)
     convs.push_back(fm::CreateConv2dDirect(fbb, c.in_channels, c.out_channels, c.kernel, c.stride, c.relu, &c.weight,

@@ -1,4 +1,4 @@
-// Evaluations per second through the batch evaluators, local and across MPI ranks (issue 7).
+// Evaluations per second through the batch evaluators, local and across MPI ranks.
 //   BM_Local: ProcessPoolEvaluator with one worker process, the single-machine path;
 //   BM_Mpi:   MpiEvaluator on rank 0, the other ranks evaluating (skipped with one rank).
 // Arg: simulated seconds per episode (1 episode per J). With one worker rank (-np 2) against one

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs a test script against real SocketCAN. Directly, when this kernel has vcan and we are
-# root; otherwise inside qemu booting Debian's kernel (FACTS §6): the host's / is shared
+# root; otherwise inside qemu booting Debian's kernel (this machine's kernel has no CAN): the host's / is shared
 # read-only over 9p and the guest chroots into it, so every host path (binaries, /usr, python3)
 # is the same inside; a vcan interface is created first. no_timer_check: a starved TCG guest
 # otherwise can panic with "IO-APIC + timer doesn't work".
@@ -67,7 +67,7 @@ if [ ! -f "$kdir/vmlinuz" ]; then
   rm -f "$deb"
 fi
 # PVH: the uncompressed kernel (an ELF with the Xen PVH entry note) boots without the bzImage's
-# in-guest decompression, seconds under TCG (FACTS §6). Made once; the bzImage is the fallback.
+# in-guest decompression, seconds under TCG. Made once; the bzImage is the fallback.
 if [ ! -f "$kdir/vmlinux" ] && command -v xz >/dev/null 2>&1; then
   off=$(LC_ALL=C grep -abo $'\xfd7zXZ' "$kdir/vmlinuz" 2>/dev/null | head -1 | cut -d: -f1)
   if [ -n "$off" ] && tail -c +$((off + 1)) "$kdir/vmlinuz" | xz -dc 2>/dev/null >"$kdir/vmlinux.tmp"; [ -s "$kdir/vmlinux.tmp" ] &&

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# robogan-train under mpirun (issue 7), on this machine over loopback: exhaustive search and a
+# robogan-train under mpirun, on this machine over loopback: exhaustive search and a
 # short training run give bit-identical results with 2 and 3 ranks and in a single process; a
 # worker rank killed with -9 or stopped (hung) ends the job with a clear line and a checkpoint
 # that --resume continues, with fewer ranks, to the state of the uninterrupted run.

@@ -48,7 +48,7 @@ TEST(Design, MirrorSwapsLeftAndRightSides) {
 TEST(Design, CornerRuleAdmitsTheAuthorsDesignCount) {
   int valid = 0;
   for (int i = 0; i < kDesignCount; ++i) valid += satisfies_corner_rule(design_from_index(i)) ? 1 : 0;
-  EXPECT_EQ(valid, 1296);  // FACTS §1
+  EXPECT_EQ(valid, 1296);  // the authors' count (trainer/sim/PHYSICS.md)
   EXPECT_FALSE(satisfies_corner_rule(*parse_design("nlllll")));
   EXPECT_TRUE(satisfies_corner_rule(*parse_design("lnllnl")));
 }

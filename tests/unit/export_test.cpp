@@ -149,7 +149,7 @@ TEST(Export, ModelCarriesTheTrainingRecord) {
   EXPECT_EQ(config_to_json(recorded), config_to_json(config));
   EXPECT_EQ(e.model.latent_dim(), config.net.feature_dim);
   EXPECT_EQ(e.model.mlp_count(), config.net.hidden_layers + 1);
-  // FACTS budget: the default model file stays within 1 MiB.
+  // The field computer's budget: the default model file stays within 1 MiB.
   EXPECT_LE(e.model.file_bytes(), std::size_t{1} << 20);
 }
 

@@ -1,5 +1,5 @@
 // Evolutionary search from scratch on one terrain (paper §V-C, Table II): the classical GA of
-// FACTS §2 (GA-20, GA-50) or deterministic crowding (GA-crowding), started from uniform random
+// trainer/gan/METHOD.md (GA-20, GA-50) or deterministic crowding (GA-crowding), started from uniform random
 // designs, max_iterations generations. The same operators the trainer's data creation uses.
 #pragma once
 

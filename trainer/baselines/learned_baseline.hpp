@@ -35,7 +35,7 @@ struct BaselineConfig {
   gan::NetConfig net;
   nn::AdamConfig adam{5e-4, 0.5, 0.999, 1e-8};
   double molgan_lambda = 0.5;  // MolGAN: weight of the adversarial loss; 1 - lambda on the reward term
-  int bgan_samples = 20;       // MolGAN's adversarial term is RoboGAN's BGAN loss (FACTS §2)
+  int bgan_samples = 20;       // MolGAN's adversarial term is RoboGAN's BGAN loss
   int q_minibatch = 64;        // Q-learning: finished designs per value update, from the replay buffer
   int q_updates = 4;           // value updates per iteration
   int q_replay = 2048;         // finished designs kept for replay

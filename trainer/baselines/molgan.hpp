@@ -2,7 +2,7 @@
 // for diversity and adds a reinforcement term for the objective. We have no dataset of good
 // designs, so, as in the paper, the "real" data are uniformly random designs; the generator's loss
 // is lambda * adversarial + (1 - lambda) * reward. The adversarial term is RoboGAN's BGAN loss
-// (discrete outputs; FACTS §2); the reward term is a policy gradient on simulated J (MolGAN uses a
+// (discrete outputs; trainer/gan/METHOD.md); the reward term is a policy gradient on simulated J (MolGAN uses a
 // learned reward network to make J differentiable; the policy gradient needs none).
 #pragma once
 

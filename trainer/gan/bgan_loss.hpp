@@ -1,4 +1,4 @@
-// Losses of the conditional boundary-seeking GAN (paper §IV, FACTS §2; Hjelm et al., BGAN).
+// Losses of the conditional boundary-seeking GAN (paper §IV; Hjelm et al., BGAN; settings in METHOD.md).
 //
 // Generator: for each latent z_i, M designs x_im are drawn from the per-port softmax; their
 // importance weights are w_im = softmax over m of the discriminator's logit l(x_im) (the logit is

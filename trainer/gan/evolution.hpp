@@ -3,7 +3,7 @@
 // "real" data. Each generation is split into propose (needs the parents' fitness) and select
 // (needs the offspring's), so the trainer can evaluate every terrain's offspring in one batch.
 //
-// Classical GA (FACTS §2): keep the top 50 %; children from rank-roulette parents, uniform
+// Classical GA (as the paper's first author's code, METHOD.md): keep the top 50 %; children from rank-roulette parents, uniform
 // crossover (each port from either parent with p = 0.5), per-port mutation with rate 0.1 to a
 // uniformly drawn module type.
 // Deterministic crowding (Mahfoud): random pairs; two children per pair by the same crossover and

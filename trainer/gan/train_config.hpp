@@ -19,7 +19,7 @@ struct TrainConfig {
   int iterations = 300;
   int terrains_per_iteration = 4;  // see networks.hpp: batch norm needs terrains mixed in a batch
   int designs_per_terrain = 16;    // EA population per terrain; batch = terrains x designs
-  int bgan_samples = 20;           // M samples per z (FACTS §2)
+  int bgan_samples = 20;           // M samples per z, as BGAN's reference code (METHOD.md)
   // D and G steps per iteration on its batch: simulation dominates the cost, so several network
   // updates per evaluated batch are almost free.
   int updates_per_iteration = 1;

@@ -2,8 +2,8 @@
 //
 // One iteration: draw terrains_per_iteration terrains; sample designs_per_terrain designs per
 // terrain from the generator; evolve each terrain's designs for `generations` EA generations
-// (the evolved population is the real data); one discriminator step (BCE, evolved vs generated);
-// one generator step (BGAN). Every random draw of iteration i comes from Rng(mix_seed(seed, i)),
+// (the evolved population is the real data); then updates_per_iteration rounds of one discriminator
+// step (BCE, evolved vs generated) and one generator step (BGAN). Every random draw of iteration i comes from Rng(mix_seed(seed, i)),
 // so a run resumed from a checkpoint repeats exactly what the uninterrupted run does.
 #pragma once
 

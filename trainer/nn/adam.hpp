@@ -9,7 +9,7 @@ namespace robogan::nn {
 
 struct AdamConfig {
   double lr = 1e-4;
-  double beta1 = 0.5;  // BGAN's reference setting (FACTS §2)
+  double beta1 = 0.5;  // BGAN's reference setting (trainer/gan/METHOD.md)
   double beta2 = 0.999;
   double eps = 1e-8;
 };

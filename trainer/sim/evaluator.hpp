@@ -2,7 +2,7 @@
 //   SerialEvaluator       in this process, one after another;
 //   ProcessPoolEvaluator  forked worker processes, one episode at a time each. ODE's QuickStep
 //                         draws from a process-global random state, so threads would make results
-//                         depend on scheduling (FACTS §3); separate processes, each episode starting
+//                         depend on scheduling (PHYSICS.md); separate processes, each episode starting
 //                         from the same random state, give results that depend only on the job;
 //   CachedEvaluator       a memo cache in front of any other, keyed by (terrain id, design).
 // A distributed backend implements the same interface.

@@ -1,4 +1,4 @@
-// Batch evaluation across the ranks of an MPI job (issue 7). Rank 0 runs the command and hands
+// Batch evaluation across the ranks of an MPI job (`mpirun -np N robogan-train ...`). Rank 0 runs the command and hands
 // out work; every other rank sits in mpi_worker_loop() and evaluates. Built only with MPI
 // (ROBOGAN_MPI, see the top-level CMakeLists.txt).
 //

@@ -1,6 +1,7 @@
-// The robot's physical description in one place (FACTS §1: the authors' HEBI-module simulator).
-// Numbers from FACTS are kept exactly; shapes are simplified (boxes, capsules, spheres,
-// cylinders). Values FACTS does not give are marked "assumed".
+// The robot's physical description in one place: the HEBI-module robot of the paper's authors'
+// simulator, each number's source in PHYSICS.md. Their numbers are kept exactly; shapes are
+// simplified (boxes, capsules, spheres, cylinders). Values the source does not give are marked
+// "assumed".
 #pragma once
 
 #include <array>
@@ -24,7 +25,7 @@ inline constexpr double kChassisSizeY_m = 0.36;   // assumed: spans the middle p
 inline constexpr double kChassisSizeZ_m = 0.06;   // assumed
 inline constexpr double kPortZ_m = 0.0095;        // port height above the chassis centre
 
-// Port mounts (FACTS §1) in design port order (design.hpp: 0-2 left front to back, 3-5 right).
+// Port mounts (the authors' code) in design port order (design.hpp: 0-2 left front to back, 3-5 right).
 struct PortMount {
   double x_m, y_m;
   double outward_rad;  // direction from chassis centre to the port, about +z from +x
@@ -41,7 +42,7 @@ inline constexpr bool port_is_left(int port) { return port < 3; }
 // -1 front, 0 middle, +1 back
 inline constexpr int port_row(int port) { return port % 3 - 1; }
 
-// A joint as FACTS gives it: range in the module's own convention, torque and speed limits.
+// A joint as the authors' URDF gives it: range in the module's own convention, torque and speed limits.
 struct JointSpec {
   double lo_rad, hi_rad;
   double torque_Nm;
@@ -72,7 +73,7 @@ inline constexpr double kFootRadius_m = 0.02;
 inline constexpr double kFootFriction = 1.2;
 
 // Wheel module. The hand-crafted controller holds the steer joint (X5-9, +-pi/3, 13 Nm) at the
-// angle that points the wheel forward (-pi/3, 0, pi/3 by port position, FACTS §1), so the
+// angle that points the wheel forward (-pi/3, 0, pi/3 by port position, as the authors' code), so the
 // steer is modelled as rigid there: every wheel's axle lies along the chassis y axis.
 inline constexpr JointSpec kWheelDrive{-1e9, 1e9, 7.0, 8.796};  // X8-3, continuous
 inline constexpr double kWheelRadius_m = 0.105;

@@ -33,8 +33,8 @@ void init_once() {
   dSetMessageHandler(quiet_handler);
 }
 
-// Contact and joint softness as a physical spring-damper, converted per step size (FACTS §3:
-// ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)), so that changing dt keeps the same physics.
+// Contact and joint softness as a physical spring-damper, converted per step size (ODE's
+// manual: ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)), so that changing dt keeps the same physics.
 // Contacts are compliant (4 kN/m: a 17-kg six-legged robot sinks about 1.4 cm on a tripod, like
 // rubber feet on soil); at 1 kN/m the URDF-weight robots sank 7 cm, and stiffer contacts made the
 // design ranking depend on the step size (fidelity command).
@@ -46,7 +46,7 @@ double erp(double h, double kp, double kd) { return h * kp / (h * kp + kd); }
 double cfm(double h, double kp, double kd) { return 1.0 / (h * kp + kd); }
 
 constexpr int kMaxContactsPerPair = 4;
-constexpr double kStuckWindow_s = 2.0;     // FACTS §1: 25 control steps of 1/12 s
+constexpr double kStuckWindow_s = 2.0;     // the authors' 25 control steps of 1/12 s
 constexpr double kStuckDistance_m = 0.02;
 constexpr double kFlipUpDot = 0.1;
 constexpr double kCourseHalfWidth_m = 2.0;

@@ -1,6 +1,6 @@
 // The container around a robogan model file (.rgm): a 16-byte little-endian header, then the
 // FlatBuffer of shared/schema/robogan_model.fbs. The header exists because the FlatBuffers
-// Verifier is structural only (a flipped bit inside weights still verifies, FACTS §4): the
+// Verifier is structural only (a flipped bit inside weights still verifies): the
 // CRC32 over the payload catches corruption and a half-flashed file, the length a truncation.
 //
 //   offset 0  magic "RGAN"

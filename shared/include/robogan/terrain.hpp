@@ -10,7 +10,7 @@
 
 namespace robogan {
 
-// Height map geometry (FACTS §1): 50 x 20 cells of 0.2 m over x in [-1, 9] m, y in [-2, 2] m.
+// Height map geometry (the authors' simulator's, trainer/sim/PHYSICS.md): 50 x 20 cells of 0.2 m over x in [-1, 9] m, y in [-2, 2] m.
 // Cell (ix, iy) covers x in [x_min + ix*cell, x_min + (ix+1)*cell), likewise y; stored row-major
 // with x fastest: value index = iy * kMapCellsX + ix.
 struct HeightMapGeometry {

@@ -1,5 +1,5 @@
-// Live module counts as the constraints of a design request (robogan::ModuleLimits). For C++20
-// callers (design.hpp is C++20); the rest of robogan_can is C++17.
+// Live module counts as the constraints of a design request (robogan::ModuleLimits): the one
+// place where robogan_can meets the design types of shared/.
 #pragma once
 
 #include "robogan/can/tracker.hpp"
