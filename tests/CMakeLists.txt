@@ -28,6 +28,7 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     unit/simulation_test.cpp
     unit/evaluator_test.cpp
     unit/landscape_test.cpp
+    unit/inventory_test.cpp
     unit/model_format_test.cpp
     unit/nn_test.cpp
     unit/trainer_test.cpp
@@ -95,6 +96,7 @@ robogan_warnings(runtime_test_support)
 add_executable(runtime_tests unit/runtime_loader_test.cpp unit/runtime_sampler_test.cpp)
 target_link_libraries(runtime_tests PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
 robogan_warnings(runtime_tests)
+target_compile_definitions(runtime_tests PRIVATE ROBOGAN_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 robogan_gtests(runtime_tests 300)
 
 # Replaces malloc and operator new to count them, which sanitizers do themselves.

@@ -25,6 +25,7 @@ add_library(robogan_gan
   gan/evolution.cpp
   gan/train_config.cpp
   gan/terrain_batch.cpp
+  gan/inventory.cpp
   gan/trainer.cpp
   gan/design_ranking.cpp
   gan/export.cpp

@@ -10,6 +10,7 @@
 #include "robogan/runtime/arena_plan.hpp"
 #include "robogan/design.hpp"
 #include "robogan/model_format.hpp"
+#include "robogan/module_limits.hpp"
 #include "robogan/robogan_model_generated.h"
 #include "robogan/terrain.hpp"
 
@@ -202,11 +203,15 @@ Status Model::check_root() {
   if (encoder_.out_features != feature_dim_)
     return fail(Status::kBadEncoderShape, "encoder_dense: %d outputs, feature_dim is %d", encoder_.out_features, feature_dim_);
   if (!width_ok(latent_dim_)) return fail(Status::kLayerTooLarge, "latent_dim %d, must be 1..%d", latent_dim_, kMaxLayerWidth);
+  inventory_dim_ = m.inventory_dim();
+  if (inventory_dim_ != 0 && (inventory_dim_ != kInventoryInputs || schema_version_ < 2))
+    return fail(Status::kBadInventoryDim, "inventory_dim %d (schema version %u), expected 0 or %d from version 2",
+                inventory_dim_, schema_version_, kInventoryInputs);
 
   const auto* mlp = m.mlp();
   if (mlp == nullptr || mlp->size() == 0) return fail(Status::kMissingField, "mlp missing");
   if (mlp->size() > kMaxMlpLayers) return fail(Status::kTooManyLayers, "%u mlp layers, at most %d", mlp->size(), kMaxMlpLayers);
-  int width = feature_dim_ + latent_dim_;
+  int width = feature_dim_ + inventory_dim_ + latent_dim_;
   for (flatbuffers::uoffset_t i = 0; i < mlp->size(); ++i) {
     char what[16];
     std::snprintf(what, sizeof what, "mlp[%u]", i);
@@ -214,7 +219,7 @@ Status Model::check_root() {
     if (s != Status::kOk) return s;
     if (mlp_[i].in_features != width)
       return fail(Status::kBadMlpShape, "mlp[%u]: %d inputs, %s gives %d", i, mlp_[i].in_features,
-                  i == 0 ? "[feature, latent]" : "the previous layer", width);
+                  i == 0 ? "[feature, inventory, latent]" : "the previous layer", width);
     width = mlp_[i].out_features;
   }
   mlp_count_ = static_cast<int>(mlp->size());

@@ -42,6 +42,7 @@ ArenaPlan plan_arena(const Model& m, int max_samples) {
   const std::size_t k = sz(max_samples);
   p.feature = a.take<float>(sz(m.feature_dim()));
   p.first_base = a.take<float>(sz(m.mlp(0).out_features));
+  p.query_base = a.take<float>(sz(m.mlp(0).out_features));
   p.latent = a.take<float>(sz(m.latent_dim()) * k);
   p.probs = a.take<float>(k * kLogits);
   p.log_probs = a.take<float>(k * kLogits);
@@ -128,15 +129,29 @@ Status Sampler::encode_terrain(const float* heights_m, int cells_x, int cells_y)
   return Status::kOk;
 }
 
-// Generator on the n latent vectors in plan.latent ([latent][n]); fills probs and log_probs.
-void Sampler::run_generator(int n) {
+// Generator on the n latent vectors in plan.latent ([latent][n]) under `limits` (an input of
+// an inventory-conditioned model only); fills probs and log_probs.
+void Sampler::run_generator(int n, const ModuleLimits& limits) {
   const Model& m = *model_;
   const ArenaPlan& plan = plan_;
   const DenseLayer& first = m.mlp(0);
+  // The first layer sees [t, c, z]: add the inventory's columns W_c c to the terrain's base.
+  const int inventory = m.inventory_dim();
+  const float* base = f32(plan.first_base);
+  float* query_base = f32(plan.query_base);
+  float code[kInventoryInputs];
+  inventory_code(limits, code);
+  for (int o = 0; o < first.out_features; ++o) {
+    const float* w = first.weight + static_cast<long>(o) * first.in_features + m.feature_dim();
+    float c = 0.0f;
+    if (inventory == kInventoryInputs)  // the loader admits 0 or kInventoryInputs
+      for (int i = 0; i < kInventoryInputs; ++i) c += w[i] * code[i];
+    query_base[o] = base[o] + c;
+  }
   float* in = f32(plan.act_a);
   float* out = f32(plan.act_b);
-  batched_dense(first.weight + m.feature_dim(), first.in_features, first.out_features, m.latent_dim(), f32(plan.latent), n,
-                f32(plan.first_base), first.relu, in);
+  batched_dense(first.weight + m.feature_dim() + inventory, first.in_features, first.out_features, m.latent_dim(),
+                f32(plan.latent), n, query_base, first.relu, in);
   for (int l = 1; l < m.mlp_count(); ++l) {
     const DenseLayer& d = m.mlp(l);
     batched_dense(d.weight, d.in_features, d.out_features, d.in_features, in, n, d.bias, d.relu, out);
@@ -164,7 +179,7 @@ void Sampler::run_generator(int n) {
     }
 }
 
-Status Sampler::probabilities_for_latents(const float* z, int n, float* out) {
+Status Sampler::probabilities_for_latents(const float* z, int n, float* out, const ModuleLimits& limits) {
   if (model_ == nullptr) return Status::kModelNotLoaded;
   if (!encoded_) return Status::kTerrainNotEncoded;
   if (n < 1 || n > max_samples_) return Status::kBadSampleCount;
@@ -173,7 +188,7 @@ Status Sampler::probabilities_for_latents(const float* z, int n, float* out) {
   float* zt = f32(plan.latent);
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < latent; ++i) zt[i * n + k] = z[k * latent + i];
-  run_generator(n);
+  run_generator(n, limits);
   std::memcpy(out, f32(plan.probs), sz(n) * kLogits * sizeof(float));
   samples_ = 0;  // the per-sample accessors describe queries only
   return Status::kOk;
@@ -200,7 +215,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
   float* zt = f32(plan.latent);
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < latent; ++i) zt[i * n + k] = static_cast<float>(latent_rng.normal());
-  run_generator(n);
+  run_generator(n, options.limits);
   samples_ = n;
 
   const float* probs = f32(plan.probs);

@@ -47,6 +47,7 @@ StatusText text(Status s) {
     case Status::kBadLimits: return {"bad_limits", "module limits must be counts from 0 to 6"};
     case Status::kBadCount: return {"bad_count", "design count must not be negative"};
     case Status::kTerrainVersionMismatch: return {"terrain_version_mismatch", "model was trained on another terrain version than this build's"};
+    case Status::kBadInventoryDim: return {"bad_inventory_dim", "model's inventory input is neither absent nor the 3 module counts"};
   }
   return {"unknown", "unknown status"};
 }

@@ -31,7 +31,8 @@ std::string model_payload(const GeneratorWeights& g) {
                                                      t.evaluations, t.cache_hits, t.wall_s, t.final_mean_j_m, t.crowding,
                                                      t.j_identity.c_str());
   const auto root = fm::CreateModelDirect(fbb, g.schema_version, &types, g.port_count, spec, &convs, encoder,
-                                          g.feature_dim, g.latent_dim, &mlp, training, g.terrain_version);
+                                          g.feature_dim, g.latent_dim, &mlp, training, g.terrain_version,
+                                          g.inventory_dim);
   fm::FinishModelBuffer(fbb, root);
   return std::string(reinterpret_cast<const char*>(fbb.GetBufferPointer()), fbb.GetSize());
 }

@@ -131,5 +131,30 @@ check install-3 0 "" -- "$R" model install "$dir/m3.rgm" --dir "$D"
 printf '\x55' | dd of="$D/model-000003.rgm" bs=1 seek=7000 conv=notrunc status=none
 check all-corrupt 1 "$D: no valid model" -- "$R" design --model-dir "$D" --terrain-seed 1
 
+# A schema-version-1 model (before inventory conditioning) answers exactly as it did then.
+fix=$(dirname "$0")/../fixtures
+n=0
+for lim in "" "wheel=1" "leg=0,legwheel=2"; do
+  n=$((n+1))
+  args=(design --model "$fix/model-schema1.rgm" --terrain-seed 1001 --count 5 --seed 3 --json)
+  [ -n "$lim" ] && args+=(--max "$lim")
+  got=$("$R" "${args[@]}" | python3 -c 'import json,sys; d=json.load(sys.stdin); [d.pop(k,None) for k in ("timing_us","model")]; print(json.dumps(d,sort_keys=True))')
+  want=$(sed -n "${n}p" "$fix/model-schema1.answers.jsonl")
+  [ "$got" = "$want" ] && ok || bad "schema-1 model answers differ with limits '$lim'"
+done
+# An inventory-conditioned model: the limits reach the network, the answers stay feasible.
+"$MAKE" "$dir/cond.rgm" 4 --conditioned || bad "make_test_model --conditioned"
+for lim in "wheel=0" "leg=1,legwheel=0"; do
+  "$R" design --model "$dir/cond.rgm" --terrain-seed 1001 --max "$lim" --json >"$dir/cond.json" 2>"$dir/err" &&
+    python3 - "$dir/cond.json" "$lim" <<'PY' && ok || bad "conditioned model with --max $lim"
+import json, sys
+d = json.load(open(sys.argv[1]))
+lim = dict(kv.split("=") for kv in sys.argv[2].split(","))
+assert d["designs"], "no designs"
+for x in d["designs"]:
+    for t, n in lim.items():
+        assert x["inventory"][t] <= int(n), (x, t)
+PY
+done
 echo "runtime cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -44,6 +44,15 @@ GeneratorWeights random_default_generator(std::uint64_t seed, double gain) {
   return g;
 }
 
+GeneratorWeights random_conditioned_generator(std::uint64_t seed, double gain) {
+  GeneratorWeights g = random_default_generator(seed, gain);
+  Rng rng(mix_seed(seed, 0x1417E));
+  g.inventory_dim = kInventoryInputs;
+  g.mlp[0] = dense(rng, 128 + kInventoryInputs, 64, true, gain);
+  g.training.preset = "random-test-weights, inventory-conditioned";
+  return g;
+}
+
 GeneratorWeights random_tiny_generator(std::uint64_t seed) {
   Rng rng(mix_seed(seed, 0x71));
   GeneratorWeights g;
@@ -98,13 +107,19 @@ std::vector<double> reference_dense(const DenseWeights& d, const std::vector<dou
 
 std::array<double, kPortCount * kModuleTypeCount> reference_port_probabilities(const GeneratorWeights& g,
                                                                                const std::vector<float>& heights_m,
-                                                                               const std::vector<double>& z) {
+                                                                               const std::vector<double>& z,
+                                                                               const ModuleLimits& limits) {
   std::vector<double> x(heights_m.size());
   for (std::size_t i = 0; i < x.size(); ++i)
     x[i] = static_cast<double>(heights_m[i]) * static_cast<double>(g.height_map.input_scale_per_m);
   int h = g.height_map.cells_y, w = g.height_map.cells_x;
   for (const ConvWeights& c : g.convs) x = reference_conv(c, x, h, w, &h, &w);
   std::vector<double> v = reference_dense(g.encoder_dense, x);
+  if (g.inventory_dim > 0) {
+    float code[kInventoryInputs];
+    inventory_code(limits, code);
+    v.insert(v.end(), code, code + kInventoryInputs);
+  }
   v.insert(v.end(), z.begin(), z.end());
   for (const DenseWeights& d : g.mlp) v = reference_dense(d, v);
   std::array<double, kPortCount * kModuleTypeCount> p{};

@@ -13,21 +13,26 @@
 
 #include "robogan/design.hpp"
 #include "robogan/model_writer.hpp"
+#include "robogan/module_limits.hpp"
 
 namespace robogan::testing {
 
 // Convs 1->32 and 32->32 (3x3, stride 2: 50x20 -> 25x10 -> 13x5), encoder dense 2080->64,
 // latent 64, generator 128->64->64->64->24. Weights ~ U(-a, a), a = gain * sqrt(3 / fan_in).
 GeneratorWeights random_default_generator(std::uint64_t seed, double gain = 1.5);
+// The same conditioned on the module inventory (inventory_dim 3: generator 131->64->...).
+GeneratorWeights random_conditioned_generator(std::uint64_t seed, double gain = 1.5);
 
 // A small valid architecture (about 2 kB of weights) for fuzzing seeds: convs 1->2 (3x3,
 // stride 4) and 2->2 (1x1, stride 2), encoder 42->4, latent 3, generator 7->8->24.
 GeneratorWeights random_tiny_generator(std::uint64_t seed);
 
-// P(type | z) per port, [port][type], for a height map (row-major, cells_x fastest) and z.
+// P(type | z) per port, [port][type], for a height map (row-major, cells_x fastest) and z
+// (and the limits, for an inventory-conditioned model).
 std::array<double, kPortCount * kModuleTypeCount> reference_port_probabilities(const GeneratorWeights& g,
                                                                                const std::vector<float>& heights_m,
-                                                                               const std::vector<double>& z);
+                                                                               const std::vector<double>& z,
+                                                                               const ModuleLimits& limits = {});
 
 // The runtime's latent draws for a query seed (sampler.hpp): sample k is draws k*L .. k*L+L-1,
 // rounded to float as the runtime stores them.

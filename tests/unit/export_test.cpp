@@ -9,6 +9,7 @@
 
 #include "gan/design_ranking.hpp"
 #include "gan/export.hpp"
+#include "gan/inventory.hpp"
 #include "gan/trainer.hpp"
 #include "nn/port_softmax.hpp"
 #include "robogan/model_writer.hpp"
@@ -53,10 +54,30 @@ struct alignas(16) ArenaBlock {
   unsigned char b[16];
 };
 
-// The fixture's generator, folded, loaded and ready to sample inside its arena.
-class ExportTest : public ::testing::Test {
+NetConfig net_config(bool inventory_conditioned) {
+  NetConfig c;
+  c.inventory_inputs = inventory_conditioned ? kInventoryInputs : 0;
+  return c;
+}
+
+// Limits the exported model is asked under: none, then (for the conditioned one) a few kits.
+std::vector<ModuleLimits> limits_to_try(bool inventory_conditioned) {
+  std::vector<ModuleLimits> out(1);
+  if (!inventory_conditioned) return out;
+  ModuleLimits l;
+  l.set(Module::kWheel, 0);
+  out.push_back(l);
+  l.set(Module::kLeg, 2);
+  l.set(Module::kLegWheel, 3);
+  out.push_back(l);
+  return out;
+}
+
+// The fixture's generator (the paper's, or conditioned on the inventory too), folded, loaded
+// and ready to sample inside its arena.
+class ExportTest : public ::testing::TestWithParam<bool> {
  protected:
-  ExportTest() : rng_(11), generator_(NetConfig{}, rng_) { perturb_norms(generator_, 12); }
+  ExportTest() : rng_(11), generator_(net_config(GetParam()), rng_) { perturb_norms(generator_, 12); }
   void SetUp() override {
     exported_ = std::make_unique<Exported>(fold_generator(generator_));
     ASSERT_EQ(exported_->status, runtime::Status::kOk) << exported_->model.detail();
@@ -75,10 +96,11 @@ class ExportTest : public ::testing::Test {
   runtime::Sampler sampler_;
 };
 
-TEST_F(ExportTest, FoldedModelAgreesWithTheReferenceForwardPass) {
+TEST_P(ExportTest, FoldedModelAgreesWithTheReferenceForwardPass) {
   runtime::Sampler& sampler = sampler_;
 
   double worst = 0;
+  for (const ModuleLimits& limits : limits_to_try(GetParam()))
   for (std::uint64_t terrain_seed : {5u, 77u, 1001u}) {
     const Terrain terrain = terrain_from_seed(terrain_seed);
     encode(terrain);
@@ -88,9 +110,9 @@ TEST_F(ExportTest, FoldedModelAgreesWithTheReferenceForwardPass) {
     for (Eigen::Index k = 0; k < z.cols(); ++k)
       for (Eigen::Index i = 0; i < z.rows(); ++i) zf[static_cast<std::size_t>(k * z.rows() + i)] = static_cast<float>(z(i, k));
     std::vector<float> probs(static_cast<std::size_t>(z.cols()) * nn::kLogits);
-    ASSERT_EQ(sampler.probabilities_for_latents(zf.data(), static_cast<int>(z.cols()), probs.data()), runtime::Status::kOk);
+    ASSERT_EQ(sampler.probabilities_for_latents(zf.data(), static_cast<int>(z.cols()), probs.data(), limits), runtime::Status::kOk);
 
-    const Mat reference = generator_probabilities(generator_, terrain, z);
+    const Mat reference = generator_probabilities(generator_, terrain, z, limits);
     for (Eigen::Index k = 0; k < z.cols(); ++k)
       for (int l = 0; l < nn::kLogits; ++l)
         worst = std::max(worst, std::abs(reference(l, k) - static_cast<double>(probs[static_cast<std::size_t>(k * nn::kLogits + l)])));
@@ -101,12 +123,14 @@ TEST_F(ExportTest, FoldedModelAgreesWithTheReferenceForwardPass) {
   EXPECT_GT(p.maxCoeff() - p.minCoeff(), 0.05);
 }
 
-TEST_F(ExportTest, RuntimeQueryHasTheTrainersLatentsAndProbabilityMass) {
+TEST_P(ExportTest, RuntimeQueryHasTheTrainersLatentsAndProbabilityMass) {
   runtime::Sampler& sampler = sampler_;
   const Terrain terrain = terrain_from_seed(1003);
   encode(terrain);
 
+  for (const ModuleLimits& limits : limits_to_try(GetParam())) {
   runtime::QueryOptions options;
+  options.limits = limits;
   options.samples = kSamples;
   options.seed = 42;
   runtime::RankedDesign designs[8];
@@ -121,7 +145,7 @@ TEST_F(ExportTest, RuntimeQueryHasTheTrainersLatentsAndProbabilityMass) {
   for (int k = 0; k < kSamples; ++k)
     for (int i = 0; i < generator_.config.feature_dim; ++i) ASSERT_FLOAT_EQ(sampler.latent(k, i), static_cast<float>(z(i, k)));
 
-  const DesignMass mass = design_mass(generator_, terrain, kSamples, mix_seed(options.seed, 1));
+  const DesignMass mass = design_mass(generator_, terrain, kSamples, mix_seed(options.seed, 1), limits);
   for (int r = 0; r < written; ++r) {
     const double trainer_mass = mass.mass[static_cast<std::size_t>(design_index(designs[r].design))];
     EXPECT_NEAR(designs[r].probability, trainer_mass, 1e-5 * trainer_mass) << to_string(designs[r].design);
@@ -129,9 +153,15 @@ TEST_F(ExportTest, RuntimeQueryHasTheTrainersLatentsAndProbabilityMass) {
       EXPECT_GE(designs[r - 1].probability, designs[r].probability);
     }
   }
-  // The runtime's first design is the trainer's most probable design overall.
-  EXPECT_EQ(to_string(designs[0].design), to_string(top_designs(mass, 1)[0]));
+  if (limits.unlimited()) {
+    // The runtime's first design is the trainer's most probable design overall.
+    EXPECT_EQ(to_string(designs[0].design), to_string(top_designs(mass, 1)[0]));
+  }
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(PaperAndInventoryConditioned, ExportTest, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "conditioned" : "paper"; });
 
 TEST(Export, ModelCarriesTheTrainingRecord) {
   TrainConfig config;

@@ -151,9 +151,33 @@ TEST(RuntimeLoader, NewerSchemaIsRefusedByVersion) {
   AlignedBytes buffer(model_file_bytes(g));
   Model m;
   EXPECT_EQ(m.load(buffer.data(), buffer.size()), Status::kNewerSchemaVersion);
-  EXPECT_NE(std::strstr(m.detail(), "schema version 2"), nullptr) << m.detail();
+  EXPECT_NE(std::strstr(m.detail(), "schema version 3"), nullptr) << m.detail();
   g.schema_version = 0;
   EXPECT_EQ(load_weights(g), Status::kMissingField);
+}
+
+TEST(RuntimeLoader, InventoryInputIsNoneOrTheThreeModuleCountsFromSchemaVersion2) {
+  GeneratorWeights g = testing::random_conditioned_generator(5);
+  EXPECT_EQ(load_weights(g), Status::kOk);
+  g.schema_version = 1;  // a version-1 model cannot be conditioned
+  EXPECT_EQ(load_weights(g), Status::kBadInventoryDim);
+  g = testing::random_conditioned_generator(5);
+  g.inventory_dim = 2;
+  EXPECT_EQ(load_weights(g), Status::kBadInventoryDim);
+  g.inventory_dim = 0;  // then the first layer's 131 inputs are not [feature, latent]
+  EXPECT_EQ(load_weights(g), Status::kBadMlpShape);
+}
+
+TEST(RuntimeLoader, SchemaVersion1ModelStillLoads) {
+  // Written by the schema-1 writer before the inventory input existed (tests/fixtures/README.md).
+  std::ifstream in(ROBOGAN_FIXTURES_DIR "/model-schema1.rgm", std::ios::binary);
+  ASSERT_TRUE(in.good());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  AlignedBytes buffer(bytes);
+  Model m;
+  ASSERT_EQ(m.load(buffer.data(), buffer.size()), Status::kOk) << m.detail();
+  EXPECT_EQ(m.schema_version(), 1u);
+  EXPECT_EQ(m.inventory_dim(), 0);
 }
 
 TEST(RuntimeLoader, WrongShapesEachHaveTheirStatus) {

@@ -96,6 +96,45 @@ TEST(RuntimeSampler, AnotherArchitectureAgreesWithTheReferenceToo) {
   }
 }
 
+TEST(RuntimeSampler, InventoryConditionedModelAgreesWithTheReferenceUnderEachLimits) {
+  const GeneratorWeights g = testing::random_conditioned_generator(6);
+  testing::AlignedBytes file(model_file_bytes(g));
+  runtime::Model model;
+  ASSERT_EQ(model.load(file.data(), file.size()), Status::kOk) << model.detail();
+  testing::AlignedBytes arena(std::string(model.arena_bytes(8), '\0'));
+  runtime::Sampler sampler;
+  ASSERT_EQ(sampler.init(model, arena.data(), arena.size(), 8), Status::kOk);
+  const std::vector<float> map = height_map(3);
+  ASSERT_EQ(sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  const auto z = testing::runtime_latents(9, 8, 64);
+  std::vector<float> zf;
+  for (const auto& zk : z) zf.insert(zf.end(), zk.begin(), zk.end());
+  Rng rng(12);
+  std::vector<float> first;
+  for (int trial = 0; trial < 6; ++trial) {
+    const ModuleLimits limits = trial == 0 ? ModuleLimits{} : random_limits(rng);
+    std::vector<float> probs(8 * 24);
+    ASSERT_EQ(sampler.probabilities_for_latents(zf.data(), 8, probs.data(), limits), Status::kOk);
+    for (int k = 0; k < 8; ++k) {
+      const Probs want = testing::reference_port_probabilities(g, map, z[static_cast<std::size_t>(k)], limits);
+      for (int i = 0; i < 24; ++i) EXPECT_NEAR(probs[static_cast<std::size_t>(k * 24 + i)], want[static_cast<std::size_t>(i)], 1e-5);
+    }
+    if (trial == 0) first = probs;
+    else EXPECT_NE(probs, first) << "the limits are an input of the network";
+  }
+  // A query runs the network under its own limits: the exact mode's answers stay feasible.
+  ModuleLimits no_wheels;
+  no_wheels.set(Module::kWheel, 0);
+  RankedDesign out[5];
+  int written = 0;
+  QueryOptions q;
+  q.samples = 8;
+  q.limits = no_wheels;
+  ASSERT_EQ(sampler.query(q, out, 5, &written), Status::kOk);
+  ASSERT_GT(written, 0);
+  for (int i = 0; i < written; ++i) EXPECT_TRUE(satisfies(out[i].design, no_wheels));
+}
+
 TEST(RuntimeSampler, QueryForAFixedSeedAgreesWithTheReference) {
   Loaded l(4);
   const std::vector<float> map = height_map(6);

@@ -9,7 +9,7 @@ Fit2Form::Fit2Form(const BaselineConfig& config)
     : LearnedBaseline(config), g_(seeded_generator(config_, 0xF17F0001)), opt_(g_.params(), config_.adam) {}
 
 LearnedBaseline::StepResult Fit2Form::train_step(const gan::TerrainBatch& batch, sim::Evaluator& evaluator, Rng& rng) {
-  const gan::GeneratedBatch gen = gan::generate_batch(g_, batch.maps, batch.terrain_of, rng);
+  const gan::GeneratedBatch gen = gan::generate_batch(g_, batch.maps, batch.inventory, batch.terrain_of, rng);
   StepResult r;
   r.j_m = simulate_batch(evaluator, gen.designs, batch);
   for (double j : r.j_m) r.loss -= j / static_cast<double>(r.j_m.size());  // -mean J

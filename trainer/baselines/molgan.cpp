@@ -15,13 +15,13 @@ MolGan::MolGan(const BaselineConfig& config)
 
 LearnedBaseline::StepResult MolGan::train_step(const gan::TerrainBatch& batch, sim::Evaluator& evaluator, Rng& rng) {
   const auto n = static_cast<int>(batch.terrain_of.size());
-  const gan::GeneratedBatch gen = gan::generate_batch(g_, batch.maps, batch.terrain_of, rng);
+  const gan::GeneratedBatch gen = gan::generate_batch(g_, batch.maps, batch.inventory, batch.terrain_of, rng);
   StepResult r;
   r.j_m = simulate_batch(evaluator, gen.designs, batch);
   // Random designs are the real data; then BGAN against the updated discriminator, plus the reward term.
-  gan::discriminator_step(d_, d_opt_, batch.maps, batch.terrain_of, random_designs(n, rng), gen.designs);
+  gan::discriminator_step(d_, d_opt_, batch.maps, batch.inventory, batch.terrain_of, random_designs(n, rng), gen.designs);
   const gan::BganGeneratorLoss adversarial =
-      gan::bgan_generator_gradient(d_, batch.maps, batch.terrain_of, gen.logits, gen.probs, config_.bgan_samples, rng);
+      gan::bgan_generator_gradient(d_, batch.maps, batch.inventory, batch.terrain_of, gen.logits, gen.probs, config_.bgan_samples, rng);
   const double lambda = config_.molgan_lambda;
   g_.backward(lambda * adversarial.dlogits + (1 - lambda) * policy_gradient_dlogits(gen.probs, gen.designs, r.j_m, batch.terrain_of));
   g_opt_.step();

@@ -85,7 +85,7 @@ struct TrainCmd {
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("train", "Train a RoboGAN generator; checkpoints into --run-dir, resumable.");
-    c->add_option("--preset", preset, "named settings: default or quick")->check(CLI::IsMember({"default", "quick"}));
+    c->add_option("--preset", preset, "named settings: default, quick, or paper (the paper's method as written)")->check(CLI::IsMember({"default", "quick", "paper"}));
     c->add_option("--config", config_file, "JSON file of settings over the preset (see README)");
     c->add_flag("--crowding", crowding, "evolve with deterministic crowding instead of the classical GA");
     c->add_option("--run-dir", run_dir, "directory for config.json, checkpoint.bin, metrics.csv")->required();

@@ -4,23 +4,23 @@
 
 namespace robogan::gan {
 
-GeneratedBatch generate_batch(Generator& g, const Mat& maps, std::span<const int> terrain_of, Rng& rng) {
+GeneratedBatch generate_batch(Generator& g, const Mat& maps, const Mat& inventory, std::span<const int> terrain_of, Rng& rng) {
   const auto n = static_cast<int>(terrain_of.size());
   GeneratedBatch b;
-  b.logits = g.forward(maps, terrain_of, latent_batch(g.config.feature_dim, n, rng), /*training=*/true);
+  b.logits = g.forward(maps, inventory, terrain_of, latent_batch(g.config.feature_dim, n, rng), /*training=*/true);
   b.probs = nn::port_softmax(b.logits);
   for (int i = 0; i < n; ++i) b.designs.push_back(nn::sample_design(b.probs, i, rng));
   return b;
 }
 
-BceLoss discriminator_step(Discriminator& d, nn::Adam& opt, const Mat& maps, std::span<const int> terrain_of,
+BceLoss discriminator_step(Discriminator& d, nn::Adam& opt, const Mat& maps, const Mat& inventory, std::span<const int> terrain_of,
                            std::span<const Design> real, std::span<const Design> fake) {
   std::vector<Design> both(real.begin(), real.end());
   both.insert(both.end(), fake.begin(), fake.end());
   std::vector<int> both_terrain(terrain_of.begin(), terrain_of.end());
   both_terrain.insert(both_terrain.end(), terrain_of.begin(), terrain_of.end());
   const auto n = static_cast<Eigen::Index>(real.size());
-  const Mat logits = d.forward(maps, both_terrain, one_hot_batch(both));
+  const Mat logits = d.forward(maps, inventory, both_terrain, one_hot_batch(both));
   BceLoss bce = discriminator_bce(logits.leftCols(n), logits.rightCols(n));
   Mat grad(1, 2 * n);
   grad << bce.dreal, bce.dfake;
@@ -29,7 +29,7 @@ BceLoss discriminator_step(Discriminator& d, nn::Adam& opt, const Mat& maps, std
   return bce;
 }
 
-BganGeneratorLoss bgan_generator_gradient(Discriminator& d, const Mat& maps, std::span<const int> terrain_of,
+BganGeneratorLoss bgan_generator_gradient(Discriminator& d, const Mat& maps, const Mat& inventory, std::span<const int> terrain_of,
                                           const Mat& logits, const Mat& probs, int samples_per_z, Rng& rng) {
   std::vector<Design> samples;
   std::vector<int> sample_terrain;
@@ -38,7 +38,7 @@ BganGeneratorLoss bgan_generator_gradient(Discriminator& d, const Mat& maps, std
       samples.push_back(nn::sample_design(probs, static_cast<Eigen::Index>(i), rng));
       sample_terrain.push_back(terrain_of[i]);
     }
-  const Mat s_logits = d.forward(maps, sample_terrain, one_hot_batch(samples));
+  const Mat s_logits = d.forward(maps, inventory, sample_terrain, one_hot_batch(samples));
   const std::vector<double> sl(s_logits.data(), s_logits.data() + s_logits.size());
   BganGeneratorLoss gl = bgan_generator_loss(logits, samples, sl, samples_per_z);
   nn::zero_grad(d.params());

@@ -1,6 +1,7 @@
 // The network updates of a conditional GAN on designs, shared by RoboGAN's trainer and the MolGAN
 // baseline (they differ only in what counts as "real"): drawing the generator's batch, one
 // discriminator step, and the generator's BGAN gradient (bgan_loss.hpp) against the discriminator.
+// maps and inventory are the networks' per-terrain inputs (TerrainBatch).
 #pragma once
 
 #include <span>
@@ -18,16 +19,16 @@ struct GeneratedBatch {
   Mat logits, probs;  // 24 x N
   std::vector<Design> designs;
 };
-GeneratedBatch generate_batch(Generator& g, const Mat& maps, std::span<const int> terrain_of, Rng& rng);
+GeneratedBatch generate_batch(Generator& g, const Mat& maps, const Mat& inventory, std::span<const int> terrain_of, Rng& rng);
 
 // One discriminator step on real against fake designs (BCE); both lists follow terrain_of. D has
 // no batch norm, so real and fake go through it as one batch.
-BceLoss discriminator_step(Discriminator& d, nn::Adam& opt, const Mat& maps, std::span<const int> terrain_of,
+BceLoss discriminator_step(Discriminator& d, nn::Adam& opt, const Mat& maps, const Mat& inventory, std::span<const int> terrain_of,
                            std::span<const Design> real, std::span<const Design> fake);
 
 // The generator's BGAN loss and dL/dlogits: samples_per_z designs drawn from each column of probs,
 // weighted by the discriminator. Leaves no gradient in D.
-BganGeneratorLoss bgan_generator_gradient(Discriminator& d, const Mat& maps, std::span<const int> terrain_of,
+BganGeneratorLoss bgan_generator_gradient(Discriminator& d, const Mat& maps, const Mat& inventory, std::span<const int> terrain_of,
                                           const Mat& logits, const Mat& probs, int samples_per_z, Rng& rng);
 
 }  // namespace robogan::gan

@@ -4,19 +4,22 @@
 #include <limits>
 #include <numeric>
 
+#include "gan/inventory.hpp"
 #include "nn/port_softmax.hpp"
 
 namespace robogan::gan {
 
-Mat generator_probabilities(Generator& g, const Terrain& terrain, const Mat& z) {
+Mat generator_probabilities(Generator& g, const Terrain& terrain, const Mat& z, const ModuleLimits& limits) {
   const Mat maps = encoder_input(terrain, g.config);
+  const Mat inventory = g.config.inventory_inputs > 0 ? inventory_inputs(std::span(&limits, 1)) : Mat(0, 1);
   const std::vector<int> terrain_of(static_cast<std::size_t>(z.cols()), 0);
-  return nn::port_softmax(g.forward(maps, terrain_of, z, /*training=*/false));
+  return nn::port_softmax(g.forward(maps, inventory, terrain_of, z, /*training=*/false));
 }
 
-DesignMass design_mass(Generator& g, const Terrain& terrain, int latent_samples, std::uint64_t seed) {
+DesignMass design_mass(Generator& g, const Terrain& terrain, int latent_samples, std::uint64_t seed,
+                       const ModuleLimits& limits) {
   Rng rng(seed);
-  const Mat probs = generator_probabilities(g, terrain, latent_batch(g.config.feature_dim, latent_samples, rng));
+  const Mat probs = generator_probabilities(g, terrain, latent_batch(g.config.feature_dim, latent_samples, rng), limits);
   DesignMass out;
   for (Eigen::Index s = 0; s < probs.cols(); ++s)
     for (int i = 0; i < kDesignCount; ++i) {
@@ -44,9 +47,10 @@ double best_of_top_ratio(const DesignMass& m, int k, const std::vector<double>& 
   return opt > 0 ? best / opt : 1.0;
 }
 
-std::vector<Design> sample_designs(Generator& g, const Terrain& terrain, int n, std::uint64_t seed) {
+std::vector<Design> sample_designs(Generator& g, const Terrain& terrain, int n, std::uint64_t seed,
+                                   const ModuleLimits& limits) {
   Rng rng(seed);
-  const Mat probs = generator_probabilities(g, terrain, latent_batch(g.config.feature_dim, n, rng));
+  const Mat probs = generator_probabilities(g, terrain, latent_batch(g.config.feature_dim, n, rng), limits);
   std::vector<Design> out;
   for (Eigen::Index s = 0; s < probs.cols(); ++s) out.push_back(nn::sample_design(probs, s, rng));
   return out;

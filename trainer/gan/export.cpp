@@ -42,6 +42,7 @@ GeneratorWeights fold_generator(Generator& g) {
   out.encoder_dense = dense_weights(g.encoder.dense.w.value, g.encoder.dense.b.value, false);
   out.feature_dim = g.config.feature_dim;
   out.latent_dim = g.config.feature_dim;
+  out.inventory_dim = g.config.inventory_inputs;
   for (std::size_t i = 0; i < g.mlp.hidden.size(); ++i) {
     const nn::Dense& d = g.mlp.hidden[i];
     const nn::BatchNorm& bn = g.mlp.norms[i];

@@ -1,5 +1,8 @@
 #include "gan/networks.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "nn/port_softmax.hpp"
 
 namespace robogan::gan {
@@ -23,6 +26,18 @@ Mat terrain_grad(const Mat& dx, const std::vector<int>& terrain_of, Eigen::Index
 }
 
 void append(std::vector<nn::Param*>& to, std::vector<nn::Param*> from) { to.insert(to.end(), from.begin(), from.end()); }
+
+// A terrain column's condition: its features and, below them, its inventory code.
+Mat with_inventory(const Mat& features, const Mat& inventory, int inventory_inputs) {
+  if (inventory.rows() != inventory_inputs || (inventory_inputs > 0 && inventory.cols() != features.cols()))
+    throw std::invalid_argument("network input: inventory of " + std::to_string(inventory.rows()) + " x " +
+                                std::to_string(inventory.cols()) + ", the network takes " + std::to_string(inventory_inputs) +
+                                " rows per terrain");
+  if (inventory_inputs == 0) return features;
+  Mat x(features.rows() + inventory.rows(), features.cols());
+  x << features, inventory;
+  return x;
+}
 
 }  // namespace
 
@@ -103,12 +118,13 @@ std::vector<nn::Param*> Mlp::params() {
 Generator::Generator(const NetConfig& c, Rng& rng)
     : config(c),
       encoder("g.encoder", c, rng),
-      mlp("g.mlp", 2 * c.feature_dim, c.hidden, c.hidden_layers, nn::kLogits, /*batch_norm=*/true, rng) {}
+      mlp("g.mlp", 2 * c.feature_dim + c.inventory_inputs, c.hidden, c.hidden_layers, nn::kLogits, /*batch_norm=*/true, rng) {}
 
-Mat Generator::forward(const Mat& maps, TerrainOf terrain_of, const Mat& z, bool training) {
+Mat Generator::forward(const Mat& maps, const Mat& inventory, TerrainOf terrain_of, const Mat& z, bool training) {
   terrain_of_.assign(terrain_of.begin(), terrain_of.end());
   terrains_ = maps.cols();
-  return mlp.forward(concat_features(encoder.forward(maps), terrain_of, z), training);
+  return mlp.forward(concat_features(with_inventory(encoder.forward(maps), inventory, config.inventory_inputs), terrain_of, z),
+                     training);
 }
 
 void Generator::backward(const Mat& dlogits) {
@@ -130,12 +146,13 @@ std::vector<nn::BatchNorm*> Generator::norms() {
 Discriminator::Discriminator(const NetConfig& c, Rng& rng)
     : config(c),
       encoder("d.encoder", c, rng),
-      mlp("d.mlp", c.feature_dim + nn::kLogits, c.hidden, c.hidden_layers, 1, /*batch_norm=*/false, rng) {}
+      mlp("d.mlp", c.feature_dim + c.inventory_inputs + nn::kLogits, c.hidden, c.hidden_layers, 1, /*batch_norm=*/false, rng) {}
 
-Mat Discriminator::forward(const Mat& maps, TerrainOf terrain_of, const Mat& designs) {
+Mat Discriminator::forward(const Mat& maps, const Mat& inventory, TerrainOf terrain_of, const Mat& designs) {
   terrain_of_.assign(terrain_of.begin(), terrain_of.end());
   terrains_ = maps.cols();
-  return mlp.forward(concat_features(encoder.forward(maps), terrain_of, designs), false);
+  return mlp.forward(
+      concat_features(with_inventory(encoder.forward(maps), inventory, config.inventory_inputs), terrain_of, designs), false);
 }
 
 void Discriminator::backward(const Mat& dlogits) {

@@ -2,8 +2,11 @@
 //
 //   terrain encoder: height map (1 x 20 x 50, heights x input_scale_per_m)
 //                    -> conv 3x3x32 stride s, ReLU -> conv 3x3x32 stride s, ReLU -> flatten -> dense to P
-//   generator:       [t, z], z ~ N(0, I_P) -> 3 x (dense 64, batch norm, ReLU) -> dense 24 -> per-port softmax
-//   discriminator:   [t, one-hot design]   -> 3 x (dense 64, ReLU)             -> dense 1 (logit)
+//   generator:       [t, c, z], z ~ N(0, I_P) -> 3 x (dense 64, batch norm, ReLU) -> dense 24 -> per-port softmax
+//   discriminator:   [t, c, one-hot design]   -> 3 x (dense 64, ReLU)             -> dense 1 (logit)
+//
+// c is the module inventory (inventory.hpp, 3 numbers) in an inventory-conditioned network, and
+// absent in the paper's, which sees only the terrain.
 //
 // Strides: with stride 2 the two convolutions take the 50 x 20 map to 25 x 10 and 13 x 5, so the
 // flattened trunk has 32 x 13 x 5 = 2080 features and the dense to P = 64 has 133k weights;
@@ -36,6 +39,7 @@ struct NetConfig {
   int hidden = 64;
   int hidden_layers = 3;
   double input_scale_per_m = 6.25;  // 1 / 0.16 m, the tallest block of the distribution
+  int inventory_inputs = 0;         // 0: the paper's networks; kInventoryInputs: conditioned on c
 };
 
 // The height map of a terrain as the network's input column (kMapCells x 1).
@@ -77,8 +81,13 @@ class Generator {
  public:
   Generator() = default;
   Generator(const NetConfig& config, Rng& rng);
-  // maps: kMapCells x T; z: P x N -> logits 24 x N.
-  Mat forward(const Mat& maps, TerrainOf terrain_of, const Mat& z, bool training);
+  // maps: kMapCells x T; inventory: inventory_inputs x T (c of each terrain column; 0 rows for
+  // the paper's network); z: P x N -> logits 24 x N.
+  Mat forward(const Mat& maps, const Mat& inventory, TerrainOf terrain_of, const Mat& z, bool training);
+  // The paper's network (no inventory input).
+  Mat forward(const Mat& maps, TerrainOf terrain_of, const Mat& z, bool training) {
+    return forward(maps, Mat(0, maps.cols()), terrain_of, z, training);
+  }
   void backward(const Mat& dlogits);  // after a forward
   std::vector<nn::Param*> params();
   std::vector<nn::BatchNorm*> norms();
@@ -96,8 +105,11 @@ class Discriminator {
  public:
   Discriminator() = default;
   Discriminator(const NetConfig& config, Rng& rng);
-  // designs: one-hot 24 x N -> logits 1 x N.
-  Mat forward(const Mat& maps, TerrainOf terrain_of, const Mat& designs);
+  // designs: one-hot 24 x N -> logits 1 x N; maps and inventory as the generator's.
+  Mat forward(const Mat& maps, const Mat& inventory, TerrainOf terrain_of, const Mat& designs);
+  Mat forward(const Mat& maps, TerrainOf terrain_of, const Mat& designs) {
+    return forward(maps, Mat(0, maps.cols()), terrain_of, designs);
+  }
   void backward(const Mat& dlogits);
   std::vector<nn::Param*> params();
 

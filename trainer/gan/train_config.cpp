@@ -1,5 +1,7 @@
 #include "gan/train_config.hpp"
 
+#include "robogan/module_limits.hpp"
+
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -30,8 +32,20 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
   c.immigrants_per_terrain = 4;
   c.g_adam.lr = 5e-4;
   c.d_adam.lr = 5e-4;
+  // Both presets condition the networks on the module inventory too (inventory.hpp): asked
+  // for an answer without wheels, the paper's generator knows only its wheeled optimum.
+  c.net.inventory_inputs = kInventoryInputs;
   if (name == "default") {
     c.evolution.type_swap_rate = 0.25;
+    return c;
+  }
+  if (name == "paper") {
+    // The paper's method as written: one GA generation per iteration, one discriminator and one
+    // generator step, no immigrants, no type swap, the terrain as the only condition.
+    c.evolution.generations = 1;
+    c.updates_per_iteration = 1;
+    c.immigrants_per_terrain = 0;
+    c.net.inventory_inputs = 0;
     return c;
   }
   if (name == "quick") {
@@ -118,6 +132,9 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   take(j, "conv_stride", c.net.conv_stride, source, 1, 4);
   take(j, "hidden", c.net.hidden, source, 1, 4096);
   take(j, "hidden_layers", c.net.hidden_layers, source, 1, 16);
+  bool conditioned = c.net.inventory_inputs > 0;
+  take(j, "inventory_conditioned", conditioned, source, 0, 1);
+  c.net.inventory_inputs = conditioned ? kInventoryInputs : 0;
   take(j, "episodes", c.episodes, source, 1, 8);
   if (c.episodes != 1 && c.episodes != 2 && c.episodes != 4 && c.episodes != 8)
     throw std::runtime_error(source + ": \"episodes\" must be 1, 2, 4 or 8");
@@ -149,6 +166,7 @@ std::string config_to_json(const TrainConfig& c) {
                   {"conv_stride", c.net.conv_stride},
                   {"hidden", c.net.hidden},
                   {"hidden_layers", c.net.hidden_layers},
+                  {"inventory_conditioned", c.net.inventory_inputs > 0},
                   {"episodes", c.episodes},
                   {"duration_s", c.duration_s},
                   {"dt_s", c.dt_s},

@@ -44,7 +44,7 @@ struct TrainConfig {
   sim::SimConfig sim_config() const;
 };
 
-// "default" or "quick"; nullopt for an unknown name.
+// "default", "quick" or "paper" (the paper's method as written); nullopt for an unknown name.
 std::optional<TrainConfig> preset_config(const std::string& name);
 // Applies the keys of a JSON object over `config`. Unknown keys, wrong types and out-of-range
 // values throw std::runtime_error naming `source` and the key.

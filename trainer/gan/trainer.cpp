@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "gan/adversarial_updates.hpp"
+#include "gan/inventory.hpp"
 #include "gan/policy_gradient.hpp"
 #include "gan/terrain_batch.hpp"
 #include "nn/port_softmax.hpp"
@@ -82,19 +83,26 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
   const Mat& maps = tb.maps;
   const std::vector<int>& terrain_of = tb.terrain_of;
 
-  // Generate.
-  const GeneratedBatch gen = generate_batch(g_, maps, terrain_of, rng);
+  // Generate. Under a terrain's inventory, evolution starts from the generated designs repaired
+  // to it and stays within it; the generated designs themselves, feasible or not, are the fake
+  // data, so the discriminator learns the limits and the generator learns to keep them.
+  const Mat& inventory = tb.inventory;
+  const auto limits_of = [&](int k) -> const ModuleLimits& { return tb.limits[static_cast<std::size_t>(k)]; };
+  const GeneratedBatch gen = generate_batch(g_, maps, inventory, terrain_of, rng);
   const Mat& logits = gen.logits;
   const Mat& probs = gen.probs;
   const std::vector<Design>& generated = gen.designs;
-  Scored scored = score(evaluator, generated, terrain_of, terrains);
+  std::vector<Design> feasible;
+  for (int i = 0; i < batch; ++i)
+    feasible.push_back(repair_to_limits(generated[static_cast<std::size_t>(i)], limits_of(i / per), rng));
+  Scored scored = score(evaluator, feasible, terrain_of, terrains);
   long long failures = scored.failures;
 
   // Evolve each terrain's population; offspring of all terrains are evaluated in one batch.
   std::vector<Population> pops(static_cast<std::size_t>(n_terrains));
   for (int i = 0; i < batch; ++i) {
     auto& p = pops[static_cast<std::size_t>(i / per)];
-    p.designs.push_back(generated[static_cast<std::size_t>(i)]);
+    p.designs.push_back(feasible[static_cast<std::size_t>(i)]);
     p.fitness.push_back(scored.j_m[static_cast<std::size_t>(i)]);
   }
   if (const int n_imm = config_.immigrants_per_terrain; n_imm > 0) {
@@ -102,7 +110,7 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
     std::vector<int> imm_terrain;
     for (int k = 0; k < n_terrains; ++k)
       for (int j = 0; j < n_imm; ++j) {
-        imm.push_back(design_from_index(static_cast<int>(rng.below(kDesignCount))));
+        imm.push_back(repair_to_limits(design_from_index(static_cast<int>(rng.below(kDesignCount))), limits_of(k), rng));
         imm_terrain.push_back(k);
       }
     const Scored is = score(evaluator, imm, imm_terrain, terrains);
@@ -125,7 +133,8 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
     std::vector<int> all_terrain;
     for (int k = 0; k < n_terrains; ++k) {
       kids.push_back(propose_offspring(pops[static_cast<std::size_t>(k)], config_.evolution, rng));
-      for (const Design& d : kids.back().designs) {
+      for (Design& d : kids.back().designs) {
+        d = repair_to_limits(d, limits_of(k), rng);
         all.push_back(d);
         all_terrain.push_back(k);
       }
@@ -154,12 +163,12 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
   BganGeneratorLoss gl;
   Mat g_logits = logits, g_probs = probs;
   for (int u = 0; u < config_.updates_per_iteration; ++u) {
-    bce = discriminator_step(d_, d_opt_, maps, terrain_of, evolved, generated);
+    bce = discriminator_step(d_, d_opt_, maps, inventory, terrain_of, evolved, generated);
     if (u > 0) {
-      g_logits = g_.forward(maps, terrain_of, latent_batch(config_.net.feature_dim, batch, rng), /*training=*/true);
+      g_logits = g_.forward(maps, inventory, terrain_of, latent_batch(config_.net.feature_dim, batch, rng), /*training=*/true);
       g_probs = nn::port_softmax(g_logits);
     }
-    gl = bgan_generator_gradient(d_, maps, terrain_of, g_logits, g_probs, config_.bgan_samples, rng);
+    gl = bgan_generator_gradient(d_, maps, inventory, terrain_of, g_logits, g_probs, config_.bgan_samples, rng);
     if (const double w = config_.reward_weight; w > 0 && u == 0)  // the batch's own designs and J
       gl.dlogits = (1 - w) * gl.dlogits + w * policy_gradient_dlogits(probs, generated, scored.j_m, terrain_of);
     g_.backward(gl.dlogits);

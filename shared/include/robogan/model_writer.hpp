@@ -62,8 +62,9 @@ struct TrainingRecord {
 };
 
 // The frozen generator: height map -> convs -> flatten [c][y][x] -> encoder_dense (feature t,
-// feature_dim values) -> mlp over [t, z] (z of latent_dim values) -> port_count x 4 logits
-// laid out [port][type] in Module order.
+// feature_dim values) -> mlp over [t, c, z] (c: inventory_dim values of inventory_code, none in
+// the paper's generator; z of latent_dim values) -> port_count x 4 logits laid out [port][type]
+// in Module order.
 struct GeneratorWeights {
   std::uint32_t schema_version = kModelSchemaVersion;
   std::vector<std::string> module_types{"none", "leg", "wheel", "legwheel"};
@@ -73,6 +74,7 @@ struct GeneratorWeights {
   DenseWeights encoder_dense;
   int feature_dim = 0;
   int latent_dim = 0;
+  int inventory_dim = 0;
   std::vector<DenseWeights> mlp;  // hidden layers (relu) then the output layer (relu = false)
   TrainingRecord training;
   std::uint32_t terrain_version = kTerrainVersion;

@@ -67,3 +67,16 @@ inline LimitsParseError parse_module_limits(std::string_view text, ModuleLimits*
 }
 
 }  // namespace robogan
+
+namespace robogan {
+
+// The inventory as an inventory-conditioned generator's input (the model file's inventory_dim):
+// for leg, wheel and legwheel in that order, min(limit, 6) / 6, so every module available is
+// (1, 1, 1) and a type that ran out is 0.
+inline constexpr int kInventoryInputs = kModuleTypeCount - 1;
+inline void inventory_code(const ModuleLimits& limits, float out[kInventoryInputs]) {
+  for (int t = 1; t < kModuleTypeCount; ++t)
+    out[t - 1] = static_cast<float>(limits.max[t] < kPortCount ? limits.max[t] : kPortCount) / kPortCount;
+}
+
+}  // namespace robogan

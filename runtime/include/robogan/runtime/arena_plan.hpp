@@ -16,6 +16,7 @@ struct ArenaPlan {
   // Kept across queries (byte offsets from the arena base, each 16-byte aligned).
   std::size_t feature = 0;      // float[feature_dim]: terrain feature t
   std::size_t first_base = 0;   // float[mlp[0].out]: W_t t + b of the first generator layer
+  std::size_t query_base = 0;   // float[mlp[0].out]: first_base + W_c c for the query's limits
   std::size_t latent = 0;       // float[latent_dim][K]
   std::size_t probs = 0;        // float[K][24]
   std::size_t log_probs = 0;    // float[K][24]

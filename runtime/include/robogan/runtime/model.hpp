@@ -71,6 +71,8 @@ class Model {
   const DenseLayer& encoder() const { return encoder_; }
   int feature_dim() const { return feature_dim_; }
   int latent_dim() const { return latent_dim_; }
+  // 0 for the paper's generator; kInventoryInputs for one conditioned on the module limits.
+  int inventory_dim() const { return inventory_dim_; }
   int mlp_count() const { return mlp_count_; }
   const DenseLayer& mlp(int i) const { return mlp_[i]; }
   std::size_t parameter_count() const;
@@ -94,7 +96,7 @@ class Model {
   int conv_count_ = 0;
   ConvLayer convs_[kMaxConvLayers];
   DenseLayer encoder_;
-  int feature_dim_ = 0, latent_dim_ = 0;
+  int feature_dim_ = 0, latent_dim_ = 0, inventory_dim_ = 0;
   int mlp_count_ = 0;
   DenseLayer mlp_[kMaxMlpLayers];
 };

@@ -8,7 +8,8 @@
 //
 // A query draws `samples` latent vectors z ~ N(0, I) from its seed, runs the generator on all
 // of them as one batch (the terrain part of the first layer, W_t t + b, is computed once by
-// encode_terrain), and turns each z's 6 x 4 logits into independent per-port distributions
+// encode_terrain; an inventory-conditioned model's also sees the query's limits, as
+// inventory_code), and turns each z's 6 x 4 logits into independent per-port distributions
 // P(design | z) = prod_p P(port p's module | z). Candidates are then ranked by their estimated
 // probability mass under the generator, mean_z P(design | z), and only designs within the
 // module limits are returned.
@@ -77,8 +78,9 @@ class Sampler {
   Status query(const QueryOptions& options, RankedDesign* out, int capacity, int* written, QueryStats* stats = nullptr);
 
   // Per-port probabilities P(type | z) for given latent vectors z[n][latent_dim] (n <= max
-  // samples) of the encoded terrain, out[n][port][type]. Overwrites the last query's samples.
-  Status probabilities_for_latents(const float* z, int n, float* out);
+  // samples) of the encoded terrain, out[n][port][type] (an inventory-conditioned model asked
+  // for `limits`). Overwrites the last query's samples.
+  Status probabilities_for_latents(const float* z, int n, float* out, const ModuleLimits& limits = ModuleLimits{});
 
   // The last query's latent samples, for checks and diagnostics.
   int last_samples() const { return samples_; }
@@ -89,7 +91,7 @@ class Sampler {
   const Model* model() const { return model_; }
 
  private:
-  void run_generator(int n);
+  void run_generator(int n, const ModuleLimits& limits);
   float* f32(std::size_t offset) const;
 
   const Model* model_ = nullptr;

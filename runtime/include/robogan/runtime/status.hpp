@@ -49,6 +49,7 @@ enum class Status : std::uint8_t {
   kBadCount,
   // Model loading, checked after the structure (added later: codes keep their numbers).
   kTerrainVersionMismatch,  // trained on another terrain distribution than this build draws
+  kBadInventoryDim,         // an inventory input other than none or the 3 module counts
 };
 
 // Identifier-like name, e.g. "crc_mismatch" (for --json and tests).
