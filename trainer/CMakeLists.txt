@@ -55,6 +55,7 @@ add_library(robogan_experiments
   experiments/report.cpp
   experiments/plots.cpp
   experiments/landscape.cpp
+  experiments/person_rules.cpp
 )
 target_include_directories(robogan_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runtime robogan_model_writer PRIVATE PkgConfig::CAIRO nlohmann_json::nlohmann_json)

@@ -42,6 +42,7 @@ json model_json(const LoadedModel& lm) {
          {"encoder", {{"in_features", m.encoder().in_features}, {"out_features", m.encoder().out_features}}},
          {"feature_dim", m.feature_dim()},
          {"latent_dim", m.latent_dim()},
+         {"inventory_dim", m.inventory_dim()},
          {"mlp", mlp},
          {"parameters", m.parameter_count()},
          {"arena_bytes_64_samples", m.arena_bytes(64)}};
@@ -74,6 +75,8 @@ void print_info(const LoadedModel& lm) {
   }
   std::printf("  encoder       %s (feature %d)\n", layer_text(m.encoder()).c_str(), m.feature_dim());
   std::printf("  latent        %d\n", m.latent_dim());
+  std::printf("  inventory     %s\n", m.inventory_dim() > 0 ? "3 inputs: the answer is conditioned on the module limits"
+                                                             : "none: limits only filter the answer (the paper's generator)");
   for (int i = 0; i < m.mlp_count(); ++i) std::printf("  generator %d   %s\n", i, layer_text(m.mlp(i)).c_str());
   std::printf("  parameters    %zu\n  arena         %zu bytes for 64 latent samples\n", m.parameter_count(), m.arena_bytes(64));
   if (const auto* t = m.flatbuffer()->training()) {
