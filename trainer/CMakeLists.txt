@@ -56,6 +56,7 @@ add_library(robogan_experiments
   experiments/plots.cpp
   experiments/landscape.cpp
   experiments/person_rules.cpp
+  experiments/emergency_quality.cpp
 )
 target_include_directories(robogan_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runtime robogan_model_writer PRIVATE PkgConfig::CAIRO nlohmann_json::nlohmann_json)
