@@ -45,9 +45,10 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   robogan_gtests(export_tests 300)
 
   # The paper's comparison methods and the experiment suite's pieces.
-  add_executable(experiment_tests unit/baselines_test.cpp unit/experiments_test.cpp unit/person_rules_test.cpp)
+  add_executable(experiment_tests unit/baselines_test.cpp unit/experiments_test.cpp unit/person_rules_test.cpp
+                 unit/emergency_quality_test.cpp)
   target_include_directories(experiment_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(experiment_tests PRIVATE robogan_experiments robogan_baselines nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(experiment_tests PRIVATE robogan_experiments robogan_baselines runtime_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
   robogan_warnings(experiment_tests)
   robogan_gtests(experiment_tests 300 SLOW "*EachBaseline.*:QLearning.*")
 
