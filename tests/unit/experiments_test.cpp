@@ -46,7 +46,7 @@ TEST(Landscape, SummaryFindsOptimaFamiliesAndTheBestFixedDesign) {
   ASSERT_EQ(s.terrains.size(), 2u);
   EXPECT_EQ(s.terrains[0].optimum_index, w);
   EXPECT_EQ(s.terrains[1].optimum_index, l);
-  EXPECT_EQ(s.terrains[1].within_half_metre, 2);  // llllll and bbbbbb
+  EXPECT_EQ(s.terrains[1].near_optimal, 2);  // llllll and bbbbbb
   EXPECT_EQ(s.best_fixed_index, b);
   EXPECT_NEAR(s.best_fixed_mean_ratio, (0.8 + 0.95) / 2, 1e-12);
   const std::vector<std::pair<std::string, int>> families{{"leg", 1}, {"wheel", 1}};

@@ -62,7 +62,7 @@ struct LandscapeCmd {
         rows.push_back({{"terrain_seed", seeds[k]}, {"optimum_design", to_string(opt)}, {"optimum_m", t.optimum_m},
                         {"family", experiments::module_family(opt)}, {"random_best_of_10_m", t.random_best_of_10_m},
                         {"fixed_design_m", tables[k][static_cast<std::size_t>(sum.best_fixed_index)]},
-                        {"within_0_5_m", t.within_half_metre}});
+                        {"within_0_5_m", t.near_optimal}});
       }
       json hist = json::object();
       for (const auto& [family, n] : sum.family_histogram) hist[family] = n;
@@ -83,7 +83,7 @@ struct LandscapeCmd {
       const Design opt = design_from_index(t.optimum_index);
       std::printf("%7llu  %s   %-9s %6.2f  %12.2f  %17.2f  %12d\n", static_cast<unsigned long long>(seeds[k]),
                   to_string(opt).c_str(), experiments::module_family(opt).c_str(), t.optimum_m,
-                  tables[k][static_cast<std::size_t>(sum.best_fixed_index)], t.random_best_of_10_m, t.within_half_metre);
+                  tables[k][static_cast<std::size_t>(sum.best_fixed_index)], t.random_best_of_10_m, t.near_optimal);
     }
     std::printf("families of the optima:");
     for (const auto& [family, n] : sum.family_histogram) std::printf(" %s %d", family.c_str(), n);

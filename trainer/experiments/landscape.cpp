@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "experiments/solution_metrics.hpp"
+
 namespace robogan::experiments {
 
 std::string module_family(const Design& d) {
@@ -31,7 +33,7 @@ TerrainLandscape terrain_landscape(std::span<const double> j_m) {
   t.optimum_index = static_cast<int>(std::max_element(j_m.begin(), j_m.end()) - j_m.begin());
   t.optimum_m = j_m[static_cast<std::size_t>(t.optimum_index)];
   t.random_best_of_10_m = expected_best_of_random(j_m, 10);
-  t.within_half_metre = static_cast<int>(std::count_if(j_m.begin(), j_m.end(), [&](double j) { return j >= t.optimum_m - 0.5; }));
+  t.near_optimal = count_near_optimal(j_m, t.optimum_m);
   return t;
 }
 

@@ -22,7 +22,7 @@ struct TerrainLandscape {
   int optimum_index = 0;       // design index of the best design
   double optimum_m = 0;
   double random_best_of_10_m = 0;
-  int within_half_metre = 0;   // designs with J >= optimum - 0.5 m, the optimum included
+  int near_optimal = 0;        // designs within kNearOptimal_m (solution_metrics.hpp) of the optimum, the optimum included
 };
 TerrainLandscape terrain_landscape(std::span<const double> j_m);
 

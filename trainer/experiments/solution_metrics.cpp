@@ -8,17 +8,22 @@
 
 namespace robogan::experiments {
 
+int count_near_optimal(std::span<const double> j_m, double best_j_m, double within_m) {
+  return static_cast<int>(std::count_if(j_m.begin(), j_m.end(), [&](double j) { return j >= best_j_m - within_m; }));
+}
+
 int distinct_solutions(std::span<const Design> designs, std::span<const double> j_m, double best_j_m, double epsilon_m,
                        int delta) {
   std::vector<std::size_t> order(designs.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return j_m[a] > j_m[b]; });
   std::vector<std::size_t> seeds;
+  std::vector<double> seed_j_m;
   for (std::size_t i : order) {
     const bool far = std::all_of(seeds.begin(), seeds.end(), [&](std::size_t s) { return gan::hamming(designs[i], designs[s]) >= delta; });
-    if (far) seeds.push_back(i);
+    if (far) seeds.push_back(i), seed_j_m.push_back(j_m[i]);
   }
-  return static_cast<int>(std::count_if(seeds.begin(), seeds.end(), [&](std::size_t s) { return j_m[s] >= best_j_m - epsilon_m; }));
+  return count_near_optimal(seed_j_m, best_j_m, epsilon_m);
 }
 
 ModuleLimits random_emergency_limits(Rng& rng) {
