@@ -46,19 +46,6 @@ target_include_directories(robogan_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_baselines PUBLIC robogan_gan)
 robogan_warnings(robogan_baselines)
 
-# The experiment suite's pieces (experiments/): the paper's metrics, the runtime-backed generator
-# queries, the report and its pictures.
-add_library(robogan_experiments
-  experiments/solution_metrics.cpp
-  experiments/generator_proposer.cpp
-  experiments/report.cpp
-  experiments/plots.cpp
-  experiments/landscape.cpp
-)
-target_include_directories(robogan_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runtime robogan_model_writer PRIVATE PkgConfig::CAIRO nlohmann_json::nlohmann_json)
-robogan_warnings(robogan_experiments)
-
 # The MPI batch evaluator (sim/mpi_evaluator.hpp), only when MPI is built (top-level ROBOGAN_MPI).
 if(ROBOGAN_HAVE_MPI)
   add_library(robogan_sim_mpi sim/mpi_evaluator.cpp)
@@ -67,9 +54,33 @@ if(ROBOGAN_HAVE_MPI)
   robogan_warnings(robogan_sim_mpi)
 endif()
 
-add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/ground_truth.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/progress.cpp)
-target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_baselines robogan_gan robogan_runtime robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
-robogan_warnings(robogan-train)
+# What robogan-train's commands and the experiment suite share (cli/): errors, files, batch
+# evaluators, exhaustive tables, progress lines.
+add_library(robogan_cli_support cli/common.cpp cli/ground_truth.cpp cli/progress.cpp)
+target_include_directories(robogan_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(robogan_cli_support PUBLIC robogan_gan robogan_sim robogan_shared_io CLI11::CLI11)
 if(ROBOGAN_HAVE_MPI)
-  target_link_libraries(robogan-train PRIVATE robogan_sim_mpi)
+  target_link_libraries(robogan_cli_support PUBLIC robogan_sim_mpi)
 endif()
+robogan_warnings(robogan_cli_support)
+
+# The experiment suite (experiments/): its runner and method table, the paper's metrics, the
+# runtime-backed generator queries, the quality figure, the report and its pictures.
+add_library(robogan_experiments
+  experiments/solution_metrics.cpp
+  experiments/generator_proposer.cpp
+  experiments/quality.cpp
+  experiments/report.cpp
+  experiments/plots.cpp
+  experiments/landscape.cpp
+  experiments/suite_methods.cpp
+  experiments/suite_runner.cpp
+)
+target_include_directories(robogan_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runtime robogan_model_writer robogan_cli_support
+                      nlohmann_json::nlohmann_json PRIVATE PkgConfig::CAIRO)
+robogan_warnings(robogan_experiments)
+
+add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp)
+target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_cli_support robogan_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+robogan_warnings(robogan-train)

@@ -10,6 +10,7 @@
 #include "experiments/plots.hpp"
 #include "experiments/report.hpp"
 #include "experiments/solution_metrics.hpp"
+#include "experiments/suite_methods.hpp"
 #include "gan/export.hpp"
 
 namespace robogan::experiments {
@@ -62,6 +63,52 @@ TEST(DistinctSolutions, CountsSeedsWithinEpsilonOfTheBest) {
   EXPECT_EQ(distinct_solutions(designs, j, 10.0, 0.5, 2), 2);   // wwwwwl is within distance 1 of the better wwwwww
   EXPECT_EQ(distinct_solutions(designs, j, 12.0), 0);           // against a higher optimum none is near
   EXPECT_EQ(distinct_solutions({}, {}, 1.0), 0);
+}
+
+TEST(SolutionMetrics, NearOptimalIsWithinHalfAMetreOfTheBest) {
+  const std::vector<double> j{10.0, 9.5, 9.49, 3.0};
+  EXPECT_EQ(count_near_optimal(j, 10.0), 2);  // 9.5 is in, 9.49 is not
+  EXPECT_EQ(count_near_optimal(j, 10.0, 1.0), 3);
+  EXPECT_EQ(count_near_optimal({}, 1.0), 0);
+  // Distinct solutions count near-optimal seeds the same way.
+  const std::vector<Design> designs{d("wwwwww"), d("llllll"), d("bbbbbb"), d("nnnnnn")};
+  EXPECT_EQ(distinct_solutions(designs, j, 10.0), count_near_optimal(j, 10.0));
+}
+
+TEST(SuiteMethods, TableHasThePapersMethodsOnceEach) {
+  std::set<std::string_view> names;
+  for (const MethodEntry& m : kMethods) {
+    EXPECT_TRUE(names.insert(m.name).second) << m.name;
+    EXPECT_NE(m.make, nullptr) << m.name;
+  }
+  EXPECT_EQ(kMethods.front().name, "random");
+  EXPECT_EQ(kMethods.back().name, "robogan-crowding");
+  ASSERT_NE(find_method("ga-50"), nullptr);
+  EXPECT_EQ(find_method("ga-50")->label, "GA-50");
+  EXPECT_EQ(find_method("ga-50")->kind, MethodKind::kSearch);
+  EXPECT_EQ(find_method("q-learning")->kind, MethodKind::kRealTime);
+  EXPECT_NE(find_method(kBudgetMethod), nullptr);
+  EXPECT_EQ(find_method("ga-"), nullptr);
+  EXPECT_EQ(find_method("GA-50"), nullptr);  // names, not labels
+  EXPECT_EQ(find_method(""), nullptr);
+}
+
+TEST(SuiteMethods, TrainingMetricsAreReadByColumnName) {
+  // RoboGAN: evaluations per iteration, summed; the mean J of the generated designs.
+  const auto gan = read_training_metrics(
+      "iteration,evaluations,cache_hits,failures,generated_mean_j_m,generated_best_j_m\n"
+      "1,64,0,0,1.5,2\n2,60,4,0,2.5,3\n3,5\n");
+  ASSERT_EQ(gan.size(), 2u);  // the short row is no whole row
+  EXPECT_EQ(gan[1].iteration, 2);
+  EXPECT_EQ(gan[1].evaluations, 124);
+  EXPECT_DOUBLE_EQ(gan[1].mean_j_m, 2.5);
+  // A learned baseline, its columns in another order: cumulative evaluations.
+  const auto baseline = read_training_metrics("mean_j_m,iteration,evaluations\n0.5,1,64\n0.75,2,128\n");
+  ASSERT_EQ(baseline.size(), 2u);
+  EXPECT_EQ(baseline[1].evaluations, 128);
+  EXPECT_DOUBLE_EQ(baseline[1].mean_j_m, 0.75);
+  EXPECT_TRUE(read_training_metrics("iteration,evaluations,mean_j_m\n").empty());
+  EXPECT_THROW(read_training_metrics("iteration,mean_j_m\n1,2\n"), std::runtime_error);
 }
 
 TEST(EmergencyLimits, OneTypeLimitedToAtMostThree) {
@@ -202,13 +249,16 @@ TEST(Records, JsonRoundTripKeepsMissingFiguresMissing) {
 
 TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
   ReportInputs in;
-  in.title = "t";
+  in.protocol.quick = true;
+  in.protocol.candidates = 10;
   in.runs = {rec("robogan-crowding", 1, 0, 5, 6), rec("ga-50", 1, 0, 5.5, 6)};
   in.summary = summarise({{"ga-50", "GA-50", false}, {"robogan-crowding", "RoboGAN-crowding", true}}, in.runs);
   in.terrains = {{1, 0.05, "wwwwww", 6, 3}};
   in.pictures = {"max_distance.png"};
   const std::string md = report_markdown(in);
-  for (const char* s : {"## Table I", "## Table II", "GA-50", "RoboGAN-crowding", "| 1 | 0.050 | `wwwwww` | 6.00 | 3 |",
+  for (const char* s : {"(--quick smoke run)", "1 test terrains (seeds 1-1", "random sampling with 10 uniform designs",
+                        "within 0.5 m of the terrain's optimum", "Designs within 0.5 m", "## Table I", "## Table II", "GA-50",
+                        "RoboGAN-crowding", "| 1 | 0.050 | `wwwwww` | 6.00 | 3 |",
                         "**Not held**", "![max_distance.png](max_distance.png)"})
     EXPECT_NE(md.find(s), std::string::npos) << s;
 }

@@ -3,7 +3,6 @@
 //   export   the frozen generator as the field runtime's model file
 //   quality  the trained generator against random designs and exhaustive ground truth
 
-#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -11,13 +10,11 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <set>
-#include <sstream>
 
 #include "common.hpp"
 #include "experiments/generator_proposer.hpp"
+#include "experiments/quality.hpp"
 #include "ground_truth.hpp"
-#include "gan/design_ranking.hpp"
 #include "gan/export.hpp"
 #include "gan/trainer.hpp"
 #include "progress.hpp"
@@ -52,10 +49,6 @@ void append_or_fail(const fs::path& path, const std::string& line) {
   if (!out) throw Failure(path.string() + ": cannot append");
 }
 
-// Quality figure settings, shared by `quality` and by train's validation (the same numbers).
-constexpr int kQualityTop = 10, kQualitySamples = 64;
-constexpr std::uint64_t kQualitySeed = 1;
-
 // Train's model selection: every checkpoint is scored on validation terrains by the quality
 // figure (best of the top 10 over the exhaustive optimum); the best scoring one is kept as
 // best.bin. Its settings live in the run dir (validation.json), so --resume keeps validating.
@@ -69,9 +62,7 @@ struct Validation {
 
   double score(gan::Generator& g) const {
     double sum = 0;
-    for (std::size_t i = 0; i < seeds.size(); ++i)
-      sum += gan::best_of_top_ratio(gan::design_mass(g, terrains[i], kQualitySamples, mix_seed(kQualitySeed, seeds[i])),
-                                    kQualityTop, tables[i]);
+    for (std::size_t i = 0; i < seeds.size(); ++i) sum += experiments::quality_ratio(g, terrains[i], seeds[i], tables[i]);
     return sum / static_cast<double>(seeds.size());
   }
 };
@@ -306,9 +297,9 @@ struct ExportCmd {
 // ---- quality ----------------------------------------------------------------------------
 struct QualityCmd {
   std::string run_dir, terrain_seeds = "1001-1020", ground_truth;
-  int top = kQualityTop, samples = kQualitySamples, threads = 0, sampled = 32;
-  std::uint64_t seed = kQualitySeed;
-  double min_ratio = 0, near_m = 0.5;
+  experiments::QualitySettings settings;
+  int threads = 0;
+  double min_ratio = 0;
   bool as_json = false, best = false;
 
   void add(CLI::App& app) {
@@ -317,14 +308,15 @@ struct QualityCmd {
     c->add_option("--run-dir", run_dir, "training run (its checkpoint)")->required();
     c->add_option("--terrain-seeds", terrain_seeds, "evaluation terrains, e.g. 1001-1020 (training never uses seeds below 2^63)");
     c->add_option("--ground-truth", ground_truth, "directory of exhaustive tables; missing ones are computed and written there");
-    c->add_option("--top", top, "distinct designs proposed per terrain, by probability mass")->check(CLI::Range(1, 4096));
-    c->add_option("--samples", samples, "latent samples for the probability mass")->check(CLI::Range(1, 100000));
-    c->add_option("--sampled", sampled, "designs sampled per terrain for the mean-J comparison")->check(CLI::Range(1, 100000));
-    c->add_option("--seed", seed, "seed of the latent samples and random designs");
+    c->add_option("--top", settings.top, "distinct designs proposed per terrain, by probability mass")->check(CLI::Range(1, 4096));
+    c->add_option("--samples", settings.samples, "latent samples for the probability mass")->check(CLI::Range(1, 100000));
+    c->add_option("--sampled", settings.sampled, "designs sampled per terrain for the mean-J comparison")->check(CLI::Range(1, 100000));
+    c->add_option("--seed", settings.seed, "seed of the latent samples and random designs");
     c->add_option("--threads", threads, "simulation worker processes")->check(CLI::Range(1, 256));
     add_mpi_options(c);
     c->add_option("--min-ratio", min_ratio, "fail unless the mean of best-of-top / optimum reaches this");
-    c->add_option("--near", near_m, "distinct near-optimal designs: within this many metres of the optimum (FACTS §2)");
+    c->add_option("--near", settings.near_m,
+                  "distinct near-optimal designs: within this many metres of the optimum (the CEC 2013 niching benchmark's accuracy)");
     c->add_flag("--best", best, kBestHelp);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
@@ -333,89 +325,30 @@ struct QualityCmd {
   void run() {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
     auto trainer = load_trainer(run_dir, checkpoint_file(best));
-    const gan::TrainConfig& config = trainer->config();
-    gan::Trainer untrained(config);  // the same initialisation, before any step
-    auto evaluator = make_evaluator(config.sim_config(), threads);
-    json rows = json::array();
-    double sum_ratio = 0, sum_model = 0, sum_random = 0, sum_opt = 0, sum_mean_trained = 0, sum_mean_untrained = 0, sum_mean_random = 0;
-    Rng rng(seed);
-    for (std::uint64_t s : seeds) {
-      const Terrain terrain = terrain_from_seed(s);
-      std::vector<sim::EvalJob> probe;
-      std::optional<std::vector<double>> table;
-      if (!ground_truth.empty()) {
-        table = exhaustive_table(ground_truth, s, config, terrain, [&]() -> sim::Evaluator& { return *evaluator; });
-        for (int i = 0; i < kDesignCount; ++i) evaluator->insert({design_from_index(i), &terrain}, {(*table)[static_cast<std::size_t>(i)], sim::StopReason::kTimeUp, 0.f});
-      }
-      const gan::DesignMass mass = gan::design_mass(trainer->generator(), terrain, samples, mix_seed(seed, s));
-      const std::vector<Design> proposals = gan::top_designs(mass, top);
-      const std::vector<Design> from_trained = gan::sample_designs(trainer->generator(), terrain, sampled, mix_seed(seed, s + 1));
-      const std::vector<Design> from_untrained = gan::sample_designs(untrained.generator(), terrain, sampled, mix_seed(seed, s + 1));
-      std::vector<Design> random;
-      for (int i = 0; i < std::max(sampled, 10); ++i) random.push_back(design_from_index(static_cast<int>(rng.below(kDesignCount))));
-      auto j_of = [&](const std::vector<Design>& ds) {
-        const std::vector<int> zero(ds.size(), 0);
-        return gan::score(*evaluator, ds, zero, {&terrain, 1}).j_m;
-      };
-      const auto j_prop = j_of(proposals), j_tr = j_of(from_trained), j_un = j_of(from_untrained), j_rand = j_of(random);
-      auto mean = [](const std::vector<double>& v) { double m = 0; for (double x : v) m += x; return m / static_cast<double>(v.size()); };
-      const double best_model = *std::max_element(j_prop.begin(), j_prop.end());
-      const double best_random10 = *std::max_element(j_rand.begin(), j_rand.begin() + 10);
-      json row = {{"terrain_seed", s},
-                  {"model_best_of_top_m", best_model},
-                  {"random_best_of_10_m", best_random10},
-                  {"mean_j_trained_m", mean(j_tr)},
-                  {"mean_j_untrained_m", mean(j_un)},
-                  {"mean_j_random_m", mean(j_rand)},
-                  {"top_designs", [&] { json a = json::array(); for (std::size_t i = 0; i < proposals.size(); ++i) a.push_back({{"design", to_string(proposals[i])}, {"mass", mass.mass[static_cast<std::size_t>(design_index(proposals[i]))]}, {"j_m", j_prop[i]}}); return a; }()}};
-      sum_model += best_model;
-      sum_random += best_random10;
-      sum_mean_trained += mean(j_tr);
-      sum_mean_untrained += mean(j_un);
-      sum_mean_random += mean(j_rand);
-      if (table) {
-        const double opt = *std::max_element(table->begin(), table->end());
-        const int true_near = static_cast<int>(std::count_if(table->begin(), table->end(), [&](double j) { return j >= opt - near_m; }));
-        const int model_near = static_cast<int>(std::count_if(j_prop.begin(), j_prop.end(), [&](double j) { return j >= opt - near_m; }));
-        const double ratio = gan::best_of_top_ratio(mass, top, *table);  // best_model / opt, the one definition
-        row["optimum_m"] = opt;
-        row["optimum_design"] = to_string(design_from_index(static_cast<int>(std::max_element(table->begin(), table->end()) - table->begin())));
-        row["ratio"] = ratio;
-        row["model_near_optimal"] = model_near;
-        row["true_near_optimal"] = true_near;
-        sum_ratio += ratio;
-        sum_opt += opt;
-      }
-      rows.push_back(row);
-    }
-    const double n = static_cast<double>(seeds.size());
-    json summary = {{"run_dir", run_dir}, {"terrains", seeds.size()}, {"top", top},
-                    {"mean_model_best_of_top_m", sum_model / n}, {"mean_random_best_of_10_m", sum_random / n},
-                    {"mean_j_trained_m", sum_mean_trained / n}, {"mean_j_untrained_m", sum_mean_untrained / n},
-                    {"mean_j_random_m", sum_mean_random / n}, {"per_terrain", rows}};
-    if (!ground_truth.empty()) {
-      summary["mean_optimum_m"] = sum_opt / n;
-      summary["mean_ratio"] = sum_ratio / n;
-    }
+    auto evaluator = make_evaluator(trainer->config().sim_config(), threads);
+    json summary = experiments::quality(*trainer, seeds, ground_truth, *evaluator, settings);
+    summary["run_dir"] = run_dir;
+    const double mean_ratio = summary.value("mean_ratio", 0.0);
     if (as_json) {
       std::cout << summary.dump() << "\n";
     } else {
       std::printf("%-8s %9s %9s %7s %9s %6s %6s  %s\n", "terrain", "optimum", "model", "ratio", "random10", "near", "true", "best proposal");
-      for (const auto& r : rows) {
+      for (const auto& r : summary["per_terrain"]) {
         std::printf("%-8llu %9.3f %9.3f %7.3f %9.3f %6d %6d  %s\n", static_cast<unsigned long long>(r["terrain_seed"].get<std::uint64_t>()),
                     r.value("optimum_m", std::nan("")), r["model_best_of_top_m"].get<double>(), r.value("ratio", std::nan("")),
                     r["random_best_of_10_m"].get<double>(), r.value("model_near_optimal", -1), r.value("true_near_optimal", -1),
                     r["top_designs"][0]["design"].get<std::string>().c_str());
       }
-      std::printf("mean: model best of top %d %.3f m, random best of 10 %.3f m", top, sum_model / n, sum_random / n);
-      if (!ground_truth.empty()) std::printf(", optimum %.3f m, ratio %.3f", sum_opt / n, sum_ratio / n);
-      std::printf("\nmean J of sampled designs: trained %.3f m, untrained %.3f m, random %.3f m\n", sum_mean_trained / n,
-                  sum_mean_untrained / n, sum_mean_random / n);
+      std::printf("mean: model best of top %d %.3f m, random best of 10 %.3f m", settings.top,
+                  summary["mean_model_best_of_top_m"].get<double>(), summary["mean_random_best_of_10_m"].get<double>());
+      if (!ground_truth.empty()) std::printf(", optimum %.3f m, ratio %.3f", summary["mean_optimum_m"].get<double>(), mean_ratio);
+      std::printf("\nmean J of sampled designs: trained %.3f m, untrained %.3f m, random %.3f m\n", summary["mean_j_trained_m"].get<double>(),
+                  summary["mean_j_untrained_m"].get<double>(), summary["mean_j_random_m"].get<double>());
     }
     if (min_ratio > 0) {
       if (ground_truth.empty()) throw UsageError("--min-ratio needs --ground-truth");
-      if (sum_ratio / n < min_ratio)
-        throw Failure("quality: mean ratio to the optimum " + std::to_string(sum_ratio / n) + " is below " + std::to_string(min_ratio));
+      if (mean_ratio < min_ratio)
+        throw Failure("quality: mean ratio to the optimum " + std::to_string(mean_ratio) + " is below " + std::to_string(min_ratio));
     }
   }
 };

@@ -10,6 +10,9 @@
 #include <cstdio>
 #include <map>
 
+#include "experiments/solution_metrics.hpp"
+#include "robogan/design.hpp"
+
 namespace robogan::experiments {
 
 using nlohmann::json;
@@ -223,8 +226,36 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
   return out;
 }
 
+namespace {
+std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>& terrains) {
+  const std::string near = fmt("%g", kNearOptimal_m);
+  const std::string seeds = terrains.empty() ? "none" : std::to_string(terrains.front().seed) + "-" + std::to_string(terrains.back().seed);
+  return "Protocol (paper §V): " + std::to_string(terrains.size()) + " test terrains (seeds " + seeds +
+         ", never used in training: training terrains have bit 63 of their seed set), " + std::to_string(p.runs) +
+         " independent runs each, controller `" + p.controller + "`, J = " + std::to_string(p.episodes) + " episode(s) of " +
+         fmt("%.0f", p.duration_s) + " s at dt " + fmt("%.3f", p.dt_s) + " s. Real-time methods propose " +
+         std::to_string(p.candidates) + " designs per query; the learned generators answer through the field runtime (" +
+         std::to_string(p.samples) + " latent samples), Q-learning greedily then epsilon-greedily (epsilon " +
+         fmt("%g", p.q_query_epsilon) + "), random sampling with " + std::to_string(p.candidates) +
+         " uniform designs. The searches run " + std::to_string(p.ga_iterations) +
+         " generations from uniform random designs (GA-20 and GA-50: classical GA, population 20 and 50; GA-crowding: "
+         "deterministic crowding, population 50). Every design is scored by the terrain's exhaustive table (J of all " +
+         std::to_string(kDesignCount) +
+         " designs by the same simulator), so regret = optimum - achieved is exact; the searches' runtime is measured on the "
+         "first run of the first terrain with the real simulator on one core. Learned methods train on fresh training "
+         "terrains; their budget is RoboGAN's simulator evaluations (table below; RoboGAN-crowding's run stops when it has "
+         "spent it). Distinct solutions: FACTS §2 (delta = 1, epsilon = " + near + " m of the set's best); near-optimal found: "
+         "the same within " + near + " m of the terrain's optimum. Emergency constraints: per (terrain, run) one random module "
+         "type limited to 0-3, the same for every method; \"filter\" keeps the proposals within the limits, else one random "
+         "feasible design (the paper's way); \"constrained query\" asks the method itself under the limits (runtime's exact "
+         "constrained sampler; masked Q-learning; random feasible designs). Figures: mean over runs of the terrain-averaged "
+         "value ± its standard deviation over runs.";
+}
+}  // namespace
+
 std::string report_markdown(const ReportInputs& in) {
-  std::string md = "# " + in.title + "\n\n" + in.settings_md + "\n\n";
+  std::string md = std::string("# robogan experiment suite \"paper\"") + (in.protocol.quick ? " (--quick smoke run)" : "") +
+                   "\n\n" + protocol_markdown(in.protocol, in.terrains) + "\n\n";
   md += "Wall time of the suite's sessions on this machine: " + fmt("%.0f", in.wall_s) + " s (" + fmt("%.1f", in.wall_s / 60) +
         " min). Each learned method's training time is in the budget table; a training run or exhaustive table that was "
         "already in place when the suite started is not redone, and its time is not in the session figure.\n\n";
@@ -255,7 +286,7 @@ std::string report_markdown(const ReportInputs& in) {
             std::to_string(m.info.training_iterations) + " | " + seconds(m.info.training_wall_s) + " |\n";
 
   md += "\n## Ground truth: each test terrain's exhaustive optimum\n\n| Terrain seed | Max block height (m) | Optimum | J (m) | "
-        "Designs within 0.5 m |";
+        "Designs within " + fmt("%g", kNearOptimal_m) + " m |";
   for (const auto& m : in.summary) md += " " + m.info.label + " |";
   md += "\n|---|---|---|---|---|";
   for (std::size_t i = 0; i < in.summary.size(); ++i) md += "---|";

@@ -19,10 +19,10 @@ struct RunRecord {
   int run = 0;
   double max_j_m = 0;              // best J among the method's candidates
   int candidates = 0;
-  int distinct = 0;                // distinct solutions within 0.5 m of the set's own best (paper)
-  int near_optimal_found = 0;      // distinct candidates within 0.5 m of the terrain's optimum
+  int distinct = 0;                // distinct near-optimal solutions against the set's own best (paper)
+  int near_optimal_found = 0;      // distinct candidates near-optimal against the terrain's optimum
   double optimum_m = 0;            // exhaustive optimum of the terrain
-  int true_near_optimal = 0;       // designs within 0.5 m of it, of all 4096
+  int true_near_optimal = 0;       // near-optimal designs of all 4096
   double regret_m = 0;             // optimum - max_j
   std::string limits;              // the run's random emergency constraint, e.g. "wheel=1"
   double emergency_optimum_m = 0;  // the best design within those limits
@@ -78,12 +78,25 @@ struct TerrainTruth {
   double max_height_m = 0;
   std::string optimum_design;
   double optimum_m = 0;
-  int near_optimal = 0;
+  int near_optimal = 0;  // count_near_optimal of its table
+};
+
+// The suite's settings that the report's protocol paragraph states.
+struct Protocol {
+  bool quick = false;
+  int runs = 0;
+  std::string controller;
+  int episodes = 0;
+  double duration_s = 0, dt_s = 0;
+  int candidates = 0;      // designs a real-time method proposes per query
+  int samples = 0;         // latent samples of a runtime query
+  int ga_iterations = 0;
+  double q_query_epsilon = 0;
 };
 
 struct ReportInputs {
-  std::string title, settings_md;  // a paragraph on the protocol
-  std::vector<TerrainTruth> terrains;
+  Protocol protocol;
+  std::vector<TerrainTruth> terrains;  // the test terrains, in the suite's order
   std::vector<MethodSummary> summary;
   std::vector<RunRecord> runs;
   std::vector<std::string> pictures;  // file names beside report.md

@@ -1,0 +1,315 @@
+#include "experiments/suite_methods.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "baselines/ga_search.hpp"
+#include "baselines/learned_baseline.hpp"
+#include "baselines/random_search.hpp"
+#include "cli/common.hpp"
+#include "cli/progress.hpp"
+#include "experiments/generator_proposer.hpp"
+#include "gan/export.hpp"
+#include "gan/trainer.hpp"
+
+namespace robogan::experiments {
+
+namespace fs = std::filesystem;
+using cli::Failure;
+
+void throw_if_stopped(const std::atomic<bool>& stop, const fs::path& out) {
+  if (stop.load())
+    throw Failure("experiment: interrupted; finished work is saved in " + out.string() + ": run the same command again to continue");
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string joined(const std::string& header, const std::vector<std::string>& rows) {
+  std::string s = header;
+  for (const auto& r : rows) s += r;
+  return s;
+}
+
+// ---- training ------------------------------------------------------------------------------
+// What the suite's training loop needs of a learned method.
+struct Learner {
+  std::string header;  // of metrics.csv
+  int checkpoint_every = 1;
+  std::function<bool()> done;
+  std::function<int()> iteration;
+  std::function<std::string(sim::CachedEvaluator&)> step;  // one iteration: its metrics.csv row
+  std::function<std::string()> save;                       // the checkpoint
+  std::function<std::pair<std::size_t, std::size_t>()> progress;
+};
+
+// Trains until done or stopped in out/train/<name>, writing metrics.csv and the checkpoint every
+// checkpoint_every iterations and at the end; a resumed run keeps the rows its checkpoint holds.
+// Returns metrics.csv.
+std::string train(const MethodContext& c, const fs::path& dir, const Learner& l) {
+  std::vector<std::string> rows = cli::iteration_rows_up_to((dir / "metrics.csv").string(), l.iteration());
+  auto save = [&] {
+    cli::write_or_fail(dir / "metrics.csv", joined(l.header, rows));
+    cli::write_or_fail(dir / "checkpoint.bin", l.save());
+  };
+  if (!l.done()) {
+    sim::CachedEvaluator evaluator(cli::make_batch_evaluator(c.suite.sim(), c.suite.threads));
+    cli::Progress progress("train " + std::string(c.name));
+    while (!l.done() && !c.stop.load()) {
+      rows.push_back(l.step(evaluator));
+      if (l.iteration() % l.checkpoint_every == 0 || l.done()) save();
+      const auto [done, total] = l.progress();
+      progress.update(done, total);
+    }
+    save();
+    throw_if_stopped(c.stop, c.out);
+  }
+  return joined(l.header, rows);
+}
+
+// ---- the methods ---------------------------------------------------------------------------
+class RandomSampling final : public SuiteMethod {
+ public:
+  explicit RandomSampling(int candidates) : candidates_(candidates) {}
+  Answer query(const TestTerrain&, const Query& q) override {
+    Rng rng(q.seed);
+    Answer a;
+    const auto t0 = std::chrono::steady_clock::now();
+    a.candidates = baselines::random_designs(candidates_, rng);
+    a.query_s = seconds_since(t0);
+    a.evaluations = static_cast<long long>(a.candidates.size());  // it simulates its designs to pick the best
+    a.constrained.emplace();
+    for (int i = 0; i < candidates_; ++i) a.constrained->push_back(baselines::random_feasible_design(q.limits, rng));
+    return a;
+  }
+
+ private:
+  int candidates_;
+};
+
+class GaSearch final : public SuiteMethod {
+ public:
+  GaSearch(const MethodContext& c, int population, bool crowding) : name_(c.name), sim_(c.suite.sim()) {
+    config_.population = population;
+    config_.iterations = c.suite.ga_iterations;
+    config_.evolution.crowding = crowding;
+  }
+  Answer query(const TestTerrain& t, const Query& q) override {
+    Rng rng(q.seed);
+    const baselines::GaSearchResult res = baselines::ga_search(t.terrain, config_, *t.lookup, rng);
+    Answer a;
+    std::set<int> seen;
+    double table_best_m = 0;
+    for (int k : gan::rank_order(res.final_population.fitness)) {  // best first
+      const Design& d = res.final_population.designs[static_cast<std::size_t>(k)];
+      if (!seen.insert(design_index(d)).second) continue;
+      a.candidates.push_back(d);
+      table_best_m = std::max(table_best_m, t.table[static_cast<std::size_t>(design_index(d))]);
+    }
+    a.evaluations = res.distinct_evaluations;
+    if (q.timed) {
+      // Repeated with the real simulator on one core, as the field would run it.
+      sim::CachedEvaluator real(std::make_unique<sim::SerialEvaluator>(sim_));
+      Rng again(q.seed);
+      const auto t0 = std::chrono::steady_clock::now();
+      const baselines::GaSearchResult timed = baselines::ga_search(t.terrain, config_, real, again);
+      a.query_s = seconds_since(t0);
+      const double timed_best = *std::max_element(timed.final_population.fitness.begin(), timed.final_population.fitness.end());
+      if (timed_best != table_best_m)
+        std::fprintf(stderr, "experiment: %s timed run: best J %.6f m from the simulator, %.6f m from the table\n", name_.c_str(),
+                     timed_best, table_best_m);
+    }
+    return a;
+  }
+
+ private:
+  std::string name_;
+  sim::SimConfig sim_;
+  baselines::GaSearchConfig config_;
+};
+
+// A generator queried through the field runtime: RoboGAN, RoboGAN-crowding, Fit2form, MolGAN.
+class RuntimeGenerator final : public SuiteMethod {
+ public:
+  RuntimeGenerator(const GeneratorWeights& weights, const SuiteSettings& s)
+      : proposer_(weights, s.samples), candidates_(s.candidates) {}
+  Answer query(const TestTerrain& t, const Query& q) override {
+    Answer a;
+    double query_s = 0;
+    a.candidates = proposer_.propose(t.terrain, candidates_, q.seed, ModuleLimits{}, true, &query_s);
+    a.query_s = query_s;
+    a.constrained = proposer_.propose(t.terrain, candidates_, q.seed, q.limits, true);
+    return a;
+  }
+
+ private:
+  GeneratorProposer proposer_;
+  int candidates_;
+};
+
+// A learned baseline that proposes itself (Q-learning: greedy, masked under limits).
+class BaselineProposer final : public SuiteMethod {
+ public:
+  BaselineProposer(std::unique_ptr<baselines::LearnedBaseline> b, int candidates) : b_(std::move(b)), candidates_(candidates) {}
+  Answer query(const TestTerrain& t, const Query& q) override {
+    Answer a;
+    const auto t0 = std::chrono::steady_clock::now();
+    a.candidates = b_->propose(t.terrain, candidates_, q.seed, ModuleLimits{});
+    a.query_s = seconds_since(t0);
+    a.constrained = b_->propose(t.terrain, candidates_, q.seed, q.limits);
+    return a;
+  }
+
+ private:
+  std::unique_ptr<baselines::LearnedBaseline> b_;
+  int candidates_;
+};
+
+// ---- factories -----------------------------------------------------------------------------
+std::unique_ptr<SuiteMethod> random_sampling(const MethodContext& c) { return std::make_unique<RandomSampling>(c.suite.candidates); }
+
+template <int population, bool crowding>
+std::unique_ptr<SuiteMethod> ga(const MethodContext& c) {
+  return std::make_unique<GaSearch>(c, population, crowding);
+}
+
+// A budget (RoboGAN-crowding's) also ends the run once spent: crowding evaluates two children per
+// pair, so at equal iterations it would spend twice RoboGAN's.
+template <bool crowding>
+std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
+  gan::TrainConfig config = c.suite.robogan;
+  config.evolution.crowding = crowding;
+  const fs::path dir = c.out / "train" / std::string(c.name);
+  std::unique_ptr<gan::Trainer> trainer;
+  if (fs::exists(dir / "checkpoint.bin")) {
+    trainer = cli::load_trainer(dir.string());
+    if (gan::config_to_json(trainer->config()) != gan::config_to_json(config))
+      throw Failure("training run " + dir.string() + " has other settings than the suite's (its config.json); remove it to retrain");
+  } else {
+    fs::create_directories(dir);
+    cli::write_or_fail(dir / "config.json", gan::config_to_json(config));
+    trainer = std::make_unique<gan::Trainer>(config);
+  }
+  const long long budget = c.budget_evaluations;
+  const int start = trainer->iteration();
+  Learner l;
+  l.header = gan::metrics_csv_header();
+  l.checkpoint_every = config.checkpoint_every;
+  l.done = [&] { return trainer->finished() || (budget > 0 && trainer->total_evaluations() >= budget); };
+  l.iteration = [&] { return trainer->iteration(); };
+  l.step = [&](sim::CachedEvaluator& e) { return gan::metrics_csv_row(trainer->step(e)); };
+  l.save = [&] { return trainer->save_checkpoint(); };
+  l.progress = [&]() -> std::pair<std::size_t, std::size_t> {
+    if (budget > 0) return {static_cast<std::size_t>(std::min(budget, trainer->total_evaluations())), static_cast<std::size_t>(budget)};
+    return {static_cast<std::size_t>(trainer->iteration() - start), static_cast<std::size_t>(config.iterations - start)};
+  };
+  std::string metrics = train(c, dir, l);
+  auto m = std::make_unique<RuntimeGenerator>(gan::export_weights(*trainer), c.suite);
+  m->training = Training{trainer->total_evaluations(), trainer->wall_s(), trainer->iteration(), std::move(metrics)};
+  return m;
+}
+
+// The learned baselines get RoboGAN's training budget in simulator evaluations.
+std::unique_ptr<SuiteMethod> learned_baseline(const MethodContext& c) {
+  baselines::BaselineConfig config;
+  config.seed = c.suite.seed;
+  config.budget_evaluations = c.budget_evaluations;
+  config.net = c.suite.robogan.net;
+  config.terrains_per_iteration = c.suite.robogan.terrains_per_iteration;
+  config.designs_per_terrain = c.suite.robogan.designs_per_terrain;
+  std::unique_ptr<baselines::LearnedBaseline> b = baselines::make_baseline(c.name, config);
+  const fs::path dir = c.out / "train" / std::string(c.name);
+  const fs::path checkpoint = dir / "checkpoint.bin";
+  if (fs::exists(checkpoint)) {
+    try {
+      b->load(cli::read_or_fail(checkpoint, "checkpoint"));
+    } catch (const Failure&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw Failure("checkpoint " + checkpoint.string() + ": " + e.what() + "; remove " + dir.string() + " to retrain");
+    }
+  } else {
+    fs::create_directories(dir);
+  }
+  const long long start = b->evaluations(), total = config.budget_evaluations - start;
+  Learner l;
+  l.header = baselines::baseline_metrics_csv_header();
+  l.checkpoint_every = 10;
+  l.done = [&] { return b->finished(); };
+  l.iteration = [&] { return b->iteration(); };
+  l.step = [&](sim::CachedEvaluator& e) { return baselines::baseline_metrics_csv_row(b->step(e)); };
+  l.save = [&] { return b->save(); };
+  l.progress = [&]() -> std::pair<std::size_t, std::size_t> {
+    return {static_cast<std::size_t>(std::min(total, b->evaluations() - start)), static_cast<std::size_t>(total)};
+  };
+  std::string metrics = train(c, dir, l);
+  Training training{b->evaluations(), b->wall_s(), b->iteration(), std::move(metrics)};
+  std::unique_ptr<SuiteMethod> m;
+  if (gan::Generator* g = b->generator()) m = std::make_unique<RuntimeGenerator>(gan::fold_generator(*g), c.suite);
+  else m = std::make_unique<BaselineProposer>(std::move(b), c.suite.candidates);
+  m->training = std::move(training);
+  return m;
+}
+
+}  // namespace
+
+const std::array<MethodEntry, 9> kMethods = {{
+    {"random", "Random sampling", MethodKind::kRealTime, random_sampling},
+    {"ga-20", "GA-20", MethodKind::kSearch, ga<20, false>},
+    {"ga-50", "GA-50", MethodKind::kSearch, ga<50, false>},
+    {"ga-crowding", "GA-crowding", MethodKind::kSearch, ga<50, true>},
+    {"fit2form", "Fit2form", MethodKind::kRealTime, learned_baseline},
+    {"q-learning", "Q-learning", MethodKind::kRealTime, learned_baseline},
+    {"molgan", "MolGAN", MethodKind::kRealTime, learned_baseline},
+    {"robogan", "RoboGAN", MethodKind::kRealTime, robogan<false>},
+    {"robogan-crowding", "RoboGAN-crowding", MethodKind::kRealTime, robogan<true>},
+}};
+
+const MethodEntry* find_method(std::string_view name) {
+  for (const MethodEntry& m : kMethods)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+std::vector<TrainingMetricsRow> read_training_metrics(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::map<std::string, std::size_t> column;
+  {
+    std::stringstream header(line);
+    while (std::getline(header, cell, ',')) column.emplace(cell, column.size());
+  }
+  auto index = [&](const std::string& name) {
+    const auto it = column.find(name);
+    if (it == column.end()) throw std::runtime_error("metrics.csv: no column \"" + name + "\"");
+    return it->second;
+  };
+  // RoboGAN writes each iteration's evaluations; the learned baselines the running total.
+  const bool per_iteration = column.count("generated_mean_j_m") > 0;
+  const std::size_t iteration = index("iteration"), evaluations = index("evaluations"),
+                    mean_j = index(per_iteration ? "generated_mean_j_m" : "mean_j_m");
+  std::vector<TrainingMetricsRow> rows;
+  long long cumulative = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> f;
+    std::stringstream ss(line);
+    while (std::getline(ss, cell, ',')) f.push_back(std::atof(cell.c_str()));
+    if (f.size() < column.size()) continue;  // not a whole row
+    const auto e = static_cast<long long>(f[evaluations]);
+    cumulative = per_iteration ? cumulative + e : e;
+    rows.push_back({static_cast<int>(f[iteration]), cumulative, f[mean_j]});
+  }
+  return rows;
+}
+
+}  // namespace robogan::experiments

@@ -1,0 +1,94 @@
+// The experiment suite's methods, in the order of the paper's tables: a name, a kind and one
+// factory each. A factory returns the method ready to query; a learned method trains there first
+// (or continues its training run, or loads the finished one).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "experiments/suite_runner.hpp"
+#include "robogan/module_limits.hpp"
+#include "sim/evaluator.hpp"
+
+namespace robogan::experiments {
+
+// A test terrain as the queries see it.
+struct TestTerrain {
+  std::uint64_t seed = 0;
+  Terrain terrain;
+  std::vector<double> table;                     // exhaustive J by design index
+  std::unique_ptr<sim::CachedEvaluator> lookup;  // the table in front of the simulator: no simulation needed
+  double optimum_m = 0;
+  int near_optimal = 0;  // count_near_optimal of the table
+};
+
+struct Query {
+  std::uint64_t seed = 0;  // the query's own random stream
+  ModuleLimits limits;     // the run's emergency constraint
+  bool timed = false;      // searches: repeat this run with the real simulator for its wall time
+};
+
+struct Answer {
+  std::vector<Design> candidates;  // best guess first
+  double query_s = kNaN;           // measured wall time of the query
+  long long evaluations = 0;       // designs simulated to answer it
+  std::optional<std::vector<Design>> constrained;  // real-time methods: their answer under the limits
+};
+
+// A learned method's training run.
+struct Training {
+  long long evaluations = 0;  // simulator evaluations spent
+  double wall_s = 0;
+  int iterations = 0;
+  std::string metrics_csv;  // its metrics.csv
+};
+
+class SuiteMethod {
+ public:
+  virtual ~SuiteMethod() = default;
+  virtual Answer query(const TestTerrain& t, const Query& q) = 0;
+  std::optional<Training> training;  // learned methods only
+};
+
+struct MethodContext {
+  std::string_view name;
+  const SuiteSettings& suite;
+  std::filesystem::path out;         // the suite's directory; a training run goes in train/<name>
+  long long budget_evaluations = 0;  // RoboGAN's training evaluations; 0 while RoboGAN itself trains
+  const std::atomic<bool>& stop;
+};
+
+enum class MethodKind { kRealTime, kSearch };  // Table I (constant query time), or a search (Table II)
+
+struct MethodEntry {
+  std::string_view name;   // as in RunRecord::method
+  std::string_view label;  // as the paper's tables print it
+  MethodKind kind;
+  std::unique_ptr<SuiteMethod> (*make)(const MethodContext& c);
+};
+extern const std::array<MethodEntry, 9> kMethods;
+const MethodEntry* find_method(std::string_view name);  // nullptr for a name not in kMethods
+
+// RoboGAN trains first: its simulator evaluations are the other learned methods' budget.
+inline constexpr std::string_view kBudgetMethod = "robogan";
+
+// Failure saying how to continue, once a stop signal has set `stop`.
+void throw_if_stopped(const std::atomic<bool>& stop, const std::filesystem::path& out);
+
+// A training run's metrics.csv row, the columns its learning curve uses.
+struct TrainingMetricsRow {
+  int iteration = 0;
+  long long evaluations = 0;  // cumulative simulator evaluations
+  double mean_j_m = 0;        // mean J of the iteration's proposed designs
+};
+// Read by column name: RoboGAN's metrics.csv (evaluations per iteration, generated_mean_j_m) or a
+// learned baseline's (cumulative evaluations, mean_j_m). std::runtime_error naming a missing column.
+std::vector<TrainingMetricsRow> read_training_metrics(const std::string& csv);
+
+}  // namespace robogan::experiments

@@ -1,0 +1,58 @@
+// The experiment suite "paper": every method of the paper's Tables I and II on unseen test
+// terrains against each terrain's exhaustive optimum, as one resumable run into a directory:
+//
+//   ground-truth/   exhaustive tables of the test terrains (or a directory of the caller's)
+//   train/<method>/ the learned methods' training runs: checkpoint, metrics.csv
+//   runs.json       one record per (method, terrain, run), rewritten after each method and terrain
+//   runs.csv        the same as CSV; summary.json; report.md and its PNG pictures
+//
+// Stages are skipped when their output is there: an interrupted suite continues where it was.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "experiments/report.hpp"
+#include "gan/train_config.hpp"
+#include "sim/simulation.hpp"
+
+namespace robogan::experiments {
+
+// Test terrains: seeds below 2^63, which training never draws (its terrains have bit 63 set).
+inline constexpr std::uint64_t kFirstTestTerrain = 1001;
+
+struct SuiteSettings {
+  bool quick = false;
+  std::vector<std::uint64_t> terrains;  // test terrain seeds
+  int runs = 20;                        // independent runs per method and terrain
+  int candidates = 10;                  // designs a real-time method proposes per query
+  int samples = 64;                     // latent samples of a runtime query
+  int ga_iterations = 50;
+  gan::TrainConfig robogan;             // RoboGAN's training, and the J of every table
+  sim::ControllerKind controller = sim::ControllerKind::kTripod;
+  std::uint64_t seed = 1;               // of every random choice of the suite
+  int threads = 0;                      // simulation workers: not part of the suite's identity
+
+  sim::SimConfig sim() const;
+  nlohmann::json to_json() const;  // suite.json: a suite continues only with the same
+};
+
+// The paper's suite: the default preset on 10 test terrains, 20 runs; quick: a smoke run of a few
+// minutes that checks every stage and method runs, not the paper's numbers.
+SuiteSettings paper_suite(bool quick, std::uint64_t seed);
+
+struct SuiteResult {
+  nlohmann::json summary;  // as summary.json
+  std::vector<MethodSummary> methods;
+  std::vector<Claim> claims;
+  std::filesystem::path report;  // report.md
+  double wall_s = 0;             // of all the suite's sessions
+};
+
+// Runs the suite into `out`, or continues it there; exhaustive tables are read from (or computed
+// into) truth_dir. Throws cli::UsageError or cli::Failure, also when SIGINT or SIGTERM stops it.
+SuiteResult run_suite(const SuiteSettings& s, const std::filesystem::path& out, const std::filesystem::path& truth_dir);
+
+}  // namespace robogan::experiments
