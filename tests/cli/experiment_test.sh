@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# robogan-train experiment --quick end to end (issue 6): every method ran on every test terrain
+# robogan-train experiment --quick end to end: every method ran on every test terrain
 # and run, every figure is sane, every picture is a PNG; a rerun redoes nothing; a suite stopped
 # with SIGINT continues to the same results; bad input gets one line and exit 2.
 set -u

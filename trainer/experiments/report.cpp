@@ -244,12 +244,13 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          " designs by the same simulator), so regret = optimum - achieved is exact; the searches' runtime is measured on the "
          "first run of the first terrain with the real simulator on one core. Learned methods train on fresh training "
          "terrains; their budget is RoboGAN's simulator evaluations (table below; RoboGAN-crowding's run stops when it has "
-         "spent it). Distinct solutions: FACTS §2 (delta = 1, epsilon = " + near + " m of the set's best); near-optimal found: "
-         "the same within " + near + " m of the terrain's optimum. Emergency constraints: per (terrain, run) one random module "
-         "type limited to 0-3, the same for every method; \"filter\" keeps the proposals within the limits, else one random "
-         "feasible design (the paper's way); \"constrained query\" asks the method itself under the limits (runtime's exact "
-         "constrained sampler; masked Q-learning; random feasible designs). Figures: mean over runs of the terrain-averaged "
-         "value ± its standard deviation over runs.";
+         "spent it). Distinct solutions: the CEC 2013 niching benchmark's how_many_goptima (delta = 1, epsilon = " + near +
+         " m of the set's best); near-optimal found: the same within " + near +
+         " m of the terrain's optimum. Emergency constraints: per (terrain, run) one random module type limited to 0-3, "
+         "the same for every method; \"filter\" keeps the proposals within the limits, else one random feasible design "
+         "(the paper's way); \"constrained query\" asks the method itself under the limits (runtime's exact constrained "
+         "sampler; masked Q-learning; random feasible designs). Figures: mean over runs of the terrain-averaged value ± its "
+         "standard deviation over runs.";
 }
 }  // namespace
 
