@@ -3,15 +3,18 @@
 //   export   the frozen generator as the field runtime's model file
 //   quality  the trained generator against random designs and exhaustive ground truth
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "experiments/emergency_quality.hpp"
 #include "experiments/generator_proposer.hpp"
 #include "experiments/quality.hpp"
 #include "ground_truth.hpp"
@@ -296,19 +299,26 @@ struct ExportCmd {
 
 // ---- quality ----------------------------------------------------------------------------
 struct QualityCmd {
-  std::string run_dir, terrain_seeds = "1001-1020", ground_truth;
+  std::string run_dir, model_file, limits, terrain_seeds = "1001-1020", ground_truth;
   experiments::QualitySettings settings;
-  int threads = 0;
+  int threads = 0, inventories = 8;
   double min_ratio = 0;
   bool as_json = false, best = false;
+  CLI::Option* top_option = nullptr;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("quality", "A trained generator on unseen terrains: its top designs against random designs and, "
                                             "with --ground-truth, against each terrain's exhaustive optimum.");
-    c->add_option("--run-dir", run_dir, "training run (its checkpoint)")->required();
+    auto* run_opt = c->add_option("--run-dir", run_dir, "training run (its checkpoint)");
+    c->add_option("--model", model_file, "with --limits: a model file (.rgm) instead of a run")->excludes(run_opt);
+    c->add_option("--limits", limits,
+                  "emergency answers: \"random\" (per terrain, all available plus --inventories drawn of each kind: a type "
+                  "missing, one short, two short, a random kit) or a FILE of limits, one per line (--max syntax)");
+    c->add_option("--inventories", inventories, "with --limits random: limited inventories per terrain")->check(CLI::Range(1, 1000));
     c->add_option("--terrain-seeds", terrain_seeds, "evaluation terrains, e.g. 1001-1020 (training never uses seeds below 2^63)");
     c->add_option("--ground-truth", ground_truth, "directory of exhaustive tables; missing ones are computed and written there");
-    c->add_option("--top", settings.top, "distinct designs proposed per terrain, by probability mass")->check(CLI::Range(1, 4096));
+    top_option = c->add_option("--top", settings.top, "distinct designs proposed per terrain, by probability mass (with --limits: "
+                                                      "feasible designs per query, default 5)")->check(CLI::Range(1, 4096));
     c->add_option("--samples", settings.samples, "latent samples for the probability mass")->check(CLI::Range(1, 100000));
     c->add_option("--sampled", settings.sampled, "designs sampled per terrain for the mean-J comparison")->check(CLI::Range(1, 100000));
     c->add_option("--seed", settings.seed, "seed of the latent samples and random designs");
@@ -324,6 +334,9 @@ struct QualityCmd {
 
   void run() {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
+    if (run_dir.empty() && model_file.empty()) throw UsageError("quality: --run-dir (or, with --limits, --model) is required");
+    if (!limits.empty()) return run_limits(seeds);
+    if (!model_file.empty()) throw UsageError("--model needs --limits");
     auto trainer = load_trainer(run_dir, checkpoint_file(best));
     auto evaluator = make_evaluator(trainer->config().sim_config(), threads);
     json summary = experiments::quality(*trainer, seeds, ground_truth, *evaluator, settings);
@@ -350,6 +363,65 @@ struct QualityCmd {
       if (mean_ratio < min_ratio)
         throw Failure("quality: mean ratio to the optimum " + std::to_string(mean_ratio) + " is below " + std::to_string(min_ratio));
     }
+  }
+
+  static std::vector<ModuleLimits> limits_list(const std::string& path) {
+    try {
+      return experiments::parse_limits_list(read_or_fail(path, "limits file"), path);
+    } catch (const std::invalid_argument& e) {
+      throw Failure(e.what());
+    }
+  }
+
+  // The answers under limits come from the model file through the runtime, as in the field.
+  void run_limits(const std::vector<std::uint64_t>& seeds) {
+    if (ground_truth.empty()) throw UsageError("--limits needs --ground-truth (the constrained optimum comes from the tables)");
+    const std::vector<experiments::EmergencyQuery> queries =
+        limits == "random" ? experiments::random_emergency_queries(seeds, inventories, settings.seed)
+                           : experiments::listed_emergency_queries(seeds, limits_list(limits));
+    gan::TrainConfig config;  // the one J of the tables
+    std::unique_ptr<experiments::GeneratorProposer> model;
+    if (!model_file.empty()) {
+      model = std::make_unique<experiments::GeneratorProposer>(read_or_fail(model_file, "model"), settings.samples);
+    } else {
+      auto trainer = load_trainer(run_dir, checkpoint_file(best));
+      config = trainer->config();
+      model = std::make_unique<experiments::GeneratorProposer>(gan::export_weights(*trainer), settings.samples);
+    }
+    std::unique_ptr<sim::CachedEvaluator> evaluator;
+    std::vector<std::vector<double>> tables;
+    for (std::uint64_t seed : seeds)
+      tables.push_back(exhaustive_table(ground_truth, seed, config, terrain_from_seed(seed), [&]() -> sim::Evaluator& {
+        if (!evaluator) evaluator = make_evaluator(config.sim_config(), threads);
+        return *evaluator;
+      }));
+    experiments::EmergencySettings es;
+    es.top = top_option->count() > 0 ? settings.top : 5;
+    es.seed = settings.seed;
+    json summary = experiments::emergency_quality(*model, seeds, tables, queries, es);
+    summary["model"] = model_file.empty() ? run_dir : model_file;
+    summary["inventory_conditioned"] = model->model().inventory_dim() > 0;
+    const double mean = summary["limited"]["model"].is_null() ? 1.0 : summary["limited"]["model"]["mean"].get<double>();
+    if (as_json) {
+      std::cout << summary.dump() << "\n";
+    } else {
+      std::printf("best of the top %d feasible designs over the constrained optimum (%zu queries on %zu terrains)\n", es.top,
+                  queries.size(), seeds.size());
+      std::printf("%-12s %7s  %-13s %-13s %-13s\n", "inventory", "queries", "model", "fill-plenty", "drop-missing");
+      std::printf("%-12s %7s  %6s %6s %6s %6s %6s %6s\n", "", "", "mean", "worst", "mean", "worst", "mean", "worst");
+      auto row = [](const std::string& name, const json& k) {
+        if (k["model"].is_null()) return;
+        std::printf("%-12s %7d", name.c_str(), k["model"]["queries"].get<int>());
+        for (const char* who : {"model", "fill_most_plentiful", "drop_missing"})
+          std::printf("  %6.3f %6.3f", k[who]["mean"].get<double>(), k[who]["worst_tenth_mean"].get<double>());
+        std::printf("\n");
+      };
+      for (const auto& [name, k] : summary["by_kind"].items()) row(name, k);
+      row("all limited", summary["limited"]);
+      std::printf("(worst: the mean of the worst tenth of queries)\n");
+    }
+    if (min_ratio > 0 && mean < min_ratio)
+      throw Failure("quality: mean ratio to the constrained optimum " + std::to_string(mean) + " is below " + std::to_string(min_ratio));
   }
 };
 

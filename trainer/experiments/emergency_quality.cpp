@@ -1,6 +1,8 @@
 #include "experiments/emergency_quality.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <sstream>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -31,6 +33,25 @@ std::vector<EmergencyQuery> listed_emergency_queries(const std::vector<std::uint
   std::vector<EmergencyQuery> out;
   for (std::uint64_t t : terrain_seeds)
     for (const ModuleLimits& l : limits) out.push_back({t, "file", l});
+  return out;
+}
+
+std::vector<ModuleLimits> parse_limits_list(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  std::vector<ModuleLimits> out;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('#'));
+    line.erase(std::remove_if(line.begin(), line.end(), [](unsigned char c) { return std::isspace(c) != 0; }), line.end());
+    if (line.empty()) continue;
+    ModuleLimits l;
+    std::string_view where;
+    if (line != "all" && parse_module_limits(line, &l, &where) != LimitsParseError::kOk)
+      throw std::invalid_argument(source + ":" + std::to_string(n) + ": \"" + std::string(where) +
+                                  "\" is not a limit such as leg=2,wheel=4,legwheel=0 (or \"all\")");
+    out.push_back(l);
+  }
+  if (out.empty()) throw std::invalid_argument(source + ": no limits in it");
   return out;
 }
 

@@ -25,6 +25,9 @@ struct EmergencyQuery {
 // through the four limited kinds, drawn from (seed, terrain seed).
 std::vector<EmergencyQuery> random_emergency_queries(const std::vector<std::uint64_t>& terrain_seeds, int per_terrain,
                                                      std::uint64_t seed);
+// A list of limits, one per line in --max syntax ("all": every module available); blank lines and
+// # comments skipped. Throws std::invalid_argument naming source:line and the bad item.
+std::vector<ModuleLimits> parse_limits_list(const std::string& text, const std::string& source);
 // Every terrain with every limits of the list.
 std::vector<EmergencyQuery> listed_emergency_queries(const std::vector<std::uint64_t>& terrain_seeds,
                                                      const std::vector<ModuleLimits>& limits);
