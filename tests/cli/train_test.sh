@@ -116,5 +116,28 @@ check export-best-none 1 "no best.bin" -- "$T" export --run-dir "$dir/a" --best 
 check validate-alone 2 "go together" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/x" --validate-seeds 2001
 check resume-with-validate 2 "--resume continues" -- "$T" train --run-dir "$dir/v" --resume --validate-seeds 2001 --ground-truth "$dir/gt"
 
+# Emergency answers: from the run (exported in memory) and from its model file alike; per-kind
+# figures; a list of limits from a file; bad input.
+check limits-run 0 "" -- "$T" quality --run-dir "$dir/v" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random --inventories 4 --json
+cp "$dir/out" "$dir/lr.json"
+check limits-model 0 "" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random --inventories 4 --json
+python3 - "$dir/lr.json" "$dir/out" <<'PY' && ok || bad "quality --limits: run and model file differ, or figures insane"
+import json, sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert a["queries"] == b["queries"], "run and its model file answer differently"
+assert len(a["queries"]) == 5 and {q["kind"] for q in a["queries"]} == {"all", "one-missing", "one-short", "two-short", "random-kit"}
+for q in a["queries"]:
+    assert 0 <= q["model_ratio"] <= 1 + 1e-12 and len(q["designs"]) <= 5, q
+assert a["limited"]["model"]["queries"] == 4
+PY
+printf '# kits\nwheel=0\n\nall\nleg=1,legwheel=0\n' >"$dir/kits.txt"
+check limits-file 0 "" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/kits.txt" --json
+python3 -c "import json,sys; q=json.load(open('$dir/out'))['queries']; assert [x['limits'] for x in q]==['wheel=0','','leg=1,legwheel=0'], q" && ok || bad "limits file: $(head -c 300 "$dir/out")"
+printf 'wheel=7\n' >"$dir/bad-kits.txt"
+check limits-bad-file 1 "bad-kits.txt:1: \"wheel=7\"" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/bad-kits.txt"
+check limits-no-gt 2 "--ground-truth" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --limits random
+check model-no-limits 2 "--model needs --limits" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001
+check quality-nothing 2 "--run-dir" -- "$T" quality --terrain-seeds 2001
+
 echo "train_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

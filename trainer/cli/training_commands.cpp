@@ -23,6 +23,7 @@
 #include "progress.hpp"
 #include "robogan/atomic_file.hpp"
 #include "robogan/model_writer.hpp"
+#include "robogan/robogan_model_generated.h"
 #include "robogan/runtime/model.hpp"
 #ifdef ROBOGAN_HAVE_MPI
 #include "sim/mpi_evaluator.hpp"
@@ -379,10 +380,12 @@ struct QualityCmd {
     const std::vector<experiments::EmergencyQuery> queries =
         limits == "random" ? experiments::random_emergency_queries(seeds, inventories, settings.seed)
                            : experiments::listed_emergency_queries(seeds, limits_list(limits));
-    gan::TrainConfig config;  // the one J of the tables
+    gan::TrainConfig config;  // its J is the tables' J: the model's training J, as --run-dir takes it
     std::unique_ptr<experiments::GeneratorProposer> model;
     if (!model_file.empty()) {
       model = std::make_unique<experiments::GeneratorProposer>(read_or_fail(model_file, "model"), settings.samples);
+      const auto* t = model->model().flatbuffer()->training();
+      if (t != nullptr && t->config_json() != nullptr) gan::apply_config_json(t->config_json()->str(), model_file, config);
     } else {
       auto trainer = load_trainer(run_dir, checkpoint_file(best));
       config = trainer->config();
