@@ -25,7 +25,7 @@ add_executable(robogan
   cli/model_cmd.cpp
   cli/inventory_cmd.cpp
 )
-target_link_libraries(robogan PRIVATE robogan_runtime robogan_can robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(robogan PRIVATE robogan_runtime robogan_can robogan_shared_io robogan_cli_support nlohmann_json::nlohmann_json)
 target_compile_definitions(robogan PRIVATE ROBOGAN_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/default.rgm")
 robogan_warnings(robogan)
 

@@ -68,7 +68,7 @@ if(ROBOGAN_HAVE_MPI)
 endif()
 
 add_executable(robogan-train cli/main.cpp cli/common.cpp cli/training_commands.cpp cli/ground_truth.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/progress.cpp)
-target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_baselines robogan_gan robogan_runtime robogan_sim robogan_shared_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_baselines robogan_gan robogan_runtime robogan_sim robogan_shared_io robogan_cli_support nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)
 if(ROBOGAN_HAVE_MPI)
   target_link_libraries(robogan-train PRIVATE robogan_sim_mpi)

@@ -1,6 +1,6 @@
-// The terminals' error convention (robogan and robogan-train): a command throws UsageError
+// The terminals' error convention (robogan, robogan-train, robogan-kit): a command throws UsageError
 // (exit 2) or Failure (exit 1) with one line naming the input and the problem, and
-// parse_and_run prints it as "PROGRAM: LINE". Header-only; users link CLI11.
+// parse_and_run prints it as "PROGRAM: LINE". Header-only: link robogan_cli_support.
 #pragma once
 
 #include <CLI/CLI.hpp>
