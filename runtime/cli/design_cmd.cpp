@@ -141,7 +141,7 @@ struct DesignCmd {
     auto* arena = arena_storage.get() + (16 - reinterpret_cast<std::uintptr_t>(arena_storage.get()) % 16) % 16;
     runtime::Sampler sampler;
     runtime::Status s = sampler.init(m, arena, arena_bytes, samples);
-    if (s != runtime::Status::kOk) throw Failure(std::string("sampler: ") + runtime::status_message(s));
+    if (s != runtime::Status::kOk) throw Failure(std::string("sampler: ") + runtime::to_string(s));
     std::vector<runtime::RankedDesign> designs(static_cast<std::size_t>(count));
     runtime::QueryOptions q;
     q.samples = samples;
@@ -155,7 +155,7 @@ struct DesignCmd {
     if (s == runtime::Status::kOk) s = sampler.query(q, designs.data(), count, &written, &stats);
     const auto end = std::chrono::steady_clock::now();
     const std::string where = terrain_seed ? "terrain seed " + std::to_string(*terrain_seed) : "terrain file " + terrain_file;
-    if (s != runtime::Status::kOk) throw Failure(where + ": " + runtime::status_message(s));
+    if (s != runtime::Status::kOk) throw Failure(where + ": " + runtime::to_string(s));
     const double timing_us = std::chrono::duration<double, std::micro>(end - start).count();
 
     if (as_json) {

@@ -194,7 +194,7 @@ struct Cmd {
     can::CanLink bus;
     const can::CanStatus opened = bus.open(iface.c_str(), {});
     if (opened != can::CanStatus::kOk) {
-      std::string msg = iface + ": " + can::describe(opened);
+      std::string msg = iface + ": " + can::to_string(opened);
       if (opened == can::CanStatus::kSystemError) msg += std::string(" (") + std::strerror(bus.last_errno()) + ")";
       throw Failure(msg);
     }
@@ -334,7 +334,7 @@ bool read_live_inventory(const std::string& iface, const InventoryOptions& optio
   can::CanSocket bus;
   const can::CanStatus opened = bus.open(iface.c_str(), {});
   if (opened != can::CanStatus::kOk) {
-    *error = iface + ": " + can::describe(opened);
+    *error = iface + ": " + can::to_string(opened);
     return false;
   }
   can::Tracker tracker(can::TrackerConfig{options.timeout_periods, 20});
@@ -345,7 +345,7 @@ bool read_live_inventory(const std::string& iface, const InventoryOptions& optio
     const can::CanStatus st = bus.receive(&frame, &t_us, static_cast<int>((end_us - now_us) / 1000) + 1);
     if (st == can::CanStatus::kOk) tracker.on_frame(frame, t_us);
     else if (st != can::CanStatus::kTimeout) {
-      *error = iface + ": " + can::describe(st);
+      *error = iface + ": " + can::to_string(st);
       return false;
     }
   }

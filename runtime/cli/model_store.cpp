@@ -39,8 +39,8 @@ long sequence_of(const std::string& name) {
   return n;
 }
 
-std::string describe(const LoadedModel& m) {
-  std::string s = m.path + ": " + runtime::status_message(m.status);
+std::string load_error(const LoadedModel& m) {
+  std::string s = m.path + ": " + runtime::to_string(m.status);
   if (m.status != runtime::Status::kFileOpenFailed && m.model.detail()[0] != '\0')
     s += std::string(" (") + m.model.detail() + ")";
   return s;
@@ -63,7 +63,7 @@ std::unique_ptr<LoadedModel> read_model(const std::string& path) {
   }
   if (m->status == runtime::Status::kOk) m->status = m->model.load(m->bytes, m->size);
   if (m->status == runtime::Status::kFileOpenFailed) m->error = path + ": cannot open model file (missing, unreadable or not a file)";
-  else if (m->status != runtime::Status::kOk) m->error = describe(*m);
+  else if (m->status != runtime::Status::kOk) m->error = load_error(*m);
   return m;
 }
 

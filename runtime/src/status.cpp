@@ -53,6 +53,6 @@ StatusText text(Status s) {
 }  // namespace
 
 const char* status_name(Status s) { return text(s).name; }
-const char* status_message(Status s) { return text(s).message; }
+const char* to_string(Status s) { return text(s).message; }
 
 }  // namespace robogan::runtime

@@ -212,7 +212,7 @@ TEST(RuntimeLoader, StatusesHaveDistinctNamesAndMessages) {
   for (int i = 0; i <= static_cast<int>(Status::kBadCount); ++i) {
     const auto s = static_cast<Status>(i);
     EXPECT_STRNE(runtime::status_name(s), "unknown");
-    EXPECT_GT(std::strlen(runtime::status_message(s)), 1u);
+    EXPECT_GT(std::strlen(runtime::to_string(s)), 1u);
     for (const std::string& n : names) EXPECT_NE(n, runtime::status_name(s));
     names.emplace_back(runtime::status_name(s));
   }

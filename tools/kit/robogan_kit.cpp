@@ -239,7 +239,7 @@ class Kit {
     }
     const can::CanStatus s = link_.send(f);
     if (s == can::CanStatus::kOk || s == can::CanStatus::kTxQueueFull) return s == can::CanStatus::kOk;
-    if (!link_lost_) log(can::realtime_now_us(), std::string(link_.iface()) + ": " + can::describe(s) + "; retrying");
+    if (!link_lost_) log(can::realtime_now_us(), std::string(link_.iface()) + ": " + can::to_string(s) + "; retrying");
     link_lost_ = true;
     return false;
   }
@@ -306,7 +306,7 @@ int run(int argc, char** argv) {
   can::CanLink link;
   if (log_path.empty()) {
     const can::CanStatus opened = link.open(iface.c_str(), {false, false});
-    if (opened != can::CanStatus::kOk) throw std::runtime_error(iface + ": " + can::describe(opened));
+    if (opened != can::CanStatus::kOk) throw std::runtime_error(iface + ": " + can::to_string(opened));
     link.set_retry_ms(period_ms);
   }
 

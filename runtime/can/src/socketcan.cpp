@@ -75,7 +75,7 @@ CanStatus status_of_errno(int e) {
 
 }  // namespace
 
-const char* describe(CanStatus s) {
+const char* to_string(CanStatus s) {
   switch (s) {
     case CanStatus::kOk: return "ok";
     case CanStatus::kTimeout: return "timed out";

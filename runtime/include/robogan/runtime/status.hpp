@@ -1,5 +1,5 @@
 // Status codes of the field runtime: its core is built without exceptions, so every call that
-// can fail returns one of these, and status_message() gives the line a person reads.
+// can fail returns one of these, and to_string() gives the line a person reads.
 // C++17, no allocation.
 #pragma once
 
@@ -54,6 +54,9 @@ enum class Status : std::uint8_t {
 // Identifier-like name, e.g. "crc_mismatch" (for --json and tests).
 const char* status_name(Status s);
 // One human line, e.g. "CRC32 mismatch: the file is corrupt or was only partly written".
-const char* status_message(Status s);
+const char* to_string(Status s);
+// The former name, kept only for trainer/experiments/generator_proposer.cpp while another branch
+// refactors trainer/experiments/; delete it once that has merged and calls to_string().
+inline const char* status_message(Status s) { return to_string(s); }
 
 }  // namespace robogan::runtime

@@ -25,7 +25,7 @@ enum class CanStatus : std::uint8_t {
   kSystemError,       // see CanSocket::last_errno()
 };
 // "no such CAN interface", "interface is down", ...
-const char* describe(CanStatus s);
+const char* to_string(CanStatus s);
 
 struct SocketStats {
   std::uint64_t rx_frames = 0;
