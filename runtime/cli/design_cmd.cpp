@@ -240,7 +240,7 @@ void register_design_commands(CLI::App& app) {
   iface->excludes(log);
   c->add_option("--listen-ms", cmd->inventory_options.listen_ms, "with --iface: listen this long before designing")
       ->check(CLI::Range(1, 600000));
-  c->add_option("--timeout-periods", cmd->inventory_options.timeout_periods,
+  c->add_option("--timeout-periods", cmd->inventory_options.tracker.timeout_periods,
                 "a module unseen for this many heartbeat periods is unavailable")
       ->check(CLI::Range(1, 100));
   c->callback([cmd] { cmd->run(); });

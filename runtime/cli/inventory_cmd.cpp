@@ -30,7 +30,6 @@ using nlohmann::json;
 namespace can = robogan::can;
 
 volatile sig_atomic_t g_stop = 0;
-bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error);
 void on_stop_signal(int) { g_stop = 1; }
 
 char hex_digit(unsigned v) { return "0123456789ABCDEF"[v & 0xF]; }
@@ -83,6 +82,37 @@ LiveInventory snapshot(const can::Tracker& tracker, can::TimeUs now_us, const st
   }
   inv.limits = can::to_module_limits(tracker.summary(now_us).available);
   return inv;
+}
+
+// Feeds a candump -L log to the tracker; *end_us is its last time stamp.
+bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open: " + std::strerror(errno);
+    return false;
+  }
+  std::string line;
+  int number = 0;
+  *end_us = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    can::LogRecord rec;
+    const can::LogParseStatus st = can::parse_candump_line(line.data(), line.size(), &rec);
+    if (st == can::LogParseStatus::kBlank) continue;
+    if (st != can::LogParseStatus::kOk) {
+      std::string shown;
+      for (char c : line.substr(0, 60)) shown += (c >= 0x20 && c < 0x7F) ? c : '?';
+      *error = path + ":" + std::to_string(number) + ": not a candump -L line (" + can::to_string(st) + "): " + shown;
+      return false;
+    }
+    tracker->on_frame(rec.frame, rec.time_us);
+    if (rec.time_us > *end_us) *end_us = rec.time_us;
+  }
+  if (in.bad()) {
+    *error = path + ": read error: " + std::strerror(errno);
+    return false;
+  }
+  return true;
 }
 
 struct LinkInfo {
@@ -156,10 +186,9 @@ std::string view_key(const LiveInventory& inv, const can::Tracker& tracker, cons
   return s.str();
 }
 
-struct Cmd {
-  std::string iface, replay;
-  bool watch = false, json_out = false, report = false, limits_only = false;
-  int listen_ms = 1000, timeout_periods = 3, report_period_ms = 500, duration_ms = 0;
+// Display: one inventory as the limits, JSON or a table.
+struct Display {
+  bool json_out = false, limits_only = false;
 
   void print(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us,
              bool redraw) const {
@@ -171,8 +200,92 @@ struct Cmd {
     std::fwrite(out.data(), 1, out.size(), stdout);
     std::fflush(stdout);
   }
+};
 
-  void run() {
+// --watch: on a terminal, redraws in place at most every 250 ms; piped, reprints on a change of view_key.
+class WatchView {
+ public:
+  WatchView(const Display& display, bool tty) : display_(display), tty_(tty) {}
+
+  void update(const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us, const std::string& source) {
+    if (tty_) {
+      if (now_us < next_draw_us_) return;
+      display_.print(snapshot(tracker, now_us, source), tracker, link, now_us, true);
+      next_draw_us_ = now_us + 250000;
+      return;
+    }
+    const LiveInventory inv = snapshot(tracker, now_us, source);
+    std::string key = view_key(inv, tracker, link);
+    if (key == last_key_) return;
+    display_.print(inv, tracker, link, now_us, false);
+    last_key_ = std::move(key);
+  }
+
+ private:
+  const Display& display_;
+  bool tty_;
+  can::TimeUs next_draw_us_ = 0;
+  std::string last_key_ = "\x01";
+};
+
+#if ROBOGAN_HAVE_SOCKETCAN
+// Polling: one frame or link event, waiting at most until the tracker's next deadline or the
+// reporter's next report. A lost link ends a one-shot listen; --watch (keep) waits for it.
+void poll_bus(can::CanLink& bus, can::Tracker& tracker, const can::InventoryReporter* reporter, bool keep,
+              const std::string& iface) {
+  const can::TimeUs now_us = can::realtime_now_us();
+  int wait_ms = 50;
+  if (const can::TimeUs d = tracker.next_deadline_us(now_us); d && (d - now_us) / 1000 < wait_ms)
+    wait_ms = static_cast<int>((d - now_us) / 1000);
+  if (reporter && (reporter->next_due_us() - now_us) / 1000 < wait_ms)
+    wait_ms = static_cast<int>(std::max<can::TimeUs>(0, (reporter->next_due_us() - now_us) / 1000));
+  can::Frame frame;
+  can::TimeUs t_us = 0;
+  switch (bus.poll(&frame, &t_us, wait_ms)) {
+    case can::LinkEvent::kFrame: tracker.on_frame(frame, t_us); break;
+    case can::LinkEvent::kDown:
+    case can::LinkEvent::kGone:
+      if (!keep) throw Failure(iface + ": " + (bus.state() == can::LinkState::kGone ? "interface removed" : "interface went down"));
+      break;
+    case can::LinkEvent::kError:
+      throw Failure(iface + ": receive failed: " + std::strerror(bus.last_errno()));
+    case can::LinkEvent::kNone:
+    case can::LinkEvent::kReconnected: break;
+  }
+}
+
+// Publishing: the inventory report (0x6A0) when due, flagging bus errors new since the last one.
+class ReportPublisher {
+ public:
+  explicit ReportPublisher(int period_ms) : reporter_(period_ms) {}
+  const can::InventoryReporter& reporter() const { return reporter_; }
+
+  // True when a report went out.
+  bool publish(can::CanLink& bus, const can::Tracker& tracker, can::TimeUs now_us) {
+    if (bus.state() != can::LinkState::kUp) return false;
+    const std::uint64_t bus_errors = tracker.stats().error_frames + bus.stats().rx_overflow_drops;
+    std::uint8_t flags = bus_errors != seen_bus_errors_ ? can::kReportBusErrors : 0;
+    if (tracker.bus().bus_off) flags |= can::kReportBusOff;
+    can::Frame out;
+    if (!reporter_.poll(tracker.summary(now_us), flags, now_us, &out)) return false;
+    seen_bus_errors_ = bus_errors;
+    return bus.send(out) == can::CanStatus::kOk;
+  }
+
+ private:
+  can::InventoryReporter reporter_;
+  std::uint64_t seen_bus_errors_ = 0;
+};
+#endif
+
+struct Cmd {
+  std::string iface, replay;
+  bool watch = false, report = false;
+  Display display;
+  InventoryOptions options;
+  int report_period_ms = 500, duration_ms = 0;
+
+  void run() const {
     if (iface.empty() == replay.empty()) throw UsageError("inventory: give one of --iface IFACE or --replay FILE");
     if (!replay.empty() && (watch || report)) throw UsageError("inventory: --watch and --report need --iface");
     if (!replay.empty()) return run_replay();
@@ -180,13 +293,13 @@ struct Cmd {
   }
 
   void run_replay() const {
-    can::Tracker tracker(can::TrackerConfig{timeout_periods, 20});
+    can::Tracker tracker(options.tracker);
     can::TimeUs end_us = 0;
     std::string error;
     if (!replay_into(replay, &tracker, &end_us, &error)) throw Failure(error);
     LinkInfo link;
     link.state = "log";
-    print(snapshot(tracker, end_us, replay), tracker, link, end_us, false);
+    display.print(snapshot(tracker, end_us, replay), tracker, link, end_us, false);
   }
 
   void run_live() const {
@@ -202,68 +315,25 @@ struct Cmd {
     sa.sa_handler = on_stop_signal;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-    can::Tracker tracker(can::TrackerConfig{timeout_periods, 20});
-    can::InventoryReporter reporter(report_period_ms);
+    can::Tracker tracker(options.tracker);
+    ReportPublisher publisher(report_period_ms);
     LinkInfo link;
-    const bool tty = watch && !json_out && !limits_only && ::isatty(STDOUT_FILENO);
+    WatchView view(display, watch && !display.json_out && !display.limits_only && ::isatty(STDOUT_FILENO));
     const can::TimeUs start_us = can::realtime_now_us();
-    const can::TimeUs end_us = watch ? (duration_ms > 0 ? start_us + duration_ms * 1000LL : 0) : start_us + listen_ms * 1000LL;
-    can::TimeUs next_draw_us = 0;
-    std::uint64_t seen_bus_errors = 0;
-    std::string last_key = "\x01";
+    const can::TimeUs end_us =
+        watch ? (duration_ms > 0 ? start_us + duration_ms * 1000LL : 0) : start_us + options.listen_ms * 1000LL;
     for (;;) {
-      can::TimeUs now_us = can::realtime_now_us();
-      int wait_ms = 50;
-      if (const can::TimeUs d = tracker.next_deadline_us(now_us); d && (d - now_us) / 1000 < wait_ms)
-        wait_ms = static_cast<int>((d - now_us) / 1000);
-      if (report && (reporter.next_due_us() - now_us) / 1000 < wait_ms)
-        wait_ms = static_cast<int>(std::max<can::TimeUs>(0, (reporter.next_due_us() - now_us) / 1000));
-      can::Frame frame;
-      can::TimeUs t_us = 0;
-      switch (bus.poll(&frame, &t_us, wait_ms)) {
-        case can::LinkEvent::kFrame: tracker.on_frame(frame, t_us); break;
-        case can::LinkEvent::kDown:
-        case can::LinkEvent::kGone:
-          if (!watch) throw Failure(iface + ": " + (bus.state() == can::LinkState::kGone ? "interface removed" : "interface went down"));
-          break;
-        case can::LinkEvent::kError:
-          throw Failure(iface + ": receive failed: " + std::strerror(bus.last_errno()));
-        case can::LinkEvent::kNone:
-        case can::LinkEvent::kReconnected: break;
-      }
-      now_us = can::realtime_now_us();
+      poll_bus(bus, tracker, report ? &publisher.reporter() : nullptr, watch, iface);
+      const can::TimeUs now_us = can::realtime_now_us();
       const can::SocketStats& ss = bus.stats();
       link.state = can::to_string(bus.state());
       link.rx_overflow_drops = ss.rx_overflow_drops;
       link.reconnects = ss.reconnects;
       link.link_down_events = ss.link_down_events;
-      if (report && bus.state() == can::LinkState::kUp) {
-        const std::uint64_t bus_errors = tracker.stats().error_frames + ss.rx_overflow_drops;
-        std::uint8_t flags = bus_errors != seen_bus_errors ? can::kReportBusErrors : 0;
-        if (tracker.bus().bus_off) flags |= can::kReportBusOff;
-        can::Frame out;
-        if (reporter.poll(tracker.summary(now_us), flags, now_us, &out)) {
-          seen_bus_errors = bus_errors;
-          if (bus.send(out) == can::CanStatus::kOk) ++link.reports_sent;
-        }
-      }
-      if (watch) {
-        if (tty) {
-          if (now_us >= next_draw_us) {
-            print(snapshot(tracker, now_us, iface), tracker, link, now_us, true);
-            next_draw_us = now_us + 250000;
-          }
-        } else {
-          const LiveInventory inv = snapshot(tracker, now_us, iface);
-          const std::string key = view_key(inv, tracker, link);
-          if (key != last_key) {
-            print(inv, tracker, link, now_us, false);
-            last_key = key;
-          }
-        }
-      }
+      if (report && publisher.publish(bus, tracker, now_us)) ++link.reports_sent;
+      if (watch) view.update(tracker, link, now_us, iface);
       if (g_stop || (end_us && now_us >= end_us)) {
-        if (!watch) print(snapshot(tracker, now_us, iface), tracker, link, now_us, false);
+        if (!watch) display.print(snapshot(tracker, now_us, iface), tracker, link, now_us, false);
         return;
       }
     }
@@ -287,41 +357,9 @@ std::vector<InventoryModule> LiveInventory::excluded() const {
   return out;
 }
 
-namespace {
-bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  std::string line;
-  int number = 0;
-  *end_us = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    can::LogRecord rec;
-    const can::LogParseStatus st = can::parse_candump_line(line.data(), line.size(), &rec);
-    if (st == can::LogParseStatus::kBlank) continue;
-    if (st != can::LogParseStatus::kOk) {
-      std::string shown;
-      for (char c : line.substr(0, 60)) shown += (c >= 0x20 && c < 0x7F) ? c : '?';
-      *error = path + ":" + std::to_string(number) + ": not a candump -L line (" + can::to_string(st) + "): " + shown;
-      return false;
-    }
-    tracker->on_frame(rec.frame, rec.time_us);
-    if (rec.time_us > *end_us) *end_us = rec.time_us;
-  }
-  if (in.bad()) {
-    *error = path + ": read error: " + std::strerror(errno);
-    return false;
-  }
-  return true;
-}
-}  // namespace
-
 bool read_inventory_log(const std::string& path, const InventoryOptions& options, LiveInventory* out,
                         std::string* error) {
-  can::Tracker tracker(can::TrackerConfig{options.timeout_periods, 20});
+  can::Tracker tracker(options.tracker);
   can::TimeUs end_us = 0;
   if (!replay_into(path, &tracker, &end_us, error)) return false;
   *out = snapshot(tracker, end_us, path);
@@ -337,7 +375,7 @@ bool read_live_inventory(const std::string& iface, const InventoryOptions& optio
     *error = iface + ": " + can::to_string(opened);
     return false;
   }
-  can::Tracker tracker(can::TrackerConfig{options.timeout_periods, 20});
+  can::Tracker tracker(options.tracker);
   const can::TimeUs end_us = can::realtime_now_us() + options.listen_ms * 1000LL;
   for (can::TimeUs now_us = can::realtime_now_us(); now_us < end_us; now_us = can::realtime_now_us()) {
     can::Frame frame;
@@ -365,16 +403,16 @@ void register_inventory_command(CLI::App& app) {
   sub->add_option("--iface", cmd->iface, "SocketCAN interface to listen on, e.g. can0");
   sub->add_option("--replay", cmd->replay, "candump -L log to replay instead of a live bus");
   sub->add_flag("--watch", cmd->watch, "keep listening: redraw in place on a terminal, reprint on changes when piped");
-  sub->add_flag("--json", cmd->json_out, "JSON (one object per line with --watch)");
-  sub->add_flag("--limits", cmd->limits_only, "print only the design limits, e.g. leg=4,wheel=2,legwheel=2");
+  sub->add_flag("--json", cmd->display.json_out, "JSON (one object per line with --watch)");
+  sub->add_flag("--limits", cmd->display.limits_only, "print only the design limits, e.g. leg=4,wheel=2,legwheel=2");
   sub->add_flag("--report", cmd->report, "publish the inventory report (0x6A0) periodically and on change");
   sub->add_option("--report-period-ms", cmd->report_period_ms, "period of the inventory report")
       ->check(CLI::Range(50, 10000));
-  sub->add_option("--listen-ms", cmd->listen_ms, "without --watch: listen this long, then print")
+  sub->add_option("--listen-ms", cmd->options.listen_ms, "without --watch: listen this long, then print")
       ->check(CLI::Range(1, 600000));
   sub->add_option("--duration-ms", cmd->duration_ms, "with --watch: stop after this long (0 = until interrupted)")
       ->check(CLI::Range(0, 86400000));
-  sub->add_option("--timeout-periods", cmd->timeout_periods,
+  sub->add_option("--timeout-periods", cmd->options.tracker.timeout_periods,
                   "a module unseen for this many heartbeat periods is unavailable")
       ->check(CLI::Range(1, 100));
   sub->callback([cmd] { cmd->run(); });

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "robogan/can/tracker.hpp"
 #include "robogan/design.hpp"
 #include "robogan/module_limits.hpp"
 
@@ -29,8 +30,8 @@ struct LiveInventory {
 };
 
 struct InventoryOptions {
-  int listen_ms = 1000;      // how long to listen before answering
-  int timeout_periods = 3;   // unseen for this many heartbeat periods -> unavailable
+  int listen_ms = 1000;         // how long to listen before answering
+  can::TrackerConfig tracker;   // --timeout-periods sets tracker.timeout_periods
 };
 
 // Listens on iface; false with a one-line message ("can9: no such CAN interface") on failure.
