@@ -13,21 +13,6 @@
 
 namespace robogan::runtime {
 
-inline int index_of(const Design& d) {
-  int index = 0;
-  for (Module m : d.ports) index = index * kModuleTypeCount + static_cast<int>(m);
-  return index;
-}
-
-inline Design design_at(int index) {
-  Design d;
-  for (int p = kPortCount - 1; p >= 0; --p) {
-    d.ports[static_cast<std::size_t>(p)] = static_cast<Module>(index % kModuleTypeCount);
-    index /= kModuleTypeCount;
-  }
-  return d;
-}
-
 // Count state space of a set of limits.
 struct LimitSpace {
   int limit[kModuleTypeCount] = {};   // max count of a tracked type; none is never tracked

@@ -242,7 +242,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
         }
         index = index * kModuleTypeCount + pick;
       }
-      if (!satisfies(design_at(index), options.limits)) {
+      if (!satisfies(design_from_index(index), options.limits)) {
         index = draw_within(space, uniform, uniform_total, design_rng);
         ++fallbacks;
       }
@@ -269,7 +269,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
     add(drawn[k]);
   }
   for (int c = 0; c < count; ++c) {
-    const Design d = design_at(candidates[c]);
+    const Design d = design_from_index(candidates[c]);
     double sum = 0;
     for (int k = 0; k < n; ++k) {
       const float* pk = probs + k * kLogits;
@@ -295,7 +295,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
   const int kept = std::min(count, capacity);
   for (int i = 0; i < kept; ++i) {
     RankedDesign& r = out[i];
-    r.design = design_at(candidates[i]);
+    r.design = design_from_index(candidates[i]);
     r.probability = mass[i];
     r.probability_given_limits = feasible_mass > 0 ? mass[i] / feasible_mass : 0.0;
     int votes = 0;
@@ -319,7 +319,7 @@ const float* Sampler::port_probabilities(int k) const {
 
 Design Sampler::chosen_design(int k) const {
   const ArenaPlan& plan = plan_;
-  return design_at(reinterpret_cast<const std::uint16_t*>(arena_ + plan.chosen)[k]);
+  return design_from_index(reinterpret_cast<const std::uint16_t*>(arena_ + plan.chosen)[k]);
 }
 
 }  // namespace robogan::runtime

@@ -53,21 +53,6 @@ std::string to_string(const Design& d) {
   return s;
 }
 
-int design_index(const Design& d) {
-  int index = 0;
-  for (Module m : d.ports) index = index * kModuleTypeCount + static_cast<int>(m);
-  return index;
-}
-
-Design design_from_index(int index) {
-  Design d;
-  for (int i = kPortCount - 1; i >= 0; --i) {
-    d.ports[static_cast<std::size_t>(i)] = static_cast<Module>(index % kModuleTypeCount);
-    index /= kModuleTypeCount;
-  }
-  return d;
-}
-
 Design mirror(const Design& d) {
   Design m;
   for (std::size_t i = 0; i < kPortCount; ++i) m.ports[i] = d.ports[(i + 3) % kPortCount];

@@ -46,9 +46,21 @@ const char* module_name(Module m);
 std::optional<Design> parse_design(std::string_view text, std::string* error = nullptr);
 std::string to_string(const Design& d);
 
-// Dense index in [0, 4096): port 0 is the most significant base-4 digit.
-int design_index(const Design& d);
-Design design_from_index(int index);
+// Dense index in [0, 4096): port 0 is the most significant base-4 digit. Inline: the runtime's
+// sampler uses them and links nothing of shared/.
+inline int design_index(const Design& d) {
+  int index = 0;
+  for (Module m : d.ports) index = index * kModuleTypeCount + static_cast<int>(m);
+  return index;
+}
+inline Design design_from_index(int index) {
+  Design d;
+  for (int i = kPortCount - 1; i >= 0; --i) {
+    d.ports[static_cast<std::size_t>(i)] = static_cast<Module>(index % kModuleTypeCount);
+    index /= kModuleTypeCount;
+  }
+  return d;
+}
 
 // Left/right mirror image: swaps port i with port (i + 3) mod 6.
 Design mirror(const Design& d);
@@ -58,7 +70,7 @@ int canonical_mirror_index(const Design& d);
 // Module counts by type, indexed by Module.
 std::array<int, kModuleTypeCount> module_counts(const Design& d);
 
-// The validity rule of the authors' simulator (FACTS §1): at most two empty ports and none on
+// The validity rule of the authors' simulator: at most two empty ports and none on
 // the corner ports 0, 2, 3, 5. Off by default everywhere; callers opt in.
 bool satisfies_corner_rule(const Design& d);
 
