@@ -1,7 +1,7 @@
 # Code used by both the trainer and the field runtime: designs, terrains, height maps.
 # robogan_shared has no dependency beyond the C++ library; robogan_shared_io adds terrain
 # files (JSON) and atomic file writes for the command-line front ends.
-add_library(robogan_shared src/design.cpp src/terrain.cpp)
+add_library(robogan_shared src/design.cpp src/module_limits.cpp src/terrain.cpp)
 target_include_directories(robogan_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 robogan_warnings(robogan_shared)
 

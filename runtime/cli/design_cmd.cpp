@@ -47,16 +47,6 @@ ModuleLimits parse_limits_or_throw(const std::string& text) {
   throw UsageError("--max \"" + text + "\": cannot parse");
 }
 
-std::string limits_text(const ModuleLimits& l) {
-  std::string s;
-  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) {
-    if (l.limit(m) >= ModuleLimits::kUnlimited) continue;
-    if (!s.empty()) s += ", ";
-    s += std::string(module_name(m)) + " <= " + std::to_string(l.limit(m));
-  }
-  return s.empty() ? "none" : s;
-}
-
 std::string inventory_text(const Design& d) {
   const auto counts = module_counts(d);
   std::string s;
@@ -203,10 +193,10 @@ struct DesignCmd {
     if (inventory) {
       const std::vector<InventoryModule> excluded = inventory->excluded();
       std::printf("inventory from %s: %zu modules heard, available %s; excluded %zu%s\n", inventory->source.c_str(),
-                  inventory->modules.size(), max_arg_text(inventory->limits).c_str(), excluded.size(), excluded.empty() ? "" : ":");
+                  inventory->modules.size(), format_limits(inventory->limits, LimitsStyle::kCounts).c_str(), excluded.size(), excluded.empty() ? "" : ":");
       for (const InventoryModule& e : excluded) std::printf("  %s\n", module_line(e).c_str());
     }
-    std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), limits_text(limits).c_str(),
+    std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), format_limits(limits, LimitsStyle::kProse).c_str(),
                 samples, static_cast<unsigned long long>(seed), mode.c_str(), timing_us);
     std::printf("generator probability of a design within the limits: %.3f\n\n", stats.feasible_mass);
     std::printf("rank  design  probability  within limits  uses\n");

@@ -135,7 +135,7 @@ json to_json(const LiveInventory& inv, const can::Tracker& tracker, const LinkIn
           {"time_us", now_us},
           {"limits", {{"leg", inv.limits.limit(Module::kLeg)}, {"wheel", inv.limits.limit(Module::kWheel)},
                       {"legwheel", inv.limits.limit(Module::kLegWheel)}}},
-          {"limits_text", max_arg_text(inv.limits)},
+          {"limits_text", format_limits(inv.limits, LimitsStyle::kCounts)},
           {"modules", modules},
           {"bus", {{"link", link.state}, {"bus_off", bus.bus_off}, {"error_passive", bus.error_passive},
                    {"error_warning", bus.error_warning}, {"bus_off_events", bus.bus_off_events},
@@ -167,7 +167,7 @@ std::string to_table(const LiveInventory& inv, const can::Tracker& tracker, cons
   const can::TrackerStats& st = tracker.stats();
   const can::BusState& bus = tracker.bus();
   s << "available: leg " << inv.limits.limit(Module::kLeg) << ", wheel " << inv.limits.limit(Module::kWheel)
-    << ", legwheel " << inv.limits.limit(Module::kLegWheel) << "  (limits " << max_arg_text(inv.limits) << ")\n";
+    << ", legwheel " << inv.limits.limit(Module::kLegWheel) << "  (limits " << format_limits(inv.limits, LimitsStyle::kCounts) << ")\n";
   s << inv.source << ": link " << link.state << (bus.bus_off ? ", BUS-OFF" : "")
     << (bus.error_passive ? ", error-passive" : bus.error_warning ? ", error-warning" : "") << "; frames "
     << st.frames << ", error frames " << st.error_frames << ", rx drops " << link.rx_overflow_drops << ", malformed "
@@ -193,7 +193,7 @@ struct Display {
   void print(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us,
              bool redraw) const {
     std::string out;
-    if (limits_only) out = max_arg_text(inv.limits) + "\n";
+    if (limits_only) out = format_limits(inv.limits, LimitsStyle::kCounts) + "\n";
     else if (json_out) out = to_json(inv, tracker, link, now_us).dump() + "\n";
     else out = to_table(inv, tracker, link);
     if (redraw) out = "\x1b[H\x1b[J" + out;
@@ -344,11 +344,6 @@ struct Cmd {
 };
 
 }  // namespace
-
-std::string max_arg_text(const ModuleLimits& limits) {
-  return "leg=" + std::to_string(limits.limit(Module::kLeg)) + ",wheel=" + std::to_string(limits.limit(Module::kWheel)) +
-         ",legwheel=" + std::to_string(limits.limit(Module::kLegWheel));
-}
 
 std::vector<InventoryModule> LiveInventory::excluded() const {
   std::vector<InventoryModule> out;

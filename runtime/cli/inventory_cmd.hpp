@@ -41,7 +41,4 @@ bool read_live_inventory(const std::string& iface, const InventoryOptions& optio
 bool read_inventory_log(const std::string& path, const InventoryOptions& options, LiveInventory* out,
                         std::string* error);
 
-// "leg=4,wheel=2,legwheel=0": the text parse_module_limits() reads.
-std::string max_arg_text(const ModuleLimits& limits);
-
 }  // namespace robogan::cli

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "robogan/design.hpp"
+#include "robogan/module_limits.hpp"
 
 namespace robogan {
 
@@ -48,9 +49,26 @@ TEST(Design, MirrorSwapsLeftAndRightSides) {
 TEST(Design, CornerRuleAdmitsTheAuthorsDesignCount) {
   int valid = 0;
   for (int i = 0; i < kDesignCount; ++i) valid += satisfies_corner_rule(design_from_index(i)) ? 1 : 0;
-  EXPECT_EQ(valid, 1296);  // FACTS §1
+  EXPECT_EQ(valid, 1296);  // the valid designs of the authors' simulator
   EXPECT_FALSE(satisfies_corner_rule(*parse_design("nlllll")));
   EXPECT_TRUE(satisfies_corner_rule(*parse_design("lnllnl")));
+}
+
+TEST(ModuleLimits, FormatsInEachStyle) {
+  const ModuleLimits none;
+  EXPECT_EQ(format_limits(none, LimitsStyle::kArgument), "");
+  EXPECT_EQ(format_limits(none, LimitsStyle::kCounts), "leg=6,wheel=6,legwheel=6");
+  EXPECT_EQ(format_limits(none, LimitsStyle::kProse), "none");
+  ModuleLimits some;
+  ASSERT_EQ(parse_module_limits("legwheel=0,leg=2", &some, nullptr), LimitsParseError::kOk);
+  EXPECT_EQ(format_limits(some, LimitsStyle::kArgument), "leg=2,legwheel=0");
+  EXPECT_EQ(format_limits(some, LimitsStyle::kCounts), "leg=2,wheel=6,legwheel=0");
+  EXPECT_EQ(format_limits(some, LimitsStyle::kProse), "leg <= 2, legwheel <= 0");
+  for (LimitsStyle style : {LimitsStyle::kArgument, LimitsStyle::kCounts}) {
+    ModuleLimits back;
+    ASSERT_EQ(parse_module_limits(format_limits(some, style), &back, nullptr), LimitsParseError::kOk);
+    EXPECT_EQ(back.max, some.max);
+  }
 }
 
 }  // namespace robogan

@@ -28,15 +28,7 @@ ModuleLimits random_emergency_limits(Rng& rng) {
   return limits;
 }
 
-std::string limits_text(const ModuleLimits& limits) {
-  std::string out;
-  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) {
-    if (limits.limit(m) >= ModuleLimits::kUnlimited) continue;
-    if (!out.empty()) out += ",";
-    out += std::string(module_name(m)) + "=" + std::to_string(limits.limit(m));
-  }
-  return out;
-}
+std::string limits_text(const ModuleLimits& limits) { return format_limits(limits, LimitsStyle::kArgument); }
 
 std::vector<Design> filter_or_fallback(std::span<const Design> candidates, const ModuleLimits& limits, Rng& rng) {
   std::vector<Design> kept;

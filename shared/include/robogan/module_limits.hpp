@@ -1,10 +1,12 @@
 // Emergency module-inventory limits: at most max[type] modules of each type on a design.
 // Used by the runtime's constrained sampler, by the CAN inventory tracker (live counts become
-// limits) and by the trainer's experiments. Header-only, allocation-free, C++17.
+// limits) and by the trainer's experiments. C++17; all header-only and allocation-free except
+// format_limits (shared/src/module_limits.cpp, robogan_shared), which the field runtime never calls.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "robogan/design.hpp"
@@ -65,5 +67,13 @@ inline LimitsParseError parse_module_limits(std::string_view text, ModuleLimits*
   *out = limits;
   return LimitsParseError::kOk;
 }
+
+// The text forms of limits; types in the order leg, wheel, legwheel.
+enum class LimitsStyle : std::uint8_t {
+  kArgument,  // "leg=2,wheel=4": what parse_module_limits() reads; unlimited types left out, "" if all are
+  kCounts,    // "leg=4,wheel=2,legwheel=6": every type, unlimited as its count 6 (modules on hand)
+  kProse,     // "leg <= 2, wheel <= 4": unlimited types left out, "none" if all are
+};
+std::string format_limits(const ModuleLimits& limits, LimitsStyle style);
 
 }  // namespace robogan
