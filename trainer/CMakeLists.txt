@@ -59,7 +59,7 @@ endif()
 # evaluators, exhaustive tables, progress lines.
 add_library(robogan_train_support cli/common.cpp cli/ground_truth.cpp cli/progress.cpp)
 target_include_directories(robogan_train_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(robogan_train_support PUBLIC robogan_gan robogan_sim robogan_shared_io CLI11::CLI11)
+target_link_libraries(robogan_train_support PUBLIC robogan_gan robogan_sim robogan_shared_io robogan_cli_support)
 if(ROBOGAN_HAVE_MPI)
   target_link_libraries(robogan_train_support PUBLIC robogan_sim_mpi)
 endif()

@@ -47,16 +47,6 @@ ModuleLimits parse_limits_or_throw(const std::string& text) {
   throw UsageError("--max \"" + text + "\": cannot parse");
 }
 
-std::string limits_text(const ModuleLimits& l) {
-  std::string s;
-  for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) {
-    if (l.limit(m) >= ModuleLimits::kUnlimited) continue;
-    if (!s.empty()) s += ", ";
-    s += std::string(module_name(m)) + " <= " + std::to_string(l.limit(m));
-  }
-  return s.empty() ? "none" : s;
-}
-
 std::string inventory_text(const Design& d) {
   const auto counts = module_counts(d);
   std::string s;
@@ -141,7 +131,7 @@ struct DesignCmd {
     auto* arena = arena_storage.get() + (16 - reinterpret_cast<std::uintptr_t>(arena_storage.get()) % 16) % 16;
     runtime::Sampler sampler;
     runtime::Status s = sampler.init(m, arena, arena_bytes, samples);
-    if (s != runtime::Status::kOk) throw Failure(std::string("sampler: ") + runtime::status_message(s));
+    if (s != runtime::Status::kOk) throw Failure(std::string("sampler: ") + runtime::to_string(s));
     std::vector<runtime::RankedDesign> designs(static_cast<std::size_t>(count));
     runtime::QueryOptions q;
     q.samples = samples;
@@ -155,7 +145,7 @@ struct DesignCmd {
     if (s == runtime::Status::kOk) s = sampler.query(q, designs.data(), count, &written, &stats);
     const auto end = std::chrono::steady_clock::now();
     const std::string where = terrain_seed ? "terrain seed " + std::to_string(*terrain_seed) : "terrain file " + terrain_file;
-    if (s != runtime::Status::kOk) throw Failure(where + ": " + runtime::status_message(s));
+    if (s != runtime::Status::kOk) throw Failure(where + ": " + runtime::to_string(s));
     const double timing_us = std::chrono::duration<double, std::micro>(end - start).count();
 
     if (as_json) {
@@ -203,10 +193,10 @@ struct DesignCmd {
     if (inventory) {
       const std::vector<InventoryModule> excluded = inventory->excluded();
       std::printf("inventory from %s: %zu modules heard, available %s; excluded %zu%s\n", inventory->source.c_str(),
-                  inventory->modules.size(), max_arg_text(inventory->limits).c_str(), excluded.size(), excluded.empty() ? "" : ":");
+                  inventory->modules.size(), format_limits(inventory->limits, LimitsStyle::kCounts).c_str(), excluded.size(), excluded.empty() ? "" : ":");
       for (const InventoryModule& e : excluded) std::printf("  %s\n", module_line(e).c_str());
     }
-    std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), limits_text(limits).c_str(),
+    std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), format_limits(limits, LimitsStyle::kProse).c_str(),
                 samples, static_cast<unsigned long long>(seed), mode.c_str(), timing_us);
     std::printf("generator probability of a design within the limits: %.3f\n\n", stats.feasible_mass);
     std::printf("rank  design  probability  within limits  uses\n");
@@ -240,7 +230,7 @@ void register_design_commands(CLI::App& app) {
   iface->excludes(log);
   c->add_option("--listen-ms", cmd->inventory_options.listen_ms, "with --iface: listen this long before designing")
       ->check(CLI::Range(1, 600000));
-  c->add_option("--timeout-periods", cmd->inventory_options.timeout_periods,
+  c->add_option("--timeout-periods", cmd->inventory_options.tracker.timeout_periods,
                 "a module unseen for this many heartbeat periods is unavailable")
       ->check(CLI::Range(1, 100));
   c->callback([cmd] { cmd->run(); });

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "robogan/can/tracker.hpp"
 #include "robogan/design.hpp"
 #include "robogan/module_limits.hpp"
 
@@ -29,8 +30,8 @@ struct LiveInventory {
 };
 
 struct InventoryOptions {
-  int listen_ms = 1000;      // how long to listen before answering
-  int timeout_periods = 3;   // unseen for this many heartbeat periods -> unavailable
+  int listen_ms = 1000;         // how long to listen before answering
+  can::TrackerConfig tracker;   // --timeout-periods sets tracker.timeout_periods
 };
 
 // Listens on iface; false with a one-line message ("can9: no such CAN interface") on failure.
@@ -39,8 +40,5 @@ bool read_live_inventory(const std::string& iface, const InventoryOptions& optio
 // The inventory at the end of a candump -L log; false with "FILE:LINE: problem" on failure.
 bool read_inventory_log(const std::string& path, const InventoryOptions& options, LiveInventory* out,
                         std::string* error);
-
-// "leg=4,wheel=2,legwheel=0": the text parse_module_limits() reads.
-std::string max_arg_text(const ModuleLimits& limits);
 
 }  // namespace robogan::cli

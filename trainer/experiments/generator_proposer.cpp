@@ -11,10 +11,10 @@ GeneratorProposer::GeneratorProposer(std::string_view model_file, int samples) :
   std::memcpy(model_bytes_.data(), model_file.data(), model_file.size());
   runtime::Status s = model_.load(reinterpret_cast<const std::uint8_t*>(model_bytes_.data()), model_file.size());
   if (s != runtime::Status::kOk)
-    throw std::runtime_error(std::string("the runtime refuses the model: ") + runtime::status_message(s) + " (" + model_.detail() + ")");
+    throw std::runtime_error(std::string("the runtime refuses the model: ") + runtime::to_string(s) + " (" + model_.detail() + ")");
   arena_.resize(model_.arena_bytes(samples) / 16 + 1);
   s = sampler_.init(model_, arena_.data(), arena_.size() * 16, samples);
-  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime sampler: ") + runtime::status_message(s));
+  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime sampler: ") + runtime::to_string(s));
 }
 
 std::vector<Design> GeneratorProposer::propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits,
@@ -31,7 +31,7 @@ std::vector<Design> GeneratorProposer::propose(const Terrain& terrain, int k, st
   runtime::Status s = sampler_.encode_terrain(map.data(), kMapCellsX, kMapCellsY);
   if (s == runtime::Status::kOk) s = sampler_.query(q, ranked.data(), k, &written);
   const auto t1 = std::chrono::steady_clock::now();
-  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime query: ") + runtime::status_message(s));
+  if (s != runtime::Status::kOk) throw std::runtime_error(std::string("runtime query: ") + runtime::to_string(s));
   if (query_s) *query_s = std::chrono::duration<double>(t1 - t0).count();
   std::vector<Design> out;
   for (int i = 0; i < written; ++i) out.push_back(ranked[static_cast<std::size_t>(i)].design);

@@ -1,5 +1,5 @@
 // Status codes of the field runtime: its core is built without exceptions, so every call that
-// can fail returns one of these, and status_message() gives the line a person reads.
+// can fail returns one of these, and to_string() gives the line a person reads.
 // C++17, no allocation.
 #pragma once
 
@@ -55,6 +55,6 @@ enum class Status : std::uint8_t {
 // Identifier-like name, e.g. "crc_mismatch" (for --json and tests).
 const char* status_name(Status s);
 // One human line, e.g. "CRC32 mismatch: the file is corrupt or was only partly written".
-const char* status_message(Status s);
+const char* to_string(Status s);
 
 }  // namespace robogan::runtime
