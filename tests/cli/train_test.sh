@@ -16,7 +16,8 @@ rows() { [ -f "$1" ] && echo $(( $(wc -l <"$1") - 1 )) || echo 0; }
 
 cat >"$dir/tiny.json" <<'JSON'
 {"preset": "quick", "iterations": 14, "terrains_per_iteration": 2, "designs_per_terrain": 8,
- "bgan_samples": 4, "feature_dim": 8, "hidden": 16, "duration_s": 3, "checkpoint_every": 2}
+ "bgan_samples": 4, "feature_dim": 8, "hidden": 16, "duration_s": 3, "checkpoint_every": 2,
+ "inventory_conditioned": true}
 JSON
 
 for sub in train quality export; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done

@@ -32,11 +32,11 @@ std::vector<float> height_map(std::uint64_t terrain_seed) {
 
 // A loaded model with its sampler and arena.
 struct Loaded {
-  explicit Loaded(std::uint64_t seed)
-      : weights(testing::random_default_generator(seed)), file(model_file_bytes(weights)) {
+  explicit Loaded(std::uint64_t seed) : Loaded(testing::random_default_generator(seed)) {}
+  explicit Loaded(GeneratorWeights w, int max_samples = kMaxSamples) : weights(std::move(w)), file(model_file_bytes(weights)) {
     EXPECT_EQ(model.load(file.data(), file.size()), Status::kOk) << model.detail();
-    arena.emplace(std::string(model.arena_bytes(kMaxSamples), '\0'));
-    EXPECT_EQ(sampler.init(model, arena->data(), arena->size(), kMaxSamples), Status::kOk);
+    arena.emplace(std::string(model.arena_bytes(max_samples), '\0'));
+    EXPECT_EQ(sampler.init(model, arena->data(), arena->size(), max_samples), Status::kOk);
   }
   GeneratorWeights weights;
   testing::AlignedBytes file;
@@ -76,13 +76,9 @@ TEST(RuntimeSampler, ProbabilitiesAgreeWithTheReferenceForwardPass) {
 
 TEST(RuntimeSampler, AnotherArchitectureAgreesWithTheReferenceToo) {
   // Kernel 1, stride 4, odd sizes, a two-layer generator: nothing is tied to the default shapes.
-  const GeneratorWeights g = testing::random_tiny_generator(2);
-  testing::AlignedBytes file(model_file_bytes(g));
-  runtime::Model model;
-  ASSERT_EQ(model.load(file.data(), file.size()), Status::kOk) << model.detail();
-  testing::AlignedBytes arena(std::string(model.arena_bytes(4), '\0'));
-  runtime::Sampler sampler;
-  ASSERT_EQ(sampler.init(model, arena.data(), arena.size(), 4), Status::kOk);
+  Loaded l(testing::random_tiny_generator(2), 4);
+  const GeneratorWeights& g = l.weights;
+  runtime::Sampler& sampler = l.sampler;
   const std::vector<float> map = height_map(5);
   ASSERT_EQ(sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
   const auto z = testing::runtime_latents(8, 4, 3);
@@ -97,13 +93,9 @@ TEST(RuntimeSampler, AnotherArchitectureAgreesWithTheReferenceToo) {
 }
 
 TEST(RuntimeSampler, InventoryConditionedModelAgreesWithTheReferenceUnderEachLimits) {
-  const GeneratorWeights g = testing::random_conditioned_generator(6);
-  testing::AlignedBytes file(model_file_bytes(g));
-  runtime::Model model;
-  ASSERT_EQ(model.load(file.data(), file.size()), Status::kOk) << model.detail();
-  testing::AlignedBytes arena(std::string(model.arena_bytes(8), '\0'));
-  runtime::Sampler sampler;
-  ASSERT_EQ(sampler.init(model, arena.data(), arena.size(), 8), Status::kOk);
+  Loaded l(testing::random_conditioned_generator(6), 8);
+  const GeneratorWeights& g = l.weights;
+  runtime::Sampler& sampler = l.sampler;
   const std::vector<float> map = height_map(3);
   ASSERT_EQ(sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
   const auto z = testing::runtime_latents(9, 8, 64);

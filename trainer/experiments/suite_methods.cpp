@@ -224,6 +224,7 @@ std::unique_ptr<SuiteMethod> learned_baseline(const MethodContext& c) {
   config.seed = c.suite.seed;
   config.budget_evaluations = c.budget_evaluations;
   config.net = c.suite.robogan.net;
+  config.net.inventory_inputs = 0;  // the paper's baselines: the terrain is their only condition
   config.terrains_per_iteration = c.suite.robogan.terrains_per_iteration;
   config.designs_per_terrain = c.suite.robogan.designs_per_terrain;
   std::unique_ptr<baselines::LearnedBaseline> b = baselines::make_baseline(c.name, config);

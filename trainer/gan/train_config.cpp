@@ -32,11 +32,11 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
   c.immigrants_per_terrain = 4;
   c.g_adam.lr = 5e-4;
   c.d_adam.lr = 5e-4;
-  // Both presets condition the networks on the module inventory too (inventory.hpp): asked
-  // for an answer without wheels, the paper's generator knows only its wheeled optimum.
-  c.net.inventory_inputs = kInventoryInputs;
   if (name == "default") {
     c.evolution.type_swap_rate = 0.25;
+    // The networks see the module inventory too (inventory.hpp): asked for an answer without
+    // wheels, a generator of the terrain alone knows only its wheeled optimum.
+    c.net.inventory_inputs = kInventoryInputs;
     return c;
   }
   if (name == "paper") {
@@ -45,11 +45,10 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
     c.evolution.generations = 1;
     c.updates_per_iteration = 1;
     c.immigrants_per_terrain = 0;
-    c.net.inventory_inputs = 0;
     return c;
   }
   if (name == "quick") {
-    // A smoke-sized run: short single episodes, a faster learning rate.
+    // A smoke-sized run: short single episodes, a faster learning rate, the terrain-only networks.
     c.iterations = 120;
     c.evolution.generations = 1;
     c.updates_per_iteration = 1;
