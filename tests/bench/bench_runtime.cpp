@@ -1,6 +1,6 @@
 // Field runtime speed: one design request (encode the terrain, 64 latent samples, module limits,
-// top 5) on one core, with the default architecture (random weights: speed does not depend on
-// their values). Counters: arena_bytes, model_bytes.
+// top 5) on one core, with the default architecture, the paper's and the inventory-conditioned
+// one (random weights: speed does not depend on their values). Counters: arena_bytes, model_bytes.
 //   build/release/tests/bench_runtime --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -15,7 +15,7 @@ namespace {
 using namespace robogan;
 
 struct Setup {
-  Setup() : file(model_file_bytes(testing::random_default_generator(1))) {
+  explicit Setup(const GeneratorWeights& w) : file(model_file_bytes(w)) {
     if (model.load(file.data(), file.size()) != runtime::Status::kOk) std::abort();
     arena.emplace(std::string(model.arena_bytes(64), '\0'));
     if (sampler.init(model, arena->data(), arena->size(), 64) != runtime::Status::kOk) std::abort();
@@ -31,18 +31,18 @@ struct Setup {
   ModuleLimits limits;
 };
 
-Setup& setup() {
-  static Setup s;
-  return s;
+Setup& setup(bool conditioned = false) {
+  static Setup paper(testing::random_default_generator(1)), inventory(testing::random_conditioned_generator(1));
+  return conditioned ? inventory : paper;
 }
 
-void counters(benchmark::State& state) {
-  state.counters["arena_bytes"] = static_cast<double>(setup().model.arena_bytes(64));
-  state.counters["model_bytes"] = static_cast<double>(setup().file.size());
+void counters(benchmark::State& state, bool conditioned = false) {
+  state.counters["arena_bytes"] = static_cast<double>(setup(conditioned).model.arena_bytes(64));
+  state.counters["model_bytes"] = static_cast<double>(setup(conditioned).file.size());
 }
 
-void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited) {
-  Setup& s = setup();
+void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited, bool conditioned = false) {
+  Setup& s = setup(conditioned);
   runtime::QueryOptions q;
   q.samples = 64;
   q.mode = mode;
@@ -56,13 +56,15 @@ void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited) 
     if (s.sampler.query(q, out, 5, &n) != runtime::Status::kOk) std::abort();
     benchmark::DoNotOptimize(out);
   }
-  counters(state);
+  counters(state, conditioned);
 }
 
 // The figure of the issue: encode + 64 samples + leg<=2, wheel<=4, legwheel=0 + top 5.
 void BM_Query(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, true); }
 void BM_QueryUnlimited(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, false); }
 void BM_QueryFilterFallback(benchmark::State& state) { query(state, runtime::ConstraintMode::kFilterFallback, true); }
+// The same request to an inventory-conditioned model (the limits are also its input).
+void BM_QueryConditioned(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, true, true); }
 
 void BM_EncodeTerrain(benchmark::State& state) {
   Setup& s = setup();
@@ -83,6 +85,7 @@ void BM_LoadModel(benchmark::State& state) {
 BENCHMARK(BM_Query)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryUnlimited)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryFilterFallback)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QueryConditioned)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EncodeTerrain)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LoadModel)->Unit(benchmark::kMicrosecond);
 
