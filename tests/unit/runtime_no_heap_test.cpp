@@ -79,10 +79,14 @@ TEST(RuntimeNoHeap, TheCounterSeesAllocations) {
   std::free(p);
 }
 
-TEST(RuntimeNoHeap, LoadAndThousandsOfQueriesAllocateNothing) {
+// The paper's model and the inventory-conditioned one.
+class RuntimeNoHeapModels : public ::testing::TestWithParam<bool> {};
+
+TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
   // Start-up, allowed to allocate: the model file, its buffer, the arena, the terrains.
   const std::string path = ::testing::TempDir() + "/runtime_no_heap_test.rgm";
-  std::ofstream(path, std::ios::binary) << model_file_bytes(testing::random_default_generator(21));
+  std::ofstream(path, std::ios::binary) << model_file_bytes(GetParam() ? testing::random_conditioned_generator(21)
+                                                                       : testing::random_default_generator(21));
   constexpr int kMaxSamples = 64;
   std::vector<std::vector<float>> maps;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
@@ -130,6 +134,9 @@ TEST(RuntimeNoHeap, LoadAndThousandsOfQueriesAllocateNothing) {
   EXPECT_GT(designs, 3000);
   EXPECT_EQ(allocations, 0) << "heap allocations during load and queries";
 }
+
+INSTANTIATE_TEST_SUITE_P(PaperAndInventoryConditioned, RuntimeNoHeapModels, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "conditioned" : "paper"; });
 
 }  // namespace
 }  // namespace robogan
