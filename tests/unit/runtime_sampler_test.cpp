@@ -74,45 +74,38 @@ TEST(RuntimeSampler, ProbabilitiesAgreeWithTheReferenceForwardPass) {
   }
 }
 
+// Encodes a terrain, runs n latent vectors (from z_seed) under `limits` and checks every port
+// probability against the reference forward pass; returns the runtime's probabilities.
+std::vector<float> expect_reference_probabilities(Loaded& l, std::uint64_t terrain, int n, std::uint64_t z_seed,
+                                                  const ModuleLimits& limits = {}) {
+  const std::vector<float> map = height_map(terrain);
+  EXPECT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  const auto z = testing::runtime_latents(z_seed, n, l.model.latent_dim());
+  std::vector<float> zf;
+  for (const auto& zk : z) zf.insert(zf.end(), zk.begin(), zk.end());
+  std::vector<float> probs(static_cast<std::size_t>(n) * 24);
+  EXPECT_EQ(l.sampler.probabilities_for_latents(zf.data(), n, probs.data(), limits), Status::kOk);
+  for (int k = 0; k < n; ++k) {
+    const Probs want = testing::reference_port_probabilities(l.weights, map, z[static_cast<std::size_t>(k)], limits);
+    for (int i = 0; i < 24; ++i) EXPECT_NEAR(probs[static_cast<std::size_t>(k * 24 + i)], want[static_cast<std::size_t>(i)], 1e-5);
+  }
+  return probs;
+}
+
 TEST(RuntimeSampler, AnotherArchitectureAgreesWithTheReferenceToo) {
   // Kernel 1, stride 4, odd sizes, a two-layer generator: nothing is tied to the default shapes.
   Loaded l(testing::random_tiny_generator(2), 4);
-  const GeneratorWeights& g = l.weights;
-  runtime::Sampler& sampler = l.sampler;
-  const std::vector<float> map = height_map(5);
-  ASSERT_EQ(sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
-  const auto z = testing::runtime_latents(8, 4, 3);
-  std::vector<float> zf;
-  for (const auto& zk : z) zf.insert(zf.end(), zk.begin(), zk.end());
-  std::vector<float> probs(4 * 24);
-  ASSERT_EQ(sampler.probabilities_for_latents(zf.data(), 4, probs.data()), Status::kOk);
-  for (int k = 0; k < 4; ++k) {
-    const Probs want = testing::reference_port_probabilities(g, map, z[static_cast<std::size_t>(k)]);
-    for (int i = 0; i < 24; ++i) EXPECT_NEAR(probs[static_cast<std::size_t>(k * 24 + i)], want[static_cast<std::size_t>(i)], 1e-5);
-  }
+  expect_reference_probabilities(l, 5, 4, 8);
 }
 
 TEST(RuntimeSampler, InventoryConditionedModelAgreesWithTheReferenceUnderEachLimits) {
   Loaded l(testing::random_conditioned_generator(6), 8);
-  const GeneratorWeights& g = l.weights;
-  runtime::Sampler& sampler = l.sampler;
-  const std::vector<float> map = height_map(3);
-  ASSERT_EQ(sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
-  const auto z = testing::runtime_latents(9, 8, 64);
-  std::vector<float> zf;
-  for (const auto& zk : z) zf.insert(zf.end(), zk.begin(), zk.end());
   Rng rng(12);
-  std::vector<float> first;
-  for (int trial = 0; trial < 6; ++trial) {
-    const ModuleLimits limits = trial == 0 ? ModuleLimits{} : random_limits(rng);
-    std::vector<float> probs(8 * 24);
-    ASSERT_EQ(sampler.probabilities_for_latents(zf.data(), 8, probs.data(), limits), Status::kOk);
-    for (int k = 0; k < 8; ++k) {
-      const Probs want = testing::reference_port_probabilities(g, map, z[static_cast<std::size_t>(k)], limits);
-      for (int i = 0; i < 24; ++i) EXPECT_NEAR(probs[static_cast<std::size_t>(k * 24 + i)], want[static_cast<std::size_t>(i)], 1e-5);
-    }
-    if (trial == 0) first = probs;
-    else EXPECT_NE(probs, first) << "the limits are an input of the network";
+  const std::vector<float> unlimited = expect_reference_probabilities(l, 3, 8, 9);
+  for (int trial = 0; trial < 5; ++trial) {
+    const ModuleLimits limits = random_limits(rng);
+    if (limits.unlimited()) continue;
+    EXPECT_NE(expect_reference_probabilities(l, 3, 8, 9, limits), unlimited) << "the limits are an input of the network";
   }
   // A query runs the network under its own limits: the exact mode's answers stay feasible.
   ModuleLimits no_wheels;
@@ -122,7 +115,7 @@ TEST(RuntimeSampler, InventoryConditionedModelAgreesWithTheReferenceUnderEachLim
   QueryOptions q;
   q.samples = 8;
   q.limits = no_wheels;
-  ASSERT_EQ(sampler.query(q, out, 5, &written), Status::kOk);
+  ASSERT_EQ(l.sampler.query(q, out, 5, &written), Status::kOk);
   ASSERT_GT(written, 0);
   for (int i = 0; i < written; ++i) EXPECT_TRUE(satisfies(out[i].design, no_wheels));
 }
