@@ -87,9 +87,10 @@ check export-no-out 2 "--out" -- "$T" export --run-dir "$dir/a"
 
 # Model selection on validation terrains: every checkpoint scored as `quality` scores it, the best
 # kept as best.bin; training itself is unchanged, and a killed validating run resumes exactly.
-check run-v 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/v" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" --json
+# (the terrain-only generator here: its validation score is exactly the quality figure.)
+sed 's/"inventory_conditioned": true/"inventory_conditioned": false/' "$dir/tiny.json" >"$dir/tiny-paper.json"
+check run-v 0 "" -- "$T" train --config "$dir/tiny-paper.json" --run-dir "$dir/v" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" --json
 cp "$dir/out" "$dir/v.json"
-[ "$(digest "$dir/v.json")" = "$(digest "$dir/a.json")" ] && ok || bad "validation changed training: digest $(digest "$dir/v.json")"
 [ "$(rows "$dir/v/validation.csv")" -eq 7 ] && ok || bad "validation.csv has $(rows "$dir/v/validation.csv") rows, want 7 (every 2nd of 14)"
 [ -s "$dir/v/best.bin" ] && ls "$dir/gt"/exhaustive-seed2001-e1-d3*.csv >/dev/null 2>&1 && ok || bad "no best.bin or no table: $(ls "$dir/v" "$dir/gt")"
 check quality-best 0 "" -- "$T" quality --run-dir "$dir/v" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --sampled 2 --json
@@ -101,7 +102,7 @@ summary, quality = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
 assert summary["best_iteration"] == int(best["iteration"]), (summary, best)
 assert abs(quality["mean_ratio"] - float(best["mean_ratio"])) < 1e-12, (quality["mean_ratio"], best)
 PY
-"$T" train --config "$dir/tiny.json" --run-dir "$dir/w" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" >/dev/null 2>&1 &
+"$T" train --config "$dir/tiny-paper.json" --run-dir "$dir/w" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" >/dev/null 2>&1 &
 pid=$!
 for _ in $(seq 600); do [ "$(rows "$dir/w/metrics.csv")" -ge 7 ] && break; sleep 0.05; done
 kill -9 $pid; wait $pid 2>/dev/null
@@ -117,11 +118,21 @@ check export-best-none 1 "no best.bin" -- "$T" export --run-dir "$dir/a" --best 
 check validate-alone 2 "go together" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/x" --validate-seeds 2001
 check resume-with-validate 2 "--resume continues" -- "$T" train --run-dir "$dir/v" --resume --validate-seeds 2001 --ground-truth "$dir/gt"
 
+# An inventory-conditioned run validates on its answers with and without limits; best.bin is the
+# best score.
+check run-cv 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/cv" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" --json
+[ "$(digest "$dir/out")" = "$(digest "$dir/a.json")" ] && ok || bad "validation changed training: digest $(digest "$dir/out")"
+python3 - "$dir/cv/validation.csv" "$dir/out" <<'PY' && ok || bad "conditioned run: best.bin is not the best score"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 7 and json.load(open(sys.argv[2]))["best_iteration"] == int(max(rows, key=lambda r: float(r["mean_ratio"]))["iteration"])
+PY
+check export-cv 0 "" -- "$T" export --run-dir "$dir/cv" --best --out "$dir/cv.rgm"
 # Emergency answers: from the run (exported in memory) and from its model file alike; per-kind
 # figures; a list of limits from a file; bad input.
-check limits-run 0 "" -- "$T" quality --run-dir "$dir/v" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random --inventories 4 --json
+check limits-run 0 "" -- "$T" quality --run-dir "$dir/cv" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random --inventories 4 --json
 cp "$dir/out" "$dir/lr.json"
-check limits-model 0 "" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random --inventories 4 --json
+check limits-model 0 "" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random --inventories 4 --json
 python3 - "$dir/lr.json" "$dir/out" <<'PY' && ok || bad "quality --limits: run and model file differ, or figures insane"
 import json, sys
 a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
@@ -132,12 +143,12 @@ for q in a["queries"]:
 assert a["limited"]["model"]["queries"] == 4
 PY
 printf '# kits\nwheel=0\n\nall\nleg=1,legwheel=0\n' >"$dir/kits.txt"
-check limits-file 0 "" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/kits.txt" --json
+check limits-file 0 "" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/kits.txt" --json
 python3 -c "import json,sys; q=json.load(open('$dir/out'))['queries']; assert [x['limits'] for x in q]==['wheel=0','','leg=1,legwheel=0'], q" && ok || bad "limits file: $(head -c 300 "$dir/out")"
 printf 'wheel=7\n' >"$dir/bad-kits.txt"
-check limits-bad-file 1 "bad-kits.txt:1: \"wheel=7\"" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/bad-kits.txt"
-check limits-no-gt 2 "--ground-truth" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001 --limits random
-check model-no-limits 2 "--model needs --limits" -- "$T" quality --model "$dir/v.rgm" --terrain-seeds 2001
+check limits-bad-file 1 "bad-kits.txt:1: \"wheel=7\"" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/bad-kits.txt"
+check limits-no-gt 2 "--ground-truth" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --limits random
+check model-no-limits 2 "--model needs --limits" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001
 check quality-nothing 2 "--run-dir" -- "$T" quality --terrain-seeds 2001
 
 echo "train_test: $pass passed, $fail failed"

@@ -54,8 +54,9 @@ void append_or_fail(const fs::path& path, const std::string& line) {
 }
 
 // Train's model selection: every checkpoint is scored on validation terrains by the quality
-// figure (best of the top 10 over the exhaustive optimum); the best scoring one is kept as
-// best.bin. Its settings live in the run dir (validation.json), so --resume keeps validating.
+// figure (best of the top 10 over the exhaustive optimum; with an inventory-conditioned generator
+// averaged with its answers under limits, experiments::validation_score); the best scoring one
+// is kept as best.bin. Its settings live in the run dir (validation.json), so --resume keeps validating.
 struct Validation {
   std::string seeds_text;
   std::vector<std::uint64_t> seeds;
@@ -64,11 +65,7 @@ struct Validation {
   double best_ratio = -1;
   int best_iteration = 0, last_iteration = 0;
 
-  double score(gan::Generator& g) const {
-    double sum = 0;
-    for (std::size_t i = 0; i < seeds.size(); ++i) sum += experiments::quality_ratio(g, terrains[i], seeds[i], tables[i]);
-    return sum / static_cast<double>(seeds.size());
-  }
+  double score(gan::Generator& g) const { return experiments::validation_score(g, terrains, seeds, tables); }
 };
 
 struct TrainCmd {

@@ -1,5 +1,7 @@
 #include "experiments/quality.hpp"
 
+#include "experiments/emergency_quality.hpp"
+
 #include <algorithm>
 #include <optional>
 
@@ -26,6 +28,40 @@ double mean(const std::vector<double>& v) {
 double quality_ratio(gan::Generator& g, const Terrain& terrain, std::uint64_t terrain_seed, const std::vector<double>& table,
                      const QualitySettings& s) {
   return gan::best_of_top_ratio(gan::design_mass(g, terrain, s.samples, mix_seed(s.seed, terrain_seed)), s.top, table);
+}
+
+double emergency_ratio(gan::Generator& g, const Terrain& terrain, std::uint64_t terrain_seed, const std::vector<double>& table,
+                       const ModuleLimits& limits, int top, const QualitySettings& s) {
+  const gan::DesignMass m = gan::design_mass(g, terrain, s.samples, mix_seed(s.seed, terrain_seed), limits);
+  std::vector<int> feasible;
+  for (int i = 0; i < kDesignCount; ++i)
+    if (satisfies(design_from_index(i), limits)) feasible.push_back(i);
+  std::stable_sort(feasible.begin(), feasible.end(),
+                   [&](int a, int b) { return m.mass[static_cast<std::size_t>(a)] > m.mass[static_cast<std::size_t>(b)]; });
+  double best = 0, opt = 0;
+  for (std::size_t k = 0; k < feasible.size(); ++k) {
+    const double j = table[static_cast<std::size_t>(feasible[k])];
+    opt = std::max(opt, j);
+    if (k < static_cast<std::size_t>(top)) best = std::max(best, j);
+  }
+  return opt > 0 ? best / opt : 1.0;
+}
+
+double validation_score(gan::Generator& g, std::span<const Terrain> terrains, std::span<const std::uint64_t> seeds,
+                        const std::vector<std::vector<double>>& tables) {
+  double plain = 0, limited = 0;
+  int n_limited = 0;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    plain += quality_ratio(g, terrains[i], seeds[i], tables[i]);
+    if (g.config.inventory_inputs == 0) continue;
+    for (const EmergencyQuery& q : random_emergency_queries({seeds[i]}, 4, /*seed=*/1)) {
+      if (q.limits.unlimited()) continue;
+      limited += emergency_ratio(g, terrains[i], seeds[i], tables[i], q.limits);
+      ++n_limited;
+    }
+  }
+  plain /= static_cast<double>(seeds.size());
+  return n_limited == 0 ? plain : 0.5 * (plain + limited / n_limited);
 }
 
 json quality(gan::Trainer& trainer, std::span<const std::uint64_t> terrain_seeds, const std::string& ground_truth,

@@ -27,6 +27,18 @@ struct QualitySettings {
 double quality_ratio(gan::Generator& g, const Terrain& terrain, std::uint64_t terrain_seed, const std::vector<double>& table,
                      const QualitySettings& s = {});
 
+// Under limits, by the trainer's reference pass: the best J among the `top` most probable designs
+// within the limits over the best design within them (table: J by design index).
+double emergency_ratio(gan::Generator& g, const Terrain& terrain, std::uint64_t terrain_seed, const std::vector<double>& table,
+                       const ModuleLimits& limits, int top = 5, const QualitySettings& s = {});
+
+// Train's model selection score on validation terrains: the mean quality ratio; for an
+// inventory-conditioned generator, the mean of that and of the emergency ratio over four limited
+// inventories per terrain (one of each kind, drawn from the terrain seed), so the checkpoint
+// kept is the one that answers well with and without limits.
+double validation_score(gan::Generator& g, std::span<const Terrain> terrains, std::span<const std::uint64_t> seeds,
+                        const std::vector<std::vector<double>>& tables);
+
 // Per terrain and mean figures as JSON (the command's --json output, less run_dir). With a
 // ground_truth directory each terrain's table is read (or computed with `evaluator` and written
 // there) and put in front of the simulator, so no design is simulated twice.
