@@ -33,10 +33,10 @@ std::optional<TrainConfig> preset_config(const std::string& name) {
   c.g_adam.lr = 5e-4;
   c.d_adam.lr = 5e-4;
   if (name == "default") {
+    // The terrain-only networks: with the inventory as a condition too ("inventory_conditioned",
+    // inventory.hpp) the 300 iterations gained 0.015 under limits and lost 0.15 without them on
+    // the test terrains (models/default.md), so it is not the default yet.
     c.evolution.type_swap_rate = 0.25;
-    // The networks see the module inventory too (inventory.hpp): asked for an answer without
-    // wheels, a generator of the terrain alone knows only its wheeled optimum.
-    c.net.inventory_inputs = kInventoryInputs;
     return c;
   }
   if (name == "paper") {
