@@ -131,16 +131,31 @@ check install-3 0 "" -- "$R" model install "$dir/m3.rgm" --dir "$D"
 printf '\x55' | dd of="$D/model-000003.rgm" bs=1 seek=7000 conv=notrunc status=none
 check all-corrupt 1 "$D: no valid model" -- "$R" design --model-dir "$D" --terrain-seed 1
 
-# A schema-version-1 model (before inventory conditioning) answers exactly as it did then.
+# A schema-version-1 model (before inventory conditioning) answers as it did then: the same
+# designs in the same order, the same figures to float precision (other CPUs round differently).
 fix=$(dirname "$0")/../fixtures
 n=0
 for lim in "" "wheel=1" "leg=0,legwheel=2"; do
   n=$((n+1))
   args=(design --model "$fix/model-schema1.rgm" --terrain-seed 1001 --count 5 --seed 3 --json)
   [ -n "$lim" ] && args+=(--max "$lim")
-  got=$("$R" "${args[@]}" | python3 -c 'import json,sys; d=json.load(sys.stdin); [d.pop(k,None) for k in ("timing_us","model")]; print(json.dumps(d,sort_keys=True))')
-  want=$(sed -n "${n}p" "$fix/model-schema1.answers.jsonl")
-  [ "$got" = "$want" ] && ok || bad "schema-1 model answers differ with limits '$lim'"
+  "$R" "${args[@]}" >"$dir/s1.json" 2>"$dir/err"
+  sed -n "${n}p" "$fix/model-schema1.answers.jsonl" >"$dir/s1-want.json"
+  python3 - "$dir/s1.json" "$dir/s1-want.json" <<'PY' && ok || bad "schema-1 model answers differ with limits '$lim'"
+import json, math, sys
+got, want = (json.load(open(p)) for p in sys.argv[1:3])
+for k in ("timing_us", "model"):
+    got.pop(k, None); want.pop(k, None)
+def same(a, b):
+    if isinstance(a, float) or isinstance(b, float):
+        return math.isclose(a, b, rel_tol=1e-4, abs_tol=1e-9)
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    return a == b
+assert same(got, want), (got, want)
+PY
 done
 # An inventory-conditioned model: the limits reach the network, the answers stay feasible.
 "$MAKE" "$dir/cond.rgm" 4 --conditioned || bad "make_test_model --conditioned"
