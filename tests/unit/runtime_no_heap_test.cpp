@@ -84,7 +84,8 @@ class RuntimeNoHeapModels : public ::testing::TestWithParam<bool> {};
 
 TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
   // Start-up, allowed to allocate: the model file, its buffer, the arena, the terrains.
-  const std::string path = ::testing::TempDir() + "/runtime_no_heap_test.rgm";
+  // One file per model kind: ctest runs the two cases at once.
+  const std::string path = ::testing::TempDir() + "/runtime_no_heap_test-" + (GetParam() ? "conditioned" : "paper") + ".rgm";
   std::ofstream(path, std::ios::binary) << model_file_bytes(GetParam() ? testing::random_conditioned_generator(21)
                                                                        : testing::random_default_generator(21));
   constexpr int kMaxSamples = 64;
