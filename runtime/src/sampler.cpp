@@ -135,23 +135,26 @@ void Sampler::run_generator(int n, const ModuleLimits& limits) {
   const Model& m = *model_;
   const ArenaPlan& plan = plan_;
   const DenseLayer& first = m.mlp(0);
-  // The first layer sees [t, c, z]: add the inventory's columns W_c c to the terrain's base.
+  // The first layer sees [t, c, z]: an inventory-conditioned model adds the limits' columns
+  // W_c c to the terrain's base; a terrain-only one uses the base as it is.
   const int inventory = m.inventory_dim();
   const float* base = f32(plan.first_base);
-  float* query_base = f32(plan.query_base);
-  float code[kInventoryInputs];
-  inventory_code(limits, code);
-  for (int o = 0; o < first.out_features; ++o) {
-    const float* w = first.weight + static_cast<long>(o) * first.in_features + m.feature_dim();
-    float c = 0.0f;
-    if (inventory == kInventoryInputs)  // the loader admits 0 or kInventoryInputs
+  if (inventory == kInventoryInputs) {  // the loader admits 0 or kInventoryInputs
+    float code[kInventoryInputs];
+    inventory_code(limits, code);
+    float* query_base = f32(plan.query_base);
+    for (int o = 0; o < first.out_features; ++o) {
+      const float* w = first.weight + static_cast<long>(o) * first.in_features + m.feature_dim();
+      float c = 0.0f;
       for (int i = 0; i < kInventoryInputs; ++i) c += w[i] * code[i];
-    query_base[o] = base[o] + c;
+      query_base[o] = base[o] + c;
+    }
+    base = query_base;
   }
   float* in = f32(plan.act_a);
   float* out = f32(plan.act_b);
   batched_dense(first.weight + m.feature_dim() + inventory, first.in_features, first.out_features, m.latent_dim(),
-                f32(plan.latent), n, query_base, first.relu, in);
+                f32(plan.latent), n, base, first.relu, in);
   for (int l = 1; l < m.mlp_count(); ++l) {
     const DenseLayer& d = m.mlp(l);
     batched_dense(d.weight, d.in_features, d.out_features, d.in_features, in, n, d.bias, d.relu, out);

@@ -14,14 +14,14 @@ namespace robogan::experiments {
 
 std::vector<EmergencyQuery> random_emergency_queries(const std::vector<std::uint64_t>& terrain_seeds, int per_terrain,
                                                      std::uint64_t seed) {
-  constexpr gan::InventoryKind kLimited[] = {gan::InventoryKind::kOneMissing, gan::InventoryKind::kOneShort,
-                                             gan::InventoryKind::kTwoShort, gan::InventoryKind::kRandomKit};
+  // The kinds after "all available", in turn.
+  constexpr auto kLimited = std::span(gan::kInventoryKinds).subspan(1);
   std::vector<EmergencyQuery> out;
   for (std::uint64_t t : terrain_seeds) {
     out.push_back({t, std::string(gan::inventory_kind_name(gan::InventoryKind::kAllAvailable)), ModuleLimits{}});
     Rng rng(mix_seed(seed, t));
     for (int i = 0; i < per_terrain; ++i) {
-      const gan::InventoryKind kind = kLimited[i % 4];
+      const gan::InventoryKind kind = kLimited[static_cast<std::size_t>(i) % kLimited.size()];
       out.push_back({t, std::string(gan::inventory_kind_name(kind)), gan::draw_inventory(kind, rng)});
     }
   }

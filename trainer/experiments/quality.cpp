@@ -36,14 +36,14 @@ double emergency_ratio(gan::Generator& g, const Terrain& terrain, std::uint64_t 
   std::vector<int> feasible;
   for (int i = 0; i < kDesignCount; ++i)
     if (satisfies(design_from_index(i), limits)) feasible.push_back(i);
-  std::stable_sort(feasible.begin(), feasible.end(),
-                   [&](int a, int b) { return m.mass[static_cast<std::size_t>(a)] > m.mass[static_cast<std::size_t>(b)]; });
-  double best = 0, opt = 0;
-  for (std::size_t k = 0; k < feasible.size(); ++k) {
-    const double j = table[static_cast<std::size_t>(feasible[k])];
-    opt = std::max(opt, j);
-    if (k < static_cast<std::size_t>(top)) best = std::max(best, j);
-  }
+  const std::size_t k = std::min(feasible.size(), static_cast<std::size_t>(top));
+  std::partial_sort(feasible.begin(), feasible.begin() + static_cast<std::ptrdiff_t>(k), feasible.end(), [&](int a, int b) {
+    const double ma = m.mass[static_cast<std::size_t>(a)], mb = m.mass[static_cast<std::size_t>(b)];
+    return ma > mb || (ma == mb && a < b);
+  });
+  double best = 0;
+  for (std::size_t i = 0; i < k; ++i) best = std::max(best, table[static_cast<std::size_t>(feasible[i])]);
+  const double opt = constrained_optimum(table, limits);
   return opt > 0 ? best / opt : 1.0;
 }
 
