@@ -25,6 +25,7 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     unit/design_test.cpp
     unit/terrain_test.cpp
     unit/controller_test.cpp
+    unit/rank_correlation_test.cpp
     unit/simulation_test.cpp
     unit/evaluator_test.cpp
     unit/landscape_test.cpp

@@ -84,6 +84,6 @@ target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runti
                       nlohmann_json::nlohmann_json PRIVATE PkgConfig::CAIRO)
 robogan_warnings(robogan_experiments)
 
-add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp)
+add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/sweep_command.cpp)
 target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_train_support robogan_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)

@@ -107,5 +107,25 @@ assert 0 < out["best_fixed_mean_ratio"] <= 1 and 0 < out["random_best_of_10_mean
 assert open(sys.argv[3], "rb").read(8) == b"\x89PNG\r\n\x1a\n"
 PY
 
+# sweep: bad designs are usage errors; on flat ground (highest block 0) six wheels outrun six legs,
+# the cell's means are the J of each design, and 1 and 2 workers agree.
+check sweep-help 0 "" -- "$T" sweep --help
+check sweep-bad-design 2 'design "lwq"' -- "$T" sweep --designs llllll,lwq
+check sweep-bad-height 2 "--max-heights" -- "$T" sweep --max-heights 0.1,-3
+check sweep-run 0 "" -- "$T" sweep --designs llllll,wwwwww --max-heights 0,0.2 --spacings 0.4 --terrains 2 --duration 3 --threads 2 --json
+cp "$dir/out" "$dir/sweep2.json"
+"$T" sweep --designs llllll,wwwwww --max-heights 0,0.2 --spacings 0.4 --terrains 2 --duration 3 --threads 1 --json >"$dir/sweep1.json" 2>/dev/null
+python3 - "$dir/sweep1.json" "$dir/sweep2.json" <<'PY' && pass=$((pass+1)) || { echo "FAIL sweep"; fail=$((fail+1)); }
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["cells"] == b["cells"], "1 and 2 workers differ"
+assert "2 episodes x 3 s" in a["j_identity"] and a["terrains_per_cell"] == 2
+cells = {c["max_height_m"]: c for c in a["cells"]}
+flat = cells[0.0]["mean_j_m"]
+assert cells[0.0]["best"] == "wwwwww" and flat["wwwwww"] > 1.5 * flat["llllll"] > 0, flat
+rough = cells[0.2]["mean_j_m"]
+assert cells[0.2]["best"] == max(rough, key=rough.get)
+PY
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

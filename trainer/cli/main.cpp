@@ -3,6 +3,7 @@
 //   eval        J of one design on one terrain
 //   exhaustive  all 4096 designs on one terrain, ranked
 //   fidelity    ranking at the shipped step against a 4x finer dWorldStep reference
+//   landscape, sweep: what the terrains ask for (landscape_command.cpp, sweep_command.cpp)
 //   train, export, quality: see training_commands.cpp
 // Exit codes: 0 success, 1 failure, 2 usage error.
 #include <csignal>
@@ -183,6 +184,7 @@ struct FidelityCmd {
   int refine = 4;
   int reference_episodes = 0;  // 0: as --episodes
   double min_rho = 0.9;
+  double min_top_ratio = 0.97;
   bool as_json = false;
   std::string csv;
   SimOptions sim;
@@ -199,6 +201,9 @@ struct FidelityCmd {
                   "episodes averaged per reference J (default: as --episodes); more asks whether a cheap J ranks like an accurate one")
         ->check(CLI::IsMember({1, 2, 4, 8}));
     c->add_option("--min-rho", min_rho, "lowest acceptable rank correlation");
+    c->add_option("--min-top-ratio", min_top_ratio,
+                  "lowest acceptable reference J of the shipped step's first choice over the reference's best")
+        ->check(CLI::Range(0.0, 1.0));
     sim.add_to(c);
     c->add_flag("--json", as_json, "machine-readable output");
     c->add_option("--out", csv, "write every design's J at both steps as CSV");
@@ -247,7 +252,7 @@ struct FidelityCmd {
       write_or_fail(csv, out);
     }
     json per = json::array();
-    double worst = 1.0;
+    double worst = 1.0, worst_top = 1.0;
     for (std::size_t k = 0; k < terrains.size(); ++k) {
       std::vector<double> x, y;
       double max_err = 0;
@@ -258,19 +263,31 @@ struct FidelityCmd {
         max_err = std::max(max_err, std::abs(a[j].distance_m - b[j].distance_m));
       }
       const double rho = sim::spearman(x, y);
+      const double top = sim::top_choice_ratio(x, y);
       worst = std::min(worst, rho);
-      per.push_back({{"terrain_seed", terrain_seeds[k]}, {"spearman", rho}, {"max_abs_diff_m", max_err}});
-      if (!as_json) std::printf("terrain seed %llu: spearman %.4f, max |dJ| %.3f m\n", static_cast<unsigned long long>(terrain_seeds[k]), rho, max_err);
+      worst_top = std::min(worst_top, top);
+      per.push_back({{"terrain_seed", terrain_seeds[k]}, {"spearman", rho}, {"top_choice_ratio", top}, {"max_abs_diff_m", max_err}});
+      if (!as_json) {
+        std::printf("terrain seed %llu: spearman %.4f, first choice %.3f of the reference's best, max |dJ| %.3f m\n",
+                    static_cast<unsigned long long>(terrain_seeds[k]), rho, top, max_err);
+      }
     }
+    const bool ok = worst >= min_rho && worst_top >= min_top_ratio;
     if (as_json) {
       std::cout << json{{"designs", designs}, {"shipped_dt_s", shipped.dt_s}, {"reference_dt_s", reference.dt_s},
                         {"reference_stepper", "dWorldStep"}, {"episodes", sim.episodes},
-                        {"reference_episodes", ref_episodes}, {"terrains", per}, {"min_spearman", worst}}.dump()
+                        {"reference_episodes", ref_episodes}, {"terrains", per}, {"min_spearman", worst},
+                        {"min_top_choice_ratio", worst_top}, {"ok", ok}}.dump()
                 << "\n";
     } else {
-      std::printf("min spearman %.4f (threshold %.2f): %s\n", worst, min_rho, worst >= min_rho ? "ok" : "FAIL");
+      std::printf("min spearman %.4f (threshold %.2f), min first choice %.3f (threshold %.2f): %s\n", worst, min_rho,
+                  worst_top, min_top_ratio, ok ? "ok" : "FAIL");
     }
     if (worst < min_rho) throw Failure("fidelity: rank correlation " + std::to_string(worst) + " below " + std::to_string(min_rho));
+    if (worst_top < min_top_ratio) {
+      throw Failure("fidelity: the shipped step's first choice scores " + std::to_string(worst_top) +
+                    " of the reference's best, below " + std::to_string(min_top_ratio));
+    }
   }
 };
 
@@ -281,6 +298,7 @@ int run_command(int argc, char** argv) {
   robogan::cli::add_training_commands(app);
   robogan::cli::add_experiment_command(app);
   robogan::cli::add_landscape_command(app);
+  robogan::cli::add_sweep_command(app);
   TerrainCmd terrain_cmd;
   EvalCmd eval_cmd;
   ExhaustiveCmd exhaustive_cmd;

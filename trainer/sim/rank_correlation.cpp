@@ -36,4 +36,12 @@ double spearman(std::span<const double> a, std::span<const double> b) {
   return sab / std::sqrt(saa * sbb);
 }
 
+double top_choice_ratio(std::span<const double> cheap, std::span<const double> reference) {
+  const std::size_t n = std::min(cheap.size(), reference.size());
+  if (n == 0) return 0.0;
+  const auto top = static_cast<std::size_t>(std::max_element(cheap.begin(), cheap.begin() + static_cast<std::ptrdiff_t>(n)) - cheap.begin());
+  const double best = *std::max_element(reference.begin(), reference.begin() + static_cast<std::ptrdiff_t>(n));
+  return best > 0 ? reference[top] / best : 0.0;
+}
+
 }  // namespace robogan::sim
