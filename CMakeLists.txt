@@ -1,4 +1,17 @@
 cmake_minimum_required(VERSION 3.25)
+
+# The model the runtime ships (installed as share/robogan/default.rgm, packaged in robogan-runtime).
+# Checked first, before the compilers are even looked at: a tree or package without its model is
+# refused at once, in one line naming the file.
+set(ROBOGAN_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/default.rgm CACHE FILEPATH "model file shipped with the runtime")
+if(NOT EXISTS ${ROBOGAN_MODEL} OR IS_DIRECTORY ${ROBOGAN_MODEL})
+  message(FATAL_ERROR "ROBOGAN_MODEL=${ROBOGAN_MODEL}: no such model file; the runtime ships one (models/default.rgm, or -DROBOGAN_MODEL=FILE)")
+endif()
+file(READ ${ROBOGAN_MODEL} robogan_model_magic LIMIT 4 HEX)
+if(NOT robogan_model_magic STREQUAL "5247414e")
+  message(FATAL_ERROR "ROBOGAN_MODEL=${ROBOGAN_MODEL}: not a robogan model file (no RGAN header)")
+endif()
+
 project(robogan VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -24,6 +37,18 @@ option(ROBOGAN_WERROR "treat the project's compiler warnings as errors" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RoboganWarnings)
+
+# Installation layout (GNUInstallDirs; libraries in Debian's multiarch directory, also for the
+# cross builds). The terminal finds its shipped model relative to its own location,
+# ROBOGAN_DATA_FROM_BIN (e.g. ../share/robogan), so an installed tree or package can move.
+if(NOT DEFINED CMAKE_INSTALL_LIBDIR AND CMAKE_LIBRARY_ARCHITECTURE)
+  set(CMAKE_INSTALL_LIBDIR lib/${CMAKE_LIBRARY_ARCHITECTURE})
+endif()
+include(GNUInstallDirs)
+file(RELATIVE_PATH ROBOGAN_DATA_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_DATADIR}/robogan)
+# Where `robogan model install` puts models and `robogan design` looks first (FHS state
+# directory; ROBOGAN_MODEL_DIR overrides it at run time).
+set(ROBOGAN_SYSTEM_MODEL_DIR /var/lib/robogan/models CACHE PATH "installed models of a field computer")
 
 if(NOT ROBOGAN_RUNTIME_ONLY)
   find_package(PkgConfig REQUIRED)
@@ -78,3 +103,6 @@ if(BUILD_TESTING)
   endif()
   add_subdirectory(tests)
 endif()
+
+include(RoboganInstall)    # cmake --install: programs, model, DBC, systemd unit, headers, find_package(robogan)
+include(RoboganPackaging)  # cpack: robogan-runtime (every preset), robogan-trainer (release)

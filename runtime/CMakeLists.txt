@@ -1,15 +1,24 @@
 # The field runtime: allocation-free model loading and constrained design sampling.
 # robogan_runtime depends only on FlatBuffers (headers and the generated schema) and header-only
 # parts of shared/; it is C++17 without exceptions or RTTI, for small ARM Linux computers.
+# Installed as robogan::runtime (cmake/RoboganInstall.cmake): its public headers name no
+# FlatBuffers type, so the schema and FlatBuffers stay private to the build; a program that
+# links it gets shared/'s designs, limits and terrains (robogan::shared) for its own use.
 add_library(robogan_runtime
   src/status.cpp
   src/model.cpp
   src/model_file.cpp
   src/sampler.cpp
 )
-target_include_directories(robogan_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(robogan_runtime PUBLIC robogan_model_format)
-set_target_properties(robogan_runtime PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_sources(robogan_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
+  include/robogan/runtime/arena_plan.hpp
+  include/robogan/runtime/model.hpp
+  include/robogan/runtime/model_file.hpp
+  include/robogan/runtime/sampler.hpp
+  include/robogan/runtime/status.hpp)
+target_link_libraries(robogan_runtime PRIVATE $<BUILD_INTERFACE:robogan_model_format> INTERFACE robogan_shared)
+target_compile_features(robogan_runtime PUBLIC cxx_std_17)
+set_target_properties(robogan_runtime PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON EXPORT_NAME runtime)
 target_compile_options(robogan_runtime PRIVATE -fno-exceptions -fno-rtti)
 robogan_warnings(robogan_runtime)
 
@@ -25,8 +34,19 @@ add_executable(robogan
   cli/model_cmd.cpp
   cli/inventory_cmd.cpp
 )
-target_link_libraries(robogan PRIVATE robogan_runtime robogan_can robogan_shared_io robogan_cli_support nlohmann_json::nlohmann_json)
-target_compile_definitions(robogan PRIVATE ROBOGAN_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/default.rgm")
+target_link_libraries(robogan PRIVATE robogan_runtime robogan_model_format robogan_can robogan_shared_io robogan_cli_support nlohmann_json::nlohmann_json)
+# The shipped model is found relative to the program (README, Field computer), never by a path
+# of this tree: the build tree gets the installed layout's copy beside its robogan
+# (build/*/share/robogan/default.rgm for build/*/runtime/robogan), verified by the program itself
+# in native builds.
+target_compile_definitions(robogan PRIVATE ROBOGAN_DATA_FROM_BIN="${ROBOGAN_DATA_FROM_BIN}"
+                           ROBOGAN_SYSTEM_MODEL_DIR="${ROBOGAN_SYSTEM_MODEL_DIR}")
+set(shipped_model "$<TARGET_FILE_DIR:robogan>/${ROBOGAN_DATA_FROM_BIN}/default.rgm")
+add_custom_command(TARGET robogan POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory "$<TARGET_FILE_DIR:robogan>/${ROBOGAN_DATA_FROM_BIN}"
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ROBOGAN_MODEL} "${shipped_model}"
+  COMMAND "$<$<NOT:$<BOOL:${CMAKE_CROSSCOMPILING}>>:$<TARGET_FILE:robogan>;model;verify;${shipped_model}>"
+  COMMENT "shipped model beside robogan" COMMAND_EXPAND_LISTS VERBATIM)
 robogan_warnings(robogan)
 
 # libFuzzer target for the loader: clang++ -fsanitize=fuzzer,address,undefined beside the main

@@ -2,7 +2,11 @@
 # robogan_shared has no dependency beyond the C++ library; robogan_shared_io adds terrain
 # files (JSON) and atomic file writes for the command-line front ends.
 add_library(robogan_shared src/design.cpp src/module_limits.cpp src/terrain.cpp)
-target_include_directories(robogan_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_sources(robogan_shared PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
+  include/robogan/design.hpp include/robogan/hardware.hpp include/robogan/module_limits.hpp
+  include/robogan/random.hpp include/robogan/terrain.hpp)
+target_compile_features(robogan_shared PUBLIC cxx_std_17)
+set_target_properties(robogan_shared PROPERTIES EXPORT_NAME shared)  # robogan::shared (cmake/RoboganInstall.cmake)
 robogan_warnings(robogan_shared)
 
 add_library(robogan_shared_io src/terrain_file.cpp src/atomic_file.cpp)

@@ -30,6 +30,12 @@ packages+=(
 packages+=(
   libcairo2-dev
 )
+# URDF of designs: urdfdom parses it in the tests (liburdfdom-dev), check_urdf checks it
+# (liburdfdom-tools). Packages: dpkg-deb, dpkg-shlibdeps (dpkg-dev), systemd-analyze (systemd)
+# for tools/package-test.sh; GNU time for the README's memory figure.
+packages+=(
+  liburdfdom-dev liburdfdom-tools dpkg-dev systemd time
+)
 
 missing=()
 for p in "${packages[@]}"; do

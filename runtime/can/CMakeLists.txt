@@ -15,7 +15,11 @@ else()
 endif()
 set_target_properties(robogan_can PROPERTIES CXX_STANDARD 17)
 target_compile_options(robogan_can PRIVATE -fno-exceptions -fno-rtti)
-target_include_directories(robogan_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_sources(robogan_can PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
+  include/robogan/can/candump_log.hpp include/robogan/can/frame.hpp include/robogan/can/limits.hpp
+  include/robogan/can/protocol.hpp include/robogan/can/socketcan.hpp include/robogan/can/tracker.hpp)
+target_compile_features(robogan_can PUBLIC cxx_std_17)
+set_target_properties(robogan_can PROPERTIES EXPORT_NAME can)  # robogan::can (cmake/RoboganInstall.cmake)
 # limits.hpp (ModuleLimits from live counts) needs shared/'s headers.
 target_link_libraries(robogan_can PUBLIC robogan_shared)
 robogan_warnings(robogan_can)

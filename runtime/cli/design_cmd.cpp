@@ -2,8 +2,11 @@
 //                [--max leg=2,wheel=4,legwheel=0] [--count K] [--samples S] [--seed S]
 //                [--mode exact|filter] [--json]
 //                [--iface can0 [--listen-ms MS] | --inventory-log FILE.log] [--timeout-periods N]
+//                [--sheet]
 // With --iface (or a candump -L log), the modules available on the CAN bus are the limits (and
 // --max, if given, limits further); the modules excluded are listed with the reason.
+// --sheet prints each design's assembly sheet (per port the module and its HEBI actuators, the
+// counts per type, the modules left over); --json always has it as "assembly".
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +20,7 @@
 #include "commands.hpp"
 #include "inventory_cmd.hpp"
 #include "model_store.hpp"
+#include "robogan/hardware.hpp"
 #include "robogan/module_limits.hpp"
 #include "robogan/runtime/sampler.hpp"
 #include "robogan/terrain_file.hpp"
@@ -75,6 +79,67 @@ std::string chassis_drawing(const Design& d, const char* indent) {
   return buf;
 }
 
+constexpr Module kModuleTypes[] = {Module::kLeg, Module::kWheel, Module::kLegWheel};
+constexpr HebiActuator kActuators[] = {HebiActuator::kX8_9, HebiActuator::kX8_16, HebiActuator::kX5_9, HebiActuator::kX8_3};
+
+// What building a design takes (robogan/hardware.hpp) and what stays in the inventory.
+json assembly_json(const Design& d, const ModuleLimits& inventory) {
+  json ports = json::array();
+  for (int p = 0; p < kPortCount; ++p) {
+    const Module m = d.ports[static_cast<std::size_t>(p)];
+    const ModuleHardware h = module_hardware(m);
+    json actuators = json::array();
+    for (int j = 0; j < h.joint_count; ++j) {
+      const ModuleJoint& mj = h.joints[static_cast<std::size_t>(j)];
+      actuators.push_back({{"joint", mj.role}, {"hebi", hebi_name(mj.actuator)}});
+    }
+    ports.push_back({{"port", p}, {"position", port_position_name(p)}, {"module", module_name(m)}, {"actuators", actuators}});
+  }
+  const auto counts = module_counts(d);
+  const auto act = actuator_counts(d);
+  json modules = json::object(), left = json::object(), actuators = json::object();
+  for (Module m : kModuleTypes) {
+    const int used = counts[static_cast<std::size_t>(m)];
+    modules[module_name(m)] = used;
+    const int have = inventory.limit(m);
+    left[module_name(m)] = have >= ModuleLimits::kUnlimited ? json(nullptr) : json(have - used);
+  }
+  int total = 0;
+  for (HebiActuator a : kActuators) {
+    actuators[hebi_name(a)] = act[static_cast<std::size_t>(a)];
+    total += act[static_cast<std::size_t>(a)];
+  }
+  return {{"ports", ports}, {"modules", modules}, {"empty_ports", counts[0]}, {"actuators", actuators},
+          {"actuators_total", total}, {"left_over", left}};
+}
+
+// The sheet as text, from the same JSON.
+std::string assembly_text(const json& a, const char* indent) {
+  std::string s;
+  char line[256];
+  std::snprintf(line, sizeof line, "%sport  position      module    HEBI actuators\n", indent);
+  s += line;
+  for (const json& p : a["ports"]) {
+    std::string acts;
+    for (const json& x : p["actuators"]) acts += (acts.empty() ? "" : ", ") + x["hebi"].get<std::string>() + " (" + x["joint"].get<std::string>() + ")";
+    std::snprintf(line, sizeof line, "%s%4d  %-12s  %-8s  %s\n", indent, p["port"].get<int>(), p["position"].get<std::string>().c_str(),
+                  p["module"].get<std::string>().c_str(), acts.empty() ? "-" : acts.c_str());
+    s += line;
+  }
+  std::string mods, acts, left;
+  for (Module m : kModuleTypes) {
+    mods += (mods.empty() ? "" : ", ") + std::to_string(a["modules"][module_name(m)].get<int>()) + " " + module_name(m);
+    const json& l = a["left_over"][module_name(m)];
+    left += (left.empty() ? "" : ", ") + std::string(module_name(m)) + " " + (l.is_null() ? "not limited" : std::to_string(l.get<int>()));
+  }
+  for (HebiActuator x : kActuators)
+    acts += (acts.empty() ? "" : ", ") + std::to_string(a["actuators"][hebi_name(x)].get<int>()) + " " + hebi_name(x);
+  s += std::string(indent) + "modules: " + mods + "; empty ports " + std::to_string(a["empty_ports"].get<int>()) + "\n";
+  s += std::string(indent) + "actuators: " + acts + " (" + std::to_string(a["actuators_total"].get<int>()) + " in all)\n";
+  s += std::string(indent) + "left over in the inventory: " + left + "\n";
+  return s;
+}
+
 ModuleLimits tighter(const ModuleLimits& a, const ModuleLimits& b) {
   ModuleLimits out;
   for (Module m : {Module::kLeg, Module::kWheel, Module::kLegWheel}) out.set(m, std::min(a.limit(m), b.limit(m)));
@@ -94,7 +159,7 @@ struct DesignCmd {
   int samples = 64;
   std::uint64_t seed = 0;
   std::string mode = "exact";
-  bool as_json = false;
+  bool as_json = false, sheet = false;
   std::string iface, inventory_log;
   InventoryOptions inventory_options;
 
@@ -158,7 +223,8 @@ struct DesignCmd {
                        {"probability", r.probability},
                        {"probability_given_limits", r.probability_given_limits},
                        {"chosen_by_samples", r.chosen_by_samples},
-                       {"inventory", {{"leg", c[1]}, {"wheel", c[2]}, {"legwheel", c[3]}}}});
+                       {"inventory", {{"leg", c[1]}, {"wheel", c[2]}, {"legwheel", c[3]}}},
+                       {"assembly", assembly_json(r.design, limits)}});
       }
       json lim = json::object();
       for (Module mm : {Module::kLeg, Module::kWheel, Module::kLegWheel})
@@ -205,6 +271,7 @@ struct DesignCmd {
       std::printf("%4d  %s  %11.4f  %13.4f  %s\n", i + 1, to_string(r.design).c_str(), r.probability,
                   r.probability_given_limits, inventory_text(r.design).c_str());
       std::printf("%s\n", chassis_drawing(r.design, "      ").c_str());
+      if (sheet) std::printf("%s\n", assembly_text(assembly_json(r.design, limits), "      ").c_str());
     }
   }
 };
@@ -224,7 +291,9 @@ void register_design_commands(CLI::App& app) {
   c->add_option("--seed", cmd->seed, "seed of the latent samples and draws");
   c->add_option("--mode", cmd->mode, "exact: most probable designs within the limits; filter: the paper's filter and random fallback")
       ->check(CLI::IsMember({"exact", "filter"}));
-  c->add_flag("--json", cmd->as_json, "print JSON: designs [{design, probability, ...}], timing_us");
+  c->add_flag("--json", cmd->as_json, "print JSON: designs [{design, probability, ..., assembly}], timing_us");
+  c->add_flag("--sheet", cmd->sheet,
+              "print each design's assembly sheet: per port the module and its HEBI actuators, counts per type, modules left over");
   auto* iface = c->add_option("--iface", cmd->iface, "take the limits from the modules available on this CAN bus, e.g. can0");
   auto* log = c->add_option("--inventory-log", cmd->inventory_log, "take the limits from the inventory at the end of a candump -L log");
   iface->excludes(log);

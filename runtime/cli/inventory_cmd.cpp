@@ -9,12 +9,14 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "robogan/atomic_file.hpp"
 #include "robogan/can/candump_log.hpp"
 #include "robogan/can/limits.hpp"
 #include "robogan/can/protocol.hpp"
@@ -85,17 +87,47 @@ LiveInventory snapshot(const can::Tracker& tracker, can::TimeUs now_us, const st
 }
 
 // Feeds a candump -L log to the tracker; *end_us is its last time stamp.
+// A log is read line by line, never whole, but a field computer still refuses one that is
+// larger than half a day of a busy bus, or a "line" longer than any candump -L line (CAN FD:
+// 64 data bytes, 128 hex digits), before spending memory on it.
+constexpr std::uintmax_t kMaxLogBytes = std::uintmax_t{256} << 20;
+constexpr std::size_t kMaxLogLine = 512;
+
 bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_regular_file(status)) {
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (!ec && bytes > kMaxLogBytes) {
+      *error = path + ": " + byte_size_text(bytes) + ", more than the " + byte_size_text(kMaxLogBytes) + " a candump log may be; not read";
+      return false;
+    }
+  }
   std::ifstream in(path);
   if (!in) {
     *error = path + ": cannot open: " + std::strerror(errno);
     return false;
   }
   std::string line;
+  line.reserve(kMaxLogLine + 1);
   int number = 0;
   *end_us = 0;
-  while (std::getline(in, line)) {
+  // Reads at most kMaxLogLine characters of a line; false at the end of the file.
+  auto next_line = [&in, &line]() {
+    line.clear();
+    for (int c = in.get(); c != std::char_traits<char>::eof(); c = in.get()) {
+      if (c == '\n') return true;
+      if (line.size() > kMaxLogLine) return true;  // too long: reported below
+      line.push_back(static_cast<char>(c));
+    }
+    return !line.empty();
+  };
+  while (next_line()) {
     ++number;
+    if (line.size() > kMaxLogLine) {
+      *error = path + ":" + std::to_string(number) + ": line longer than " + std::to_string(kMaxLogLine) + " characters: not a candump -L log";
+      return false;
+    }
     can::LogRecord rec;
     const can::LogParseStatus st = can::parse_candump_line(line.data(), line.size(), &rec);
     if (st == can::LogParseStatus::kBlank) continue;

@@ -129,11 +129,12 @@ void register_model_commands(CLI::App& app) {
   });
 
   auto* install = model->add_subcommand(
-      "install", "Verify a model file and install it as the newest model of DIR (atomic write; the previous one is kept).");
+      "install", "Verify a model file and install it as the newest model of DIR, by default the model directory that `robogan design` reads first (atomic write; the previous one is kept).");
   install->add_option("FILE", s->install_file, "model file (.rgm)")->required();
-  install->add_option("--dir", s->install_dir, "model directory, as given to --model-dir")->required();
+  install->add_option("--dir", s->install_dir, "model directory, as given to --model-dir (default: " + default_model_dir() + ")");
   install->add_flag("--json", s->install_json, "print JSON {installed, previous}");
   install->callback([s] {
+    if (s->install_dir.empty()) s->install_dir = default_model_dir();
     const std::string target = install_model(s->install_file, s->install_dir);
     const auto all = installed_models(s->install_dir);
     const std::string previous = all.size() > 1 ? all[1] : "";

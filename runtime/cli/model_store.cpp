@@ -1,7 +1,10 @@
 #include "model_store.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string_view>
@@ -10,8 +13,11 @@
 #include "robogan/model_format.hpp"
 #include "robogan/runtime/model_file.hpp"
 
-#ifndef ROBOGAN_DEFAULT_MODEL
-#define ROBOGAN_DEFAULT_MODEL "models/default.rgm"
+#ifndef ROBOGAN_DATA_FROM_BIN
+#define ROBOGAN_DATA_FROM_BIN "../share/robogan"
+#endif
+#ifndef ROBOGAN_SYSTEM_MODEL_DIR
+#define ROBOGAN_SYSTEM_MODEL_DIR "/var/lib/robogan/models"
 #endif
 
 namespace robogan::cli {
@@ -48,7 +54,19 @@ std::string load_error(const LoadedModel& m) {
 
 }  // namespace
 
-std::string default_model_path() { return ROBOGAN_DEFAULT_MODEL; }
+std::string default_model_dir() {
+  const char* env = std::getenv("ROBOGAN_MODEL_DIR");
+  return env && *env ? env : ROBOGAN_SYSTEM_MODEL_DIR;
+}
+
+std::string shipped_model_path() {
+  // The program's own file (Linux; qemu-user answers for the emulated program).
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) return {};
+  self[n] = '\0';
+  return (fs::path(self).parent_path() / ROBOGAN_DATA_FROM_BIN / "default.rgm").lexically_normal().string();
+}
 
 std::unique_ptr<LoadedModel> read_model(const std::string& path) {
   auto m = std::make_unique<LoadedModel>();
@@ -63,6 +81,12 @@ std::unique_ptr<LoadedModel> read_model(const std::string& path) {
   }
   if (m->status == runtime::Status::kOk) m->status = m->model.load(m->bytes, m->size);
   if (m->status == runtime::Status::kFileOpenFailed) m->error = path + ": cannot open model file (missing, unreadable or not a file)";
+  else if (m->status == runtime::Status::kFileTooLarge) {
+    std::error_code ec;
+    const std::uintmax_t bytes = fs::file_size(path, ec);
+    m->error = path + ": " + (ec ? std::string("model file") : byte_size_text(bytes)) + ", more than the " +
+               byte_size_text(runtime::kMaxModelBytes) + " a model file may be; not read";
+  }
   else if (m->status != runtime::Status::kOk) m->error = load_error(*m);
   return m;
 }
@@ -100,33 +124,55 @@ std::string install_model(const std::string& file, const std::string& dir) {
 }
 
 void ModelChoice::add_to(CLI::App* cmd) {
-  auto* f = cmd->add_option("--model", file, "model file (.rgm); default: " + default_model_path());
+  auto* f = cmd->add_option("--model", file,
+                            "model file (.rgm); default: the newest installed in the model directory (" + default_model_dir() +
+                                ", $ROBOGAN_MODEL_DIR), else the shipped " + shipped_model_path());
   auto* d = cmd->add_option("--model-dir", dir, "take the newest valid model installed in DIR (`robogan model install`)");
   f->excludes(d);
 }
 
-std::unique_ptr<LoadedModel> ModelChoice::load() const {
-  if (dir.empty()) {
-    const std::string path = file.empty() ? default_model_path() : file;
-    auto m = read_model(path);
-    if (m->status == runtime::Status::kOk) return m;
-    if (file.empty() && m->status == runtime::Status::kFileOpenFailed)
-      throw Failure("no model: the default " + path + " is missing; pass --model FILE or --model-dir DIR");
-    throw Failure(m->error);
-  }
-  if (!fs::is_directory(dir)) throw Failure(dir + ": model directory does not exist");
-  const std::vector<std::string> paths = installed_models(dir);
-  if (paths.empty()) throw Failure(dir + ": no installed model (robogan model install FILE --dir " + dir + ")");
-  std::vector<std::string> skipped;
+namespace {
+
+// The newest valid model of dir, warning for each newer corrupt one; null when none is valid.
+std::unique_ptr<LoadedModel> newest_valid(const std::vector<std::string>& paths, std::vector<std::string>* skipped) {
   for (const std::string& path : paths) {
     auto m = read_model(path);
     if (m->status == runtime::Status::kOk) {
-      for (const std::string& s : skipped) std::cerr << "robogan: warning: " << s << "; using " << path << "\n";
+      for (const std::string& s : *skipped) std::cerr << "robogan: warning: " << s << "; using " << path << "\n";
       return m;
     }
-    skipped.push_back(m->error);
+    skipped->push_back(m->error);
   }
-  throw Failure(dir + ": no valid model; the newest: " + skipped.front());
+  return nullptr;
+}
+
+}  // namespace
+
+std::unique_ptr<LoadedModel> ModelChoice::load() const {
+  if (!file.empty()) {
+    auto m = read_model(file);
+    if (m->status != runtime::Status::kOk) throw Failure(m->error);
+    return m;
+  }
+  std::vector<std::string> skipped;
+  if (!dir.empty()) {
+    if (!fs::is_directory(dir)) throw Failure(dir + ": model directory does not exist");
+    const std::vector<std::string> paths = installed_models(dir);
+    if (paths.empty()) throw Failure(dir + ": no installed model (robogan model install FILE --dir " + dir + ")");
+    if (auto m = newest_valid(paths, &skipped)) return m;
+    throw Failure(dir + ": no valid model; the newest: " + skipped.front());
+  }
+  // No choice given: the model directory's newest valid model, else the shipped one.
+  const std::string model_dir = default_model_dir();
+  if (auto m = newest_valid(installed_models(model_dir), &skipped)) return m;
+  const std::string shipped = shipped_model_path();
+  for (const std::string& s : skipped) std::cerr << "robogan: warning: " << s << "; using the shipped " << shipped << "\n";
+  auto m = read_model(shipped);
+  if (m->status == runtime::Status::kOk) return m;
+  if (m->status == runtime::Status::kFileOpenFailed)
+    throw Failure("no model: none installed in " + model_dir + " and the shipped " + (shipped.empty() ? "default.rgm" : shipped) +
+                  " is missing; pass --model FILE or install one (robogan model install FILE)");
+  throw Failure(m->error);
 }
 
 }  // namespace robogan::cli

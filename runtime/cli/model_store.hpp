@@ -1,7 +1,12 @@
 // Model files for the terminal: reading one into an aligned buffer and checking it, choosing
-// the model of a command (--model FILE | --model-dir DIR | the shipped models/default.rgm),
-// and the install directory (model-NNNNNN.rgm, newest = highest number; install keeps the
-// previous one so a start-up can fall back when the newest is corrupt).
+// the model of a command (--model FILE | --model-dir DIR | the newest installed in the model
+// directory | the shipped default.rgm), and the install directory (model-NNNNNN.rgm, newest =
+// highest number; install keeps the previous one so a start-up can fall back when the newest
+// is corrupt).
+//
+// Nothing here knows the source tree: the model directory is $ROBOGAN_MODEL_DIR, else the
+// system's (ROBOGAN_SYSTEM_MODEL_DIR, /var/lib/robogan/models), and the shipped model lies at
+// ROBOGAN_DATA_FROM_BIN (../share/robogan) from the directory of the running program.
 #pragma once
 
 #include <cstdint>
@@ -37,16 +42,21 @@ std::vector<std::string> installed_models(const std::string& dir);
 // missing), and removes all but it and the previous one. Returns the new path.
 std::string install_model(const std::string& file, const std::string& dir);
 
-// --model FILE | --model-dir DIR, else the shipped default model.
+// --model FILE | --model-dir DIR, else the newest valid model of default_model_dir(), else the
+// shipped model.
 struct ModelChoice {
   std::string file;
   std::string dir;
   void add_to(CLI::App* cmd);
-  // The chosen model, loaded; with --model-dir the newest valid one, warning on stderr for
+  // The chosen model, loaded; from a directory the newest valid one, warning on stderr for
   // each newer one that is corrupt. Throws Failure when there is none.
   std::unique_ptr<LoadedModel> load() const;
 };
 
-std::string default_model_path();
+// $ROBOGAN_MODEL_DIR when set and not empty, else the system model directory.
+std::string default_model_dir();
+// The model shipped with this program: <its directory>/ROBOGAN_DATA_FROM_BIN/default.rgm
+// (empty when the program's own path cannot be read).
+std::string shipped_model_path();
 
 }  // namespace robogan::cli

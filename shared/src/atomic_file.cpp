@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +29,33 @@ std::optional<std::string> read_file(const std::string& path, std::string* error
     return std::nullopt;
   }
   return ss.str();
+}
+
+std::optional<std::string> read_file(const std::string& path, std::string* error, std::uintmax_t max_bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (error) *error = path + ": cannot open: " + std::strerror(errno);
+    return std::nullopt;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    if (error) *error = path + ": not a regular file";
+    return std::nullopt;
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
+    if (error)
+      *error = path + ": " + byte_size_text(static_cast<std::uintmax_t>(st.st_size)) + ", more than the " + byte_size_text(max_bytes) +
+               " allowed; not read";
+    return std::nullopt;
+  }
+  return read_file(path, error);
+}
+
+std::string byte_size_text(std::uintmax_t bytes) {
+  char b[48];
+  if (bytes >= (1u << 20) && bytes % (1u << 20) == 0) std::snprintf(b, sizeof b, "%ju MiB", bytes >> 20);
+  else if (bytes >= 1000000) std::snprintf(b, sizeof b, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  else std::snprintf(b, sizeof b, "%ju bytes", bytes);
+  return b;
 }
 
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error) {

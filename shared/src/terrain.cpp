@@ -55,8 +55,8 @@ Terrain generate_terrain(const TerrainParams& params) {
 
 std::string validate_terrain(const Terrain& t) {
   constexpr double kMaxCoord_m = 100.0, kMaxSide_m = 20.0, kMaxHeight_m = 2.0;
-  constexpr std::size_t kMaxBlocks = 20000;
-  if (t.blocks.size() > kMaxBlocks) return "too many blocks (" + std::to_string(t.blocks.size()) + " > 20000)";
+  if (t.blocks.size() > kMaxTerrainBlocks)
+    return "too many blocks (" + std::to_string(t.blocks.size()) + " > " + std::to_string(kMaxTerrainBlocks) + ")";
   for (std::size_t i = 0; i < t.blocks.size(); ++i) {
     const Block& b = t.blocks[i];
     const std::string where = "block " + std::to_string(i) + ": ";

@@ -122,8 +122,12 @@ std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* 
 }
 
 std::optional<Terrain> load_terrain_file(const std::string& path, std::string* error) {
-  const auto text = read_file(path, error);
-  if (!text) return std::nullopt;
+  std::string read_err;
+  const auto text = read_file(path, &read_err, kMaxTerrainFileBytes);
+  if (!text) {
+    if (error) *error = "terrain file " + read_err;
+    return std::nullopt;
+  }
   std::string err;
   auto t = parse_terrain_json(*text, &err);
   if (!t && error) *error = "terrain file " + path + ": " + err;

@@ -85,5 +85,13 @@ check design-log-missing 1 "$d/none.log: cannot open" -- "$R" design --model "$d
 check design-both 2 "excludes" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --iface can0
 check design-missing-iface 1 "can9: no such CAN interface" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --iface can9
 
+# Oversized logs are refused before they are read: the file by its size (a sparse file), a
+# line longer than any candump -L line by its length.
+truncate -s 300M "$d/huge.log"
+check replay-too-large 1 "huge.log: 300 MiB, more than the 256 MiB a candump log may be; not read" -- "$R" inventory --replay "$d/huge.log"
+{ head -3 "$F/healthy.log"; head -c 100000 /dev/zero | tr '\0' 'x'; echo; } >"$d/longline.log"
+check replay-long-line 1 "longline.log:4: line longer than 512 characters" -- "$R" inventory --replay "$d/longline.log"
+check design-log-long-line 1 "longline.log:4: line longer than 512 characters" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$d/longline.log"
+
 echo "inventory_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

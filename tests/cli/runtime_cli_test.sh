@@ -20,6 +20,8 @@ check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
 ok() { pass=$((pass+1)); }
 bad() { echo "FAIL $1"; fail=$((fail+1)); }
 
+# Nothing installed in the model directory that `design` reads first, unless a check says so.
+export ROBOGAN_MODEL_DIR="$dir/no-installed-models"
 "$MAKE" "$dir/m1.rgm" 1 && "$MAKE" "$dir/m2.rgm" 2 && "$MAKE" "$dir/m3.rgm" 3 || { echo "FAIL make_test_model"; exit 1; }
 M=(--model "$dir/m1.rgm")
 
@@ -46,9 +48,38 @@ check missing-model 1 "$dir/none.rgm: cannot open model file" -- "$R" design --m
 check missing-model-dir 1 "$dir/nodir: model directory does not exist" -- "$R" design --model-dir "$dir/nodir" --terrain-seed 1
 mkdir "$dir/empty"
 check empty-model-dir 1 "$dir/empty: no installed model" -- "$R" design --model-dir "$dir/empty" --terrain-seed 1
-default_model=$("$R" design --help | sed -n 's/.*default: \([^ ]*\.rgm\).*/\1/p' | head -1)
-if [ -f "$default_model" ]; then check default-model 0 "" -- "$R" design --terrain-seed 1
-else check default-model-missing 1 "no model: the default $default_model is missing" -- "$R" design --terrain-seed 1; fi
+# The shipped model lies beside the program (../share/robogan from its directory), never in
+# the source tree; --help names it.
+default_model=$("$R" design --help | sed -n 's/.*else the shipped \([^ ]*\.rgm\).*/\1/p' | head -1)
+case "$default_model" in */share/robogan/default.rgm) ok ;; *) bad "help names the shipped model as '$default_model'" ;; esac
+if [ -f "$default_model" ]; then
+  check default-model 0 "" -- "$R" design --terrain-seed 1 --json
+  python3 -c 'import json,sys; m=json.load(open(sys.argv[1]))["model"]; assert m == sys.argv[2], m' "$dir/out" "$default_model" && ok || bad "default model used: $(head -c 200 "$dir/out")"
+else check default-model-missing 1 "the shipped $default_model is missing" -- "$R" design --terrain-seed 1; fi
+# A model installed without --dir goes to $ROBOGAN_MODEL_DIR, and design takes it from there;
+# a corrupt one there falls back to the shipped model with a warning.
+check install-default-dir 0 "" -- env ROBOGAN_MODEL_DIR="$dir/field" "$R" model install "$dir/m2.rgm"
+[ -f "$dir/field/model-000001.rgm" ] && ok || bad "model install without --dir: $(ls "$dir/field" 2>&1)"
+env ROBOGAN_MODEL_DIR="$dir/field" "$R" design --terrain-seed 1 --json >"$dir/out" 2>"$dir/err" &&
+  grep -qF "\"model\":\"$dir/field/model-000001.rgm\"" "$dir/out" && [ ! -s "$dir/err" ] && ok || bad "design reads ROBOGAN_MODEL_DIR: $(cat "$dir/err")"
+if [ -f "$default_model" ]; then
+  printf '\x55' | dd of="$dir/field/model-000001.rgm" bs=1 seek=7000 conv=notrunc status=none
+  env ROBOGAN_MODEL_DIR="$dir/field" "$R" design --terrain-seed 1 --json >"$dir/out" 2>"$dir/err" &&
+    grep -qF "\"model\":\"$default_model\"" "$dir/out" && grep -q "warning: $dir/field/model-000001.rgm: CRC32 mismatch.*; using the shipped $default_model" "$dir/err" &&
+    ok || bad "corrupt installed model: fallback to the shipped one: $(cat "$dir/err")"
+fi
+touch "$dir/plainfile"
+check install-unwritable 1 "$dir/plainfile/models: cannot create model directory" -- "$R" model install "$dir/m1.rgm" --dir "$dir/plainfile/models"
+
+# Oversized inputs are refused before they are read (sparse files: no disk, and no memory
+# spent, in well under a second).
+truncate -s 156M "$dir/huge.json"
+start=$(date +%s%N)
+check terrain-too-large 1 "huge.json: 156 MiB, more than the 8 MiB allowed; not read" -- "$R" design "${M[@]}" --terrain "$dir/huge.json"
+[ $(( ($(date +%s%N) - start) / 1000000 )) -lt 2000 ] && ok || bad "oversized terrain took over 2 s"
+truncate -s 65M "$dir/huge.rgm"
+check model-too-large 1 "huge.rgm: 65 MiB, more than the 64 MiB a model file may be; not read" -- "$R" model verify "$dir/huge.rgm"
+check terrain-not-a-file 1 "$dir: not a regular file" -- "$R" design "${M[@]}" --terrain "$dir"
 check missing-terrain 1 "$dir/none.json" -- "$R" design "${M[@]}" --terrain "$dir/none.json"
 python3 - "$dir" <<'PY'
 import json, sys
@@ -112,6 +143,28 @@ assert a["timing_us"] > 0 and c["mode"] == "filter" and len(c["designs"]) <= 8
 PY
 "$R" design "${M[@]}" --terrain-seed 7 --count 2 >"$dir/table.txt" && grep -q "front (+x)" "$dir/table.txt" && grep -qE '^ +1  [nlwb]{6} ' "$dir/table.txt" && ok || bad design-table
 
+# The assembly sheet: per port the module and its HEBI actuators, counts, what is left over.
+python3 - "$dir/d1.json" <<'PY' && ok || bad assembly-json
+import json, sys
+hebi = {"none": [], "leg": ["X8-9", "X8-16", "X5-9"], "wheel": ["X5-9", "X8-3"], "legwheel": ["X8-9", "X8-16", "X5-9", "X8-3"]}
+letter = {"n": "none", "l": "leg", "w": "wheel", "b": "legwheel"}
+limits = {"leg": 2, "wheel": 4, "legwheel": 0}
+for x in json.load(open(sys.argv[1]))["designs"]:
+    a = x["assembly"]
+    assert [p["module"] for p in a["ports"]] == [letter[c] for c in x["design"]], a
+    assert [p["position"] for p in a["ports"]] == ["front-left", "middle-left", "back-left", "front-right", "middle-right", "back-right"]
+    want = {}
+    for p in a["ports"]:
+        assert [q["hebi"] for q in p["actuators"]] == hebi[p["module"]], p
+        for h in hebi[p["module"]]: want[h] = want.get(h, 0) + 1
+    assert {k: v for k, v in a["actuators"].items() if v} == want and a["actuators_total"] == sum(want.values()), a
+    assert a["modules"] == x["inventory"] and a["empty_ports"] == x["design"].count("n")
+    assert a["left_over"] == {t: limits[t] - x["inventory"][t] for t in limits}, a["left_over"]
+PY
+"$R" design "${M[@]}" --terrain-seed 7 --max wheel=3 --count 1 --sheet >"$dir/sheet.txt" &&
+  grep -q "HEBI actuators" "$dir/sheet.txt" && grep -qE "left over in the inventory: leg not limited, wheel [0-3], legwheel not limited" "$dir/sheet.txt" &&
+  [ "$(grep -cE '^ +[0-5]  (front|middle|back)-(left|right) ' "$dir/sheet.txt")" -eq 6 ] && ok || { bad design-sheet; cat "$dir/sheet.txt"; }
+
 # install: atomic, keeps the previous model, the start-up falls back when the newest is corrupt.
 D="$dir/models"
 check install-1 0 "" -- "$R" model install "$dir/m1.rgm" --dir "$D"
@@ -146,6 +199,8 @@ import json, math, sys
 got, want = (json.load(open(p)) for p in sys.argv[1:3])
 for k in ("timing_us", "model"):
     got.pop(k, None); want.pop(k, None)
+for x in got["designs"]:
+    x.pop("assembly")  # the assembly sheet came later; derived from the design and limits alone
 def same(a, b):
     if isinstance(a, float) or isinstance(b, float):
         return math.isclose(a, b, rel_tol=1e-4, abs_tol=1e-9)

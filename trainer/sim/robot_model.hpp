@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "robogan/design.hpp"
+#include "robogan/hardware.hpp"
 
 namespace robogan::sim {
 
@@ -42,18 +43,20 @@ inline constexpr bool port_is_left(int port) { return port < 3; }
 // -1 front, 0 middle, +1 back
 inline constexpr int port_row(int port) { return port % 3 - 1; }
 
-// A joint as the authors' URDF gives it: range in the module's own convention, torque and speed limits.
+// A joint as the authors' URDF gives it: range in the module's own convention, torque and speed
+// limits, and the HEBI actuator that drives it (robogan/hardware.hpp, checked below).
 struct JointSpec {
   double lo_rad, hi_rad;
   double torque_Nm;
   double speed_rad_s;
+  HebiActuator actuator;
 };
 // Leg joints. J1 yaws the leg about the vertical (pi/2 = straight out of the port), J2 pitches it
 // (0 = upper link level, + lifts the foot), J3 is the knee (pi/2 = lower link vertical,
 // + opens the knee outward).
-inline constexpr JointSpec kLegJ1{kPi / 6, 5 * kPi / 6, 20.0, 3.14};   // X8-9
-inline constexpr JointSpec kLegJ2{-kPi / 4, kPi / 4, 38.0, 1.571};     // X8-16
-inline constexpr JointSpec kLegJ3{0.785, 2.356, 13.0, 1.466};          // X5-9
+inline constexpr JointSpec kLegJ1{kPi / 6, 5 * kPi / 6, 20.0, 3.14, HebiActuator::kX8_9};
+inline constexpr JointSpec kLegJ2{-kPi / 4, kPi / 4, 38.0, 1.571, HebiActuator::kX8_16};
+inline constexpr JointSpec kLegJ3{0.785, 2.356, 13.0, 1.466, HebiActuator::kX5_9};
 inline constexpr double kLegJ1Neutral_rad = kPi / 2;
 inline constexpr double kLegJ3Neutral_rad = kPi / 2;
 // Geometry and masses read from the authors' URDF (urdf/llllll.urdf, bbbbbb.urdf, wwwwww.urdf of
@@ -75,7 +78,10 @@ inline constexpr double kFootFriction = 1.2;
 // Wheel module. The hand-crafted controller holds the steer joint (X5-9, +-pi/3, 13 Nm) at the
 // angle that points the wheel forward (-pi/3, 0, pi/3 by port position, as the authors' code), so the
 // steer is modelled as rigid there: every wheel's axle lies along the chassis y axis.
-inline constexpr JointSpec kWheelDrive{-1e9, 1e9, 7.0, 8.796};  // X8-3, continuous
+inline constexpr JointSpec kWheelDrive{-1e9, 1e9, 7.0, 8.796, HebiActuator::kX8_3};  // continuous
+// The steer the controller holds (rigid in the simulator: its mass is the chassis'; the URDF
+// makes it a fixed joint). Speed as the X5-9 knee.
+inline constexpr JointSpec kWheelSteer{-kPi / 3, kPi / 3, 13.0, 1.466, HebiActuator::kX5_9};
 inline constexpr double kWheelRadius_m = 0.105;
 inline constexpr double kWheelWidth_m = 0.0254;
 inline constexpr double kWheelMass_kg = 0.498;
@@ -85,6 +91,17 @@ inline constexpr double kWheelDrop_m = 0.086;        // URDF: port to wheel cent
 // Anisotropic friction [0.8, 0.8, 1.8]: rolling direction 0.8, along the axle 1.8.
 inline constexpr double kWheelFrictionRolling = 0.8;
 inline constexpr double kWheelFrictionAxial = 1.8;
+
+// The chassis body: the plate, and the parts of modules that the simulator fixes to it (each leg's
+// J1 actuator, each wheel's steer).
+inline double chassis_mass_kg(const Design& design) {
+  double m = kChassisMass_kg;
+  for (Module mod : design.ports) {
+    if (mod == Module::kWheel) m += kWheelSteerMass_kg;
+    if (mod == Module::kLeg || mod == Module::kLegWheel) m += kHipActuatorMass_kg;
+  }
+  return m;
+}
 
 inline constexpr double kGroundFriction = 0.8;
 inline constexpr double kBlockFriction = 0.7;
@@ -100,5 +117,16 @@ struct JointLosses {
 };
 inline constexpr JointLosses kX8Losses{0.5, 0.5};
 inline constexpr JointLosses kX5Losses{0.1, 0.1};
+
+// The same actuators as the assembly sheet's table (robogan/hardware.hpp), joint by joint.
+static_assert(module_hardware(Module::kLeg).joints[0].actuator == kLegJ1.actuator &&
+              module_hardware(Module::kLeg).joints[1].actuator == kLegJ2.actuator &&
+              module_hardware(Module::kLeg).joints[2].actuator == kLegJ3.actuator);
+static_assert(module_hardware(Module::kLegWheel).joints[0].actuator == kLegJ1.actuator &&
+              module_hardware(Module::kLegWheel).joints[1].actuator == kLegJ2.actuator &&
+              module_hardware(Module::kLegWheel).joints[2].actuator == kLegJ3.actuator &&
+              module_hardware(Module::kLegWheel).joints[3].actuator == kWheelDrive.actuator);
+static_assert(module_hardware(Module::kWheel).joints[0].actuator == kWheelSteer.actuator &&
+              module_hardware(Module::kWheel).joints[1].actuator == kWheelDrive.actuator);
 
 }  // namespace robogan::sim

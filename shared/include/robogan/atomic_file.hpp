@@ -4,6 +4,7 @@
 // killed mid-write (kill -9) leaves it behind for remove_interrupted_writes.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,6 +12,11 @@
 namespace robogan {
 
 std::optional<std::string> read_file(const std::string& path, std::string* error);
+// The same for files that must stay small: a file larger than max_bytes, or not a regular file,
+// is refused before anything is read ("PATH: 163577856 bytes, more than the 8388608 allowed").
+std::optional<std::string> read_file(const std::string& path, std::string* error, std::uintmax_t max_bytes);
+// "156.0 MB", "8 MiB": sizes in messages.
+std::string byte_size_text(std::uintmax_t bytes);
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error);
 // Removes the temporaries that interrupted writes left in dir (not its subdirectories): a
 // resumed job's first step. Only for a directory no other process is writing to.

@@ -96,6 +96,9 @@ TerrainParams draw_terrain_params(std::uint64_t seed);
 Terrain generate_terrain(const TerrainParams& params);
 inline Terrain terrain_from_seed(std::uint64_t seed) { return generate_terrain(draw_terrain_params(seed)); }
 
+// Most blocks a terrain may have (the training distribution places under a thousand).
+inline constexpr std::size_t kMaxTerrainBlocks = 20000;
+
 // Checks every number a simulator or network will read. Returns an empty string when valid,
 // else one line naming the first problem.
 std::string validate_terrain(const Terrain& t);

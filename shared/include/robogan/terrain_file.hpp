@@ -9,12 +9,17 @@
 // becomes one block per non-zero cell, added to the listed blocks.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
 #include "robogan/terrain.hpp"
 
 namespace robogan {
+
+// A terrain file of kMaxTerrainBlocks blocks written by terrain_to_json is about 4 MB: larger
+// files are refused before they are read (a field computer has little memory to parse in).
+inline constexpr std::uintmax_t kMaxTerrainFileBytes = std::uintmax_t{8} << 20;
 
 // Parses and validates; on failure returns nullopt and a one-line message in *error.
 std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* error);
