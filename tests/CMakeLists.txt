@@ -38,6 +38,14 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   robogan_warnings(unit_tests)
   robogan_gtests(unit_tests 600 SLOW "Landscape.*:Simulation.NoNonFiniteResultsAcrossModuleMixes:Simulation.MirroredDesignOnMirroredTerrainTravelsTheSame:ProcessPool.ResultsDoNotDependOnWorkerCountOrOrder:Trainer.RewardTermRaisesTheGeneratedJAndResumesExactly")
 
+  # The URDF of every design against the simulator's bodies and joints (urdfdom parses it, as
+  # check_urdf does: Debian liburdfdom-dev); check_urdf itself runs in tests/cli/robot_cli_test.sh.
+  find_package(urdfdom REQUIRED)
+  add_executable(urdf_tests unit/urdf_test.cpp)
+  target_link_libraries(urdf_tests PRIVATE robogan_sim urdfdom::urdfdom_model GTest::gtest_main)
+  robogan_warnings(urdf_tests)
+  robogan_gtests(urdf_tests 300)
+
   # The exported model in the runtime against the trainer's reference forward pass.
   add_executable(export_tests unit/export_test.cpp)
   target_link_libraries(export_tests PRIVATE robogan_gan robogan_runtime GTest::gtest_main)
@@ -55,6 +63,10 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   # The command line, end to end: exit codes, messages, determinism across worker counts.
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
   set_tests_properties(cli PROPERTIES TIMEOUT 600 LABELS cli)
+
+  # urdf (check_urdf on a sample of designs) and render, end to end.
+  add_test(NAME robot_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/robot_cli_test.sh $<TARGET_FILE:robogan-train>)
+  set_tests_properties(robot_cli PROPERTIES TIMEOUT 300 LABELS "cli;fast")
 
   # The shipped step ranks designs as a 4x finer exact reference does (a small sample; the full
   # 200-design check is `robogan-train fidelity`, see README).

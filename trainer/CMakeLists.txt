@@ -5,6 +5,7 @@ add_library(robogan_sim
   sim/evaluator.cpp
   sim/rank_correlation.cpp
   sim/j_identity.cpp
+  sim/urdf.cpp
 )
 target_include_directories(robogan_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_sim PUBLIC robogan_shared PRIVATE PkgConfig::ODE)
@@ -78,12 +79,13 @@ add_library(robogan_experiments
   experiments/suite_runner.cpp
   experiments/person_rules.cpp
   experiments/emergency_quality.cpp
+  experiments/render.cpp
 )
 target_include_directories(robogan_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runtime robogan_model_writer robogan_train_support
                       nlohmann_json::nlohmann_json PRIVATE PkgConfig::CAIRO)
 robogan_warnings(robogan_experiments)
 
-add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp)
+add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/robot_commands.cpp)
 target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_train_support robogan_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)

@@ -54,7 +54,9 @@ report = open(f"{d}/report.md").read()
 for needle in ["## Table I", "## Table II", "## Ground truth", "Regret", "GA-50", "RoboGAN-crowding", "MolGAN", "Q-learning", "Fit2form"]:
     if needle not in report: problems.append(f"report lacks {needle}")
 if report.lower().count("held**") != 5: problems.append("report: not 5 claims")  # "**Held**" and "**Not held**"
-for png in ["max_distance.png", "distinct.png", "emergency.png", "regret.png", "learning_curves.png", "top_designs.png"]:
+renders = sorted(f for f in os.listdir(d) if f.startswith("top_design_") and f.endswith(".png"))
+if renders != ["top_design_1001.png", "top_design_1002.png"]: problems.append(f"top-design renders: {renders}")
+for png in ["max_distance.png", "distinct.png", "emergency.png", "regret.png", "learning_curves.png"] + renders:
     b = open(f"{d}/{png}", "rb").read()
     if not (b.startswith(b"\x89PNG\r\n\x1a\n") and len(b) > 2000) or f"]({png})" not in report: problems.append(f"picture {png}")
 if open(f"{d}/runs.csv").read().count("\n") != len(want) + 1: problems.append("runs.csv rows")

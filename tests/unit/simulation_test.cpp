@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 #include "sim/simulation.hpp"
 
@@ -83,6 +84,39 @@ TEST(Simulation, SameInputsGiveBitIdenticalResults) {
   const EvalResult b = simulate(D("lwblwb"), t);
   EXPECT_EQ(a, b);
   EXPECT_EQ(std::memcmp(&a.distance_m, &b.distance_m, sizeof(double)), 0);
+}
+
+// robogan-train render records an episode: recording changes nothing the episode does, and
+// what it records is the episode (the path ends where the chassis ends, snapshots every 2.5 s).
+TEST(Simulation, RecordingAnEpisodeChangesNothing) {
+  for (const char* design : {"lwblwb", "wwwbbw", "llllll"}) {
+    for (std::uint64_t seed : {3, 7}) {
+      const Terrain t = terrain_from_seed(seed);
+      const SimConfig cfg;
+      const auto plain = make_controller(cfg.controller), traced = make_controller(cfg.controller);
+      const EvalResult a = simulate_episode(D(design), t, cfg, *plain);
+      EpisodeTrace trace;
+      trace.snapshot_every_s = 2.5;
+      const EvalResult b = simulate_episode(D(design), t, cfg, *traced, &trace);
+      EXPECT_EQ(std::memcmp(&a.distance_m, &b.distance_m, sizeof(double)), 0) << design << " on " << seed;
+      EXPECT_EQ(a, b);
+      EXPECT_EQ(trace.result, a);
+      ASSERT_FALSE(trace.path.empty());
+      EXPECT_EQ(trace.path.size(), static_cast<std::size_t>(std::lround(a.sim_time_s / cfg.dt_s)) + 1);
+      EXPECT_EQ(trace.path.back()[1], a.distance_m);
+      ASSERT_GE(trace.snapshots.size(), 2u);
+      EXPECT_EQ(trace.snapshots.front().t_s, 0.0);
+      EXPECT_NEAR(trace.snapshots[1].t_s, 2.5, 1e-9);
+      EXPECT_NEAR(trace.snapshots.back().t_s, a.sim_time_s, 1e-4);
+      // Three points per leg or leg-wheel (hip, knee, foot or wheel), two per wheel.
+      std::size_t points = 0;
+      for (Module m : D(design).ports) points += m == Module::kWheel ? 2 : m == Module::kNone ? 0 : 3;
+      EXPECT_EQ(trace.points.size(), points);
+      for (const TraceSnapshot& s : trace.snapshots) EXPECT_EQ(s.points_m.size(), points);
+    }
+  }
+  // And the J of the configuration is unchanged by an episode recorded before it.
+  EXPECT_EQ(simulate(D("lwblwb"), terrain_from_seed(3)), simulate(D("lwblwb"), terrain_from_seed(3)));
 }
 
 TEST(Simulation, MirroredDesignOnMirroredTerrainTravelsTheSame) {

@@ -109,6 +109,9 @@ void add_experiment_command(CLI::App& app);
 // Registers `landscape` (landscape_command.cpp).
 void add_landscape_command(CLI::App& app);
 
+// Registers urdf and render (robot_commands.cpp).
+void add_robot_commands(CLI::App& app);
+
 // Registers train, export and quality (training_commands.cpp).
 void add_training_commands(CLI::App& app);
 

@@ -4,6 +4,7 @@
 //   exhaustive  all 4096 designs on one terrain, ranked
 //   fidelity    ranking at the shipped step against a 4x finer dWorldStep reference
 //   train, export, quality: see training_commands.cpp
+//   urdf, render: see robot_commands.cpp
 // Exit codes: 0 success, 1 failure, 2 usage error.
 #include <csignal>
 #include <CLI/CLI.hpp>
@@ -281,6 +282,7 @@ int run_command(int argc, char** argv) {
   robogan::cli::add_training_commands(app);
   robogan::cli::add_experiment_command(app);
   robogan::cli::add_landscape_command(app);
+  robogan::cli::add_robot_commands(app);
   TerrainCmd terrain_cmd;
   EvalCmd eval_cmd;
   ExhaustiveCmd exhaustive_cmd;

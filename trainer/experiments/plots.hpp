@@ -49,6 +49,9 @@ struct DesignRow {
 };
 std::string designs_png(const std::vector<DesignRow>& rows);
 
+// Colours of the module types in every picture (legs red, wheels blue, leg-wheels teal).
+std::uint32_t module_colour(Module m);
+
 // Colours used for the methods in every picture (by position in the suite's method list).
 std::uint32_t method_colour(std::size_t index);
 

@@ -12,6 +12,7 @@
 #include "cli/ground_truth.hpp"
 #include "cli/progress.hpp"
 #include "experiments/plots.hpp"
+#include "experiments/render.hpp"
 #include "experiments/solution_metrics.hpp"
 #include "experiments/suite_methods.hpp"
 #include "robogan/atomic_file.hpp"
@@ -297,27 +298,29 @@ class SuiteRunner {
     cli::write_or_fail(out_ / "learning_curves.png", line_chart_png(lc));
     in.pictures.push_back("learning_curves.png");
 
-    std::vector<DesignRow> rows;
+    // The best of the pictured method's first proposals on each pictured terrain, moving
+    // (render.hpp: the same picture as robogan-train render draws).
     for (std::size_t k = 0; k < terrains_.size() && k < kPicturedTerrains; ++k) {
       const TestTerrain& t = terrains_[k];
-      for (const RunRecord& r : runs_)
-        if (r.method == kPicturedMethod && r.terrain_seed == t.seed && r.run == 0) {
-          DesignRow row;
-          row.terrain = t.terrain;
-          char cap[160];
-          std::snprintf(cap, sizeof cap, "terrain %llu (blocks up to %.3f m): %s's first %zu proposals; optimum %.2f m",
-                        static_cast<unsigned long long>(t.seed), row.terrain.params.max_height_m,
-                        std::string(find_method(kPicturedMethod)->label).c_str(), r.top.size(), t.optimum_m);
-          row.caption = cap;
-          for (const auto& name : r.top) {
-            const Design d = *parse_design(name);
-            row.designs.push_back({d, j_of(t, d)});
-          }
-          rows.push_back(row);
-        }
+      for (const RunRecord& r : runs_) {
+        if (r.method != kPicturedMethod || r.terrain_seed != t.seed || r.run != 0 || r.top.empty()) continue;
+        Design best = *parse_design(r.top.front());
+        for (const auto& name : r.top)
+          if (j_of(t, *parse_design(name)) > j_of(t, best)) best = *parse_design(name);
+        RenderRequest req;
+        req.design = best;
+        req.terrain = t.terrain;
+        char label[160];
+        std::snprintf(label, sizeof label, "terrain %llu (%s's best of its first %zu proposals; optimum %.2f m)",
+                      static_cast<unsigned long long>(t.seed), std::string(find_method(kPicturedMethod)->label).c_str(), r.top.size(),
+                      t.optimum_m);
+        req.terrain_label = label;
+        req.config = s_.sim();
+        const std::string file = "top_design_" + std::to_string(t.seed) + ".png";
+        cli::write_or_fail(out_ / file, render_episode(req).png);
+        in.pictures.push_back(file);
+      }
     }
-    cli::write_or_fail(out_ / "top_designs.png", designs_png(rows));
-    in.pictures.push_back("top_designs.png");
   }
 
   SuiteResult write_report() {

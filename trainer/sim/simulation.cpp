@@ -134,7 +134,8 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  EvalResult run(Controller& controller);
+  EvalResult run(Controller& controller, EpisodeTrace* trace);
+  RobotDescription describe() const;
 
  private:
   dBodyID add_body(const dMass& m, double x, double y, double z);
@@ -145,6 +146,7 @@ class World {
   void read_state(double t, RobotState* s) const;
   void apply(const RobotState& state, const std::array<PortCommand, kPortCount>& cmd);
   bool state_is_sane() const;
+  void snapshot(double t, EpisodeTrace* trace) const;
   void collide();
   static void near_callback(void* data, dGeomID a, dGeomID b);
 
@@ -168,6 +170,15 @@ class World {
   std::vector<dBodyID> bodies_;
   std::array<PortParts, kPortCount> parts_{};
   double chassis_z0_m_ = 0;
+  // Points fixed to bodies (offsets in the body's frame) that a trace records: hips, knees,
+  // feet, wheel centres.
+  struct BodyPoint {
+    dBodyID body;
+    std::array<double, 3> offset_m;
+    TracePoint what;
+  };
+  std::vector<BodyPoint> points_;
+  void add_point(dBodyID body, double x, double y, double z, int port, TracePoint::Kind kind);
   double contact_erp_ = 0, contact_cfm_ = 0;
   bool rigid_knees_ = false;
 };
@@ -217,12 +228,7 @@ World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg,
   for (Module m : design.ports) depth_m = std::max(depth_m, module_depth_m(m) - kPortZ_m);
   chassis_z0_m_ = depth_m + 0.005;
   dMass m;
-  double chassis_mass = kChassisMass_kg;
-  for (Module mod : design.ports) {
-    if (mod == Module::kWheel) chassis_mass += kWheelSteerMass_kg;
-    if (mod == Module::kLeg || mod == Module::kLegWheel) chassis_mass += kHipActuatorMass_kg;
-  }
-  dMassSetBoxTotal(&m, chassis_mass, kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
+  dMassSetBoxTotal(&m, chassis_mass_kg(design), kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
   chassis_ = add_body(m, 0, 0, chassis_z0_m_);
   dGeomID cg = dCreateBox(robot_space_, kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
   dGeomSetBody(cg, chassis_);
@@ -300,6 +306,9 @@ void World::build_leg(int port, bool with_wheel) {
   if (knee) set_stops(parts.leg[2], kLegJ3);
 
   const double foot_x = hx + ux * L, foot_y = hy + uy * L, foot_z = hz - L2;
+  add_point(upper, hx, hy, hz, port, TracePoint::kHip);
+  add_point(upper, hx + ux * L, hy + uy * L, hz, port, TracePoint::kKnee);
+  add_point(lower, foot_x, foot_y, foot_z, port, with_wheel ? TracePoint::kWheel : TracePoint::kFoot);
   if (!with_wheel) {
     dGeomID foot = dCreateSphere(robot_space_, kFootRadius_m);
     dGeomSetBody(foot, lower);
@@ -321,6 +330,29 @@ void World::build_wheel(int port) {
   const double x = pm.x_m + ux * kWheelOutward_m, y = pm.y_m + uy * kWheelOutward_m;
   const double z = chassis_z0_m_ + kPortZ_m - kWheelDrop_m;
   parts_[static_cast<std::size_t>(port)].drive = add_wheel(chassis_, x, y, z, 0.0);
+  add_point(chassis_, pm.x_m, pm.y_m, chassis_z0_m_ + kPortZ_m, port, TracePoint::kHip);
+  add_point(chassis_, x, y, z, port, TracePoint::kWheel);
+}
+
+void World::add_point(dBodyID body, double x, double y, double z, int port, TracePoint::Kind kind) {
+  // Body frames start aligned with the world (wheels, turned about their centre, get none here).
+  const double* p = dBodyGetPosition(body);
+  points_.push_back({body, {x - p[0], y - p[1], z - p[2]}, {port, design_.ports[static_cast<std::size_t>(port)], kind}});
+}
+
+void World::snapshot(double t, EpisodeTrace* trace) const {
+  TraceSnapshot s;
+  s.t_s = t;
+  const double* p = dBodyGetPosition(chassis_);
+  const double* R = dBodyGetRotation(chassis_);
+  s.chassis_m = {p[0], p[1], p[2]};
+  s.chassis_rotation = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
+  for (const BodyPoint& bp : points_) {
+    dVector3 w;
+    dBodyGetRelPointPos(bp.body, bp.offset_m[0], bp.offset_m[1], bp.offset_m[2], w);
+    s.points_m.push_back({w[0], w[1], w[2]});
+  }
+  trace->snapshots.push_back(std::move(s));
 }
 
 Joint1 World::add_wheel(dBodyID parent, double x, double y, double z, double yaw_rad) {
@@ -453,12 +485,24 @@ bool World::state_is_sane() const {
   return true;
 }
 
-EvalResult World::run(Controller& controller) {
+EvalResult World::run(Controller& controller, EpisodeTrace* trace) {
   controller.reset(design_);
   RobotState state;
   std::array<PortCommand, kPortCount> cmd{};
   const long steps = std::lround(cfg_.duration_s / cfg_.dt_s);
   const long stuck_steps = std::max(1L, std::lround(kStuckWindow_s / cfg_.dt_s));
+  const long snapshot_steps = trace ? std::max(1L, std::lround(trace->snapshot_every_s / cfg_.dt_s)) : 0;
+  // Reads the state after a step; changes nothing the next step sees.
+  auto record = [&](long done) {
+    const double* p = dBodyGetPosition(chassis_);
+    const double t = static_cast<double>(done) * cfg_.dt_s;
+    trace->path.push_back({t, p[0], p[1], p[2]});
+    if (done % snapshot_steps == 0) snapshot(t, trace);
+  };
+  if (trace) {
+    for (const BodyPoint& bp : points_) trace->points.push_back(bp.what);
+    record(0);
+  }
   double window_x = 0, window_y = 0;
   EvalResult r;
   long step = 0;
@@ -472,8 +516,11 @@ EvalResult World::run(Controller& controller) {
     else dWorldStep(world_, cfg_.dt_s);
     dJointGroupEmpty(contacts_);
     if (!state_is_sane()) {
-      return {0.0, StopReason::kExploded, static_cast<float>(static_cast<double>(step + 1) * cfg_.dt_s)};
+      r = {0.0, StopReason::kExploded, static_cast<float>(static_cast<double>(step + 1) * cfg_.dt_s)};
+      if (trace) trace->result = r;
+      return r;
     }
+    if (trace) record(step + 1);
     if (!cfg_.early_stops) continue;
     const double* p = dBodyGetPosition(chassis_);
     const double* R = dBodyGetRotation(chassis_);  // row-major 3x4; body z axis is column 2
@@ -490,7 +537,122 @@ EvalResult World::run(Controller& controller) {
   }
   r.distance_m = dBodyGetPosition(chassis_)[0];
   r.sim_time_s = static_cast<float>(static_cast<double>(step) * cfg_.dt_s);
+  if (trace) {
+    if (trace->snapshots.empty() || trace->snapshots.back().t_s != static_cast<double>(step) * cfg_.dt_s)
+      snapshot(static_cast<double>(step) * cfg_.dt_s, trace);
+    trace->result = r;
+  }
   return r;
+}
+
+namespace {
+
+double get_param(const Joint1& j, int param) {
+  const int p = param + (j.axis == 0 ? 0 : dParamGroup);
+  return dJointGetType(j.joint) == dJointTypeUniversal ? dJointGetUniversalParam(j.joint, p) : dJointGetHingeParam(j.joint, p);
+}
+
+// +1 when ODE's angle of j grows as `child` turns positively about `axis` (through `anchor`)
+// relative to the other body, -1 otherwise: found by turning the child a little and back.
+double urdf_sign(const Joint1& j, dBodyID child, const dVector3 anchor, const dVector3 axis) {
+  const double before = joint_angle(j);
+  const dVector3 p0 = {dBodyGetPosition(child)[0], dBodyGetPosition(child)[1], dBodyGetPosition(child)[2], 0};
+  dMatrix3 R0;
+  std::copy(dBodyGetRotation(child), dBodyGetRotation(child) + 12, R0);
+  constexpr double kTurn_rad = 1e-3;
+  dMatrix3 D, R1;
+  dRFromAxisAndAngle(D, axis[0], axis[1], axis[2], kTurn_rad);
+  dMultiply0_333(R1, D, R0);
+  const dVector3 rel = {p0[0] - anchor[0], p0[1] - anchor[1], p0[2] - anchor[2], 0};
+  dVector3 moved;
+  dMultiply0_331(moved, D, rel);
+  dBodySetRotation(child, R1);
+  dBodySetPosition(child, anchor[0] + moved[0], anchor[1] + moved[1], anchor[2] + moved[2]);
+  const double after = joint_angle(j);
+  dBodySetRotation(child, R0);
+  dBodySetPosition(child, p0[0], p0[1], p0[2]);
+  return after > before ? 1.0 : -1.0;
+}
+
+}  // namespace
+
+RobotDescription World::describe() const {
+  RobotDescription d;
+  const double* c0 = dBodyGetPosition(chassis_);
+  auto body = [&](dBodyID b, const std::string& name) {
+    dMass m;
+    dBodyGetMass(b, &m);
+    const double* R = dBodyGetRotation(b);
+    // World inertia R I R^T (ODE matrices: rows of 4).
+    double I[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        double v = 0;
+        for (int a = 0; a < 3; ++a)
+          for (int k = 0; k < 3; ++k) v += R[r * 4 + a] * m.I[a * 4 + k] * R[c * 4 + k];
+        I[r][c] = v;
+      }
+    const double* p = dBodyGetPosition(b);
+    d.bodies.push_back({name, m.mass, {p[0] - c0[0], p[1] - c0[1], p[2] - c0[2]}, {I[0][0], I[0][1], I[0][2], I[1][1], I[1][2], I[2][2]}});
+  };
+  auto joint = [&](const Joint1& j, const std::string& name, const std::string& parent, const std::string& child, dBodyID child_body) {
+    JointDescription jd;
+    jd.name = name;
+    jd.parent = parent;
+    jd.child = child;
+    dVector3 anchor, axis;
+    if (dJointGetType(j.joint) == dJointTypeUniversal) {
+      dJointGetUniversalAnchor(j.joint, anchor);
+      if (j.axis == 0) dJointGetUniversalAxis1(j.joint, axis);
+      else dJointGetUniversalAxis2(j.joint, axis);
+    } else {
+      dJointGetHingeAnchor(j.joint, anchor);
+      dJointGetHingeAxis(j.joint, axis);
+    }
+    jd.anchor_m = {anchor[0] - c0[0], anchor[1] - c0[1], anchor[2] - c0[2]};
+    jd.axis = {axis[0], axis[1], axis[2]};
+    const double lo = get_param(j, dParamLoStop), hi = get_param(j, dParamHiStop);
+    jd.limited = std::isfinite(lo) && std::isfinite(hi);
+    if (jd.limited) {
+      const double sign = urdf_sign(j, child_body, anchor, axis);
+      jd.lower_rad = std::min(sign * lo, sign * hi);
+      jd.upper_rad = std::max(sign * lo, sign * hi);
+    }
+    jd.effort_Nm = j.max_torque_Nm * cfg_.torque_scale;
+    jd.velocity_rad_s = j.max_speed_rad_s;
+    jd.damping_Nms_rad = j.losses.damping_Nms_rad;
+    jd.friction_Nm = j.losses.friction_Nm;
+    d.joints.push_back(jd);
+  };
+  body(chassis_, "chassis");
+  for (int port = 0; port < kPortCount; ++port) {
+    const PortParts& parts = parts_[static_cast<std::size_t>(port)];
+    const std::string p = "port" + std::to_string(port) + "_";
+    if (parts.module == Module::kLeg || parts.module == Module::kLegWheel) {
+      const dBodyID upper = dJointGetBody(parts.leg[0].joint, 1);
+      const std::string upper_name = rigid_knees_ ? p + "leg" : p + "upper";
+      body(upper, upper_name);
+      joint(parts.leg[0], p + "j1", "chassis", upper_name, upper);
+      joint(parts.leg[1], p + "j2", "chassis", upper_name, upper);
+      std::string lower_name = upper_name;
+      if (parts.leg[2].joint) {
+        const dBodyID lower = dJointGetBody(parts.leg[2].joint, 1);
+        lower_name = p + "lower";
+        body(lower, lower_name);
+        joint(parts.leg[2], p + "j3", upper_name, lower_name, lower);
+      }
+      if (parts.module == Module::kLegWheel) {
+        const dBodyID wheel = dJointGetBody(parts.drive.joint, 0);
+        body(wheel, p + "wheel");
+        joint(parts.drive, p + "drive", lower_name, p + "wheel", wheel);
+      }
+    } else if (parts.module == Module::kWheel) {
+      const dBodyID wheel = dJointGetBody(parts.drive.joint, 0);
+      body(wheel, p + "wheel");
+      joint(parts.drive, p + "drive", "chassis", p + "wheel", wheel);
+    }
+  }
+  return d;
 }
 
 }  // namespace
@@ -500,11 +662,18 @@ void init_physics() {
   std::call_once(once, init_once);
 }
 
-EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {
+EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller,
+                            EpisodeTrace* trace) {
   init_physics();
   dRandSetSeed(0);  // QuickStep shuffles rows with the global dRand: same start, same result
   World world(design, terrain, config, controller.holds_knees_fixed());
-  return world.run(controller);
+  return world.run(controller, trace);
+}
+
+RobotDescription describe_robot(const Design& design, bool rigid_knees) {
+  init_physics();
+  const World world(design, Terrain{}, SimConfig{}, rigid_knees);
+  return world.describe();
 }
 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller) {

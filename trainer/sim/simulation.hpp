@@ -1,8 +1,10 @@
 // One episode of one design on one terrain in its own ODE world: J = forward displacement.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "controller.hpp"
 #include "robot_model.hpp"
@@ -61,11 +63,58 @@ struct EvalResult {
   friend bool operator==(const EvalResult&, const EvalResult&) = default;
 };
 
+// The simulator's bodies and joints of a design at its build pose, read back from ODE: what the
+// URDF of design_urdf (urdf.hpp) must equal. Positions relative to the chassis' centre, axes
+// and inertias in the chassis' (= world) axes. Names as the URDF's: chassis, portN_upper,
+// portN_lower (portN_leg when the knee is rigid), portN_wheel; joints portN_j1, _j2, _j3, _drive.
+struct BodyDescription {
+  std::string name;
+  double mass_kg = 0;
+  std::array<double, 3> com_m{};
+  std::array<double, 6> inertia_kg_m2{};  // ixx ixy ixz iyy iyz izz about the centre of mass
+};
+struct JointDescription {
+  std::string name, parent, child;       // bodies
+  std::array<double, 3> anchor_m{}, axis{};
+  bool limited = false;                   // revolute with stops, else continuous
+  double lower_rad = 0, upper_rad = 0;    // URDF convention: the child turns by +q about axis
+  double effort_Nm = 0, velocity_rad_s = 0, damping_Nms_rad = 0, friction_Nm = 0;
+};
+struct RobotDescription {
+  std::vector<BodyDescription> bodies;
+  std::vector<JointDescription> joints;
+};
+RobotDescription describe_robot(const Design& design, bool rigid_knees = false);
+
 // Call once per process before any simulation (idempotent).
 void init_physics();
 
-// One episode, J = forward displacement, whatever mirror_average says.
-EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller);
+// What an episode looked like, for pictures (robogan-train render): the chassis' path at every
+// step and, every snapshot_every_s, the robot's key points. Recording only reads the state after
+// each step: an episode with a trace ends exactly as one without (tests/unit/simulation_test.cpp).
+struct TracePoint {
+  int port = 0;
+  Module module = Module::kNone;
+  enum Kind : std::uint8_t { kHip, kKnee, kFoot, kWheel } kind = kHip;
+};
+struct TraceSnapshot {
+  double t_s = 0;
+  std::array<double, 3> chassis_m{};
+  std::array<double, 9> chassis_rotation{};  // row-major, body axes in the columns
+  std::vector<std::array<double, 3>> points_m;  // as EpisodeTrace::points
+};
+struct EpisodeTrace {
+  double snapshot_every_s = 1.0;
+  std::vector<TracePoint> points;                 // what each snapshot's points_m are
+  std::vector<std::array<double, 4>> path;        // t_s, x_m, y_m, z_m of the chassis, every step
+  std::vector<TraceSnapshot> snapshots;           // at t = 0, every snapshot_every_s, and at the end
+  EvalResult result;
+};
+
+// One episode, J = forward displacement, whatever mirror_average says; recorded into *trace
+// when given.
+EvalResult simulate_episode(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller,
+                            EpisodeTrace* trace = nullptr);
 
 // Deterministic: the same design, terrain and config give a bit-identical result in any
 // process, in any order (ODE's global random state is reset at the start of each episode).

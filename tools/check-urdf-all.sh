@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# check_urdf (Debian liburdfdom-tools) on the URDF of all 4096 designs, written by
+# robogan-train urdf; tests/cli/robot_cli_test.sh checks a sample, tests/unit/urdf_test.cpp
+# compares every design's masses and limits with the simulator's. About four minutes on 2 busy cores.
+set -euo pipefail
+usage() { echo "usage: tools/check-urdf-all.sh [path/to/robogan-train]   (default: build/release/trainer/robogan-train)"; }
+case "${1:-}" in -h|--help) usage; exit 0 ;; -*) echo "check-urdf-all: unknown option $1" >&2; usage >&2; exit 2 ;; esac
+T=${1:-$(cd "$(dirname "$0")/.." && pwd)/build/release/trainer/robogan-train}
+[ -x "$T" ] || { echo "check-urdf-all: $T: not built (cmake --build --preset release)" >&2; exit 1; }
+command -v check_urdf >/dev/null || { echo "check-urdf-all: check_urdf not found: install liburdfdom-tools (tools/install-deps.sh)" >&2; exit 1; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+letters=(n l w b)
+start=$(date +%s)
+# One design per index; two at a time (xargs -P 2).
+for ((i = 0; i < 4096; i++)); do
+  d=""
+  for ((p = 5; p >= 0; p--)); do d+=${letters[$(( (i >> (2 * p)) & 3 ))]}; done
+  echo "$d"
+done | xargs -P 2 -I{} sh -c '"$0" urdf --design {} --out "$1/{}.urdf" >/dev/null &&
+  check_urdf "$1/{}.urdf" >"$1/{}.txt" 2>&1 && grep -q "Successfully Parsed XML" "$1/{}.txt" && rm "$1/{}.urdf" "$1/{}.txt" ||
+  { echo "check-urdf-all: check_urdf rejects {}:"; head -5 "$1/{}.txt"; exit 255; }' "$T" "$tmp"
+echo "check-urdf-all: check_urdf accepts all 4096 designs ($(( $(date +%s) - start )) s)"
