@@ -42,10 +42,11 @@ bad() { echo "FAIL $*"; fail=$((fail+1)); }
 # expect NAME COND-COMMAND...: counts the check
 expect() { local name=$1; shift; if "$@"; then ok; else bad "$name"; fi; }
 
-# GLIBC_2.34 -> 2.34: the newest symbol version a binary needs from a library.
+# GLIBC_2.34 -> 2.34: the newest symbol version a binary needs from a library (the build's own
+# objdump, which reads its target's binaries).
 newest_version() {  # newest_version PREFIX FILE...
   local prefix=$1; shift
-  objdump -T "$@" 2>/dev/null | grep -o "${prefix}[0-9.]*" | sed "s/^$prefix//" | sort -V | tail -1
+  "$objdump" -T "$@" 2>/dev/null | grep -o "${prefix}[0-9.]*" | sed "s/^$prefix//" | sort -V | tail -1
 }
 
 declare -A deb_arch_of=([x86-64]=amd64 [aarch64]=arm64 [armhf]=armhf)
@@ -56,6 +57,8 @@ for d in "${dirs[@]}"; do
   if ! cpack --config "$d/CPackConfig.cmake" -B "$d/packages" >"$tmp/cpack.log" 2>&1; then
     bad "$d: cpack failed"; cat "$tmp/cpack.log"; continue
   fi
+  objdump=$(sed -n 's/^CMAKE_OBJDUMP:FILEPATH=//p' "$d/CMakeCache.txt")
+  [ -x "$objdump" ] || objdump=objdump
   machine=$(readelf -h "$d/runtime/robogan" | sed -n 's/^ *Machine: *//p')
   case "$machine" in *X86-64*) want=amd64 ;; *AArch64*) want=arm64 ;; *ARM*) want=armhf ;; *) want=unknown ;; esac
   for deb in "$d"/packages/*.deb; do
@@ -100,6 +103,7 @@ for d in "${dirs[@]}"; do
     libstdcxx=$(echo "$depends" | sed -n 's/.*libstdc++6 (>= \([0-9.]*\)).*/\1/p')
     need_libc=$(newest_version GLIBC_ "${bins[@]}")
     need_cxx=$(newest_version GLIBCXX_3.4. "${bins[@]}")
+    expect "$deb: no GLIBC/GLIBCXX symbol versions read with $objdump" sh -c "[ -n '$need_libc' ] && [ -n '$need_cxx' ]"
     expect "$deb: needs GLIBC $need_libc, depends on libc6 >= '$libc'" sh -c "[ -n '$libc' ] && printf '%s\n%s\n' '$need_libc' '$libc' | sort -V -C"
     # GLIBCXX_3.4.30 is GCC 12's libstdc++, 3.4.29 GCC 11's (and so on, one per major release).
     expect "$deb: needs GLIBCXX_3.4.$need_cxx, depends on libstdc++6 >= '$libstdcxx'" \
