@@ -22,10 +22,11 @@ check render-missing-terrain 1 "$dir/none.json" -- "$T" render --design lwblwb -
 check render-unwritable 1 "/nonexistent/dir/r.png" -- "$T" render --design lwblwb --terrain-seed 1 --duration 1 --out /nonexistent/dir/r.png
 check render-bad-every 2 "--every" -- "$T" render --design lwblwb --terrain-seed 1 --every 0 --out "$dir/x.png"
 
-# check_urdf accepts a spread of designs: the four uniform ones, the empty one, every 97th index.
+# check_urdf accepts a spread of designs: the four uniform ones, the empty one, every 199th index
+# (urdf_tests parses all 4096 with the same parser).
 letters=(n l w b)
 designs=(nnnnnn llllll wwwwww bbbbbb lwblwb)
-for ((i = 5; i < 4096; i += 97)); do
+for ((i = 5; i < 4096; i += 199)); do
   d=""
   for ((p = 5; p >= 0; p--)); do d+=${letters[$(( (i >> (2 * p)) & 3 ))]}; done
   designs+=("$d")
