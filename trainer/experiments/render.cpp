@@ -195,6 +195,9 @@ RenderResult render_episode(const RenderRequest& req) {
       if (std::abs(p[1] - x) < best) best = std::abs(p[1] - x), y = p[2];
     return y;
   };
+  cairo_save(c.cr);
+  cairo_rectangle(c.cr, side.x(x0), side.y(side_hi), (x1 - x0) * scale, side_h);
+  cairo_clip(c.cr);
   for (const Block& b : req.terrain.blocks) {
     if (b.x_m + b.size_x_m / 2 < x0 || b.x_m - b.size_x_m / 2 > x1 || b.height_m <= 0) continue;
     const double reach_m = 0.6;  // about the robot's half width with legs out
@@ -206,6 +209,7 @@ RenderResult render_episode(const RenderRequest& req) {
     cairo_set_line_width(c.cr, 0.8);
     cairo_stroke(c.cr);
   }
+  cairo_restore(c.cr);
   c.colour(0x444444);
   c.line(side.x(x0), side.y(0), side.x(x1), side.y(0), 1.2);
 
