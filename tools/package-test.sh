@@ -9,7 +9,8 @@
 #      is gone; the systemd unit names the installed program
 #   3. `cmake --install` into a scratch prefix; tests/consumer configured against it with
 #      find_package(robogan) runs one design query through the public API and gets the answer
-#      of the installed `robogan design`
+#      of the installed `robogan design`; cross-compiled against each unpacked arm64 and armhf
+#      package and run under qemu-user, it gives the same design
 #   4. a tree configured without its model is refused in one line
 set -euo pipefail
 usage() {
@@ -49,8 +50,8 @@ newest_version() {  # newest_version PREFIX FILE...
   "$objdump" -T "$@" 2>/dev/null | grep -o "${prefix}[0-9.]*" | sed "s/^$prefix//" | sort -V | tail -1
 }
 
-declare -A deb_arch_of=([x86-64]=amd64 [aarch64]=arm64 [armhf]=armhf)
 runtime_deb_amd64=""
+cross_roots=()  # ARCH:DIR of the unpacked cross-built runtime packages
 for d in "${dirs[@]}"; do
   [ -f "$d/CPackConfig.cmake" ] || { bad "$d: no CPackConfig.cmake (configure it again)"; continue; }
   rm -rf "$d/packages"
@@ -86,7 +87,7 @@ for d in "${dirs[@]}"; do
           expect "$deb: maintainer script $s" sh -n "$tmp/$s"
         done
         bins=("$x/usr/bin/robogan" "$x/usr/bin/robogan-kit")
-        if [ "$want" = amd64 ]; then runtime_deb_amd64=$deb; fi ;;
+        if [ "$want" = amd64 ]; then runtime_deb_amd64=$deb; else cross_roots+=("$want:$x"); fi ;;
       robogan-trainer)
         expect "$deb lacks /usr/bin/robogan-train" grep -qxF /usr/bin/robogan-train "$tmp/contents"
         expect "$deb: depends on ODE and cairo ($depends)" sh -c "echo '$depends' | grep -q 'libode' && echo '$depends' | grep -q 'libcairo2'"
@@ -154,6 +155,23 @@ if cmake -S tests/consumer -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$p" 
 else
   bad "tests/consumer against $p"; cat "$tmp/consumer.log"
 fi
+
+# The cross-built packages: the same consumer, cross-compiled against the unpacked package
+# (its CMake package in lib/<multiarch>), run under qemu-user, gives the same design.
+declare -A toolchain_of=([arm64]=aarch64-linux-gnu [armhf]=arm-linux-gnueabihf)
+declare -A qemu_of=([arm64]=qemu-aarch64 [armhf]=qemu-arm)
+for entry in "${cross_roots[@]}"; do
+  arch=${entry%%:*} x=${entry#*:} triple=${toolchain_of[${entry%%:*}]}
+  [ -n "${mine:-}" ] || break
+  tc=cmake/$triple.cmake
+  if cmake -S tests/consumer -B "$tmp/consumer-$arch" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/$tc" -DCMAKE_PREFIX_PATH="$x/usr" \
+       -DCMAKE_BUILD_TYPE=Release >"$tmp/consumer-$arch.log" 2>&1 && cmake --build "$tmp/consumer-$arch" >>"$tmp/consumer-$arch.log" 2>&1; then
+    theirs_arch=$("${qemu_of[$arch]}" -L "/usr/$triple" "$tmp/consumer-$arch/robogan_consumer" "$x/usr/share/robogan/default.rgm" 7 leg=2,wheel=4,legwheel=0)
+    expect "$arch consumer answers '$theirs_arch', amd64 '$mine'" [ "${theirs_arch%% *}" = "${mine%% *}" ]
+  else
+    bad "tests/consumer cross-built against the $arch package"; cat "$tmp/consumer-$arch.log"
+  fi
+done
 
 # 4. A tree without its model is refused at configure time, in one line naming the file.
 cmake -S . -B "$tmp/nomodel" -DROBOGAN_MODEL="$tmp/missing.rgm" >"$tmp/out" 2>"$tmp/err" && rc=0 || rc=$?
