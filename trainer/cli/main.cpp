@@ -5,6 +5,7 @@
 //   fidelity    ranking at the shipped step against a 4x finer dWorldStep reference
 //   landscape, sweep: what the terrains ask for (landscape_command.cpp, sweep_command.cpp)
 //   train, export, quality: see training_commands.cpp
+//   urdf, render: see robot_commands.cpp
 // Exit codes: 0 success, 1 failure, 2 usage error.
 #include <csignal>
 #include <CLI/CLI.hpp>
@@ -299,6 +300,7 @@ int run_command(int argc, char** argv) {
   robogan::cli::add_experiment_command(app);
   robogan::cli::add_landscape_command(app);
   robogan::cli::add_sweep_command(app);
+  robogan::cli::add_robot_commands(app);
   TerrainCmd terrain_cmd;
   EvalCmd eval_cmd;
   ExhaustiveCmd exhaustive_cmd;
