@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -94,14 +93,9 @@ constexpr std::uintmax_t kMaxLogBytes = std::uintmax_t{256} << 20;
 constexpr std::size_t kMaxLogLine = 512;
 
 bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::is_regular_file(status)) {
-    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-    if (!ec && bytes > kMaxLogBytes) {
-      *error = path + ": " + byte_size_text(bytes) + ", more than the " + byte_size_text(kMaxLogBytes) + " a candump log may be; not read";
-      return false;
-    }
+  if (auto too_large = oversize_error(path, kMaxLogBytes, "a candump log may be")) {
+    *error = *too_large;
+    return false;
   }
   std::ifstream in(path);
   if (!in) {

@@ -82,10 +82,9 @@ std::unique_ptr<LoadedModel> read_model(const std::string& path) {
   if (m->status == runtime::Status::kOk) m->status = m->model.load(m->bytes, m->size);
   if (m->status == runtime::Status::kFileOpenFailed) m->error = path + ": cannot open model file (missing, unreadable or not a file)";
   else if (m->status == runtime::Status::kFileTooLarge) {
-    std::error_code ec;
-    const std::uintmax_t bytes = fs::file_size(path, ec);
-    m->error = path + ": " + (ec ? std::string("model file") : byte_size_text(bytes)) + ", more than the " +
-               byte_size_text(runtime::kMaxModelBytes) + " a model file may be; not read";
+    const char* limit = "a model file may be";
+    m->error = oversize_error(path, runtime::kMaxModelBytes, limit)
+                   .value_or(path + ": model file, more than the " + byte_size_text(runtime::kMaxModelBytes) + " " + limit + "; not read");
   }
   else if (m->status != runtime::Status::kOk) m->error = load_error(*m);
   return m;

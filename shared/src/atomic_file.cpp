@@ -41,13 +41,19 @@ std::optional<std::string> read_file(const std::string& path, std::string* error
     if (error) *error = path + ": not a regular file";
     return std::nullopt;
   }
-  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
-    if (error)
-      *error = path + ": " + byte_size_text(static_cast<std::uintmax_t>(st.st_size)) + ", more than the " + byte_size_text(max_bytes) +
-               " allowed; not read";
+  if (auto too_large = oversize_error(path, max_bytes)) {
+    if (error) *error = *too_large;
     return std::nullopt;
   }
   return read_file(path, error);
+}
+
+std::optional<std::string> oversize_error(const std::string& path, std::uintmax_t max_bytes, const std::string& limit_text) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+  const auto bytes = static_cast<std::uintmax_t>(st.st_size);
+  if (bytes <= max_bytes) return std::nullopt;
+  return path + ": " + byte_size_text(bytes) + ", more than the " + byte_size_text(max_bytes) + " " + limit_text + "; not read";
 }
 
 std::string byte_size_text(std::uintmax_t bytes) {

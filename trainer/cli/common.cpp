@@ -54,6 +54,13 @@ const std::atomic<bool>& stop_on_signals() {
   return g_stop;
 }
 
+Design parse_design_or_throw(const std::string& text, const std::string& option) {
+  std::string err;
+  const auto d = parse_design(text, &err);
+  if (!d) throw UsageError(option.empty() ? err : option + ": " + err);
+  return *d;
+}
+
 std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option) {
   std::vector<std::uint64_t> seeds;
   std::stringstream ss(text);

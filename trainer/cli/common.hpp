@@ -96,6 +96,9 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std
 // missing file has none.
 std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to);
 
+// A design of six letters; UsageError naming the text (after `option`, when given) otherwise.
+Design parse_design_or_throw(const std::string& text, const std::string& option = "");
+
 // Seeds and ranges such as "1001-1020,7"; UsageError naming `option` otherwise.
 std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);
 

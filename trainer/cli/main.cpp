@@ -36,13 +36,6 @@ using namespace robogan;
 using namespace robogan::cli;
 using nlohmann::json;
 
-Design parse_design_or_throw(const std::string& text) {
-  std::string err;
-  auto d = parse_design(text, &err);
-  if (!d) throw UsageError(err);
-  return *d;
-}
-
 json result_json(const Design& d, const sim::EvalResult& r) {
   return {{"design", to_string(d)},
           {"distance_m", r.distance_m},

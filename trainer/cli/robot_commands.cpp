@@ -18,13 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-Design design_or_throw(const std::string& text) {
-  std::string err;
-  auto d = parse_design(text, &err);
-  if (!d) throw UsageError(err);
-  return *d;
-}
-
 struct UrdfCmd {
   std::string design, out;
   bool as_json = false;
@@ -37,7 +30,7 @@ struct UrdfCmd {
     c->callback([this] { run(); });
   }
   void run() const {
-    const Design d = design_or_throw(design);
+    const Design d = parse_design_or_throw(design);
     const std::string urdf = sim::design_urdf(d);
     write_or_fail(out, urdf);
     std::size_t links = 0, joints = 0;
@@ -71,7 +64,7 @@ struct RenderCmd {
     c->callback([this] { run(); });
   }
   void run() const {
-    const Design d = design_or_throw(design);
+    const Design d = parse_design_or_throw(design);
     const Terrain t = terrain.load();
     experiments::RenderRequest req;
     req.design = d;

@@ -16,17 +16,6 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<Design> parse_designs(const std::vector<std::string>& texts) {
-  std::vector<Design> out;
-  for (const std::string& s : texts) {
-    std::string err;
-    const auto d = parse_design(s, &err);
-    if (!d) throw UsageError("--designs: " + err);
-    out.push_back(*d);
-  }
-  return out;
-}
-
 struct SweepCmd {
   std::vector<std::string> designs{"llllll", "bbbbbb", "wwwwww"};
   std::vector<double> max_heights_m{0.04, 0.08, 0.12, 0.16, 0.20, 0.24};
@@ -57,7 +46,8 @@ struct SweepCmd {
   }
 
   void run() {
-    const std::vector<Design> ds = parse_designs(designs);
+    std::vector<Design> ds;
+    for (const std::string& s : designs) ds.push_back(parse_design_or_throw(s, "--designs"));
     if (ds.empty()) throw UsageError("--designs: give at least one design");
     using D = TerrainDistribution;
     std::vector<Terrain> fields;

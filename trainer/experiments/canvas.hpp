@@ -4,9 +4,12 @@
 
 #include <cairo.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+
+#include "robogan/terrain.hpp"
 
 namespace robogan::experiments {
 
@@ -51,6 +54,12 @@ struct Canvas {
     cairo_move_to(cr, -ax * e.x_advance, 0);
     cairo_show_text(cr, s.c_str());
     cairo_restore(cr);
+  }
+  // A block's or height-map cell's shade: white ground, darker with height, on one scale for
+  // every terrain (darkest at the distribution's highest block).
+  void height_colour(double height_m) {
+    const double v = 1 - 0.75 * std::min(1.0, height_m / TerrainDistribution::kMaxHeightCeiling_m);
+    cairo_set_source_rgb(cr, v, v, 0.85 * v + 0.15);
   }
   void line(double x0, double y0, double x1, double y1, double width) {
     cairo_set_line_width(cr, width);

@@ -226,11 +226,9 @@ std::string designs_png(const std::vector<DesignRow>& rows) {
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const double top = 60 + row_h * static_cast<double>(r);
     const HeightMap map = rasterize(rows[r].terrain);
-    const double hmax = TerrainDistribution::kMaxHeightCeiling_m;  // one scale for every terrain
     for (int iy = 0; iy < kMapCellsY; ++iy)
       for (int ix = 0; ix < kMapCellsX; ++ix) {
-        const double v = 1 - 0.75 * map[static_cast<std::size_t>(iy * kMapCellsX + ix)] / hmax;
-        cairo_set_source_rgb(c.cr, v, v, 0.85 * v + 0.15);
+        c.height_colour(map[static_cast<std::size_t>(iy * kMapCellsX + ix)]);
         cairo_rectangle(c.cr, 20 + ix * cell, top + 18 + (kMapCellsY - 1 - iy) * cell * 0.55, cell + 0.5, cell * 0.55 + 0.5);
         cairo_fill(c.cr);
       }

@@ -30,12 +30,6 @@ P3 rotate(const std::array<double, 9>& R, double x, double y, double z) {
   return {R[0] * x + R[1] * y + R[2] * z, R[3] * x + R[4] * y + R[5] * z, R[6] * x + R[7] * y + R[8] * z};
 }
 
-// The block's shade: white ground, darker with height, on the report's one scale.
-void block_colour(Canvas& c, double height_m) {
-  const double v = 1 - 0.75 * std::min(1.0, height_m / TerrainDistribution::kMaxHeightCeiling_m);
-  cairo_set_source_rgb(c.cr, v, v, 0.85 * v + 0.15);
-}
-
 struct Robot {
   const std::vector<sim::TracePoint>& points;
   const sim::TraceSnapshot& s;
@@ -161,7 +155,7 @@ RenderResult render_episode(const RenderRequest& req) {
   cairo_clip(c.cr);
   for (const Block& b : req.terrain.blocks) {
     if (b.x_m + b.size_x_m / 2 < x0 || b.x_m - b.size_x_m / 2 > x1 || b.height_m <= 0) continue;
-    block_colour(c, b.height_m);
+    c.height_colour(b.height_m);
     cairo_rectangle(c.cr, top.x(b.x_m - b.size_x_m / 2), top.y(b.y_m + b.size_y_m / 2), b.size_x_m * scale, b.size_y_m * scale);
     cairo_fill(c.cr);
   }
@@ -202,7 +196,7 @@ RenderResult render_episode(const RenderRequest& req) {
     if (b.x_m + b.size_x_m / 2 < x0 || b.x_m - b.size_x_m / 2 > x1 || b.height_m <= 0) continue;
     const double reach_m = 0.6;  // about the robot's half width with legs out
     if (std::abs(b.y_m - path_y_at(std::clamp(b.x_m, 0.0, x_hi))) > b.size_y_m / 2 + reach_m) continue;
-    block_colour(c, b.height_m);
+    c.height_colour(b.height_m);
     cairo_rectangle(c.cr, side.x(b.x_m - b.size_x_m / 2), side.y(b.height_m), b.size_x_m * scale, b.height_m * scale);
     cairo_fill_preserve(c.cr);
     c.colour(0x888888);

@@ -17,6 +17,11 @@ std::optional<std::string> read_file(const std::string& path, std::string* error
 std::optional<std::string> read_file(const std::string& path, std::string* error, std::uintmax_t max_bytes);
 // "156.0 MB", "8 MiB": sizes in messages.
 std::string byte_size_text(std::uintmax_t bytes);
+// When path is a regular file larger than max_bytes, the one-line refusal
+// "PATH: 300 MiB, more than the 256 MiB <limit_text>; not read"; otherwise nothing (a missing
+// file is for the reader to report).
+std::optional<std::string> oversize_error(const std::string& path, std::uintmax_t max_bytes,
+                                          const std::string& limit_text = "allowed");
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error);
 // Removes the temporaries that interrupted writes left in dir (not its subdirectories): a
 // resumed job's first step. Only for a directory no other process is writing to.
