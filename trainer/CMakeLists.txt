@@ -1,6 +1,8 @@
 # The offline trainer: physics and batch evaluation (sim/), and the robogan-train command (cli/).
 add_library(robogan_sim
   sim/controller.cpp
+  sim/modular_policy.cpp
+  sim/learned_controller.cpp
   sim/simulation.cpp
   sim/evaluator.cpp
   sim/rank_correlation.cpp
@@ -8,7 +10,7 @@ add_library(robogan_sim
   sim/urdf.cpp
 )
 target_include_directories(robogan_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(robogan_sim PUBLIC robogan_shared PRIVATE PkgConfig::ODE)
+target_link_libraries(robogan_sim PUBLIC robogan_shared Eigen3::Eigen PRIVATE robogan_shared_io PkgConfig::ODE)
 robogan_warnings(robogan_sim)
 
 # Networks on Eigen (nn/) and the RoboGAN method on top of them (gan/): BGAN losses, the EA of the
@@ -34,6 +36,12 @@ add_library(robogan_gan
 target_include_directories(robogan_gan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_gan PUBLIC robogan_sim robogan_shared Eigen3::Eigen robogan_model_format robogan_model_writer PRIVATE nlohmann_json::nlohmann_json)
 robogan_warnings(robogan_gan)
+
+# The learned controller's training (control/: evolution strategies on J's objective).
+add_library(robogan_control control/policy_es.cpp)
+target_include_directories(robogan_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(robogan_control PUBLIC robogan_sim robogan_shared)
+robogan_warnings(robogan_control)
 
 # The paper's comparison methods (baselines/: random sampling, GA searches, the learned baselines).
 add_library(robogan_baselines
@@ -64,6 +72,7 @@ target_link_libraries(robogan_train_support PUBLIC robogan_gan robogan_sim robog
 if(ROBOGAN_HAVE_MPI)
   target_link_libraries(robogan_train_support PUBLIC robogan_sim_mpi)
 endif()
+target_compile_definitions(robogan_train_support PRIVATE ROBOGAN_DATA_FROM_BIN="${ROBOGAN_DATA_FROM_BIN}")
 robogan_warnings(robogan_train_support)
 
 # The experiment suite (experiments/): its runner and method table, the paper's metrics, the
@@ -86,6 +95,7 @@ target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runti
                       nlohmann_json::nlohmann_json PRIVATE PkgConfig::CAIRO)
 robogan_warnings(robogan_experiments)
 
-add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/sweep_command.cpp cli/robot_commands.cpp)
-target_link_libraries(robogan-train PRIVATE robogan_experiments robogan_train_support robogan_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/sweep_command.cpp cli/robot_commands.cpp
+               cli/control_command.cpp)
+target_link_libraries(robogan-train PRIVATE robogan_control robogan_experiments robogan_train_support robogan_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)

@@ -1,5 +1,7 @@
 #include "common.hpp"
 
+#include "sim/modular_policy.hpp"
+
 #include "gan/trainer.hpp"
 #include "robogan/atomic_file.hpp"
 
@@ -109,6 +111,28 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std
 void write_or_fail(const std::filesystem::path& path, std::string_view bytes) {
   std::string err;
   if (!write_file_atomic(path.string(), bytes, &err)) throw Failure(err);
+}
+
+std::string shipped_controller_path() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (exe.parent_path() / ROBOGAN_DATA_FROM_BIN / "controller.rgc").lexically_normal().string();
+}
+
+void apply_controller(const std::string& choice, sim::SimConfig& config) {
+  const std::string name = choice.substr(0, choice.find('='));
+  const auto kind = sim::parse_controller(name);
+  if (!kind) throw UsageError("--controller " + choice + ": not a controller (tripod, learned or learned=FILE)");
+  if (*kind != sim::ControllerKind::kLearned) {
+    if (name != choice) throw UsageError("--controller " + choice + ": only learned takes a file");
+    config.controller = *kind;
+    return;
+  }
+  const std::string file = name == choice ? shipped_controller_path() : choice.substr(choice.find('=') + 1);
+  std::string err;
+  auto policy = sim::load_policy_file(file, &err);
+  if (!policy) throw Failure("--controller: " + err);
+  sim::use_learned_policy(config, std::make_shared<const sim::ModularPolicy>(std::move(*policy)));
 }
 
 std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to) {

@@ -46,13 +46,23 @@ struct TerrainChoice {
   std::string describe() const { return seed ? "seed " + std::to_string(*seed) : file; }
 };
 
+// --controller tripod | learned[=FILE] into config: a learned policy is loaded (FILE, else the
+// shipped share/robogan/controller.rgc beside this program) and registered for the process and
+// its workers. UsageError for another name, Failure naming the file when it cannot be read.
+void apply_controller(const std::string& choice, sim::SimConfig& config);
+// The shipped policy file: ../share/robogan/controller.rgc from this program's directory.
+std::string shipped_controller_path();
+
 // Simulation options shared by the commands that simulate.
 struct SimOptions {
   double dt_s = sim::SimConfig{}.dt_s;
   double duration_s = sim::SimConfig{}.duration_s;
   bool quick = false;
   int episodes = sim::episodes_of(sim::SimConfig{});  // the one J (README)
+  std::string controller = "tripod";
   void add_to(CLI::App* cmd) {
+    cmd->add_option("--controller", controller,
+                    "tripod (the hand-crafted gait) or learned[=FILE] (a policy file; default: the shipped controller.rgc)");
     cmd->add_option("--episodes", episodes, "episodes averaged per J: 1, 2 (with the mirror image), 4 or 8 (and 2 or 4 side-shifted starts)")
         ->check(CLI::IsMember({1, 2, 4, 8}));
     cmd->add_option("--dt", dt_s, "physics step, s")->check(CLI::Range(1e-4, 0.05));
@@ -65,6 +75,7 @@ struct SimOptions {
     c.duration_s = duration_s;
     c.stepper = quick ? sim::Stepper::kQuick : sim::Stepper::kAccurate;
     sim::set_episodes(c, episodes);
+    apply_controller(controller, c);
     return c;
   }
 };
@@ -114,6 +125,9 @@ void add_landscape_command(CLI::App& app);
 
 // Registers `sweep` (sweep_command.cpp).
 void add_sweep_command(CLI::App& app);
+
+// Registers control-train (control_command.cpp).
+void add_control_commands(CLI::App& app);
 
 // Registers urdf and render (robot_commands.cpp).
 void add_robot_commands(CLI::App& app);

@@ -124,7 +124,7 @@ RenderResult render_episode(const RenderRequest& req) {
   sim::EpisodeTrace trace;
   const double every_s = req.every_s > 0 ? req.every_s : std::max(req.config.dt_s, req.config.duration_s / 8);
   trace.snapshot_every_s = every_s;
-  const std::unique_ptr<sim::Controller> controller = sim::make_controller(req.config.controller);
+  const std::unique_ptr<sim::Controller> controller = sim::make_controller(req.config);
   out.drawn = sim::simulate_episode(req.design, req.terrain, req.config, *controller, &trace);
   out.snapshots = static_cast<int>(trace.snapshots.size());
 

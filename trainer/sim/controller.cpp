@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "learned_controller.hpp"
 #include "robot_model.hpp"
+
+#include <stdexcept>
 
 namespace robogan::sim {
 
@@ -77,12 +80,14 @@ void TripodController::command(const RobotState& state, std::array<PortCommand, 
 
 std::optional<ControllerKind> parse_controller(std::string_view name) {
   if (name == "tripod") return ControllerKind::kTripod;
+  if (name == "learned") return ControllerKind::kLearned;
   return std::nullopt;
 }
 
 const char* controller_name(ControllerKind kind) {
   switch (kind) {
     case ControllerKind::kTripod: return "tripod";
+    case ControllerKind::kLearned: return "learned";
   }
   return "?";
 }
@@ -90,13 +95,27 @@ const char* controller_name(ControllerKind kind) {
 int controller_version(ControllerKind kind) {
   switch (kind) {
     case ControllerKind::kTripod: return 2;
+    case ControllerKind::kLearned: return 1;
   }
   return 0;
 }
 
+namespace {
+std::shared_ptr<const ModularPolicy>& registered_policy() {
+  static std::shared_ptr<const ModularPolicy> policy;
+  return policy;
+}
+}  // namespace
+
+void set_learned_policy(std::shared_ptr<const ModularPolicy> policy) { registered_policy() = std::move(policy); }
+std::shared_ptr<const ModularPolicy> learned_policy() { return registered_policy(); }
+
 std::unique_ptr<Controller> make_controller(ControllerKind kind) {
   switch (kind) {
     case ControllerKind::kTripod: return std::make_unique<TripodController>();
+    case ControllerKind::kLearned:
+      if (!registered_policy()) throw std::runtime_error("the learned controller has no policy loaded (--controller learned=FILE)");
+      return std::make_unique<LearnedController>(registered_policy());
   }
   return nullptr;
 }

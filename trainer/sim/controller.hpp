@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "robogan/design.hpp"
+#include "robogan/terrain.hpp"
 
 namespace robogan::sim {
 
@@ -23,6 +24,8 @@ struct RobotState {
   double t_s = 0;
   std::array<double, 3> chassis_pos_m{};
   double chassis_yaw_rad = 0;        // heading about +z, 0 = along +x
+  double chassis_roll_rad = 0, chassis_pitch_rad = 0;  // Z-Y-X Euler angles with the yaw; + pitch = nose down
+  std::array<double, 3> chassis_omega_body_rad_s{};    // angular velocity in the chassis' axes
   std::array<PortState, kPortCount> ports{};
 };
 
@@ -36,6 +39,8 @@ class Controller {
   virtual ~Controller() = default;
   // Called once before an episode, and for each port's command before the first step.
   virtual void reset(const Design& design) = 0;
+  // Called before reset with the terrain of the episode (for controllers that look ahead).
+  virtual void set_terrain(const Terrain& /*terrain*/) {}
   virtual void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) = 0;
   // True when every command keeps the knees (J3) at their neutral pi/2: the simulator then
   // builds them rigid, which is cheaper and gives the same motion.
@@ -96,14 +101,23 @@ class TripodController final : public Controller {
   double last_x_m_ = 0, last_t_s_ = 0, speed_m_s_ = 0;  // forward speed, low-pass filtered
 };
 
-// The controllers a simulation can run, by name (SimConfig::controller; the experiment suite's
-// --controller, paper §V-D). A learned controller is one more entry here.
-enum class ControllerKind : std::uint8_t { kTripod };
+// The controllers a simulation can run, by name (SimConfig::controller; --controller on every
+// simulating command, paper §V-D): the tripod, and the learned modular policy
+// (learned_controller.hpp) of the policy file registered in this process.
+enum class ControllerKind : std::uint8_t { kTripod, kLearned };
 std::optional<ControllerKind> parse_controller(std::string_view name);
 const char* controller_name(ControllerKind kind);
 // Bumped whenever a controller's behaviour changes (j_identity.hpp). Tripod version 2: the
-// climbing swing, steering, leg-wheels that walk when rolling stalls.
+// climbing swing, steering, leg-wheels that walk when rolling stalls. Learned version 1: the
+// network of modular_policy.hpp on the tripod prior; which policy, the J identity names by hash.
 int controller_version(ControllerKind kind);
+
+class ModularPolicy;
+// The learned policy of this process: what ControllerKind::kLearned drives with. Forked workers
+// inherit it; MPI ranks receive it with each evaluate() call's context.
+void set_learned_policy(std::shared_ptr<const ModularPolicy> policy);
+std::shared_ptr<const ModularPolicy> learned_policy();
+// std::runtime_error when kind is kLearned and no policy is registered.
 std::unique_ptr<Controller> make_controller(ControllerKind kind);
 
 }  // namespace robogan::sim

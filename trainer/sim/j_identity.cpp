@@ -12,9 +12,13 @@ int episodes_of(const SimConfig& c) {
 }
 
 std::string j_identity(const SimConfig& c) {
-  char line[200];
-  std::snprintf(line, sizeof line, "terrain %d, robot %d, %s %d, %d episodes x %g s, dt %g s, %s%s", kTerrainVersion,
-                kRobotModelVersion, controller_name(c.controller), controller_version(c.controller), episodes_of(c),
+  char line[240];
+  // A learned controller is also named by its policy file's hash: tables of two policies never mix.
+  const std::string controller = std::string(controller_name(c.controller)) + " " +
+                                 std::to_string(controller_version(c.controller)) +
+                                 (c.controller == ControllerKind::kLearned ? std::string(" policy ") + c.policy_hash.data() : "");
+  std::snprintf(line, sizeof line, "terrain %d, robot %d, %s, %d episodes x %g s, dt %g s, %s%s", kTerrainVersion,
+                kRobotModelVersion, controller.c_str(), episodes_of(c),
                 c.duration_s, c.dt_s, c.stepper == Stepper::kQuick ? "quick" : "exact",
                 c.early_stops ? "" : ", no early stops");
   return line;

@@ -1,5 +1,7 @@
 #include "simulation.hpp"
 
+#include "modular_policy.hpp"
+
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -434,6 +436,10 @@ void World::read_state(double t, RobotState* s) const {
   s->chassis_pos_m = {p[0], p[1], p[2]};
   const double* R = dBodyGetRotation(chassis_);  // row-major 3x4: body x axis is column 0
   s->chassis_yaw_rad = std::atan2(R[4], R[0]);
+  s->chassis_pitch_rad = std::asin(std::clamp(-R[8], -1.0, 1.0));
+  s->chassis_roll_rad = std::atan2(R[9], R[10]);
+  const double* w = dBodyGetAngularVel(chassis_);
+  for (int i = 0; i < 3; ++i) s->chassis_omega_body_rad_s[static_cast<std::size_t>(i)] = R[i] * w[0] + R[4 + i] * w[1] + R[8 + i] * w[2];
   for (std::size_t i = 0; i < kPortCount; ++i) {
     const PortParts& parts = parts_[i];
     PortState& ps = s->ports[i];
@@ -667,6 +673,7 @@ EvalResult simulate_episode(const Design& design, const Terrain& terrain, const 
   init_physics();
   dRandSetSeed(0);  // QuickStep shuffles rows with the global dRand: same start, same result
   World world(design, terrain, config, controller.holds_knees_fixed());
+  controller.set_terrain(terrain);
   return world.run(controller, trace);
 }
 
@@ -712,8 +719,26 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
   return r;
 }
 
+std::unique_ptr<Controller> make_controller(const SimConfig& config) {
+  if (config.controller == ControllerKind::kLearned) {
+    const auto policy = learned_policy();
+    if (policy && policy_hash(*policy) != std::string(config.policy_hash.data()))
+      throw std::runtime_error("the learned policy loaded (" + policy_hash(*policy) + ") is not the one this J names (" +
+                               std::string(config.policy_hash.data()) + ")");
+  }
+  return make_controller(config.controller);
+}
+
+void use_learned_policy(SimConfig& config, std::shared_ptr<const ModularPolicy> policy) {
+  config.controller = ControllerKind::kLearned;
+  const std::string hash = policy_hash(*policy);
+  std::copy(hash.begin(), hash.end(), config.policy_hash.begin());
+  config.policy_hash[hash.size()] = '\0';
+  set_learned_policy(std::move(policy));
+}
+
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config) {
-  const std::unique_ptr<Controller> controller = make_controller(config.controller);
+  const std::unique_ptr<Controller> controller = make_controller(config);
   return simulate(design, terrain, config, *controller);
 }
 

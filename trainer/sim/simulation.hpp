@@ -36,6 +36,9 @@ struct SimConfig {
   int start_pairs = 0;
   double start_spacing_m = 0.05;
   ControllerKind controller = ControllerKind::kTripod;  // what simulate(design, terrain, config) drives with
+  // kLearned: policy_hash of the registered policy (controller.hpp), for the J identity; a
+  // simulation refuses to run when they differ. Plain chars keep SimConfig trivially copyable.
+  std::array<char, 9> policy_hash{};
 };
 
 // The --episodes N convention: 1 (one start), 2 (with the mirror image), 4 or 8 (and 1 or 2
@@ -121,5 +124,11 @@ EvalResult simulate_episode(const Design& design, const Terrain& terrain, const 
 // Not thread-safe: use one process per concurrent evaluation (see evaluator.hpp).
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config, Controller& controller);
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config = {});
+
+// The controller config names; std::runtime_error when it names a learned policy other than the
+// registered one.
+std::unique_ptr<Controller> make_controller(const SimConfig& config);
+// Registers policy (controller.hpp) and makes config drive with it.
+void use_learned_policy(SimConfig& config, std::shared_ptr<const ModularPolicy> policy);
 
 }  // namespace robogan::sim

@@ -1,0 +1,285 @@
+#include "policy_es.hpp"
+
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+#include "robogan/model_format.hpp"
+#include "robogan/random.hpp"
+#include "robogan/terrain.hpp"
+#include "sim/learned_controller.hpp"
+
+namespace robogan::control {
+namespace {
+
+constexpr std::uint64_t kBit63 = 1ull << 63;
+enum Stream : std::uint64_t { kTrainTask = 1, kValidationTask = 2, kNoise = 3, kInit = 4 };
+
+Task draw_task(Rng& rng) {
+  Task t;
+  if (rng.bernoulli(0.5)) {
+    t.design = design_from_index(static_cast<int>(rng.below(kDesignCount)));
+  } else {
+    const Module main = sim::kLimbTypes[rng.below(3)];
+    for (Module& m : t.design.ports) m = rng.bernoulli(0.8) ? main : static_cast<Module>(rng.below(kModuleTypeCount));
+  }
+  t.terrain_seed = rng.next_u64() | kBit63;
+  return t;
+}
+
+std::vector<double> noise(std::uint64_t seed, int iteration, int pair, std::size_t n) {
+  Rng rng(mix_seed(mix_seed(seed, kNoise), static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(pair)));
+  std::vector<double> eps(n);
+  for (double& e : eps) e = rng.normal();
+  return eps;
+}
+
+double episode_distance(const Task& task, const std::vector<double>& theta, double duration_s) {
+  auto policy = std::make_shared<sim::ModularPolicy>();
+  policy->parameters() = theta;
+  sim::LearnedController controller(policy);
+  sim::SimConfig cfg;
+  cfg.duration_s = duration_s;
+  const sim::EvalResult r = sim::simulate_episode(task.design, terrain_from_seed(task.terrain_seed), cfg, controller);
+  return r.distance_m;
+}
+
+}  // namespace
+
+Task training_task(std::uint64_t seed, int iteration, int index) {
+  Rng rng(mix_seed(mix_seed(seed, kTrainTask), static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(index)));
+  return draw_task(rng);
+}
+
+Task validation_task(std::uint64_t seed, int index) {
+  Rng rng(mix_seed(mix_seed(seed, kValidationTask), static_cast<std::uint64_t>(index)));
+  return draw_task(rng);
+}
+
+EsState initial_state(const EsConfig& config) {
+  EsState s;
+  s.config = config;
+  s.theta = sim::ModularPolicy::initial(mix_seed(config.seed, kInit)).parameters();
+  s.adam_m.assign(s.theta.size(), 0.0);
+  s.adam_v.assign(s.theta.size(), 0.0);
+  return s;
+}
+
+std::vector<double> parallel_map(int n, int workers, const std::function<double(int)>& fn) {
+  std::vector<double> out(static_cast<std::size_t>(n));
+  if (workers <= 1 || n <= 1) {
+    for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = fn(i);
+    return out;
+  }
+  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(n);
+  void* shared = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw std::runtime_error(std::string("mmap: ") + std::strerror(errno));
+  auto* results = static_cast<double*>(shared);
+  std::vector<pid_t> pids;
+  for (int w = 0; w < workers; ++w) {
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      for (int i = w; i < n; i += workers) results[i] = fn(i);
+      _exit(0);
+    }
+    pids.push_back(pid);
+  }
+  bool failed = false;
+  for (pid_t pid : pids) {
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    failed |= !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+  }
+  std::copy(results, results + n, out.begin());
+  munmap(shared, bytes);
+  if (failed) throw std::runtime_error("a policy-training worker process died");
+  return out;
+}
+
+double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, int workers, std::uint64_t* episodes) {
+  const int n = config.validation_tasks;
+  const std::vector<double> j = parallel_map(n, workers, [&](int i) {
+    const Task task = validation_task(config.seed, i);
+    auto p = std::make_shared<sim::ModularPolicy>(policy);
+    sim::LearnedController controller(p);
+    return sim::simulate(task.design, terrain_from_seed(task.terrain_seed), sim::SimConfig{}, controller).distance_m;
+  });
+  if (episodes) *episodes += static_cast<std::uint64_t>(2 * n);
+  return std::accumulate(j.begin(), j.end(), 0.0) / n;
+}
+
+IterationReport es_iteration(EsState& s, int workers) {
+  const EsConfig& c = s.config;
+  const int it = s.iteration + 1;
+  const std::size_t dim = s.theta.size();
+  const int n = 2 * c.pairs;
+  // Episode 2k runs theta + sigma eps_k, 2k+1 theta - sigma eps_k, both on task k.
+  const std::vector<double> f = parallel_map(n, workers, [&](int e) {
+    const int k = e / 2;
+    const std::vector<double> eps = noise(c.seed, it, k, dim);
+    std::vector<double> theta = s.theta;
+    const double sign = e % 2 == 0 ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < dim; ++i) theta[i] += sign * c.sigma * eps[i];
+    return episode_distance(training_task(c.seed, it, k), theta, c.episode_s);
+  });
+  s.episodes += static_cast<std::uint64_t>(n);
+  // Signed ranks of |difference|: robust to the tasks' different scales (a wheeled robot's
+  // difference is metres, a stuck leg's centimetres).
+  std::vector<double> diff(static_cast<std::size_t>(c.pairs));
+  for (int k = 0; k < c.pairs; ++k) diff[static_cast<std::size_t>(k)] = f[static_cast<std::size_t>(2 * k)] - f[static_cast<std::size_t>(2 * k + 1)];
+  std::vector<int> order(static_cast<std::size_t>(c.pairs));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::abs(diff[static_cast<std::size_t>(a)]) < std::abs(diff[static_cast<std::size_t>(b)]);
+  });
+  std::vector<double> weight(static_cast<std::size_t>(c.pairs));
+  for (int r = 0; r < c.pairs; ++r) {
+    const double d = diff[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])];
+    weight[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])] =
+        d == 0 ? 0.0 : (d > 0 ? 1.0 : -1.0) * (r + 1) / static_cast<double>(c.pairs);
+  }
+  std::vector<double> grad(dim, 0.0);
+  for (int k = 0; k < c.pairs; ++k) {
+    const double w = weight[static_cast<std::size_t>(k)];
+    if (w == 0) continue;
+    const std::vector<double> eps = noise(c.seed, it, k, dim);
+    for (std::size_t i = 0; i < dim; ++i) grad[i] += w * eps[i] / (c.pairs * c.sigma);
+  }
+  // Adam ascent with decoupled weight decay.
+  constexpr double kBeta1 = 0.9, kBeta2 = 0.999, kEps = 1e-8;
+  const double b1 = 1 - std::pow(kBeta1, it), b2 = 1 - std::pow(kBeta2, it);
+  for (std::size_t i = 0; i < dim; ++i) {
+    s.adam_m[i] = kBeta1 * s.adam_m[i] + (1 - kBeta1) * grad[i];
+    s.adam_v[i] = kBeta2 * s.adam_v[i] + (1 - kBeta2) * grad[i] * grad[i];
+    s.theta[i] += c.learning_rate * ((s.adam_m[i] / b1) / (std::sqrt(s.adam_v[i] / b2) + kEps) - c.weight_decay * s.theta[i]);
+  }
+  s.iteration = it;
+  IterationReport rep;
+  rep.iteration = it;
+  rep.train_mean_m = std::accumulate(f.begin(), f.end(), 0.0) / n;
+  if (c.validate_every > 0 && it % c.validate_every == 0) {
+    sim::ModularPolicy p;
+    p.parameters() = s.theta;
+    rep.validation_m = validation_score(c, p, workers, &s.episodes);
+    rep.validated = true;
+    if (rep.validation_m > s.best_validation_m) {
+      s.best_validation_m = rep.validation_m;
+      s.best_iteration = it;
+      s.best_theta = s.theta;
+    }
+  }
+  return rep;
+}
+
+namespace {
+
+constexpr char kMagic[4] = {'R', 'G', 'E', 'S'};
+constexpr std::uint32_t kStateVersion = 1;
+
+struct Writer {
+  std::string bytes;
+  template <typename T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_vector(const std::vector<double>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+  }
+};
+struct Reader {
+  std::string_view bytes;
+  std::size_t at = 0;
+  bool ok = true;
+  template <typename T>
+  T get() {
+    T v{};
+    if (at + sizeof v > bytes.size()) {
+      ok = false;
+      return v;
+    }
+    std::memcpy(&v, bytes.data() + at, sizeof v);
+    at += sizeof v;
+    return v;
+  }
+  std::vector<double> get_vector(std::size_t expected) {
+    const auto n = get<std::uint64_t>();
+    if (!ok || n != expected || at + n * sizeof(double) > bytes.size()) {
+      ok = false;
+      return {};
+    }
+    std::vector<double> v(n);
+    std::memcpy(v.data(), bytes.data() + at, n * sizeof(double));
+    at += n * sizeof(double);
+    return v;
+  }
+};
+
+}  // namespace
+
+std::string serialize_state(const EsState& s) {
+  Writer w;
+  const EsConfig& c = s.config;  // field by field: no padding bytes in the file
+  w.put(c.seed); w.put(c.iterations); w.put(c.pairs); w.put(c.sigma); w.put(c.learning_rate);
+  w.put(c.weight_decay); w.put(c.episode_s); w.put(c.validate_every); w.put(c.validation_tasks);
+  w.put(s.iteration);
+  w.put(s.episodes);
+  w.put(s.wall_s);
+  w.put_vector(s.theta);
+  w.put_vector(s.adam_m);
+  w.put_vector(s.adam_v);
+  w.put(s.best_validation_m);
+  w.put(s.best_iteration);
+  w.put_vector(s.best_theta);
+  std::string out(16, '\0');
+  auto* h = reinterpret_cast<std::uint8_t*>(out.data());
+  std::memcpy(h, kMagic, 4);
+  write_le32(h + 4, kStateVersion);
+  write_le32(h + 8, static_cast<std::uint32_t>(w.bytes.size()));
+  write_le32(h + 12, crc32(reinterpret_cast<const std::uint8_t*>(w.bytes.data()), w.bytes.size()));
+  return out + w.bytes;
+}
+
+bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 4) != 0) return fail("not a policy-training checkpoint (no RGES header)");
+  const auto* h = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  if (read_le32(h + 4) != kStateVersion) return fail("checkpoint version " + std::to_string(read_le32(h + 4)) + ", this build reads 1");
+  if (read_le32(h + 8) != bytes.size() - 16) return fail("truncated checkpoint");
+  const std::string_view payload = bytes.substr(16);
+  if (crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()) != read_le32(h + 12))
+    return fail("CRC mismatch: the checkpoint is damaged");
+  Reader r{payload};
+  const std::size_t dim = static_cast<std::size_t>(sim::ModularPolicy::parameter_count());
+  EsState out;
+  EsConfig& c = out.config;
+  c.seed = r.get<std::uint64_t>(); c.iterations = r.get<int>(); c.pairs = r.get<int>(); c.sigma = r.get<double>();
+  c.learning_rate = r.get<double>(); c.weight_decay = r.get<double>(); c.episode_s = r.get<double>();
+  c.validate_every = r.get<int>(); c.validation_tasks = r.get<int>();
+  out.iteration = r.get<int>();
+  out.episodes = r.get<std::uint64_t>();
+  out.wall_s = r.get<double>();
+  out.theta = r.get_vector(dim);
+  out.adam_m = r.get_vector(dim);
+  out.adam_v = r.get_vector(dim);
+  out.best_validation_m = r.get<double>();
+  out.best_iteration = r.get<int>();
+  out.best_theta = r.get_vector(out.best_iteration >= 0 ? dim : 0);
+  if (!r.ok || r.at != payload.size()) return fail("checkpoint does not match this build's network (" + std::to_string(dim) + " parameters)");
+  *s = std::move(out);
+  return true;
+}
+
+}  // namespace robogan::control

@@ -1,0 +1,83 @@
+// Training the learned controller (issue 17): evolution strategies on J's own objective, forward
+// distance on block terrains (README, Learned controller, argues the choice). Each iteration
+// draws `pairs` (design, terrain) tasks; each task runs the policy once at theta + sigma*eps and
+// once at theta - sigma*eps (antithetic, common random numbers); the gradient estimate weighs
+// eps by the signed rank of the difference, and Adam takes the step. Every `validate_every`
+// iterations the policy is scored on fixed validation tasks with the full J; the best validated
+// parameters are the run's policy.
+//
+// Deterministic from the seed: an iteration's tasks and perturbations are functions of (seed,
+// iteration) alone, so a run resumed from its checkpoint continues exactly as if never stopped,
+// and the number of worker processes changes nothing.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/modular_policy.hpp"
+#include "sim/simulation.hpp"
+
+namespace robogan::control {
+
+struct EsConfig {
+  std::uint64_t seed = 1;
+  int iterations = 300;
+  int pairs = 24;                 // antithetic pairs (tasks) per iteration: 2x episodes
+  double sigma = 0.05;            // perturbation std in parameter units
+  double learning_rate = 0.02;    // Adam
+  double weight_decay = 0.002;    // L2 pull per step, times the learning rate
+  double episode_s = 10.0;        // training episodes (validation uses the J's 20 s)
+  int validate_every = 10;
+  int validation_tasks = 24;
+  friend bool operator==(const EsConfig&, const EsConfig&) = default;
+};
+
+// A (design, terrain) task: designs half uniform over all 4096 (empty ports included), half
+// mostly of one limb type (each port that type with probability 0.8); terrains from the training
+// distribution, seeds with bit 63 set.
+struct Task {
+  Design design;
+  std::uint64_t terrain_seed = 0;
+};
+Task training_task(std::uint64_t seed, int iteration, int index);
+Task validation_task(std::uint64_t seed, int index);
+
+struct EsState {
+  EsConfig config;
+  int iteration = 0;                // iterations done
+  std::uint64_t episodes = 0;       // simulated episodes so far, validation included
+  double wall_s = 0;                // time spent so far, over all sessions
+  std::vector<double> theta, adam_m, adam_v;
+  double best_validation_m = -1e300;
+  int best_iteration = -1;          // -1: not validated yet
+  std::vector<double> best_theta;
+};
+
+EsState initial_state(const EsConfig& config);
+
+// What one iteration measured (a row of metrics.csv).
+struct IterationReport {
+  int iteration = 0;
+  double train_mean_m = 0;           // mean distance over the iteration's 2 * pairs episodes
+  double validation_m = 0;           // mean J over the validation tasks, when validated
+  bool validated = false;
+};
+
+// One iteration on `workers` forked processes (1: in this process).
+IterationReport es_iteration(EsState& state, int workers);
+
+// Mean J of a policy over the validation tasks (with the same workers); also what the tripod
+// scores there when policy has zero output layers.
+double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, int workers, std::uint64_t* episodes = nullptr);
+
+// The checkpoint file: "RGES", version, payload bytes, CRC32, then the state.
+std::string serialize_state(const EsState& state);
+bool parse_state(std::string_view bytes, EsState* state, std::string* error);
+
+// Runs fn(i) for i in [0, n) on `workers` forked processes, each result a double written to
+// shared memory; results in index order. A worker that dies throws std::runtime_error.
+std::vector<double> parallel_map(int n, int workers, const std::function<double(int)>& fn);
+
+}  // namespace robogan::control

@@ -1,0 +1,65 @@
+// The learned modular controller (issue 17): the modular network of modular_policy.hpp, run at
+// 12.5 Hz, correcting the hand-crafted tripod's targets (controller.hpp). Two additions beyond
+// the paper's [19], named as such in the README: the tripod as prior (the network's outputs are
+// corrections on its joint targets and drive rates, so a zero network is the tripod and training
+// starts from it), and inputs [19] does not have: each limb's tripod clock phase and the ground
+// height ahead of its port. Knees stay rigid as under the tripod. Every target goes through the
+// simulator's servo, which limits speed and torque; position targets are clipped to the ranges.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "controller.hpp"
+#include "modular_policy.hpp"
+
+namespace robogan::sim {
+
+inline constexpr double kPolicyPeriod_s = 0.08;          // 12.5 Hz, [19]'s 1/12 s rounded to physics steps
+inline constexpr double kMaxLegCorrection_rad = 0.5;     // |correction| of J1 and J2 targets
+inline constexpr double kGroundProbeNear_m = 0.25;       // probes ahead of each port, along the heading
+inline constexpr double kGroundProbeFar_m = 0.5;
+inline constexpr double kInputHeightScale_m = 0.2;       // heights and steps are fed in these units
+
+// Ground height under (x, y): the highest block there, 0 off the blocks. Blocks sorted by x.
+class GroundHeight {
+ public:
+  void set(const Terrain& terrain);
+  double at(double x_m, double y_m) const;
+
+ private:
+  std::vector<Block> blocks_;
+  double reach_m_ = 0;  // largest half side
+};
+
+// The network's inputs for one state (pure: tests call it without a simulator).
+struct PolicyInputs {
+  std::array<double, PolicyShape::kChassisInputs> chassis{};
+  std::array<ModularPolicy::NodeVector, kPortCount> limbs;
+};
+PolicyInputs policy_inputs(const Design& design, const RobotState& state, const TripodGait& gait,
+                           double forward_speed_m_s, const GroundHeight& ground);
+
+// The tripod's command corrected by the network's raw outputs, clipped to ranges and speeds.
+PortCommand corrected_command(const PortCommand& prior, Module module, const ModularPolicy::NodeVector& raw);
+
+class LearnedController final : public Controller {
+ public:
+  explicit LearnedController(std::shared_ptr<const ModularPolicy> policy, TripodGait gait = {});
+  void set_terrain(const Terrain& terrain) override { ground_.set(terrain); }
+  void reset(const Design& design) override;
+  void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) override;
+  bool holds_knees_fixed() const override { return true; }
+
+ private:
+  std::shared_ptr<const ModularPolicy> policy_;
+  TripodGait gait_;
+  TripodController tripod_;
+  GroundHeight ground_;
+  Design design_;
+  double next_policy_t_s_ = 0;
+  double last_x_m_ = 0, last_t_s_ = 0, speed_m_s_ = 0;
+  std::array<ModularPolicy::NodeVector, kPortCount> raw_{};
+};
+
+}  // namespace robogan::sim

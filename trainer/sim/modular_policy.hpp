@@ -1,0 +1,81 @@
+// The learned modular controller's network (issue 17, after the paper's [19]; FACTS §7): one set
+// of weights per module type, a star graph through the chassis with one message head per port,
+// two message rounds per control step, no memory across steps. One policy drives all 4096
+// designs; an empty port is no node and sends the chassis a zero message.
+//
+// Sized for a 2-core machine (FACTS §7.4): state 16, message 8, tanh layers in place of [19]'s
+// LSTM-and-MLP update (reset every step, the LSTM is a gated layer across the two rounds). About
+// 4,110 parameters and 4 k multiply-adds per control step: far below the physics' cost.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "robogan/design.hpp"
+
+namespace robogan::sim {
+
+// Inputs and outputs per node (learned_controller.hpp fills and reads them; units there).
+struct PolicyShape {
+  static constexpr int kState = 16;
+  static constexpr int kMessage = 8;
+  static constexpr int kRounds = 2;
+  static constexpr int kChassisInputs = 9;
+  // Limb inputs: its joints, then 4 shared by every limb type: the clock (2) and the ground ahead (2).
+  static constexpr int kLimbCommonInputs = 4;
+  static constexpr int kLegInputs = 4 + kLimbCommonInputs;       // J1, J2 angle and rate
+  static constexpr int kWheelInputs = 1 + kLimbCommonInputs;     // drive rate
+  static constexpr int kLegWheelInputs = 5 + kLimbCommonInputs;  // both
+  static constexpr int kLegOutputs = 2;       // J1, J2 corrections
+  static constexpr int kWheelOutputs = 1;     // drive-rate correction
+  static constexpr int kLegWheelOutputs = 3;  // both
+  static int inputs(Module m);
+  static int outputs(Module m);
+};
+
+// The three limb types in weight order.
+inline constexpr std::array<Module, 3> kLimbTypes{Module::kLeg, Module::kWheel, Module::kLegWheel};
+int limb_type_index(Module m);  // 0, 1, 2; -1 for kNone
+
+class ModularPolicy {
+ public:
+  // Zero parameters (so the output layers start at 0: the policy adds nothing to its prior).
+  ModularPolicy();
+  // Hidden layers drawn N(0, 1/fan_in) from seed; output layers 0.
+  static ModularPolicy initial(std::uint64_t seed);
+
+  static int parameter_count();
+  const std::vector<double>& parameters() const { return theta_; }
+  std::vector<double>& parameters() { return theta_; }
+
+  // One control step. inputs[p] holds PolicyShape::inputs(design[p]) values (ignored for empty
+  // ports); outputs[p] receives PolicyShape::outputs(design[p]) raw values (unbounded: the
+  // controller squashes them).
+  using NodeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+  void forward(const Design& design, const std::array<double, PolicyShape::kChassisInputs>& chassis_inputs,
+               const std::array<NodeVector, kPortCount>& inputs, std::array<NodeVector, kPortCount>& outputs) const;
+
+  friend bool operator==(const ModularPolicy& a, const ModularPolicy& b) { return a.theta_ == b.theta_; }
+
+ private:
+  std::vector<double> theta_;
+};
+
+// The policy file (.rgc): "RGC1", format version, payload bytes, CRC32 of the payload (all
+// little-endian u32), then the payload: the shape numbers and the parameters as f64.
+inline constexpr int kPolicyFormatVersion = 1;
+std::string serialize_policy(const ModularPolicy& policy);
+// nullopt with *error naming what is wrong (not a policy file, version, CRC, shape).
+std::optional<ModularPolicy> parse_policy(std::string_view bytes, std::string* error);
+std::optional<ModularPolicy> load_policy_file(const std::string& path, std::string* error);
+bool save_policy_file(const std::string& path, const ModularPolicy& policy, std::string* error);
+// The payload's CRC32 as 8 hex digits: what the J identity names a policy by.
+std::string policy_hash(const ModularPolicy& policy);
+
+}  // namespace robogan::sim
