@@ -39,6 +39,12 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   robogan_warnings(unit_tests)
   robogan_gtests(unit_tests 600 SLOW "Landscape.*:Simulation.NoNonFiniteResultsAcrossModuleMixes:Simulation.MirroredDesignOnMirroredTerrainTravelsTheSame:ProcessPool.ResultsDoNotDependOnWorkerCountOrOrder:Trainer.RewardTermRaisesTheGeneratedJAndResumesExactly")
 
+  # The learned controller and its training (issue 17).
+  add_executable(control_tests unit/learned_controller_test.cpp)
+  target_link_libraries(control_tests PRIVATE robogan_control robogan_sim GTest::gtest_main)
+  robogan_warnings(control_tests)
+  robogan_gtests(control_tests 600)
+
   # The URDF of every design against the simulator's bodies and joints (urdfdom parses it, as
   # check_urdf does: Debian liburdfdom-dev); check_urdf itself runs in tests/cli/robot_cli_test.sh.
   find_package(urdfdom REQUIRED)

@@ -93,7 +93,7 @@ TEST(Simulation, RecordingAnEpisodeChangesNothing) {
     for (std::uint64_t seed : {3, 7}) {
       const Terrain t = terrain_from_seed(seed);
       const SimConfig cfg;
-      const auto plain = make_controller(cfg.controller), traced = make_controller(cfg.controller);
+      const auto plain = make_controller(cfg), traced = make_controller(cfg);
       const EvalResult a = simulate_episode(D(design), t, cfg, *plain);
       EpisodeTrace trace;
       trace.snapshot_every_s = 2.5;

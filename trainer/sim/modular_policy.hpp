@@ -35,9 +35,13 @@ struct PolicyShape {
   static constexpr int kLegOutputs = 2;       // J1, J2 corrections
   static constexpr int kWheelOutputs = 1;     // drive-rate correction
   static constexpr int kLegWheelOutputs = 3;  // both
+  static constexpr int kMaxNodeValues = 16;  // ModularPolicy::NodeVector's fixed capacity
   static int inputs(Module m);
   static int outputs(Module m);
 };
+
+static_assert(PolicyShape::kLegInputs <= PolicyShape::kMaxNodeValues && PolicyShape::kLegWheelInputs <= PolicyShape::kMaxNodeValues &&
+              PolicyShape::kWheelInputs <= PolicyShape::kMaxNodeValues);
 
 // The three limb types in weight order.
 inline constexpr std::array<Module, 3> kLimbTypes{Module::kLeg, Module::kWheel, Module::kLegWheel};
@@ -57,7 +61,7 @@ class ModularPolicy {
   // One control step. inputs[p] holds PolicyShape::inputs(design[p]) values (ignored for empty
   // ports); outputs[p] receives PolicyShape::outputs(design[p]) raw values (unbounded: the
   // controller squashes them).
-  using NodeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+  using NodeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, PolicyShape::kMaxNodeValues, 1>;  // no heap
   void forward(const Design& design, const std::array<double, PolicyShape::kChassisInputs>& chassis_inputs,
                const std::array<NodeVector, kPortCount>& inputs, std::array<NodeVector, kPortCount>& outputs) const;
 

@@ -1,0 +1,257 @@
+// The learned controller (issue 17): its network file, its inputs and outputs, its physics
+// limits, and the training loop's determinism and resume.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "control/policy_es.hpp"
+#include "robogan/random.hpp"
+#include "sim/evaluator.hpp"
+#include "sim/j_identity.hpp"
+#include "sim/learned_controller.hpp"
+#include "sim/robot_model.hpp"
+
+namespace robogan::sim {
+namespace {
+
+// A policy with every parameter random, output layers included: strong, arbitrary corrections.
+std::shared_ptr<ModularPolicy> random_policy(std::uint64_t seed, double scale) {
+  auto p = std::make_shared<ModularPolicy>();
+  Rng rng(seed);
+  for (double& v : p->parameters()) v = scale * rng.normal();
+  return p;
+}
+
+TEST(LearnedController, ZeroOutputLayersDriveExactlyAsTheTripod) {
+  // A fresh network's output layers are 0: it adds nothing, and training starts at the tripod.
+  auto policy = std::make_shared<ModularPolicy>(ModularPolicy::initial(7));
+  const Terrain t = terrain_from_seed(1003);
+  for (const char* d : {"llllll", "bbbbbb", "wwwbbw", "lnwbnl"}) {
+    LearnedController learned(policy);
+    TripodController tripod;
+    const EvalResult a = simulate(*parse_design(d), t, SimConfig{}, learned);
+    const EvalResult b = simulate(*parse_design(d), t, SimConfig{}, tripod);
+    EXPECT_EQ(a, b) << d;
+  }
+}
+
+TEST(LearnedController, PolicyFileRoundTripsAndRefusesDamage) {
+  const auto p = random_policy(3, 0.3);
+  const std::string bytes = serialize_policy(*p);
+  std::string err;
+  const auto back = parse_policy(bytes, &err);
+  ASSERT_TRUE(back) << err;
+  EXPECT_EQ(*back, *p);
+  EXPECT_EQ(policy_hash(*back), policy_hash(*p));
+  std::string damaged = bytes;
+  damaged[100] ^= 1;
+  EXPECT_FALSE(parse_policy(damaged, &err));
+  EXPECT_NE(err.find("CRC"), std::string::npos) << err;
+  EXPECT_FALSE(parse_policy(bytes.substr(0, bytes.size() - 8), &err));
+  EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+  EXPECT_FALSE(parse_policy("RGAN" + bytes.substr(4), &err));
+  EXPECT_NE(err.find("not a robogan policy"), std::string::npos) << err;
+  std::string version = bytes;
+  version[4] = 9;
+  EXPECT_FALSE(parse_policy(version, &err));
+  EXPECT_NE(err.find("version 9"), std::string::npos) << err;
+}
+
+TEST(LearnedController, JIdentityNamesThePolicy) {
+  SimConfig a, b;
+  use_learned_policy(a, random_policy(1, 0.3));
+  use_learned_policy(b, random_policy(2, 0.3));
+  EXPECT_NE(j_identity(a), j_identity(b));
+  EXPECT_NE(j_identity(a).find("learned 1 policy "), std::string::npos) << j_identity(a);
+  EXPECT_EQ(j_identity(SimConfig{}).find("policy"), std::string::npos);
+  // b's policy is registered now: a simulation under a's identity is refused.
+  EXPECT_THROW(make_controller(a), std::runtime_error);
+  EXPECT_NO_THROW(make_controller(b));
+}
+
+TEST(LearnedController, CorrectionsStayInsideJointRangesAndSpeeds) {
+  PortCommand prior;
+  prior.q_target_rad = {kLegJ1.hi_rad - 0.1, kLegJ2.lo_rad + 0.1, kLegJ3Neutral_rad};
+  prior.wheel_rate_rad_s = kWheelDrive.speed_rad_s;
+  for (double raw : {-1e6, -3.0, 0.0, 3.0, 1e6}) {
+    ModularPolicy::NodeVector out(3);
+    out << raw, -raw, raw;
+    const PortCommand c = corrected_command(prior, Module::kLegWheel, out);
+    EXPECT_GE(c.q_target_rad[0], kLegJ1.lo_rad);
+    EXPECT_LE(c.q_target_rad[0], kLegJ1.hi_rad);
+    EXPECT_GE(c.q_target_rad[1], kLegJ2.lo_rad);
+    EXPECT_LE(c.q_target_rad[1], kLegJ2.hi_rad);
+    EXPECT_EQ(c.q_target_rad[2], kLegJ3Neutral_rad);
+    EXPECT_LE(std::abs(c.wheel_rate_rad_s), kWheelDrive.speed_rad_s);
+    EXPECT_LE(std::abs(c.q_target_rad[0] - prior.q_target_rad[0]), kMaxLegCorrection_rad + 1e-12);
+  }
+}
+
+TEST(LearnedController, GroundHeightIsTheHighestBlockUnderAPoint) {
+  Terrain t;
+  t.blocks = {{2.0, 0.0, 0.4, 0.4, 0.1}, {2.1, 0.0, 0.2, 0.2, 0.15}, {5.0, 1.0, 0.6, 0.2, 0.05}};
+  GroundHeight g;
+  g.set(t);
+  EXPECT_EQ(g.at(0.0, 0.0), 0.0);
+  EXPECT_EQ(g.at(1.85, 0.0), 0.1);
+  EXPECT_EQ(g.at(2.15, 0.05), 0.15);
+  EXPECT_EQ(g.at(5.29, 1.09), 0.05);
+  EXPECT_EQ(g.at(5.31, 1.0), 0.0);
+}
+
+TEST(LearnedController, InputsSeeTheStepAheadOfEachPort) {
+  Terrain t;
+  t.blocks = {{0.7, 0.0, 0.2, 2.0, 0.1}};  // a wall 0.6-0.8 m ahead
+  GroundHeight g;
+  g.set(t);
+  RobotState s;
+  s.chassis_pos_m = {0.0, 0.0, 0.2};
+  const Design d = *parse_design("lwbnlw");
+  const PolicyInputs in = policy_inputs(d, s, TripodGait{}, 0.0, g);
+  for (std::size_t p = 0; p < kPortCount; ++p) {
+    ASSERT_EQ(in.limbs[p].size(), PolicyShape::inputs(d.ports[p])) << p;
+    if (d.ports[p] == Module::kNone) continue;
+    const auto& v = in.limbs[p];
+    const double near = v[v.size() - 2], far = v[v.size() - 1];
+    EXPECT_EQ(near, 0.0) << p;
+    // The far probe of the front ports (x = 0.15 + 0.5) lands on the wall; the back ports' do not.
+    EXPECT_EQ(far, p % 3 == 0 ? 0.1 / kInputHeightScale_m : 0.0) << p;
+  }
+  EXPECT_DOUBLE_EQ(in.chassis[8], 0.2 / kInputHeightScale_m);
+}
+
+// Wraps a controller and checks every command and the state it answers.
+class CheckingController final : public Controller {
+ public:
+  explicit CheckingController(Controller& inner) : inner_(inner) {}
+  void set_terrain(const Terrain& t) override { inner_.set_terrain(t); }
+  void reset(const Design& d) override {
+    design_ = d;
+    inner_.reset(d);
+  }
+  bool holds_knees_fixed() const override { return inner_.holds_knees_fixed(); }
+  void command(const RobotState& s, std::array<PortCommand, kPortCount>& out) override {
+    inner_.command(s, out);
+    for (std::size_t p = 0; p < kPortCount; ++p) {
+      const Module m = design_.ports[p];
+      if (m == Module::kLeg || m == Module::kLegWheel) {
+        const std::array<JointSpec, 2> spec{kLegJ1, kLegJ2};
+        for (std::size_t k = 0; k < 2; ++k) {
+          bad_target += out[p].q_target_rad[k] < spec[k].lo_rad || out[p].q_target_rad[k] > spec[k].hi_rad;
+          // ODE's stops are soft: a joint may overshoot its range by a little under load.
+          bad_angle += s.ports[p].q_rad[k] < spec[k].lo_rad - 0.05 || s.ports[p].q_rad[k] > spec[k].hi_rad + 0.05;
+          // The servo never commands more than the joint's speed; a foot striking a block can
+          // still back-drive a joint for a step, so only the rate over 1.5x is counted.
+          bad_speed += std::abs(s.ports[p].qd_rad_s[k]) > spec[k].speed_rad_s * 1.5;
+          ++joint_samples;
+        }
+      }
+      if (m == Module::kWheel || m == Module::kLegWheel) bad_target += std::abs(out[p].wheel_rate_rad_s) > kWheelDrive.speed_rad_s;
+    }
+    ++commands;
+  }
+  long commands = 0, joint_samples = 0, bad_target = 0, bad_angle = 0, bad_speed = 0;
+
+ private:
+  Controller& inner_;
+  Design design_;
+};
+
+TEST(LearnedController, RandomPoliciesKeepEveryJointInsideItsLimits) {
+  // Strong random policies on random designs and terrains: targets within range, joints within
+  // range and speed (the servo's clamp; torque is the motor's force limit), no explosion.
+  Rng rng(11);
+  long commands = 0;
+  for (int i = 0; i < 12; ++i) {
+    LearnedController learned(random_policy(100 + static_cast<std::uint64_t>(i), 1.0));
+    CheckingController check(learned);
+    const Design d = design_from_index(static_cast<int>(rng.below(kDesignCount)));
+    SimConfig cfg;
+    cfg.duration_s = 8;
+    const EvalResult r = simulate_episode(d, terrain_from_seed(rng.next_u64() | (1ull << 63)), cfg, check);
+    EXPECT_NE(r.reason, StopReason::kExploded) << to_string(d);
+    EXPECT_EQ(check.bad_target, 0) << to_string(d);
+    EXPECT_EQ(check.bad_angle, 0) << to_string(d);
+    EXPECT_LE(check.bad_speed, check.joint_samples / 200) << to_string(d);
+    commands += check.commands;
+  }
+  EXPECT_GT(commands, 1000);
+}
+
+TEST(LearnedController, JIsMirrorSymmetricAndTheSameInAnyWorkerCount) {
+  SimConfig cfg;
+  use_learned_policy(cfg, random_policy(5, 0.5));
+  const Terrain t = terrain_from_seed(1007), tm = mirror(t);
+  std::vector<EvalJob> jobs;
+  for (const char* d : {"lwbnlw", "bbllww", "llllll"}) {
+    jobs.push_back({*parse_design(d), &t});
+    jobs.push_back({mirror(*parse_design(d)), &tm});
+  }
+  SerialEvaluator serial(cfg);
+  ProcessPoolEvaluator pool(cfg, 2);
+  const auto a = serial.evaluate(jobs), b = pool.evaluate(jobs);
+  EXPECT_EQ(a, b);
+  for (std::size_t i = 0; i < a.size(); i += 2) EXPECT_EQ(a[i].distance_m, a[i + 1].distance_m);
+}
+
+}  // namespace
+}  // namespace robogan::sim
+
+namespace robogan::control {
+namespace {
+
+EsConfig small_config() {
+  EsConfig c;
+  c.seed = 3;
+  c.pairs = 3;
+  c.episode_s = 2.0;
+  c.validate_every = 2;
+  c.validation_tasks = 2;
+  return c;
+}
+
+TEST(PolicyEs, IterationsDoNotDependOnTheWorkerCount) {
+  EsState a = initial_state(small_config()), b = a;
+  for (int i = 0; i < 2; ++i) {
+    es_iteration(a, 1);
+    es_iteration(b, 2);
+  }
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_NE(a.theta, initial_state(small_config()).theta);
+  EXPECT_EQ(a.best_theta, b.best_theta);
+}
+
+TEST(PolicyEs, ResumingFromACheckpointContinuesExactly) {
+  EsState straight = initial_state(small_config());
+  for (int i = 0; i < 4; ++i) es_iteration(straight, 2);
+  EsState first = initial_state(small_config());
+  for (int i = 0; i < 2; ++i) es_iteration(first, 2);
+  EsState resumed;
+  std::string err;
+  ASSERT_TRUE(parse_state(serialize_state(first), &resumed, &err)) << err;
+  for (int i = 0; i < 2; ++i) es_iteration(resumed, 2);
+  EXPECT_EQ(resumed.theta, straight.theta);
+  EXPECT_EQ(resumed.adam_m, straight.adam_m);
+  EXPECT_EQ(resumed.adam_v, straight.adam_v);
+  EXPECT_EQ(resumed.best_theta, straight.best_theta);
+  EXPECT_EQ(resumed.best_validation_m, straight.best_validation_m);
+  EXPECT_EQ(resumed.episodes, straight.episodes);
+  std::string bytes = serialize_state(first);
+  bytes[bytes.size() / 2] ^= 4;
+  EXPECT_FALSE(parse_state(bytes, &resumed, &err));
+  EXPECT_NE(err.find("CRC"), std::string::npos) << err;
+}
+
+TEST(PolicyEs, TasksCoverEveryModuleTypeAndEmptyPorts) {
+  int count[kModuleTypeCount] = {};
+  for (int i = 0; i < 200; ++i) {
+    const Task t = training_task(1, 1 + i / 24, i % 24);
+    EXPECT_TRUE(t.terrain_seed >> 63) << i;
+    for (Module m : t.design.ports) ++count[static_cast<int>(m)];
+  }
+  for (int m = 0; m < kModuleTypeCount; ++m) EXPECT_GT(count[m], 50) << m;
+}
+
+}  // namespace
+}  // namespace robogan::control
