@@ -25,8 +25,9 @@ struct ExperimentCmd {
     c->add_flag("--quick", quick, "smoke run of a few minutes: 2 terrains, 2 runs, short episodes, tiny training budgets");
     c->add_option("--out", out, "directory for the results, training runs and report")->required();
     c->add_option("--ground-truth", ground_truth, "directory of exhaustive tables (default: OUT/ground-truth); missing ones are computed there");
-    c->add_option("--controller", controller, "the robots' controller (paper §V-D): tripod, the hand-crafted gait")
-        ->check(CLI::IsMember({"tripod"}));
+    c->add_option("--controller", controller,
+                  "the robots' controller (paper §V-D): tripod (the hand-crafted gait) or learned[=FILE] (default: the shipped "
+                  "controller.rgc)");
     c->add_option("--terrain-seeds", terrain_seeds, "test terrains (default 1001-1010; --quick: 1001-1002)");
     c->add_option("--runs", runs, "independent runs per method and terrain (default 20; --quick: 2)")->check(CLI::Range(1, 1000));
     c->add_option("--seed", seed, "seed of every random choice of the suite");
@@ -39,7 +40,9 @@ struct ExperimentCmd {
   void run() {
     experiments::SuiteSettings s = experiments::paper_suite(quick, seed);
     s.threads = threads;
-    s.controller = *sim::parse_controller(controller);
+    sim::SimConfig chosen;
+    apply_controller(controller, chosen);  // loads and registers a learned policy
+    s.controller = chosen.controller;
     if (!terrain_seeds.empty()) s.terrains = parse_seed_range(terrain_seeds, "--terrain-seeds");
     if (runs > 0) s.runs = runs;
     const fs::path dir(out);

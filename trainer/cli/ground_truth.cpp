@@ -23,7 +23,11 @@ std::string table_name(std::uint64_t seed, const gan::TrainConfig& c, sim::Contr
     std::snprintf(extra, sizeof extra, "-d%g-dt%g", c.duration_s, c.dt_s);
     name += extra;
   }
-  if (controller != sim::ControllerKind::kTripod) name += std::string("-") + sim::controller_name(controller);
+  if (controller != sim::ControllerKind::kTripod) {
+    sim::SimConfig s;
+    sim::set_controller(s, controller);  // a learned policy's tables are named by its hash too
+    name += std::string("-") + sim::controller_name(controller) + (s.policy_hash[0] ? std::string("-") + s.policy_hash.data() : "");
+  }
   return name + ".csv";
 }
 
@@ -81,7 +85,7 @@ std::optional<std::vector<double>> current_table(const std::string& path, const 
 
 std::string table_identity(const gan::TrainConfig& c, sim::ControllerKind controller) {
   sim::SimConfig s = c.sim_config();
-  s.controller = controller;
+  sim::set_controller(s, controller);
   return sim::j_identity(s);
 }
 

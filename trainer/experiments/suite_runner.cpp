@@ -25,14 +25,19 @@ using nlohmann::json;
 
 sim::SimConfig SuiteSettings::sim() const {
   sim::SimConfig c = robogan.sim_config();
-  c.controller = controller;
+  sim::set_controller(c, controller);
   return c;
+}
+
+std::string SuiteSettings::controller_label() const {
+  const sim::SimConfig c = sim();
+  return std::string(sim::controller_name(controller)) + (c.policy_hash[0] ? std::string(" ") + c.policy_hash.data() : "");
 }
 
 json SuiteSettings::to_json() const {
   return json{{"suite", "paper"},          {"quick", quick},     {"terrains", terrains},
               {"runs", runs},              {"candidates", candidates}, {"samples", samples},
-              {"ga_iterations", ga_iterations}, {"controller", sim::controller_name(controller)}, {"seed", seed},
+              {"ga_iterations", ga_iterations}, {"controller", controller_label()}, {"seed", seed},
               {"robogan", json::parse(gan::config_to_json(robogan))}};
 }
 
@@ -339,7 +344,7 @@ class SuiteRunner {
     ReportInputs in;
     in.protocol = {.quick = s_.quick,
                    .runs = s_.runs,
-                   .controller = sim::controller_name(s_.controller),
+                   .controller = s_.controller_label(),
                    .episodes = s_.robogan.episodes,
                    .duration_s = s_.robogan.duration_s,
                    .dt_s = s_.robogan.dt_s,

@@ -36,6 +36,7 @@ struct SuiteSettings {
   int threads = 0;                      // simulation workers: not part of the suite's identity
 
   sim::SimConfig sim() const;
+  std::string controller_label() const;  // "tripod", or "learned" and the policy's hash
   nlohmann::json to_json() const;  // suite.json: a suite continues only with the same
 };
 

@@ -722,6 +722,7 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
 std::unique_ptr<Controller> make_controller(const SimConfig& config) {
   if (config.controller == ControllerKind::kLearned) {
     const auto policy = learned_policy();
+    if (!config.policy_hash[0]) throw std::runtime_error("the learned controller has no policy loaded (--controller learned=FILE)");
     if (policy && policy_hash(*policy) != std::string(config.policy_hash.data()))
       throw std::runtime_error("the learned policy loaded (" + policy_hash(*policy) + ") is not the one this J names (" +
                                std::string(config.policy_hash.data()) + ")");
@@ -735,6 +736,12 @@ void use_learned_policy(SimConfig& config, std::shared_ptr<const ModularPolicy> 
   std::copy(hash.begin(), hash.end(), config.policy_hash.begin());
   config.policy_hash[hash.size()] = '\0';
   set_learned_policy(std::move(policy));
+}
+
+void set_controller(SimConfig& config, ControllerKind kind) {
+  config.controller = kind;
+  config.policy_hash = {};
+  if (kind == ControllerKind::kLearned && learned_policy()) use_learned_policy(config, learned_policy());
 }
 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config) {

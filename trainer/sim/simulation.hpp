@@ -130,5 +130,8 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
 std::unique_ptr<Controller> make_controller(const SimConfig& config);
 // Registers policy (controller.hpp) and makes config drive with it.
 void use_learned_policy(SimConfig& config, std::shared_ptr<const ModularPolicy> policy);
+// Makes config drive with kind; kLearned names the registered policy (none: no hash, and a
+// simulation then refuses to run).
+void set_controller(SimConfig& config, ControllerKind kind);
 
 }  // namespace robogan::sim
