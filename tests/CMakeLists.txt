@@ -71,6 +71,10 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
   set_tests_properties(cli PROPERTIES TIMEOUT 600 LABELS cli)
 
+  # control-train (kill -9 and resume to the same state) and control-plot, end to end.
+  add_test(NAME control_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/control_test.sh $<TARGET_FILE:robogan-train>)
+  set_tests_properties(control_cli PROPERTIES TIMEOUT 300 LABELS "cli;fast")
+
   # urdf (check_urdf on a sample of designs) and render, end to end.
   add_test(NAME robot_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/robot_cli_test.sh $<TARGET_FILE:robogan-train>)
   set_tests_properties(robot_cli PROPERTIES TIMEOUT 300 LABELS "cli;fast")

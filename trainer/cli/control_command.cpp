@@ -8,10 +8,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
 #include "control/policy_es.hpp"
+#include "experiments/plots.hpp"
+#include "sim/learned_controller.hpp"
 #include "progress.hpp"
 #include "robogan/atomic_file.hpp"
 
@@ -74,7 +77,14 @@ struct ControlTrainCmd {
       std::string err;
       if (!control::parse_state(read_or_fail(checkpoint, "checkpoint"), &state, &err)) throw Failure(checkpoint.string() + ": " + err);
       if (iterations) state.config.iterations = *iterations;
-      rows = iteration_rows_up_to((dir / "metrics.csv").string(), state.iteration);
+      // Row 0 (the tripod's validation score) and the checkpointed iterations; later rows are redone.
+      const std::string metrics = (dir / "metrics.csv").string();
+      std::string err2;
+      std::istringstream in(read_file(metrics, &err2).value_or(""));
+      std::string line;
+      std::getline(in, line);
+      if (std::getline(in, line) && line.rfind("0,", 0) == 0) rows.push_back(line + "\n");
+      for (std::string& r : iteration_rows_up_to(metrics, state.iteration)) rows.push_back(std::move(r));
     } else {
       if (fs::exists(checkpoint)) throw UsageError(run_dir + ": already holds a run (checkpoint.bin); --resume continues it");
       std::error_code ec;
@@ -129,11 +139,103 @@ struct ControlTrainCmd {
   }
 };
 
+// control-plot: the pictures of a run: its learning curve, and the tripod against the learned
+// policy on the same designs and terrain (forward distance against time, one episode each from
+// the centre start).
+struct ControlPlotCmd {
+  std::string run_dir, policy_file, out_dir;
+  std::vector<std::string> designs{"llllll", "bbbbbb"};
+  TerrainChoice terrain;
+  bool as_json = false;
+
+  void add(CLI::App& app) {
+    auto* c = app.add_subcommand("control-plot", "Draw a controller-training run: learning-curve.png from its metrics.csv, and "
+                                                 "trajectories.png, the tripod against the learned policy on the same designs "
+                                                 "and terrain.");
+    c->add_option("--run-dir", run_dir, "directory of the run (metrics.csv; policy.rgc unless --policy)")->required();
+    c->add_option("--policy", policy_file, "policy file to compare with the tripod (default: RUN_DIR/policy.rgc)");
+    c->add_option("--designs", designs, "designs to drive")->delimiter(',');
+    terrain.add_to(c);
+    c->add_option("--out", out_dir, "directory for the PNG files (default: RUN_DIR)");
+    c->add_flag("--json", as_json, "print what was written as JSON");
+    c->callback([this] { run(); });
+  }
+
+  void run() {
+    const fs::path dir(run_dir);
+    const fs::path out = out_dir.empty() ? dir : fs::path(out_dir);
+    std::vector<Design> ds;
+    for (const std::string& d : designs) ds.push_back(parse_design_or_throw(d, "--designs"));
+    const Terrain t = terrain.load();
+    std::string err;
+    const std::string pfile = policy_file.empty() ? (dir / "policy.rgc").string() : policy_file;
+    auto loaded = sim::load_policy_file(pfile, &err);
+    if (!loaded) throw Failure(err);
+    const auto policy = std::make_shared<const sim::ModularPolicy>(std::move(*loaded));
+
+    // The learning curve: validation J (the full J, fixed tasks) and the training episodes' mean.
+    experiments::LineChart curve{"controller training (" + run_dir + ")", "simulated episodes", "mean distance, m", {}};
+    experiments::LineSeries val{"validation J", {}, {}, 0x4477aa}, train{"training episodes (shorter)", {}, {}, 0xcc6677};
+    std::istringstream csv(read_or_fail(dir / "metrics.csv", "metrics"));
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
+      if (f.size() < 5) continue;
+      const double episodes = std::atof(f[1].c_str());
+      if (!f[3].empty()) {
+        train.x.push_back(episodes);
+        train.y.push_back(std::atof(f[3].c_str()));
+      }
+      if (!f[4].empty()) {
+        val.x.push_back(episodes);
+        val.y.push_back(std::atof(f[4].c_str()));
+      }
+    }
+    if (val.x.empty()) throw Failure((dir / "metrics.csv").string() + ": no validation rows to draw");
+    curve.series = {train, val};
+    write_or_fail(out / "learning-curve.png", experiments::line_chart_png(curve));
+
+    experiments::LineChart paths{"tripod and learned on " + terrain.describe(), "time, s", "forward distance, m", {}};
+    json drawn = json::array();
+    for (std::size_t i = 0; i < ds.size(); ++i) {
+      for (int learned = 0; learned < 2; ++learned) {
+        sim::TripodController tripod;
+        sim::LearnedController net(policy);
+        sim::Controller& c = learned ? static_cast<sim::Controller&>(net) : tripod;
+        sim::EpisodeTrace trace;
+        const sim::EvalResult r = sim::simulate_episode(ds[i], t, sim::SimConfig{}, c, &trace);
+        experiments::LineSeries s{designs[i] + (learned ? " learned" : " tripod"), {}, {}, experiments::method_colour(2 * i + static_cast<std::size_t>(learned))};
+        for (const auto& p : trace.path) {
+          s.x.push_back(p[0]);
+          s.y.push_back(p[1]);
+        }
+        paths.series.push_back(std::move(s));
+        drawn.push_back({{"design", designs[i]}, {"controller", learned ? "learned" : "tripod"}, {"distance_m", r.distance_m},
+                         {"stop", sim::stop_reason_name(r.reason)}});
+      }
+    }
+    write_or_fail(out / "trajectories.png", experiments::line_chart_png(paths));
+    const json summary = {{"learning_curve", (out / "learning-curve.png").string()},
+                          {"trajectories", (out / "trajectories.png").string()},
+                          {"episodes", drawn}};
+    if (as_json) std::cout << summary.dump() << "\n";
+    else
+      for (const auto& e : drawn)
+        std::printf("%s %-8s %7.3f m  %s\n", e["design"].get<std::string>().c_str(), e["controller"].get<std::string>().c_str(),
+                    e["distance_m"].get<double>(), e["stop"].get<std::string>().c_str());
+  }
+};
+
 }  // namespace
 
 void add_control_commands(CLI::App& app) {
   static ControlTrainCmd train;
+  static ControlPlotCmd plot;
   train.add(app);
+  plot.add(app);
 }
 
 }  // namespace robogan::cli
