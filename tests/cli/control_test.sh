@@ -34,11 +34,12 @@ for _ in $(seq 400); do [ -f "$dir/b/metrics.csv" ] && [ "$(wc -l <"$dir/b/metri
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 check resume 0 "" -- "$T" control-train --run-dir "$dir/b" --resume --threads 1 --json
 cmp -s "$dir/a/policy.rgc" "$dir/b/policy.rgc" && ok || bad "resumed policy.rgc differs from the uninterrupted run's"
-# The checkpoint: byte for byte but for the wall time it records (8 bytes at offset 84).
+# The checkpoint: byte for byte but for the wall time it records (8 bytes after the 16-byte
+# header, 64 bytes of settings, the iteration and the episode count: offset 92).
 python3 - "$dir/a/checkpoint.bin" "$dir/b/checkpoint.bin" <<'PY' && ok || bad "resumed checkpoint.bin differs from the uninterrupted run's"
 import sys
 a, b = (open(p, "rb").read() for p in sys.argv[1:3])
-assert len(a) == len(b) and a[16:84] == b[16:84] and a[92:] == b[92:]
+assert len(a) == len(b) and a[16:92] == b[16:92] and a[100:] == b[100:]
 PY
 # metrics.csv: the same rows but for wall time.
 diff <(cut -d, -f1,2,4- "$dir/a/metrics.csv") <(cut -d, -f1,2,4- "$dir/b/metrics.csv") >/dev/null && ok || bad "resumed metrics.csv differs"

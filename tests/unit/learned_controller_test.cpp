@@ -245,12 +245,18 @@ TEST(PolicyEs, ResumingFromACheckpointContinuesExactly) {
 
 TEST(PolicyEs, TasksCoverEveryModuleTypeAndEmptyPorts) {
   int count[kModuleTypeCount] = {};
+  int rough = 0;
+  const EsConfig c;
   for (int i = 0; i < 200; ++i) {
-    const Task t = training_task(1, 1 + i / 24, i % 24);
+    const Task t = training_task(c, 1 + i / 24, i % 24);
     EXPECT_TRUE(t.terrain_seed >> 63) << i;
+    rough += draw_terrain_params(t.terrain_seed).max_height_m >= TerrainDistribution::kMaxHeightCeiling_m / 2;
     for (Module m : t.design.ports) ++count[static_cast<int>(m)];
   }
   for (int m = 0; m < kModuleTypeCount; ++m) EXPECT_GT(count[m], 50) << m;
+  // rough_fraction 0.5 on top of the distribution's own half: about 3/4.
+  EXPECT_GT(rough, 130);
+  EXPECT_LT(rough, 170);
 }
 
 }  // namespace

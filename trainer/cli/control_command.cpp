@@ -49,6 +49,8 @@ struct ControlTrainCmd {
     c->add_option("--episode", config.episode_s, "simulated seconds per training episode")->check(CLI::Range(0.5, 600.0));
     c->add_option("--validate-every", config.validate_every, "iterations between validations")->check(CLI::Range(1, 100000));
     c->add_option("--validation-tasks", config.validation_tasks, "validation (design, terrain) tasks")->check(CLI::Range(1, 4096));
+    c->add_option("--rough-fraction", config.rough_fraction, "share of training tasks on the distribution's rougher half")
+        ->check(CLI::Range(0.0, 1.0));
     c->add_flag("--json", as_json, "print the run's summary as JSON");
     c->callback([this] { run(); });
   }

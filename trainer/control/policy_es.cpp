@@ -22,7 +22,7 @@ namespace {
 constexpr std::uint64_t kBit63 = 1ull << 63;
 enum Stream : std::uint64_t { kTrainTask = 1, kValidationTask = 2, kNoise = 3, kInit = 4 };
 
-Task draw_task(Rng& rng) {
+Task draw_task(Rng& rng, double rough_fraction) {
   Task t;
   if (rng.bernoulli(0.5)) {
     t.design = design_from_index(static_cast<int>(rng.below(kDesignCount)));
@@ -31,6 +31,10 @@ Task draw_task(Rng& rng) {
     for (Module& m : t.design.ports) m = rng.bernoulli(0.8) ? main : static_cast<Module>(rng.below(kModuleTypeCount));
   }
   t.terrain_seed = rng.next_u64() | kBit63;
+  if (rng.bernoulli(rough_fraction)) {
+    while (draw_terrain_params(t.terrain_seed).max_height_m < TerrainDistribution::kMaxHeightCeiling_m / 2)
+      t.terrain_seed = rng.next_u64() | kBit63;
+  }
   return t;
 }
 
@@ -53,14 +57,15 @@ double episode_distance(const Task& task, const std::vector<double>& theta, doub
 
 }  // namespace
 
-Task training_task(std::uint64_t seed, int iteration, int index) {
+Task training_task(const EsConfig& c, int iteration, int index) {
+  const std::uint64_t seed = c.seed;
   Rng rng(mix_seed(mix_seed(seed, kTrainTask), static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(index)));
-  return draw_task(rng);
+  return draw_task(rng, c.rough_fraction);
 }
 
 Task validation_task(std::uint64_t seed, int index) {
   Rng rng(mix_seed(mix_seed(seed, kValidationTask), static_cast<std::uint64_t>(index)));
-  return draw_task(rng);
+  return draw_task(rng, 0.0);
 }
 
 EsState initial_state(const EsConfig& config) {
@@ -128,7 +133,7 @@ IterationReport es_iteration(EsState& s, int workers) {
     std::vector<double> theta = s.theta;
     const double sign = e % 2 == 0 ? 1.0 : -1.0;
     for (std::size_t i = 0; i < dim; ++i) theta[i] += sign * c.sigma * eps[i];
-    return episode_distance(training_task(c.seed, it, k), theta, c.episode_s);
+    return episode_distance(training_task(c, it, k), theta, c.episode_s);
   });
   s.episodes += static_cast<std::uint64_t>(n);
   // Signed ranks of |difference|: robust to the tasks' different scales (a wheeled robot's
@@ -230,7 +235,7 @@ std::string serialize_state(const EsState& s) {
   Writer w;
   const EsConfig& c = s.config;  // field by field: no padding bytes in the file
   w.put(c.seed); w.put(c.iterations); w.put(c.pairs); w.put(c.sigma); w.put(c.learning_rate);
-  w.put(c.weight_decay); w.put(c.episode_s); w.put(c.validate_every); w.put(c.validation_tasks);
+  w.put(c.weight_decay); w.put(c.episode_s); w.put(c.validate_every); w.put(c.validation_tasks); w.put(c.rough_fraction);
   w.put(s.iteration);
   w.put(s.episodes);
   w.put(s.wall_s);
@@ -267,7 +272,7 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
   EsConfig& c = out.config;
   c.seed = r.get<std::uint64_t>(); c.iterations = r.get<int>(); c.pairs = r.get<int>(); c.sigma = r.get<double>();
   c.learning_rate = r.get<double>(); c.weight_decay = r.get<double>(); c.episode_s = r.get<double>();
-  c.validate_every = r.get<int>(); c.validation_tasks = r.get<int>();
+  c.validate_every = r.get<int>(); c.validation_tasks = r.get<int>(); c.rough_fraction = r.get<double>();
   out.iteration = r.get<int>();
   out.episodes = r.get<std::uint64_t>();
   out.wall_s = r.get<double>();

@@ -24,24 +24,27 @@ namespace robogan::control {
 struct EsConfig {
   std::uint64_t seed = 1;
   int iterations = 300;
-  int pairs = 24;                 // antithetic pairs (tasks) per iteration: 2x episodes
-  double sigma = 0.05;            // perturbation std in parameter units
-  double learning_rate = 0.02;    // Adam
+  int pairs = 48;                 // antithetic pairs (tasks) per iteration: 2x episodes
+  double sigma = 0.1;             // perturbation std in parameter units
+  double learning_rate = 0.01;    // Adam
   double weight_decay = 0.002;    // L2 pull per step, times the learning rate
   double episode_s = 10.0;        // training episodes (validation uses the J's 20 s)
-  int validate_every = 10;
-  int validation_tasks = 24;
+  int validate_every = 20;
+  int validation_tasks = 96;
+  // Share of training tasks on the rougher half of the distribution (highest block at least
+  // half the ceiling), where a controller can gain most; validation keeps the distribution.
+  double rough_fraction = 0.5;
   friend bool operator==(const EsConfig&, const EsConfig&) = default;
 };
 
 // A (design, terrain) task: designs half uniform over all 4096 (empty ports included), half
 // mostly of one limb type (each port that type with probability 0.8); terrains from the training
-// distribution, seeds with bit 63 set.
+// distribution, seeds with bit 63 set (training: rough_fraction of them on its rougher half).
 struct Task {
   Design design;
   std::uint64_t terrain_seed = 0;
 };
-Task training_task(std::uint64_t seed, int iteration, int index);
+Task training_task(const EsConfig& config, int iteration, int index);
 Task validation_task(std::uint64_t seed, int index);
 
 struct EsState {
