@@ -12,6 +12,7 @@ if(TARGET robogan-kit)
 endif()
 if(TARGET robogan-train)
   install(TARGETS robogan-train RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT trainer)
+  install(FILES ${PROJECT_SOURCE_DIR}/models/controller.rgc DESTINATION ${CMAKE_INSTALL_DATADIR}/robogan COMPONENT trainer)
 endif()
 
 install(FILES ${ROBOGAN_MODEL} DESTINATION ${CMAKE_INSTALL_DATADIR}/robogan RENAME default.rgm COMPONENT runtime)

@@ -91,6 +91,9 @@ for d in "${dirs[@]}"; do
       robogan-trainer)
         expect "$deb lacks /usr/bin/robogan-train" grep -qxF /usr/bin/robogan-train "$tmp/contents"
         expect "$deb: depends on ODE and cairo ($depends)" sh -c "echo '$depends' | grep -q 'libode' && echo '$depends' | grep -q 'libcairo2'"
+        expect "$deb lacks /usr/share/robogan/controller.rgc" grep -qxF /usr/share/robogan/controller.rgc "$tmp/contents"
+        expect "$deb: the unpacked robogan-train drives with its shipped controller" \
+          sh -c "'$x/usr/bin/robogan-train' eval --design bbbbbb --terrain-seed 3 --duration 1 --controller learned >/dev/null"
         bins=("$x/usr/bin/robogan-train") ;;
       *) bad "$deb: unexpected package $name"; continue ;;
     esac

@@ -99,3 +99,11 @@ add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experime
                cli/control_command.cpp)
 target_link_libraries(robogan-train PRIVATE robogan_control robogan_experiments robogan_train_support robogan_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)
+# The shipped learned controller (models/controller.rgc, README: Learned controller) beside
+# robogan-train as the installed layout has it: --controller learned finds it there.
+set(ROBOGAN_CONTROLLER ${PROJECT_SOURCE_DIR}/models/controller.rgc)
+add_custom_command(TARGET robogan-train POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory "$<TARGET_FILE_DIR:robogan-train>/${ROBOGAN_DATA_FROM_BIN}"
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ROBOGAN_CONTROLLER}
+          "$<TARGET_FILE_DIR:robogan-train>/${ROBOGAN_DATA_FROM_BIN}/controller.rgc"
+  COMMENT "shipped controller beside robogan-train" VERBATIM)

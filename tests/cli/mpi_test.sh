@@ -49,6 +49,17 @@ for n in 2 3; do
   fi
 done
 
+# The learned controller: its policy travels to the ranks; the same table as one process.
+"$T" control-train --run-dir "$dir/ctl" --iterations 2 --pairs 2 --episode 1 --validate-every 1 --validation-tasks 2 >/dev/null 2>&1 ||
+  bad "control-train for the policy failed"
+exl=(exhaustive --terrain-seed 3 --duration 1 --episodes 1 --top 3 --controller "learned=$dir/ctl/policy.rgc")
+"$T" "${exl[@]}" --threads 2 --out "$dir/exl1.csv" >/dev/null 2>"$dir/err" || bad "learned exhaustive local: $(cat "$dir/err")"
+if mpi 2 "${exl[@]}" --out "$dir/exl2.csv" >/dev/null 2>"$dir/err"; then
+  cmp -s "$dir/exl1.csv" "$dir/exl2.csv" && ok || bad "learned exhaustive on 2 ranks differs: $(diff "$dir/exl1.csv" "$dir/exl2.csv" | head -4)"
+else
+  bad "learned exhaustive on 2 ranks failed: $(cat "$dir/err")"
+fi
+
 # Training: the same state digest and learning metrics in one process and on 2 and 3 ranks.
 cat >"$dir/tiny.json" <<'JSON'
 {"preset": "quick", "iterations": 8, "terrains_per_iteration": 2, "designs_per_terrain": 8,

@@ -21,6 +21,7 @@ struct LandscapeCmd {
   std::string terrain_seeds = "1001-1020", ground_truth = "ground-truth", picture;
   int threads = 0, picture_terrains = 4;
   gan::TrainConfig config;  // its J: the one J unless --episodes or --duration say otherwise
+  std::string controller = "tripod";
   bool as_json = false;
 
   void add(CLI::App& app) {
@@ -33,6 +34,8 @@ struct LandscapeCmd {
     c->add_option("--episodes", config.episodes, "episodes per J (default: the one J's)")->check(CLI::IsMember({1, 2, 4, 8}));
     c->add_option("--duration", config.duration_s, "simulated seconds per episode (default: the one J's)")
         ->check(CLI::Range(0.1, 600.0));
+    c->add_option("--controller", controller, "tripod, or learned[=FILE] (default: the shipped controller.rgc); tables are "
+                                              "named by the controller (and the policy's hash)");
     c->add_option("--threads", threads, "simulation worker processes, when a table is missing")->check(CLI::Range(1, 256));
     c->add_option("--picture", picture, "also draw the first terrains with their optimum and the best fixed design (PNG)");
     c->add_option("--picture-terrains", picture_terrains, "terrains in the picture")->check(CLI::Range(1, 20));
@@ -43,13 +46,16 @@ struct LandscapeCmd {
 
   void run() {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
+    sim::SimConfig sim_config = config.sim_config();
+    apply_controller(controller, sim_config);
+    const sim::ControllerKind kind = sim_config.controller;
     std::unique_ptr<sim::Evaluator> pool;  // only when a table must be computed
     std::vector<std::vector<double>> tables;
     auto lazy_pool = [&]() -> sim::Evaluator& {
-      if (!pool) pool = make_batch_evaluator(config.sim_config(), threads);
+      if (!pool) pool = make_batch_evaluator(sim_config, threads);
       return *pool;
     };
-    for (std::uint64_t s : seeds) tables.push_back(exhaustive_table(ground_truth, s, config, terrain_from_seed(s), lazy_pool));
+    for (std::uint64_t s : seeds) tables.push_back(exhaustive_table(ground_truth, s, config, terrain_from_seed(s), lazy_pool, kind));
     const experiments::LandscapeSummary sum = experiments::summarize_landscape(tables);
     const Design fixed = design_from_index(sum.best_fixed_index);
     if (!picture.empty()) draw(seeds, tables, sum);
@@ -67,7 +73,7 @@ struct LandscapeCmd {
       json hist = json::object();
       for (const auto& [family, n] : sum.family_histogram) hist[family] = n;
       std::cout << json{{"terrain_version", kTerrainVersion},
-                        {"j_identity", table_identity(config, sim::ControllerKind::kTripod)},
+                        {"j_identity", table_identity(config, kind)},
                         {"terrains", rows},
                         {"families", hist},
                         {"best_fixed_design", to_string(fixed)},

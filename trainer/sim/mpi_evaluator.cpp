@@ -13,6 +13,8 @@
 #include <type_traits>
 #include <unordered_map>
 
+#include "modular_policy.hpp"
+
 namespace robogan::sim {
 
 namespace {
@@ -228,6 +230,14 @@ int mpi_worker_loop() {
     if (st.MPI_TAG == kContext) {
       config = in.get<SimConfig>();
       job_timeout_s = in.get<double>();
+      std::string policy(in.get<std::uint32_t>(), '\0');
+      for (char& ch : policy) ch = in.get<char>();
+      if (!policy.empty()) {
+        std::string err;
+        auto p = parse_policy(policy, &err);
+        if (!p) fail("MPI: the learned policy of the context: " + err);
+        set_learned_policy(std::make_shared<const ModularPolicy>(std::move(*p)));
+      }
       terrains.resize(in.get<std::uint32_t>());
       for (Terrain& t : terrains) t = get_terrain(in);
       continue;
@@ -285,6 +295,11 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
   Writer context;
   context.put(config_);
   context.put(job_timeout_s_);
+  // A learned controller's policy travels with the context: every rank drives with the same one.
+  std::string policy;
+  if (config_.controller == ControllerKind::kLearned && learned_policy()) policy = serialize_policy(*learned_policy());
+  context.put(static_cast<std::uint32_t>(policy.size()));
+  for (char ch : policy) context.put(ch);
   std::unordered_map<const Terrain*, std::uint16_t> slot;
   std::vector<const Terrain*> terrains;
   for (const EvalJob& j : jobs) {

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The learned controller against the tripod on the test terrains (issue 17's checks): the mean
+# exhaustive optimum over all terrains and over their roughest third (by highest block), J of
+# six legs and six leg-wheels on that third, six wheels on flat ground. Exhaustive tables are
+# read from (or computed into) the two ground-truth directories by `robogan-train landscape`.
+#   tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-s 1001-1020] [-g gt] [-l gt-learned]
+set -eu
+T=build/release/trainer/robogan-train P=models/controller.rgc S=1001-1020 G=ground-truth L=ground-truth-learned
+while getopts t:p:s:g:l: o; do
+  case $o in t) T=$OPTARG ;; p) P=$OPTARG ;; s) S=$OPTARG ;; g) G=$OPTARG ;; l) L=$OPTARG ;; *) exit 2 ;; esac
+done
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$T" landscape --terrain-seeds "$S" --ground-truth "$G" --json >"$tmp/tripod.json"
+"$T" landscape --terrain-seeds "$S" --ground-truth "$L" --controller "learned=$P" --json >"$tmp/learned.json"
+"$T" terrain --flat --out "$tmp/flat.json" >/dev/null
+for c in tripod "learned=$P"; do
+  "$T" eval --design wwwwww --terrain "$tmp/flat.json" --controller "$c" --json >>"$tmp/flat-wheels.json"
+done
+for s in $(python3 -c "import json,sys; print(' '.join(str(t['terrain_seed']) for t in json.load(open(sys.argv[1]))['terrains']))" "$tmp/tripod.json"); do
+  "$T" terrain --seed "$s" --out "$tmp/t.json" --json | python3 -c "import json,sys; print($s, json.load(sys.stdin)['max_height_m'])"
+done >"$tmp/heights.txt"
+python3 - "$tmp" "$G" "$L" <<'PY'
+import csv, glob, json, os, sys
+tmp, gdir, ldir = sys.argv[1:4]
+tri, lrn = (json.load(open(os.path.join(tmp, f))) for f in ("tripod.json", "learned.json"))
+heights = dict((int(a), float(b)) for a, b in (l.split() for l in open(os.path.join(tmp, "heights.txt"))))
+seeds = [t["terrain_seed"] for t in tri["terrains"]]
+rough = sorted(seeds, key=lambda s: -heights[s])[: round(len(seeds) / 3)]
+def table(d, s, learned):
+    pat = f"exhaustive-seed{s}-e2-learned-*.csv" if learned else f"exhaustive-seed{s}-e2.csv"
+    (path,) = [p for p in glob.glob(os.path.join(d, pat))
+               if open(p).readline().strip() == "# j: " + (lrn if learned else tri)["j_identity"]]
+    return {r["design"]: float(r["distance_m"]) for r in csv.DictReader(open(path).read().splitlines()[1:])}
+tables = {s: (table(gdir, s, False), table(ldir, s, True)) for s in seeds}
+mean = lambda xs: sum(xs) / len(xs)
+opt = {s: (max(a.values()), max(b.values())) for s, (a, b) in tables.items()}
+out = {"tripod_identity": tri["j_identity"], "learned_identity": lrn["j_identity"], "roughest_third": rough}
+out["optimum_all"] = [mean([opt[s][0] for s in seeds]), mean([opt[s][1] for s in seeds])]
+out["optimum_rough"] = [mean([opt[s][0] for s in rough]), mean([opt[s][1] for s in rough])]
+for d in ("llllll", "bbbbbb", "wwwwww"):
+    out[d + "_rough"] = [mean([tables[s][0][d] for s in rough]), mean([tables[s][1][d] for s in rough])]
+flat = [json.loads(l)["distance_m"] for l in open(os.path.join(tmp, "flat-wheels.json"))]
+out["wwwwww_flat"] = flat
+out["families"] = [tri["families"], lrn["families"]]
+out["per_terrain"] = [{"seed": s, "max_height_m": heights[s], "tripod_opt": opt[s][0], "learned_opt": opt[s][1],
+                       "tripod_best": max(tables[s][0], key=tables[s][0].get), "learned_best": max(tables[s][1], key=tables[s][1].get)}
+                      for s in seeds]
+print(json.dumps(out))
+print(f"mean optimum, all {len(seeds)}: tripod {out['optimum_all'][0]:.2f} m, learned {out['optimum_all'][1]:.2f} m, "
+      f"x{out['optimum_all'][1] / out['optimum_all'][0]:.3f} (goal 1.10)", file=sys.stderr)
+print(f"mean optimum, roughest third {rough}: tripod {out['optimum_rough'][0]:.2f}, learned {out['optimum_rough'][1]:.2f}, "
+      f"x{out['optimum_rough'][1] / out['optimum_rough'][0]:.3f} (goal 1.3)", file=sys.stderr)
+for d in ("llllll", "bbbbbb", "wwwwww"):
+    a, b = out[d + "_rough"]
+    print(f"{d} on the roughest third: tripod {a:.2f}, learned {b:.2f}, x{b / a:.3f}" + (" (goal 1.5)" if d != "wwwwww" else ""), file=sys.stderr)
+print(f"wwwwww on flat ground: tripod {flat[0]:.2f}, learned {flat[1]:.2f} (goal: not slower)", file=sys.stderr)
+PY
