@@ -94,6 +94,8 @@ class TripodController final : public Controller {
   }
   void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) override;
   bool holds_knees_fixed() const override { return true; }
+  // The chassis' forward speed, low-pass filtered, as of the last command.
+  double forward_speed_m_s() const { return speed_m_s_; }
 
  private:
   TripodGait gait_;

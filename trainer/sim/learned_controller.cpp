@@ -86,22 +86,14 @@ void LearnedController::reset(const Design& design) {
   design_ = design;
   tripod_.reset(design);
   next_policy_t_s_ = 0;
-  last_x_m_ = last_t_s_ = speed_m_s_ = 0;
   for (std::size_t p = 0; p < kPortCount; ++p) raw_[p] = ModularPolicy::NodeVector::Zero(PolicyShape::outputs(design.ports[p]));
 }
 
 void LearnedController::command(const RobotState& state, std::array<PortCommand, kPortCount>& out) {
   tripod_.command(state, out);
-  const double dt_s = state.t_s - last_t_s_;
-  if (dt_s > 0) {
-    const double a = std::min(1.0, dt_s / gait_.speed_filter_s);
-    speed_m_s_ += a * ((state.chassis_pos_m[0] - last_x_m_) / dt_s - speed_m_s_);
-  }
-  last_x_m_ = state.chassis_pos_m[0];
-  last_t_s_ = state.t_s;
   // Half a microsecond of slack: t is a multiple of dt, not of the period, in floating point.
   if (state.t_s + 5e-7 >= next_policy_t_s_) {
-    const PolicyInputs in = policy_inputs(design_, state, gait_, speed_m_s_, ground_);
+    const PolicyInputs in = policy_inputs(design_, state, gait_, tripod_.forward_speed_m_s(), ground_);
     policy_->forward(design_, in.chassis, in.limbs, raw_);
     next_policy_t_s_ += kPolicyPeriod_s;
   }

@@ -58,7 +58,6 @@ class LearnedController final : public Controller {
   GroundHeight ground_;
   Design design_;
   double next_policy_t_s_ = 0;
-  double last_x_m_ = 0, last_t_s_ = 0, speed_m_s_ = 0;
   std::array<ModularPolicy::NodeVector, kPortCount> raw_{};
 };
 
