@@ -1,6 +1,9 @@
 // Speed of the simulator on one core.
 //   BM_Episode:    one 20-s episode, early stops off (the unit of physics cost);
 //   BM_Evaluation: one J as the trainer gets it: the 8-episode ensemble, early stops on.
+//   BM_EpisodeLearned: BM_Episode driven by the learned controller (its network's cost is the
+//     difference; every parameter random, so every correction is nonzero);
+//   BM_PolicyForward: one control step of the modular network for a six-limb design;
 //   BM_EpisodeAcrossDesigns: full 20-s episodes of 32 seeded uniform designs, the mix that
 //     exhaustive search and a random population see; counters give the median and slowest
 //     design (ms per episode), the time per iteration their sum.
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include "robogan/random.hpp"
+#include "sim/learned_controller.hpp"
 #include "sim/simulation.hpp"
 
 namespace {
@@ -33,6 +37,40 @@ void BM_Episode(benchmark::State& state) {
       benchmark::Counter(cfg.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Episode)->ArgsProduct({{0, 1, 2, 3, 4}, {3}})->Unit(benchmark::kMillisecond);
+
+std::shared_ptr<sim::ModularPolicy> random_policy() {
+  auto p = std::make_shared<sim::ModularPolicy>();
+  Rng rng(3);
+  for (double& v : p->parameters()) v = 0.3 * rng.normal();
+  return p;
+}
+
+void BM_EpisodeLearned(benchmark::State& state) {
+  const Design d = *parse_design(kDesigns[state.range(0)]);
+  const Terrain t = terrain_from_seed(static_cast<std::uint64_t>(state.range(1)));
+  sim::SimConfig cfg;
+  cfg.early_stops = false;
+  sim::LearnedController controller(random_policy());
+  for (auto _ : state) benchmark::DoNotOptimize(sim::simulate_episode(d, t, cfg, controller).distance_m);
+  state.SetLabel(kDesigns[state.range(0)]);
+}
+BENCHMARK(BM_EpisodeLearned)->ArgsProduct({{0, 1, 2, 3, 4}, {3}})->Unit(benchmark::kMillisecond);
+
+void BM_PolicyForward(benchmark::State& state) {
+  const Design d = *parse_design("lwblwb");
+  const auto policy = random_policy();
+  sim::GroundHeight ground;
+  ground.set(terrain_from_seed(3));
+  sim::RobotState s;
+  s.chassis_pos_m = {2.0, 0.0, 0.25};
+  const sim::PolicyInputs in = sim::policy_inputs(d, s, sim::TripodGait{}, 0.5, ground);
+  std::array<sim::ModularPolicy::NodeVector, kPortCount> out;
+  for (auto _ : state) {
+    policy->forward(d, in.chassis, in.limbs, out);
+    benchmark::DoNotOptimize(out[0].data());
+  }
+}
+BENCHMARK(BM_PolicyForward)->Unit(benchmark::kMicrosecond);
 
 void BM_Evaluation(benchmark::State& state) {
   const Design d = *parse_design(kDesigns[state.range(0)]);

@@ -176,8 +176,8 @@ struct ControlPlotCmd {
     const auto policy = std::make_shared<const sim::ModularPolicy>(std::move(*loaded));
 
     // The learning curve: validation J (the full J, fixed tasks) and the training episodes' mean.
-    experiments::LineChart curve{"controller training (" + run_dir + ")", "simulated episodes", "mean distance, m", {}};
-    experiments::LineSeries val{"validation J", {}, {}, 0x4477aa}, train{"training episodes (shorter)", {}, {}, 0xcc6677};
+    experiments::LineChart curve{"controller training, run " + dir.filename().string(), "simulated episodes", "mean distance, m", {}};
+    experiments::LineSeries val{"validation J", {}, {}, 0x4477aa}, train{"training", {}, {}, 0xcc6677};
     std::istringstream csv(read_or_fail(dir / "metrics.csv", "metrics"));
     std::string line;
     std::getline(csv, line);
