@@ -26,7 +26,7 @@ struct EsConfig {
   int iterations = 300;
   int pairs = 48;                 // antithetic pairs (tasks) per iteration: 2x episodes
   double sigma = 0.1;             // perturbation std in parameter units
-  double learning_rate = 0.01;    // Adam
+  double learning_rate = 0.003;   // Adam (0.01 drifted: README, Learned controller)
   double weight_decay = 0.002;    // L2 pull per step, times the learning rate
   double episode_s = 10.0;        // training episodes (validation uses the J's 20 s)
   int validate_every = 20;
