@@ -7,6 +7,7 @@
 
 #include <signal.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -135,7 +136,7 @@ void apply_controller(const std::string& choice, sim::SimConfig& config) {
   sim::use_learned_policy(config, std::make_shared<const sim::ModularPolicy>(std::move(*policy)));
 }
 
-std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to) {
+std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to, int from) {
   std::vector<std::string> rows;
   std::string err;
   std::istringstream in(read_file(path, &err).value_or(""));
@@ -143,7 +144,7 @@ std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
     const int it = std::atoi(line.c_str());
-    if (!line.empty() && it >= 1 && it <= up_to) rows.push_back(line + "\n");
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) && it >= from && it <= up_to) rows.push_back(line + "\n");
   }
   return rows;
 }

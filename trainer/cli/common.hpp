@@ -103,9 +103,9 @@ void write_or_fail(const std::filesystem::path& path, std::string_view bytes);
 std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std::string& file = "checkpoint.bin");
 
 // The rows of a per-iteration CSV such as metrics.csv or validation.csv (header dropped) whose
-// iteration, the first column, is 1..up_to: what a resumed run keeps; later rows are redone. A
+// iteration, the first column, is from..up_to: what a resumed run keeps; later rows are redone. A
 // missing file has none.
-std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to);
+std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to, int from = 1);
 
 // A design of six letters; UsageError naming the text (after `option`, when given) otherwise.
 Design parse_design_or_throw(const std::string& text, const std::string& option = "");

@@ -80,13 +80,7 @@ struct ControlTrainCmd {
       if (!control::parse_state(read_or_fail(checkpoint, "checkpoint"), &state, &err)) throw Failure(checkpoint.string() + ": " + err);
       if (iterations) state.config.iterations = *iterations;
       // Row 0 (the tripod's validation score) and the checkpointed iterations; later rows are redone.
-      const std::string metrics = (dir / "metrics.csv").string();
-      std::string err2;
-      std::istringstream in(read_file(metrics, &err2).value_or(""));
-      std::string line;
-      std::getline(in, line);
-      if (std::getline(in, line) && line.rfind("0,", 0) == 0) rows.push_back(line + "\n");
-      for (std::string& r : iteration_rows_up_to(metrics, state.iteration)) rows.push_back(std::move(r));
+      rows = iteration_rows_up_to((dir / "metrics.csv").string(), state.iteration, 0);
     } else {
       if (fs::exists(checkpoint)) throw UsageError(run_dir + ": already holds a run (checkpoint.bin); --resume continues it");
       std::error_code ec;

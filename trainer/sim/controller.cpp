@@ -101,14 +101,23 @@ int controller_version(ControllerKind kind) {
 }
 
 namespace {
-std::shared_ptr<const ModularPolicy>& registered_policy() {
-  static std::shared_ptr<const ModularPolicy> policy;
-  return policy;
+struct Registered {
+  std::shared_ptr<const ModularPolicy> policy;
+  std::string hash;  // policy_hash(*policy), computed once: every J's controller checks it
+};
+Registered& registered() {
+  static Registered r;
+  return r;
 }
+std::shared_ptr<const ModularPolicy>& registered_policy() { return registered().policy; }
 }  // namespace
 
-void set_learned_policy(std::shared_ptr<const ModularPolicy> policy) { registered_policy() = std::move(policy); }
-std::shared_ptr<const ModularPolicy> learned_policy() { return registered_policy(); }
+void set_learned_policy(std::shared_ptr<const ModularPolicy> policy) {
+  registered().hash = policy ? policy_hash(*policy) : "";
+  registered().policy = std::move(policy);
+}
+std::shared_ptr<const ModularPolicy> learned_policy() { return registered().policy; }
+const std::string& learned_policy_hash() { return registered().hash; }
 
 std::unique_ptr<Controller> make_controller(ControllerKind kind) {
   switch (kind) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "robogan/design.hpp"
@@ -119,6 +120,7 @@ class ModularPolicy;
 // inherit it; MPI ranks receive it with each evaluate() call's context.
 void set_learned_policy(std::shared_ptr<const ModularPolicy> policy);
 std::shared_ptr<const ModularPolicy> learned_policy();
+const std::string& learned_policy_hash();  // its policy_hash, "" when none
 // std::runtime_error when kind is kLearned and no policy is registered.
 std::unique_ptr<Controller> make_controller(ControllerKind kind);
 

@@ -721,10 +721,10 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
 
 std::unique_ptr<Controller> make_controller(const SimConfig& config) {
   if (config.controller == ControllerKind::kLearned) {
-    const auto policy = learned_policy();
+    const std::string& loaded = learned_policy_hash();
     if (!config.policy_hash[0]) throw std::runtime_error("the learned controller has no policy loaded (--controller learned=FILE)");
-    if (policy && policy_hash(*policy) != std::string(config.policy_hash.data()))
-      throw std::runtime_error("the learned policy loaded (" + policy_hash(*policy) + ") is not the one this J names (" +
+    if (!loaded.empty() && loaded != config.policy_hash.data())
+      throw std::runtime_error("the learned policy loaded (" + loaded + ") is not the one this J names (" +
                                std::string(config.policy_hash.data()) + ")");
   }
   return make_controller(config.controller);
@@ -732,10 +732,10 @@ std::unique_ptr<Controller> make_controller(const SimConfig& config) {
 
 void use_learned_policy(SimConfig& config, std::shared_ptr<const ModularPolicy> policy) {
   config.controller = ControllerKind::kLearned;
-  const std::string hash = policy_hash(*policy);
+  set_learned_policy(std::move(policy));
+  const std::string& hash = learned_policy_hash();
   std::copy(hash.begin(), hash.end(), config.policy_hash.begin());
   config.policy_hash[hash.size()] = '\0';
-  set_learned_policy(std::move(policy));
 }
 
 void set_controller(SimConfig& config, ControllerKind kind) {
