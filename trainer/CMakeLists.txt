@@ -32,6 +32,8 @@ add_library(robogan_gan
   gan/trainer.cpp
   gan/design_ranking.cpp
   gan/export.cpp
+  gan/head_samples.cpp
+  gan/performance_head.cpp
 )
 target_include_directories(robogan_gan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robogan_gan PUBLIC robogan_sim robogan_shared Eigen3::Eigen robogan_model_format robogan_model_writer PRIVATE nlohmann_json::nlohmann_json)
@@ -96,7 +98,7 @@ target_link_libraries(robogan_experiments PUBLIC robogan_baselines robogan_runti
 robogan_warnings(robogan_experiments)
 
 add_executable(robogan-train cli/main.cpp cli/training_commands.cpp cli/experiment_command.cpp cli/landscape_command.cpp cli/sweep_command.cpp cli/robot_commands.cpp
-               cli/control_command.cpp)
+               cli/control_command.cpp cli/head_commands.cpp)
 target_link_libraries(robogan-train PRIVATE robogan_control robogan_experiments robogan_train_support robogan_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 robogan_warnings(robogan-train)
 # The shipped learned controller (models/controller.rgc, README: Learned controller) beside

@@ -34,6 +34,24 @@ inline float dot(const float* __restrict__ a, const float* __restrict__ b, int n
   return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail;
 }
 
+// sum_i w[i] * max(0, a[i] + b[i]), with eight partial sums as dot's: a hidden layer whose input
+// sum is split in two, then ReLU, then a one-output layer.
+inline float relu_sum_dot(const float* __restrict__ a, const float* __restrict__ b, const float* __restrict__ w, int n) {
+  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int l = 0; l < 8; ++l) {
+      const float v = a[i + l] + b[i + l];
+      acc[l] += w[i + l] * (v > 0.0f ? v : 0.0f);
+    }
+  float tail = 0.0f;
+  for (; i < n; ++i) {
+    const float v = a[i] + b[i];
+    tail += w[i] * (v > 0.0f ? v : 0.0f);
+  }
+  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail;
+}
+
 // im2col for a k x k "same" convolution: cols[(c * k + ky) * k + kx][oy * out_w + ox] is the
 // input at (c, oy * stride + ky - k/2, ox * stride + kx - k/2), zero outside the map.
 inline void im2col(const float* in, int channels, int in_h, int in_w, int k, int stride, int out_h, int out_w,

@@ -107,6 +107,63 @@ Status read_dense(const fm::Dense* d, const char* what, Status shape_error, Dens
   *out = DenseLayer{d->in_features(), d->out_features(), d->relu(), w->data(), b->data()};
   return Status::kOk;
 }
+
+// Validates a terrain encoder: a chain of convolutions from the one-channel height map, then its
+// dense layer over the flattened output; `prefix` names the part of the model in detail lines.
+template <typename Fail>
+Status read_trunk(const flatbuffers::Vector<flatbuffers::Offset<fm::Conv2d>>* convs, const fm::Dense* dense,
+                  const char* prefix, int cells_y, int cells_x, ConvLayer* layers, int* count, DenseLayer* encoder,
+                  Fail&& fail) {
+  if (convs == nullptr || convs->size() == 0) return fail(Status::kMissingField, "%sconvs missing", prefix);
+  if (convs->size() > kMaxConvLayers)
+    return fail(Status::kTooManyLayers, "%s%u conv layers, at most %d", prefix, convs->size(), kMaxConvLayers);
+  int channels = 1, h = cells_y, w = cells_x;
+  for (flatbuffers::uoffset_t i = 0; i < convs->size(); ++i) {
+    const fm::Conv2d* c = convs->Get(i);
+    if (c == nullptr) return fail(Status::kMissingField, "%sconvs[%u] missing", prefix, i);
+    if (!width_ok(c->in_channels()) || !width_ok(c->out_channels()))
+      return fail(Status::kLayerTooLarge, "%sconvs[%u]: %d -> %d channels, each must be 1..%d", prefix, i, c->in_channels(),
+                  c->out_channels(), kMaxLayerWidth);
+    if (c->in_channels() != channels)
+      return fail(Status::kBadConvShape, "%sconvs[%u]: %d input channels, the previous layer gives %d", prefix, i,
+                  c->in_channels(), channels);
+    if (c->kernel() < 1 || c->kernel() > kMaxKernel || c->kernel() % 2 == 0)
+      return fail(Status::kBadConvShape, "%sconvs[%u]: kernel %d, must be odd 1..%d", prefix, i, c->kernel(), kMaxKernel);
+    if (c->stride() < 1 || c->stride() > kMaxStride)
+      return fail(Status::kBadConvShape, "%sconvs[%u]: stride %d, must be 1..%d", prefix, i, c->stride(), kMaxStride);
+    const auto* wt = c->weight();
+    const auto* b = c->bias();
+    if (wt == nullptr || b == nullptr) return fail(Status::kMissingField, "%sconvs[%u]: weight or bias missing", prefix, i);
+    const std::size_t want = static_cast<std::size_t>(c->out_channels()) * static_cast<std::size_t>(c->in_channels()) *
+                             static_cast<std::size_t>(c->kernel() * c->kernel());
+    if (wt->size() != want) return fail(Status::kBadConvShape, "%sconvs[%u]: weight has %u values, expected %zu", prefix, i, wt->size(), want);
+    if (b->size() != static_cast<std::uint32_t>(c->out_channels()))
+      return fail(Status::kBadConvShape, "%sconvs[%u]: bias has %u values, expected %d", prefix, i, b->size(), c->out_channels());
+    if (!aligned16(wt->data()) || !aligned16(b->data())) return fail(Status::kMisalignedTensor, "%sconvs[%u]", prefix, i);
+    if (!all_finite(wt->data(), wt->size()) || !all_finite(b->data(), b->size()))
+      return fail(Status::kNonFiniteWeight, "%sconvs[%u]", prefix, i);
+    ConvLayer& layer = layers[i];
+    layer = ConvLayer{c->in_channels(), c->out_channels(), c->kernel(), c->stride(), c->relu(), h, w,
+                      (h - 1) / c->stride() + 1, (w - 1) / c->stride() + 1, wt->data(), b->data()};
+    // "same" padding k/2 gives ceil(in / stride) outputs for odd k.
+    channels = layer.out_channels;
+    h = layer.out_h;
+    w = layer.out_w;
+    if (static_cast<long long>(channels) * h * w > kMaxLayerWidth * 64LL)
+      return fail(Status::kLayerTooLarge, "%sconvs[%u]: output %d x %d x %d", prefix, i, channels, h, w);
+  }
+  *count = static_cast<int>(convs->size());
+
+  char what[48];
+  std::snprintf(what, sizeof what, "%sencoder_dense", prefix);
+  const Status s = read_dense(dense, what, Status::kBadEncoderShape, encoder, fail);
+  if (s != Status::kOk) return s;
+  const int flat = channels * h * w;
+  if (encoder->in_features != flat)
+    return fail(Status::kBadEncoderShape, "%s: %d inputs, the conv trunk gives %d x %d x %d = %d", what,
+                encoder->in_features, channels, h, w, flat);
+  return Status::kOk;
+}
 }  // namespace
 
 Status Model::check_root() {
@@ -150,54 +207,8 @@ Status Model::check_root() {
   cells_y_ = hm->cells_y();
   input_scale_per_m_ = hm->input_scale_per_m();
 
-  // Conv trunk: a chain from the one-channel height map.
-  const auto* convs = m.convs();
-  if (convs == nullptr || convs->size() == 0) return fail(Status::kMissingField, "convs missing");
-  if (convs->size() > kMaxConvLayers)
-    return fail(Status::kTooManyLayers, "%u conv layers, at most %d", convs->size(), kMaxConvLayers);
-  int channels = 1, h = cells_y_, w = cells_x_;
-  for (flatbuffers::uoffset_t i = 0; i < convs->size(); ++i) {
-    const fm::Conv2d* c = convs->Get(i);
-    if (c == nullptr) return fail(Status::kMissingField, "convs[%u] missing", i);
-    if (!width_ok(c->in_channels()) || !width_ok(c->out_channels()))
-      return fail(Status::kLayerTooLarge, "convs[%u]: %d -> %d channels, each must be 1..%d", i, c->in_channels(),
-                  c->out_channels(), kMaxLayerWidth);
-    if (c->in_channels() != channels)
-      return fail(Status::kBadConvShape, "convs[%u]: %d input channels, the previous layer gives %d", i,
-                  c->in_channels(), channels);
-    if (c->kernel() < 1 || c->kernel() > kMaxKernel || c->kernel() % 2 == 0)
-      return fail(Status::kBadConvShape, "convs[%u]: kernel %d, must be odd 1..%d", i, c->kernel(), kMaxKernel);
-    if (c->stride() < 1 || c->stride() > kMaxStride)
-      return fail(Status::kBadConvShape, "convs[%u]: stride %d, must be 1..%d", i, c->stride(), kMaxStride);
-    const auto* wt = c->weight();
-    const auto* b = c->bias();
-    if (wt == nullptr || b == nullptr) return fail(Status::kMissingField, "convs[%u]: weight or bias missing", i);
-    const std::size_t want = static_cast<std::size_t>(c->out_channels()) * static_cast<std::size_t>(c->in_channels()) *
-                             static_cast<std::size_t>(c->kernel() * c->kernel());
-    if (wt->size() != want) return fail(Status::kBadConvShape, "convs[%u]: weight has %u values, expected %zu", i, wt->size(), want);
-    if (b->size() != static_cast<std::uint32_t>(c->out_channels()))
-      return fail(Status::kBadConvShape, "convs[%u]: bias has %u values, expected %d", i, b->size(), c->out_channels());
-    if (!aligned16(wt->data()) || !aligned16(b->data())) return fail(Status::kMisalignedTensor, "convs[%u]", i);
-    if (!all_finite(wt->data(), wt->size()) || !all_finite(b->data(), b->size()))
-      return fail(Status::kNonFiniteWeight, "convs[%u]", i);
-    ConvLayer& layer = convs_[i];
-    layer = ConvLayer{c->in_channels(), c->out_channels(), c->kernel(), c->stride(), c->relu(), h, w,
-                      (h - 1) / c->stride() + 1, (w - 1) / c->stride() + 1, wt->data(), b->data()};
-    // "same" padding k/2 gives ceil(in / stride) outputs for odd k.
-    channels = layer.out_channels;
-    h = layer.out_h;
-    w = layer.out_w;
-    if (static_cast<long long>(channels) * h * w > kMaxLayerWidth * 64LL)
-      return fail(Status::kLayerTooLarge, "convs[%u]: output %d x %d x %d", i, channels, h, w);
-  }
-  conv_count_ = static_cast<int>(convs->size());
-
-  Status s = read_dense(m.encoder_dense(), "encoder_dense", Status::kBadEncoderShape, &encoder_, f);
+  Status s = read_trunk(m.convs(), m.encoder_dense(), "", cells_y_, cells_x_, convs_, &conv_count_, &encoder_, f);
   if (s != Status::kOk) return s;
-  const int flat = channels * h * w;
-  if (encoder_.in_features != flat)
-    return fail(Status::kBadEncoderShape, "encoder_dense: %d inputs, the conv trunk gives %d x %d x %d = %d",
-                encoder_.in_features, channels, h, w, flat);
   feature_dim_ = m.feature_dim();
   latent_dim_ = m.latent_dim();
   if (encoder_.out_features != feature_dim_)
@@ -227,9 +238,43 @@ Status Model::check_root() {
   if (last.out_features != kPortCount * kModuleTypeCount || last.relu)
     return fail(Status::kBadOutputLayer, "mlp[%d]: %d outputs%s, expected %d logits without ReLU", mlp_count_ - 1,
                 last.out_features, last.relu ? " with ReLU" : "", kPortCount * kModuleTypeCount);
+  s = check_head();
+  if (s != Status::kOk) return s;
   const std::size_t arena = plan_arena(*this, 1).total_bytes;
   if (arena > kMaxArenaBytes)
     return fail(Status::kLayerTooLarge, "needs %zu arena bytes for one sample, at most %zu", arena, kMaxArenaBytes);
+  return Status::kOk;
+}
+
+// The performance head (schema version 3): its own trunk, then exactly a hidden layer with ReLU
+// over [feature, one-hot design] and one output without: the sampler's design enumeration sums
+// the hidden layer's port columns and needs nothing else.
+Status Model::check_head() {
+  const fm::PerformanceHead* head = root_->performance_head();
+  if (head == nullptr) return Status::kOk;
+  auto f = [this](Status s, const char* format, auto... args) { return fail(s, format, args...); };
+  if (schema_version_ < 3)
+    return fail(Status::kBadHeadShape, "performance_head in a schema version %u model, expected from version 3", schema_version_);
+  Status s = read_trunk(head->convs(), head->encoder_dense(), "performance_head.", cells_y_, cells_x_, head_convs_,
+                        &head_conv_count_, &head_encoder_, f);
+  if (s != Status::kOk) return s;
+  const auto* layers = head->layers();
+  if (layers == nullptr || layers->size() != 2)
+    return fail(Status::kBadHeadShape, "performance_head.layers: %u layers, expected a hidden layer and an output",
+                layers == nullptr ? 0u : layers->size());
+  s = read_dense(layers->Get(0), "performance_head.layers[0]", Status::kBadHeadShape, &head_hidden_, f);
+  if (s != Status::kOk) return s;
+  s = read_dense(layers->Get(1), "performance_head.layers[1]", Status::kBadHeadShape, &head_output_, f);
+  if (s != Status::kOk) return s;
+  const int features = head_encoder_.out_features;
+  if (head_hidden_.in_features != features + kPortCount * kModuleTypeCount || !head_hidden_.relu)
+    return fail(Status::kBadHeadShape, "performance_head.layers[0]: %d inputs%s, expected %d + %d with ReLU",
+                head_hidden_.in_features, head_hidden_.relu ? "" : " without ReLU", features, kPortCount * kModuleTypeCount);
+  if (head_output_.in_features != head_hidden_.out_features || head_output_.out_features != 1 || head_output_.relu)
+    return fail(Status::kBadHeadShape, "performance_head.layers[1]: %d -> %d%s, expected %d -> 1 without ReLU",
+                head_output_.in_features, head_output_.out_features, head_output_.relu ? " with ReLU" : "",
+                head_hidden_.out_features);
+  has_head_ = true;
   return Status::kOk;
 }
 
@@ -242,6 +287,13 @@ std::size_t Model::parameter_count() const {
   auto dense = [](const DenseLayer& d) { return static_cast<std::size_t>(d.out_features) * static_cast<std::size_t>(d.in_features + 1); };
   n += dense(encoder_);
   for (int i = 0; i < mlp_count_; ++i) n += dense(mlp_[i]);
+  if (has_head_) {
+    for (int i = 0; i < head_conv_count_; ++i) {
+      const ConvLayer& c = head_convs_[i];
+      n += static_cast<std::size_t>(c.out_channels) * static_cast<std::size_t>(c.in_channels * c.kernel * c.kernel + 1);
+    }
+    n += dense(head_encoder_) + dense(head_hidden_) + dense(head_output_);
+  }
   return n;
 }
 

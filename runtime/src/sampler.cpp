@@ -54,14 +54,21 @@ ArenaPlan plan_arena(const Model& m, int max_samples) {
   p.dp_max = a.take<double>(sz((kPortCount + 1) * kMaxLimitStates));
   p.dp_sum = a.take<double>(sz((kPortCount + 1) * kMaxLimitStates));
   p.dp_uniform = a.take<double>(sz((kPortCount + 1) * kMaxLimitStates));
+  const int head_width = m.has_head() ? m.head_hidden().out_features : 0;
+  p.head_feature = a.take<float>(m.has_head() ? sz(m.head_encoder().out_features) : 0);
+  p.head_base = a.take<float>(sz(head_width));
+  p.head_ports = a.take<float>(sz(kLogits * head_width));
+  p.head_partial = a.take<float>(sz((kPortCount + 1) * head_width));
 
-  // Encoder scratch: the height map and each conv output alternate between ping and pong.
+  // Encoder scratch (both trunks, one after the other): the height map and each conv output
+  // alternate between ping and pong.
   std::size_t activation = sz(m.cells_x() * m.cells_y()), columns = 0;
-  for (int i = 0; i < m.conv_count(); ++i) {
-    const ConvLayer& c = m.conv(i);
+  auto trunk = [&](const ConvLayer& c) {
     activation = std::max(activation, sz(c.out_channels * c.out_h * c.out_w));
     columns = std::max(columns, sz(c.in_channels * c.kernel * c.kernel * c.out_h * c.out_w));
-  }
+  };
+  for (int i = 0; i < m.conv_count(); ++i) trunk(m.conv(i));
+  for (int i = 0; m.has_head() && i < m.head_conv_count(); ++i) trunk(m.head_conv(i));
   Layout encode = a;
   p.ping = encode.take<float>(activation);
   p.pong = encode.take<float>(activation);
@@ -88,7 +95,38 @@ Status Sampler::init(const Model& model, void* arena, std::size_t arena_bytes, i
   arena_ = static_cast<unsigned char*>(arena);
   max_samples_ = max_samples;
   plan_ = plan_arena(model, max_samples);
+  if (model.has_head()) {
+    // The hidden layer's design columns, transposed so that adding a port's module is one
+    // contiguous run of H floats.
+    const DenseLayer& hidden = model.head_hidden();
+    const int features = model.head_encoder().out_features;
+    float* ports = f32(plan_.head_ports);
+    for (int i = 0; i < kLogits; ++i)
+      for (int o = 0; o < hidden.out_features; ++o)
+        ports[i * hidden.out_features + o] = hidden.weight[static_cast<long>(o) * hidden.in_features + features + i];
+  }
   return Status::kOk;
+}
+
+// A trunk of convolutions then its dense layer over the height map in plan.ping; the feature
+// goes to `feature`.
+void Sampler::run_trunk(const ConvLayer* convs, int count, const DenseLayer& dense, float* feature) {
+  const ArenaPlan& plan = plan_;
+  float* cur = f32(plan.ping);
+  float* next = f32(plan.pong);
+  float* cols = f32(plan.columns);
+  for (int l = 0; l < count; ++l) {
+    const ConvLayer& c = convs[l];
+    im2col(cur, c.in_channels, c.in_h, c.in_w, c.kernel, c.stride, c.out_h, c.out_w, cols);
+    const int rows = c.in_channels * c.kernel * c.kernel;
+    batched_dense(c.weight, rows, c.out_channels, rows, cols, c.out_h * c.out_w, c.bias, c.relu, next);
+    std::swap(cur, next);
+  }
+  // cur holds the trunk's output in [c][y][x] order: the dense layer's input.
+  for (int o = 0; o < dense.out_features; ++o) {
+    const float v = dense.bias[o] + dot(dense.weight + static_cast<long>(o) * dense.in_features, cur, dense.in_features);
+    feature[o] = dense.relu && v < 0.0f ? 0.0f : v;
+  }
 }
 
 Status Sampler::encode_terrain(const float* heights_m, int cells_x, int cells_y) {
@@ -99,32 +137,29 @@ Status Sampler::encode_terrain(const float* heights_m, int cells_x, int cells_y)
   const Model& m = *model_;
   const ArenaPlan& plan = plan_;
   const int cells = cells_x * cells_y;
-  float* cur = f32(plan.ping);
-  float* next = f32(plan.pong);
-  for (int i = 0; i < cells; ++i) {
+  auto load_map = [&] {
+    float* map = f32(plan.ping);
+    for (int i = 0; i < cells; ++i) map[i] = heights_m[i] * m.input_scale_per_m();
+  };
+  for (int i = 0; i < cells; ++i)
     if (!std::isfinite(heights_m[i])) return Status::kNonFiniteHeight;
-    cur[i] = heights_m[i] * m.input_scale_per_m();
-  }
-  float* cols = f32(plan.columns);
-  for (int l = 0; l < m.conv_count(); ++l) {
-    const ConvLayer& c = m.conv(l);
-    im2col(cur, c.in_channels, c.in_h, c.in_w, c.kernel, c.stride, c.out_h, c.out_w, cols);
-    const int rows = c.in_channels * c.kernel * c.kernel;
-    batched_dense(c.weight, rows, c.out_channels, rows, cols, c.out_h * c.out_w, c.bias, c.relu, next);
-    std::swap(cur, next);
-  }
-  // cur holds the trunk's output in [c][y][x] order: the encoder's input.
-  const DenseLayer& e = m.encoder();
+  load_map();
   float* t = f32(plan.feature);
-  for (int o = 0; o < e.out_features; ++o) {
-    const float v = e.bias[o] + dot(e.weight + static_cast<long>(o) * e.in_features, cur, e.in_features);
-    t[o] = e.relu && v < 0.0f ? 0.0f : v;
-  }
+  run_trunk(&m.conv(0), m.conv_count(), m.encoder(), t);
   // The first generator layer sees [t, z]: its t half is the same for every z of this terrain.
   const DenseLayer& first = m.mlp(0);
   float* base = f32(plan.first_base);
   for (int o = 0; o < first.out_features; ++o)
     base[o] = first.bias[o] + dot(first.weight + static_cast<long>(o) * first.in_features, t, m.feature_dim());
+  if (m.has_head()) {
+    load_map();
+    float* h = f32(plan.head_feature);
+    run_trunk(&m.head_conv(0), m.head_conv_count(), m.head_encoder(), h);
+    const DenseLayer& hidden = m.head_hidden();
+    float* head_base = f32(plan.head_base);
+    for (int o = 0; o < hidden.out_features; ++o)
+      head_base[o] = hidden.bias[o] + dot(hidden.weight + static_cast<long>(o) * hidden.in_features, h, m.head_encoder().out_features);
+  }
   encoded_ = true;
   return Status::kOk;
 }
@@ -209,6 +244,8 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
     if (v < 0 || v > kPortCount) return Status::kBadLimits;
   }
   const Model& m = *model_;
+  if (options.ranking == Ranking::kPredictedJ && !m.has_head()) return Status::kNoPerformanceHead;
+  const bool by_head = options.ranking == Ranking::kPredictedJ || (options.ranking == Ranking::kModelDefault && m.has_head());
   const ArenaPlan& plan = plan_;
   samples_ = 0;
 
@@ -270,7 +307,36 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
   }
   feasible_mass /= n;
 
-  // Distinct candidates, each with its mass mean_k P(design | z_k).
+  // A design's mass mean_k P(design | z_k), and how many samples chose it.
+  auto mass_of = [&](const Design& d) {
+    double sum = 0;
+    for (int k = 0; k < n; ++k) {
+      const float* pk = probs + k * kLogits;
+      double pd = 1.0;
+      for (int p = 0; p < kPortCount; ++p) pd *= static_cast<double>(pk[p * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(p)])]);
+      sum += pd;
+    }
+    return sum / n;
+  };
+  auto describe = [&](RankedDesign& r, double mass_r) {
+    r.probability = mass_r;
+    r.probability_given_limits = feasible_mass > 0 ? mass_r / feasible_mass : 0.0;
+    const int index = design_index(r.design);
+    int votes = 0;
+    for (int k = 0; k < n; ++k) votes += chosen[k] == index;
+    r.chosen_by_samples = votes;
+  };
+
+  if (by_head) {
+    int kept = 0;
+    const int scored = rank_by_head(options.limits, out, capacity, &kept);
+    for (int i = 0; i < kept; ++i) describe(out[i], mass_of(out[i].design));
+    if (written) *written = kept;
+    if (stats) *stats = QueryStats{n, scored, fallbacks, feasible_mass};
+    return Status::kOk;
+  }
+
+  // Distinct candidates, each with its mass.
   auto* seen = reinterpret_cast<std::uint64_t*>(arena_ + plan.seen);
   auto* candidates = reinterpret_cast<std::uint16_t*>(arena_ + plan.candidates);
   auto* mass = reinterpret_cast<double*>(arena_ + plan.mass);
@@ -286,17 +352,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
     add(chosen[k]);
     add(drawn[k]);
   }
-  for (int c = 0; c < count; ++c) {
-    const Design d = design_from_index(candidates[c]);
-    double sum = 0;
-    for (int k = 0; k < n; ++k) {
-      const float* pk = probs + k * kLogits;
-      double pd = 1.0;
-      for (int p = 0; p < kPortCount; ++p) pd *= static_cast<double>(pk[p * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(p)])]);
-      sum += pd;
-    }
-    mass[c] = sum / n;
-  }
+  for (int c = 0; c < count; ++c) mass[c] = mass_of(design_from_index(candidates[c]));
 
   // Rank by mass (ties: lower design index): insertion sort of at most 2K candidates.
   for (int c = 1; c < count; ++c) {
@@ -312,17 +368,73 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
   }
   const int kept = std::min(count, capacity);
   for (int i = 0; i < kept; ++i) {
-    RankedDesign& r = out[i];
-    r.design = design_from_index(candidates[i]);
-    r.probability = mass[i];
-    r.probability_given_limits = feasible_mass > 0 ? mass[i] / feasible_mass : 0.0;
-    int votes = 0;
-    for (int k = 0; k < n; ++k) votes += chosen[k] == candidates[i];
-    r.chosen_by_samples = votes;
+    out[i] = RankedDesign{};
+    out[i].design = design_from_index(candidates[i]);
+    describe(out[i], mass[i]);
   }
   if (written) *written = kept;
   if (stats) *stats = QueryStats{n, count, fallbacks, feasible_mass};
   return Status::kOk;
+}
+
+// Every design within the limits, scored by the performance head: a depth-first walk over the
+// ports keeps the hidden layer's input sum after each port (plan.head_partial), so a design costs
+// its last port's sum, a ReLU and the output's dot product. The best `capacity` land in out, best
+// first (ties: lower design index, the walk's order). Returns the number of designs scored.
+int Sampler::rank_by_head(const ModuleLimits& limits, RankedDesign* out, int capacity, int* kept) {
+  const Model& m = *model_;
+  const int width = m.head_hidden().out_features;
+  const float* ports = f32(plan_.head_ports);
+  float* partial = f32(plan_.head_partial);
+  const float* w_out = m.head_output().weight;
+  const float b_out = m.head_output().bias[0];
+  int remaining[kModuleTypeCount] = {kPortCount, 0, 0, 0};
+  for (int t = 1; t < kModuleTypeCount; ++t) remaining[t] = std::min(limits.max[static_cast<std::size_t>(t)], kPortCount);
+  std::memcpy(partial, f32(plan_.head_base), sz(width) * sizeof(float));
+  int scored = 0, count = 0;
+  auto offer = [&](int index, float score) {
+    ++scored;
+    if (capacity == 0 || (count == capacity && !(score > out[count - 1].predicted_j_m))) return;
+    int pos = count < capacity ? count++ : capacity - 1;
+    for (; pos > 0 && out[pos - 1].predicted_j_m < score; --pos) out[pos] = out[pos - 1];
+    out[pos] = RankedDesign{};
+    out[pos].design = design_from_index(index);
+    out[pos].predicted_j_m = score;
+  };
+  // Iterative walk: index holds the types of ports 0..p-1, choice[p] the type port p tries.
+  int choice[kPortCount];
+  int p = 0, index = 0;
+  choice[0] = -1;
+  while (p >= 0) {
+    const float* acc = partial + static_cast<long>(p) * width;
+    if (p == kPortCount - 1) {  // the last port: score each type it may take, then back up
+      for (int t = 0; t < kModuleTypeCount; ++t) {
+        if (remaining[t] == 0) continue;
+        const float* col = ports + static_cast<long>(p * kModuleTypeCount + t) * width;
+        offer(index * kModuleTypeCount + t, b_out + relu_sum_dot(acc, col, w_out, width));
+      }
+      --p;
+      index /= kModuleTypeCount;
+      continue;
+    }
+    if (choice[p] >= 0) ++remaining[choice[p]];  // give back the type tried last at this port
+    int t = choice[p] + 1;
+    while (t < kModuleTypeCount && remaining[t] == 0) ++t;
+    if (t == kModuleTypeCount) {
+      --p;
+      index /= kModuleTypeCount;
+      continue;
+    }
+    choice[p] = t;
+    --remaining[t];
+    const float* col = ports + static_cast<long>(p * kModuleTypeCount + t) * width;
+    float* next = partial + static_cast<long>(p + 1) * width;
+    for (int o = 0; o < width; ++o) next[o] = acc[o] + col[o];
+    index = index * kModuleTypeCount + t;
+    choice[++p] = -1;
+  }
+  *kept = count;
+  return scored;
 }
 
 float Sampler::latent(int k, int i) const {

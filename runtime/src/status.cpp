@@ -48,6 +48,8 @@ StatusText text(Status s) {
     case Status::kBadCount: return {"bad_count", "design count must not be negative"};
     case Status::kTerrainVersionMismatch: return {"terrain_version_mismatch", "model was trained on another terrain version than this build's"};
     case Status::kBadInventoryDim: return {"bad_inventory_dim", "model's inventory input is neither absent nor the 3 module counts"};
+    case Status::kBadHeadShape: return {"bad_head_shape", "model's performance head is not an encoder, a hidden layer and one output"};
+    case Status::kNoPerformanceHead: return {"no_performance_head", "ranking by predicted J needs a model with a performance head"};
   }
   return {"unknown", "unknown status"};
 }

@@ -12,16 +12,27 @@ std::string model_payload(const GeneratorWeights& g) {
   flatbuffers::FlatBufferBuilder fbb(1 << 16);
   // The Create...Direct helpers call ForceVectorAlignment for the force_align: 16 weight
   // vectors; a plain CreateVector would leave them 8 bytes off (measured with FlatBuffers 2.0.8).
-  std::vector<flatbuffers::Offset<fm::Conv2d>> convs;
-  for (const ConvWeights& c : g.convs)
-    convs.push_back(fm::CreateConv2dDirect(fbb, c.in_channels, c.out_channels, c.kernel, c.stride, c.relu, &c.weight,
-                                           &c.bias));
+  auto conv_list = [&fbb](const std::vector<ConvWeights>& in) {
+    std::vector<flatbuffers::Offset<fm::Conv2d>> out;
+    for (const ConvWeights& c : in)
+      out.push_back(fm::CreateConv2dDirect(fbb, c.in_channels, c.out_channels, c.kernel, c.stride, c.relu, &c.weight, &c.bias));
+    return out;
+  };
+  const auto convs = conv_list(g.convs);
   auto dense = [&fbb](const DenseWeights& d) {
     return fm::CreateDenseDirect(fbb, d.in_features, d.out_features, d.relu, &d.weight, &d.bias);
   };
   const auto encoder = dense(g.encoder_dense);
   std::vector<flatbuffers::Offset<fm::Dense>> mlp;
   for (const DenseWeights& d : g.mlp) mlp.push_back(dense(d));
+  flatbuffers::Offset<fm::PerformanceHead> head = 0;
+  if (g.head) {
+    const auto head_convs = conv_list(g.head->convs);
+    const auto head_encoder = dense(g.head->encoder_dense);
+    std::vector<flatbuffers::Offset<fm::Dense>> layers;
+    for (const DenseWeights& d : g.head->layers) layers.push_back(dense(d));
+    head = fm::CreatePerformanceHeadDirect(fbb, &head_convs, head_encoder, &layers);
+  }
   std::vector<flatbuffers::Offset<flatbuffers::String>> types;
   for (const std::string& t : g.module_types) types.push_back(fbb.CreateString(t));
   const HeightMapInputSpec& h = g.height_map;
@@ -32,7 +43,7 @@ std::string model_payload(const GeneratorWeights& g) {
                                                      t.j_identity.c_str());
   const auto root = fm::CreateModelDirect(fbb, g.schema_version, &types, g.port_count, spec, &convs, encoder,
                                           g.feature_dim, g.latent_dim, &mlp, training, g.terrain_version,
-                                          g.inventory_dim);
+                                          g.inventory_dim, head);
   fm::FinishModelBuffer(fbb, root);
   return std::string(reinterpret_cast<const char*>(fbb.GetBufferPointer()), fbb.GetSize());
 }

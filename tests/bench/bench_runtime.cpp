@@ -1,6 +1,6 @@
 // Field runtime speed: one design request (encode the terrain, 64 latent samples, module limits,
-// top 5) on one core, with the default architecture, the paper's and the inventory-conditioned
-// one (random weights: speed does not depend on their values). Counters: arena_bytes, model_bytes.
+// top 5) on one core, with the default architecture, the paper's, the inventory-conditioned one
+// and one with a performance head (random weights: speed does not depend on their values). Counters: arena_bytes, model_bytes.
 //   build/release/tests/bench_runtime --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -31,18 +31,21 @@ struct Setup {
   ModuleLimits limits;
 };
 
-Setup& setup(bool conditioned = false) {
-  static Setup paper(testing::random_default_generator(1)), inventory(testing::random_conditioned_generator(1));
-  return conditioned ? inventory : paper;
+enum class Kind { kPaper, kConditioned, kHead };
+
+Setup& setup(Kind kind = Kind::kPaper) {
+  static Setup paper(testing::random_default_generator(1)), inventory(testing::random_conditioned_generator(1)),
+      head(testing::random_headed_generator(1));
+  return kind == Kind::kConditioned ? inventory : kind == Kind::kHead ? head : paper;
 }
 
-void counters(benchmark::State& state, bool conditioned = false) {
-  state.counters["arena_bytes"] = static_cast<double>(setup(conditioned).model.arena_bytes(64));
-  state.counters["model_bytes"] = static_cast<double>(setup(conditioned).file.size());
+void counters(benchmark::State& state, Kind kind = Kind::kPaper) {
+  state.counters["arena_bytes"] = static_cast<double>(setup(kind).model.arena_bytes(64));
+  state.counters["model_bytes"] = static_cast<double>(setup(kind).file.size());
 }
 
-void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited, bool conditioned = false) {
-  Setup& s = setup(conditioned);
+void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited, Kind kind = Kind::kPaper) {
+  Setup& s = setup(kind);
   runtime::QueryOptions q;
   q.samples = 64;
   q.mode = mode;
@@ -56,7 +59,7 @@ void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited, 
     if (s.sampler.query(q, out, 5, &n) != runtime::Status::kOk) std::abort();
     benchmark::DoNotOptimize(out);
   }
-  counters(state, conditioned);
+  counters(state, kind);
 }
 
 // The figure of the issue: encode + 64 samples + leg<=2, wheel<=4, legwheel=0 + top 5.
@@ -64,7 +67,10 @@ void BM_Query(benchmark::State& state) { query(state, runtime::ConstraintMode::k
 void BM_QueryUnlimited(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, false); }
 void BM_QueryFilterFallback(benchmark::State& state) { query(state, runtime::ConstraintMode::kFilterFallback, true); }
 // The same request to an inventory-conditioned model (the limits are also its input).
-void BM_QueryConditioned(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, true, true); }
+void BM_QueryConditioned(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, true, Kind::kConditioned); }
+// With a performance head (hidden 256): every feasible design scored, beside the generator.
+void BM_QueryHead(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, true, Kind::kHead); }
+void BM_QueryHeadUnlimited(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, false, Kind::kHead); }
 
 void BM_EncodeTerrain(benchmark::State& state) {
   Setup& s = setup();
@@ -86,6 +92,8 @@ BENCHMARK(BM_Query)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryUnlimited)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryFilterFallback)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryConditioned)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QueryHead)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QueryHeadUnlimited)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EncodeTerrain)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LoadModel)->Unit(benchmark::kMicrosecond);
 

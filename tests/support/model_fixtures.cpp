@@ -53,6 +53,18 @@ GeneratorWeights random_conditioned_generator(std::uint64_t seed, double gain) {
   return g;
 }
 
+GeneratorWeights random_headed_generator(std::uint64_t seed, double gain) {
+  GeneratorWeights g = random_default_generator(seed, gain);
+  Rng rng(mix_seed(seed, 0x4EAD));
+  HeadWeights h;
+  h.convs = {conv(rng, 1, 16, gain), conv(rng, 16, 16, gain)};
+  h.encoder_dense = dense(rng, 16 * 13 * 5, 32, false, gain);
+  h.layers = {dense(rng, 32 + kPortCount * kModuleTypeCount, 256, true, gain), dense(rng, 256, 1, false, gain)};
+  g.head = std::move(h);
+  g.training.preset = "random-test-weights, performance head";
+  return g;
+}
+
 GeneratorWeights random_tiny_generator(std::uint64_t seed) {
   Rng rng(mix_seed(seed, 0x71));
   GeneratorWeights g;
@@ -131,6 +143,19 @@ std::array<double, kPortCount * kModuleTypeCount> reference_port_probabilities(c
       p[static_cast<std::size_t>(port * kModuleTypeCount + t)] = std::exp(v[static_cast<std::size_t>(port * kModuleTypeCount + t)] - top) / sum;
   }
   return p;
+}
+
+double reference_predicted_j(const GeneratorWeights& g, const std::vector<float>& heights_m, const Design& d) {
+  std::vector<double> x(heights_m.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = static_cast<double>(heights_m[i]) * static_cast<double>(g.height_map.input_scale_per_m);
+  int h = g.height_map.cells_y, w = g.height_map.cells_x;
+  for (const ConvWeights& c : g.head->convs) x = reference_conv(c, x, h, w, &h, &w);
+  std::vector<double> v = reference_dense(g.head->encoder_dense, x);
+  for (int port = 0; port < kPortCount; ++port)
+    for (int t = 0; t < kModuleTypeCount; ++t) v.push_back(static_cast<int>(d.ports[static_cast<std::size_t>(port)]) == t ? 1.0 : 0.0);
+  for (const DenseWeights& layer : g.head->layers) v = reference_dense(layer, v);
+  return v[0];
 }
 
 std::vector<std::vector<double>> runtime_latents(std::uint64_t seed, int samples, int latent_dim) {

@@ -23,6 +23,10 @@ GeneratorWeights random_default_generator(std::uint64_t seed, double gain = 1.5)
 // The same conditioned on the module inventory (inventory_dim 3: generator 131->64->...).
 GeneratorWeights random_conditioned_generator(std::uint64_t seed, double gain = 1.5);
 
+// The default generator with a performance head: convs 1->16, 16->16 (3x3, stride 2), encoder
+// 1040->32, hidden 56->256 (ReLU), output 256->1.
+GeneratorWeights random_headed_generator(std::uint64_t seed, double gain = 1.5);
+
 // A small valid architecture (about 2 kB of weights) for fuzzing seeds: convs 1->2 (3x3,
 // stride 4) and 2->2 (1x1, stride 2), encoder 42->4, latent 3, generator 7->8->24.
 GeneratorWeights random_tiny_generator(std::uint64_t seed);
@@ -33,6 +37,9 @@ std::array<double, kPortCount * kModuleTypeCount> reference_port_probabilities(c
                                                                                const std::vector<float>& heights_m,
                                                                                const std::vector<double>& z,
                                                                                const ModuleLimits& limits = {});
+
+// The performance head's J of design d on a height map, in plain double precision.
+double reference_predicted_j(const GeneratorWeights& g, const std::vector<float>& heights_m, const Design& d);
 
 // The runtime's latent draws for a query seed (sampler.hpp): sample k is draws k*L .. k*L+L-1,
 // rounded to float as the runtime stores them.

@@ -151,9 +151,43 @@ TEST(RuntimeLoader, NewerSchemaIsRefusedByVersion) {
   AlignedBytes buffer(model_file_bytes(g));
   Model m;
   EXPECT_EQ(m.load(buffer.data(), buffer.size()), Status::kNewerSchemaVersion);
-  EXPECT_NE(std::strstr(m.detail(), "schema version 3"), nullptr) << m.detail();
+  const std::string newer = "schema version " + std::to_string(kModelSchemaVersion + 1);
+  EXPECT_NE(std::strstr(m.detail(), newer.c_str()), nullptr) << m.detail();
   g.schema_version = 0;
   EXPECT_EQ(load_weights(g), Status::kMissingField);
+}
+
+TEST(RuntimeLoader, PerformanceHeadIsCheckedAndOnlyFromSchemaVersion3) {
+  GeneratorWeights g = testing::random_headed_generator(5);
+  EXPECT_EQ(load_weights(g), Status::kOk);
+  {
+    AlignedBytes buffer(model_file_bytes(g));
+    Model m;
+    ASSERT_EQ(m.load(buffer.data(), buffer.size()), Status::kOk);
+    EXPECT_TRUE(m.has_head());
+    EXPECT_EQ(m.head_hidden().out_features, 256);
+  }
+  GeneratorWeights old = g;
+  old.schema_version = 2;
+  EXPECT_EQ(load_weights(old), Status::kBadHeadShape);
+  GeneratorWeights extra = g;
+  extra.head->layers.push_back(extra.head->layers.back());
+  EXPECT_EQ(load_weights(extra), Status::kBadHeadShape);
+  GeneratorWeights relu_out = g;
+  relu_out.head->layers[1].relu = true;
+  EXPECT_EQ(load_weights(relu_out), Status::kBadHeadShape);
+  GeneratorWeights no_relu = g;
+  no_relu.head->layers[0].relu = false;
+  EXPECT_EQ(load_weights(no_relu), Status::kBadHeadShape);
+  GeneratorWeights short_weight = g;
+  short_weight.head->layers[0].weight.pop_back();
+  EXPECT_EQ(load_weights(short_weight), Status::kBadHeadShape);
+  GeneratorWeights bad_trunk = g;
+  bad_trunk.head->convs[1].in_channels = 8;
+  EXPECT_EQ(load_weights(bad_trunk), Status::kBadConvShape);
+  GeneratorWeights nan = g;
+  nan.head->layers[1].bias[0] = std::nanf("");
+  EXPECT_EQ(load_weights(nan), Status::kNonFiniteWeight);
 }
 
 TEST(RuntimeLoader, InventoryInputIsNoneOrTheThreeModuleCountsFromSchemaVersion2) {

@@ -79,15 +79,18 @@ TEST(RuntimeNoHeap, TheCounterSeesAllocations) {
   std::free(p);
 }
 
-// The paper's model and the inventory-conditioned one.
-class RuntimeNoHeapModels : public ::testing::TestWithParam<bool> {};
+// The paper's model, the inventory-conditioned one and one with a performance head.
+enum class Kind { kPaper, kConditioned, kHead };
+const char* kind_name(Kind k) { return k == Kind::kPaper ? "paper" : k == Kind::kConditioned ? "conditioned" : "head"; }
+class RuntimeNoHeapModels : public ::testing::TestWithParam<Kind> {};
 
 TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
   // Start-up, allowed to allocate: the model file, its buffer, the arena, the terrains.
   // One file per model kind: ctest runs the two cases at once.
-  const std::string path = ::testing::TempDir() + "/runtime_no_heap_test-" + (GetParam() ? "conditioned" : "paper") + ".rgm";
-  std::ofstream(path, std::ios::binary) << model_file_bytes(GetParam() ? testing::random_conditioned_generator(21)
-                                                                       : testing::random_default_generator(21));
+  const std::string path = ::testing::TempDir() + "/runtime_no_heap_test-" + kind_name(GetParam()) + ".rgm";
+  std::ofstream(path, std::ios::binary) << model_file_bytes(GetParam() == Kind::kConditioned ? testing::random_conditioned_generator(21)
+                                                            : GetParam() == Kind::kHead      ? testing::random_headed_generator(21)
+                                                                                             : testing::random_default_generator(21));
   constexpr int kMaxSamples = 64;
   std::vector<std::vector<float>> maps;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
@@ -136,8 +139,9 @@ TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
   EXPECT_EQ(allocations, 0) << "heap allocations during load and queries";
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperAndInventoryConditioned, RuntimeNoHeapModels, ::testing::Bool(),
-                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "conditioned" : "paper"; });
+INSTANTIATE_TEST_SUITE_P(PaperConditionedAndHead, RuntimeNoHeapModels,
+                         ::testing::Values(Kind::kPaper, Kind::kConditioned, Kind::kHead),
+                         [](const ::testing::TestParamInfo<Kind>& i) { return std::string(kind_name(i.param)); });
 
 }  // namespace
 }  // namespace robogan

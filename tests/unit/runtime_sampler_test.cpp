@@ -321,5 +321,76 @@ TEST(RuntimeSampler, BadInputsAreRefused) {
   EXPECT_EQ(n, 0);
 }
 
+// The performance head: every design within the limits scored, the best first, against the
+// double-precision reference over all 4096 designs.
+TEST(RuntimeSampler, PerformanceHeadRanksEveryFeasibleDesignByPredictedJ) {
+  Loaded l(testing::random_headed_generator(6));
+  ASSERT_TRUE(l.model.has_head());
+  Rng rng(77);
+  for (std::uint64_t terrain : {2u, 5u}) {
+    const std::vector<float> map = height_map(terrain);
+    ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+    std::vector<double> reference(kDesignCount);
+    for (int i = 0; i < kDesignCount; ++i) reference[static_cast<std::size_t>(i)] = testing::reference_predicted_j(l.weights, map, design_from_index(i));
+    for (int q = 0; q < 6; ++q) {
+      QueryOptions o;
+      o.samples = 16;
+      o.seed = static_cast<std::uint64_t>(q);
+      if (q > 0) o.limits = random_limits(rng);
+      std::vector<int> feasible;
+      for (int i = 0; i < kDesignCount; ++i)
+        if (satisfies(design_from_index(i), o.limits)) feasible.push_back(i);
+      std::stable_sort(feasible.begin(), feasible.end(), [&](int a, int b) {
+        return reference[static_cast<std::size_t>(a)] > reference[static_cast<std::size_t>(b)];
+      });
+      RankedDesign out[8];
+      int written = 0;
+      QueryStats stats;
+      ASSERT_EQ(l.sampler.query(o, out, 8, &written, &stats), Status::kOk);
+      EXPECT_EQ(stats.candidates, static_cast<int>(feasible.size())) << format_limits(o.limits, LimitsStyle::kArgument);
+      ASSERT_EQ(written, std::min<int>(8, static_cast<int>(feasible.size())));
+      for (int i = 0; i < written; ++i) {
+        EXPECT_TRUE(satisfies(out[i].design, o.limits));
+        EXPECT_NEAR(out[i].predicted_j_m, reference[static_cast<std::size_t>(design_index(out[i].design))], 1e-3);
+        // The same score as the reference's i-th best (float sums may swap near-ties).
+        EXPECT_NEAR(out[i].predicted_j_m, reference[static_cast<std::size_t>(feasible[static_cast<std::size_t>(i)])], 1e-3);
+        if (i > 0) {
+          EXPECT_GE(out[i - 1].predicted_j_m, out[i].predicted_j_m);
+        }
+        EXPECT_GT(out[i].probability, 0.0);
+      }
+    }
+  }
+}
+
+TEST(RuntimeSampler, RankingByProbabilityIgnoresTheHeadAndPredictedJNeedsOne) {
+  GeneratorWeights headed = testing::random_headed_generator(8);
+  GeneratorWeights plain = headed;
+  plain.head.reset();
+  Loaded with(headed), without(plain);
+  const std::vector<float> map = height_map(3);
+  ASSERT_EQ(with.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  ASSERT_EQ(without.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  QueryOptions o;
+  o.seed = 4;
+  o.limits.set(Module::kWheel, 2);
+  o.ranking = runtime::Ranking::kProbability;
+  RankedDesign a[10], b[10];
+  int na = 0, nb = 0;
+  ASSERT_EQ(with.sampler.query(o, a, 10, &na), Status::kOk);
+  ASSERT_EQ(without.sampler.query(o, b, 10, &nb), Status::kOk);
+  ASSERT_EQ(na, nb);
+  for (int i = 0; i < na; ++i) {
+    EXPECT_EQ(a[i].design, b[i].design);
+    EXPECT_EQ(a[i].probability, b[i].probability);
+    EXPECT_EQ(a[i].predicted_j_m, 0.0f);
+  }
+  o.ranking = runtime::Ranking::kPredictedJ;
+  EXPECT_EQ(without.sampler.query(o, b, 10, &nb), Status::kNoPerformanceHead);
+  EXPECT_EQ(nb, 0);
+  EXPECT_EQ(with.sampler.query(o, a, 10, &na), Status::kOk);
+  EXPECT_GT(na, 0);
+}
+
 }  // namespace
 }  // namespace robogan

@@ -126,6 +126,9 @@ void add_landscape_command(CLI::App& app);
 // Registers `sweep` (sweep_command.cpp).
 void add_sweep_command(CLI::App& app);
 
+// Registers head-data and head-train (head_commands.cpp).
+void add_head_commands(CLI::App& app);
+
 // Registers control-train (control_command.cpp).
 void add_control_commands(CLI::App& app);
 

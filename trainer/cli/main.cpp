@@ -294,6 +294,7 @@ int run_command(int argc, char** argv) {
   robogan::cli::add_landscape_command(app);
   robogan::cli::add_sweep_command(app);
   robogan::cli::add_control_commands(app);
+  robogan::cli::add_head_commands(app);
   robogan::cli::add_robot_commands(app);
   TerrainCmd terrain_cmd;
   EvalCmd eval_cmd;

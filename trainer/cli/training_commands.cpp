@@ -259,7 +259,7 @@ constexpr const char* kBestHelp = "use best.bin, the checkpoint that scored best
 const char* checkpoint_file(bool best) { return best ? "best.bin" : "checkpoint.bin"; }
 
 struct ExportCmd {
-  std::string run_dir, out;
+  std::string run_dir, out, head_file;
   bool as_json = false, best = false;
 
   void add(CLI::App& app) {
@@ -267,13 +267,30 @@ struct ExportCmd {
     c->add_option("--run-dir", run_dir, "training run (its checkpoint)")->required();
     c->add_option("--out", out, "model file to write (.rgm); replaced atomically")->required();
     c->add_flag("--best", best, kBestHelp);
+    c->add_option("--head", head_file, "also ship this performance head (from head-train; the same J as the run's) to rank the "
+                                       "designs of a query");
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
   }
 
   void run() {
     auto trainer = load_trainer(run_dir, checkpoint_file(best));
-    const std::string bytes = model_file_bytes(gan::export_weights(*trainer));
+    GeneratorWeights weights = gan::export_weights(*trainer);
+    if (!head_file.empty()) {
+      std::string head_identity;
+      gan::PerformanceHead head;
+      try {
+        head = gan::parse_head_file(read_or_fail(head_file, "export"), head_file, &head_identity);
+      } catch (const std::runtime_error& e) {
+        throw Failure(std::string("export: ") + e.what());
+      }
+      if (head_identity != weights.training.j_identity) {
+        throw Failure("export: " + head_file + " predicts J of \"" + head_identity + "\", the run was trained on \"" +
+                      weights.training.j_identity + "\"");
+      }
+      weights.head = gan::head_weights(head);
+    }
+    const std::string bytes = model_file_bytes(weights);
     // The runtime's own loader is the check: nothing it would refuse gets written.
     std::unique_ptr<experiments::GeneratorProposer> loaded;
     try {

@@ -23,12 +23,9 @@ DenseWeights dense_weights(const Mat& w, const Mat& b, bool relu) {
   return d;
 }
 
-}  // namespace
-
-GeneratorWeights fold_generator(Generator& g) {
-  GeneratorWeights out;
-  out.height_map.input_scale_per_m = static_cast<float>(g.config.input_scale_per_m);
-  for (const nn::Conv2d& c : g.encoder.convs) {
+// The terrain encoder's convolutions (ReLU after each) and its dense layer.
+void encoder_weights(const TerrainEncoder& e, std::vector<ConvWeights>& convs, DenseWeights& dense) {
+  for (const nn::Conv2d& c : e.convs) {
     ConvWeights cw;
     cw.in_channels = c.in_shape().channels;
     cw.out_channels = c.out_shape().channels;
@@ -37,9 +34,17 @@ GeneratorWeights fold_generator(Generator& g) {
     cw.relu = true;
     cw.weight = to_float_row_major(c.w.value);  // [out][in][ky][kx], our column order
     cw.bias = to_float_row_major(c.b.value);
-    out.convs.push_back(std::move(cw));
+    convs.push_back(std::move(cw));
   }
-  out.encoder_dense = dense_weights(g.encoder.dense.w.value, g.encoder.dense.b.value, false);
+  dense = dense_weights(e.dense.w.value, e.dense.b.value, false);
+}
+
+}  // namespace
+
+GeneratorWeights fold_generator(Generator& g) {
+  GeneratorWeights out;
+  out.height_map.input_scale_per_m = static_cast<float>(g.config.input_scale_per_m);
+  encoder_weights(g.encoder, out.convs, out.encoder_dense);
   out.feature_dim = g.config.feature_dim;
   out.latent_dim = g.config.feature_dim;
   out.inventory_dim = g.config.inventory_inputs;
@@ -53,6 +58,15 @@ GeneratorWeights fold_generator(Generator& g) {
   }
   out.mlp.push_back(dense_weights(g.mlp.out.w.value, g.mlp.out.b.value, false));
   return out;
+}
+
+HeadWeights head_weights(const PerformanceHead& head) {
+  HeadWeights w;
+  encoder_weights(head.net.encoder, w.convs, w.encoder_dense);
+  for (const nn::Dense& d : head.net.mlp.hidden) w.layers.push_back(dense_weights(d.w.value, d.b.value, true));
+  const double s = head.config.j_scale_m;
+  w.layers.push_back(dense_weights(head.net.mlp.out.w.value * s, head.net.mlp.out.b.value * s, false));
+  return w;
 }
 
 GeneratorWeights export_weights(Trainer& trainer) {

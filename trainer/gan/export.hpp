@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "gan/performance_head.hpp"
 #include "gan/trainer.hpp"
 #include "robogan/model_writer.hpp"
 
@@ -14,6 +15,9 @@ namespace robogan::gan {
 // mean, var) -> ReLU, the folded layer is W' = diag(s) W, b' = s (b - mean) + beta with
 // s = gamma / sqrt(var + eps).
 GeneratorWeights fold_generator(Generator& g);
+// The performance head as model-file layers, j_scale_m folded into its output layer (the
+// runtime's output is J in metres).
+HeadWeights head_weights(const PerformanceHead& head);
 // fold_generator plus the training record of the run.
 GeneratorWeights export_weights(Trainer& trainer);
 

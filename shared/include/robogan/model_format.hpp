@@ -23,8 +23,9 @@ inline constexpr char kModelMagic[4] = {'R', 'G', 'A', 'N'};
 inline constexpr std::uint32_t kModelFormatVersion = 1;
 // Version of the schema's meaning, stored in Model.schema_version. A runtime loads models with
 // a version up to its own and refuses newer ones. Version 2: the inventory-conditioned
-// generator (Model.inventory_dim); version 1 models load and answer as before.
-inline constexpr std::uint32_t kModelSchemaVersion = 2;
+// generator (Model.inventory_dim). Version 3: the performance head (Model.performance_head).
+// Version 1 and 2 models load and answer as before.
+inline constexpr std::uint32_t kModelSchemaVersion = 3;
 inline constexpr std::size_t kModelHeaderBytes = 16;
 inline constexpr std::size_t kModelAlignment = 16;
 inline constexpr char kModelFileIdentifier[] = "RGM1";

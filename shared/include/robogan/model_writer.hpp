@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,14 @@ struct DenseWeights {
   bool relu = true;
   std::vector<float> weight;
   std::vector<float> bias;
+};
+
+// The performance head: its terrain encoder (convs, then encoder_dense: feature h) and layers over
+// [h, one-hot design] (ReLU on all but the last, whose one output is J in metres).
+struct HeadWeights {
+  std::vector<ConvWeights> convs;
+  DenseWeights encoder_dense;
+  std::vector<DenseWeights> layers;
 };
 
 // Defaults: HeightMapGeometry of terrain.hpp.
@@ -78,6 +87,7 @@ struct GeneratorWeights {
   std::vector<DenseWeights> mlp;  // hidden layers (relu) then the output layer (relu = false)
   TrainingRecord training;
   std::uint32_t terrain_version = kTerrainVersion;
+  std::optional<HeadWeights> head;  // absent: no performance head
 };
 
 // The FlatBuffer alone (file_identifier "RGM1"), weight vectors 16-byte aligned.

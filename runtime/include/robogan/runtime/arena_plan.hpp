@@ -28,6 +28,11 @@ struct ArenaPlan {
   std::size_t dp_max = 0;       // double[7][kMaxLimitStates]
   std::size_t dp_sum = 0;       // double[7][kMaxLimitStates]
   std::size_t dp_uniform = 0;   // double[7][kMaxLimitStates]
+  // The performance head's (sizes 0 without one): H = its hidden width.
+  std::size_t head_feature = 0;  // float[head feature]: its terrain feature h
+  std::size_t head_base = 0;     // float[H]: W_h h + b of its hidden layer
+  std::size_t head_ports = 0;    // float[24][H]: the hidden layer's design columns, by (port, type)
+  std::size_t head_partial = 0;  // float[7][H]: the enumeration's sums after 0..6 ports
   // Scratch, shared: the encoder's buffers while encoding, the generator's while querying.
   std::size_t ping = 0, pong = 0, columns = 0;  // encoder: activations and im2col
   std::size_t act_a = 0, act_b = 0;             // generator: float[width][K]

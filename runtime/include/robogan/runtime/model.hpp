@@ -77,6 +77,14 @@ class Model {
   const DenseLayer& mlp(int i) const { return mlp_[i]; }
   std::size_t parameter_count() const;
 
+  // The performance head (schema version 3; absent in older models): predicted J, m, of a design.
+  bool has_head() const { return has_head_; }
+  int head_conv_count() const { return head_conv_count_; }
+  const ConvLayer& head_conv(int i) const { return head_convs_[i]; }
+  const DenseLayer& head_encoder() const { return head_encoder_; }
+  const DenseLayer& head_hidden() const { return head_hidden_; }  // over [feature, one-hot design], ReLU
+  const DenseLayer& head_output() const { return head_output_; }  // one output, J in metres
+
   // Arena bytes a Sampler needs for up to max_samples latent samples per query (TFLM style:
   // the caller asks, then hands over one aligned buffer of that size).
   std::size_t arena_bytes(int max_samples) const;
@@ -84,6 +92,7 @@ class Model {
  private:
   Status fail(Status s, const char* format, ...) __attribute__((format(printf, 3, 4)));
   Status check_root();
+  Status check_head();
 
   bool loaded_ = false;
   char detail_[160] = {};
@@ -99,6 +108,10 @@ class Model {
   int feature_dim_ = 0, latent_dim_ = 0, inventory_dim_ = 0;
   int mlp_count_ = 0;
   DenseLayer mlp_[kMaxMlpLayers];
+  bool has_head_ = false;
+  int head_conv_count_ = 0;
+  ConvLayer head_convs_[kMaxConvLayers];
+  DenseLayer head_encoder_, head_hidden_, head_output_;
 };
 
 }  // namespace robogan::runtime

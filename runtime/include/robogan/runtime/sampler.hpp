@@ -6,6 +6,11 @@
 //   sampler.encode_terrain(heights_m, 50, 20);                          // once per terrain
 //   sampler.query(options, designs, 5, &written);                       // any number of times
 //
+// With a performance head (schema version 3) a query instead ranks every design within the
+// limits by the head's predicted J (its hidden layer's terrain part is also computed once per
+// terrain, and each design adds its six port columns), and reports the generator's probability
+// beside it.
+//
 // A query draws `samples` latent vectors z ~ N(0, I) from its seed, runs the generator on all
 // of them as one batch (the terrain part of the first layer, W_t t + b, is computed once by
 // encode_terrain; an inventory-conditioned model's also sees the query's limits, as
@@ -40,10 +45,17 @@ enum class ConstraintMode : std::uint8_t {
   kFilterFallback,
 };
 
+enum class Ranking : std::uint8_t {
+  kModelDefault,  // by predicted J when the model has a performance head, else by probability
+  kProbability,   // by the generator's probability mass (the paper's answer)
+  kPredictedJ,    // by the performance head's predicted J over every design within the limits
+};
+
 struct QueryOptions {
   int samples = 64;  // latent samples K, 1..max_samples of init()
   ModuleLimits limits;
   ConstraintMode mode = ConstraintMode::kExact;
+  Ranking ranking = Ranking::kModelDefault;
   std::uint64_t seed = 0;
 };
 
@@ -56,11 +68,13 @@ struct RankedDesign {
   // Latent samples whose chosen design this is (the exact mode's per-z optimum, or the
   // filter mode's draw or fallback).
   int chosen_by_samples = 0;
+  // The performance head's predicted J, m (0 when the answer is ranked by probability).
+  float predicted_j_m = 0;
 };
 
 struct QueryStats {
   int samples = 0;
-  int candidates = 0;         // distinct feasible designs ranked
+  int candidates = 0;         // distinct feasible designs ranked (by predicted J: every one within the limits)
   int fallbacks = 0;          // filter mode: draws replaced by a random feasible design
   double feasible_mass = 0;   // mean over z of P(design within limits | z)
 };
@@ -92,6 +106,8 @@ class Sampler {
 
  private:
   void run_generator(int n, const ModuleLimits& limits);
+  void run_trunk(const ConvLayer* convs, int count, const DenseLayer& dense, float* feature);
+  int rank_by_head(const ModuleLimits& limits, RankedDesign* out, int capacity, int* kept);
   float* f32(std::size_t offset) const;
 
   const Model* model_ = nullptr;

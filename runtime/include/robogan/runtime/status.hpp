@@ -50,6 +50,9 @@ enum class Status : std::uint8_t {
   // Model loading, checked after the structure (added later: codes keep their numbers).
   kTerrainVersionMismatch,  // trained on another terrain distribution than this build draws
   kBadInventoryDim,         // an inventory input other than none or the 3 module counts
+  kBadHeadShape,            // a performance head other than trunk, hidden layer (ReLU), one output
+  // Sampling (added later).
+  kNoPerformanceHead,       // ranking by predicted J asked of a model without a head
 };
 
 // Identifier-like name, e.g. "crc_mismatch" (for --json and tests).

@@ -1,0 +1,101 @@
+#include "gan/head_samples.hpp"
+
+#include <cinttypes>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace robogan::gan {
+
+namespace {
+constexpr std::uint64_t kTerrainStream = 1;
+constexpr std::uint64_t kDesignStream = 2;
+constexpr const char* kIdentityPrefix = "# j: ";
+constexpr const char* kSpecPrefix = "# head samples: ";
+constexpr const char* kHeader = "terrain_seed,design,j_m";
+}  // namespace
+
+std::uint64_t head_terrain_seed(std::uint64_t seed, int chunk, int k) {
+  const std::uint64_t s = mix_seed(mix_seed(mix_seed(seed, kTerrainStream), static_cast<std::uint64_t>(chunk)),
+                                   static_cast<std::uint64_t>(k));
+  return (1ull << 63) | (s >> 1);
+}
+
+Design draw_sample_design(Rng& rng) {
+  Design d;
+  const bool mostly_one = rng.bernoulli(0.5);
+  const auto main_type = static_cast<Module>(rng.below(kModuleTypeCount));
+  const double p_main = rng.uniform(0.5, 1.0);
+  for (Module& m : d.ports) {
+    m = mostly_one && rng.bernoulli(p_main) ? main_type : static_cast<Module>(rng.below(kModuleTypeCount));
+  }
+  return d;
+}
+
+std::vector<HeadSample> chunk_jobs(const HeadChunkSpec& spec) {
+  std::vector<HeadSample> jobs;
+  Rng rng(mix_seed(mix_seed(spec.seed, kDesignStream), static_cast<std::uint64_t>(spec.chunk)));
+  for (int k = 0; k < spec.terrains; ++k) {
+    const std::uint64_t t = head_terrain_seed(spec.seed, spec.chunk, k);
+    for (int i = 0; i < spec.designs_per_terrain; ++i) jobs.push_back({t, draw_sample_design(rng), 0.0});
+  }
+  return jobs;
+}
+
+std::string chunk_file_name(int chunk) {
+  char name[64];
+  std::snprintf(name, sizeof name, "head-samples-%05d.csv", chunk);
+  return name;
+}
+
+std::string chunk_csv(const HeadChunkSpec& spec, const std::string& j_identity, const std::vector<HeadSample>& rows) {
+  std::string out = kIdentityPrefix + j_identity + "\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "%sseed %" PRIu64 ", chunk %d, terrains %d, designs %d\n", kSpecPrefix, spec.seed,
+                spec.chunk, spec.terrains, spec.designs_per_terrain);
+  out += line;
+  out += std::string(kHeader) + "\n";
+  for (const HeadSample& r : rows) {
+    std::snprintf(line, sizeof line, "%" PRIu64 ",%s,%.6f\n", r.terrain_seed, to_string(r.design).c_str(), r.j_m);
+    out += line;
+  }
+  return out;
+}
+
+HeadChunk parse_chunk_csv(const std::string& text, const std::string& source) {
+  HeadChunk c;
+  std::istringstream in(text);
+  std::string line;
+  auto fail = [&](int n, const std::string& what) {
+    throw std::runtime_error(source + ":" + std::to_string(n) + ": " + what);
+  };
+  if (!std::getline(in, line) || line.rfind(kIdentityPrefix, 0) != 0) fail(1, "expected \"# j: <J identity>\"");
+  c.j_identity = line.substr(std::string(kIdentityPrefix).size());
+  if (!std::getline(in, line) || line.rfind(kSpecPrefix, 0) != 0) fail(2, "expected \"# head samples: ...\"");
+  if (std::sscanf(line.c_str() + std::string(kSpecPrefix).size(), "seed %" SCNu64 ", chunk %d, terrains %d, designs %d",
+                  &c.spec.seed, &c.spec.chunk, &c.spec.terrains, &c.spec.designs_per_terrain) != 4) {
+    fail(2, "expected \"# head samples: seed S, chunk C, terrains T, designs D\"");
+  }
+  if (!std::getline(in, line) || line != kHeader) fail(3, std::string("expected the header \"") + kHeader + "\"");
+  int n = 3;
+  while (std::getline(in, line)) {
+    ++n;
+    HeadSample r;
+    char design[16] = {};
+    if (std::sscanf(line.c_str(), "%" SCNu64 ",%15[^,],%lf", &r.terrain_seed, design, &r.j_m) != 3) {
+      fail(n, "expected terrain_seed,design,j_m");
+    }
+    std::string err;
+    const auto d = parse_design(design, &err);
+    if (!d) fail(n, err);
+    r.design = *d;
+    c.rows.push_back(r);
+  }
+  if (c.rows.size() != static_cast<std::size_t>(c.spec.terrains) * static_cast<std::size_t>(c.spec.designs_per_terrain)) {
+    fail(n, std::to_string(c.rows.size()) + " rows, the header promises " +
+                std::to_string(c.spec.terrains * c.spec.designs_per_terrain));
+  }
+  return c;
+}
+
+}  // namespace robogan::gan
