@@ -54,7 +54,7 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   robogan_gtests(urdf_tests 300)
 
   # The exported model in the runtime against the trainer's reference forward pass.
-  add_executable(export_tests unit/export_test.cpp)
+  add_executable(export_tests unit/export_test.cpp unit/performance_head_test.cpp)
   target_link_libraries(export_tests PRIVATE robogan_gan robogan_runtime GTest::gtest_main)
   robogan_warnings(export_tests)
   robogan_gtests(export_tests 300)

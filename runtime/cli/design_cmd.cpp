@@ -159,6 +159,7 @@ struct DesignCmd {
   int samples = 64;
   std::uint64_t seed = 0;
   std::string mode = "exact";
+  std::string rank = "auto";
   bool as_json = false, sheet = false;
   std::string iface, inventory_log;
   InventoryOptions inventory_options;
@@ -203,6 +204,12 @@ struct DesignCmd {
     q.limits = limits;
     q.seed = seed;
     q.mode = mode == "filter" ? runtime::ConstraintMode::kFilterFallback : runtime::ConstraintMode::kExact;
+    q.ranking = rank == "probability" ? runtime::Ranking::kProbability
+                : rank == "predicted" ? runtime::Ranking::kPredictedJ
+                                      : runtime::Ranking::kModelDefault;
+    if (q.ranking == runtime::Ranking::kPredictedJ && !m.has_head())
+      throw UsageError("--rank predicted: " + lm->path + " has no performance head");
+    const bool by_head = q.ranking == runtime::Ranking::kPredictedJ || (q.ranking == runtime::Ranking::kModelDefault && m.has_head());
     runtime::QueryStats stats;
     int written = 0;
     const auto start = std::chrono::steady_clock::now();
@@ -220,6 +227,7 @@ struct DesignCmd {
         const auto c = module_counts(r.design);
         out.push_back({{"rank", i + 1},
                        {"design", to_string(r.design)},
+                       {"predicted_j_m", by_head ? json(r.predicted_j_m) : json(nullptr)},
                        {"probability", r.probability},
                        {"probability_given_limits", r.probability_given_limits},
                        {"chosen_by_samples", r.chosen_by_samples},
@@ -245,6 +253,7 @@ struct DesignCmd {
                         {"terrain", terrain_seed ? json(*terrain_seed) : json(terrain_file)},
                         {"limits", lim},
                         {"mode", mode},
+                        {"ranking", by_head ? "predicted_j" : "probability"},
                         {"samples", samples},
                         {"seed", seed},
                         {"designs", out},
@@ -264,11 +273,14 @@ struct DesignCmd {
     }
     std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), format_limits(limits, LimitsStyle::kProse).c_str(),
                 samples, static_cast<unsigned long long>(seed), mode.c_str(), timing_us);
-    std::printf("generator probability of a design within the limits: %.3f\n\n", stats.feasible_mass);
-    std::printf("rank  design  probability  within limits  uses\n");
+    std::printf("generator probability of a design within the limits: %.3f\n", stats.feasible_mass);
+    if (by_head) std::printf("ranked by the performance head's predicted J over all %d designs within the limits\n", stats.candidates);
+    std::printf("\nrank  design  %sprobability  within limits  uses\n", by_head ? "predicted J  " : "");
     for (int i = 0; i < written; ++i) {
       const runtime::RankedDesign& r = designs[static_cast<std::size_t>(i)];
-      std::printf("%4d  %s  %11.4f  %13.4f  %s\n", i + 1, to_string(r.design).c_str(), r.probability,
+      char predicted[32] = "";
+      if (by_head) std::snprintf(predicted, sizeof predicted, "%9.2f m  ", static_cast<double>(r.predicted_j_m));
+      std::printf("%4d  %s  %s%11.4f  %13.4f  %s\n", i + 1, to_string(r.design).c_str(), predicted, r.probability,
                   r.probability_given_limits, inventory_text(r.design).c_str());
       std::printf("%s\n", chassis_drawing(r.design, "      ").c_str());
       if (sheet) std::printf("%s\n", assembly_text(assembly_json(r.design, limits), "      ").c_str());
@@ -291,7 +303,11 @@ void register_design_commands(CLI::App& app) {
   c->add_option("--seed", cmd->seed, "seed of the latent samples and draws");
   c->add_option("--mode", cmd->mode, "exact: most probable designs within the limits; filter: the paper's filter and random fallback")
       ->check(CLI::IsMember({"exact", "filter"}));
-  c->add_flag("--json", cmd->as_json, "print JSON: designs [{design, probability, ..., assembly}], timing_us");
+  c->add_option("--rank", cmd->rank,
+                "auto: by the performance head's predicted J when the model has one, else by probability; probability: the "
+                "generator's ranking; predicted: the head's (an error without one)")
+      ->check(CLI::IsMember({"auto", "probability", "predicted"}));
+  c->add_flag("--json", cmd->as_json, "print JSON: designs [{design, predicted_j_m, probability, ..., assembly}], timing_us");
   c->add_flag("--sheet", cmd->sheet,
               "print each design's assembly sheet: per port the module and its HEBI actuators, counts per type, modules left over");
   auto* iface = c->add_option("--iface", cmd->iface, "take the limits from the modules available on this CAN bus, e.g. can0");

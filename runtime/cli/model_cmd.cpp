@@ -44,6 +44,10 @@ json model_json(const LoadedModel& lm) {
          {"latent_dim", m.latent_dim()},
          {"inventory_dim", m.inventory_dim()},
          {"mlp", mlp},
+         {"performance_head", m.has_head() ? json{{"feature_dim", m.head_encoder().out_features},
+                                                  {"hidden", m.head_hidden().out_features},
+                                                  {"convs", m.head_conv_count()}}
+                                           : json(nullptr)},
          {"parameters", m.parameter_count()},
          {"arena_bytes_64_samples", m.arena_bytes(64)}};
   if (const auto* t = m.flatbuffer()->training()) {
@@ -78,6 +82,17 @@ void print_info(const LoadedModel& lm) {
   std::printf("  inventory     %s\n", m.inventory_dim() > 0 ? "3 inputs: the answer is conditioned on the module limits"
                                                              : "none: limits only filter the answer (the paper's generator)");
   for (int i = 0; i < m.mlp_count(); ++i) std::printf("  generator %d   %s\n", i, layer_text(m.mlp(i)).c_str());
+  if (m.has_head()) {
+    for (int i = 0; i < m.head_conv_count(); ++i) {
+      const runtime::ConvLayer& c = m.head_conv(i);
+      std::printf("  head conv %d   %d->%d channels, %dx%d stride %d%s\n", i, c.in_channels, c.out_channels, c.kernel, c.kernel,
+                  c.stride, c.relu ? " relu" : "");
+    }
+    std::printf("  head          encoder %s, hidden %s, output %s: predicted J ranks the designs within the limits\n",
+                layer_text(m.head_encoder()).c_str(), layer_text(m.head_hidden()).c_str(), layer_text(m.head_output()).c_str());
+  } else {
+    std::printf("  head          none: designs are ranked by probability\n");
+  }
   std::printf("  parameters    %zu\n  arena         %zu bytes for 64 latent samples\n", m.parameter_count(), m.arena_bytes(64));
   if (const auto* t = m.flatbuffer()->training()) {
     std::printf("  training      seed %llu, preset \"%s\", %d iterations, %lld evaluations (%lld cache hits), %.0f s\n",
