@@ -72,6 +72,8 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   set_tests_properties(cli PROPERTIES TIMEOUT 600 LABELS cli)
 
   # control-train (kill -9 and resume to the same state) and control-plot, end to end.
+  add_test(NAME head_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/head_test.sh $<TARGET_FILE:robogan-train> $<TARGET_FILE:robogan>)
+  set_tests_properties(head_cli PROPERTIES TIMEOUT 300 LABELS cli)
   add_test(NAME control_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/control_test.sh $<TARGET_FILE:robogan-train>)
   set_tests_properties(control_cli PROPERTIES TIMEOUT 300 LABELS "cli;fast")
 

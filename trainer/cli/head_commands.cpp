@@ -155,7 +155,11 @@ struct HeadTrainCmd {
     gan::HeadFit fit;
     {
       Progress progress("head-train");
-      fit = gan::train_head(head, data, [&](int s, int n) { progress.update(static_cast<std::size_t>(s), static_cast<std::size_t>(n)); });
+      try {
+        fit = gan::train_head(head, data, [&](int s, int n) { progress.update(static_cast<std::size_t>(s), static_cast<std::size_t>(n)); });
+      } catch (const std::runtime_error& e) {
+        throw Failure(e.what());
+      }
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_or_fail(out, gan::head_file_bytes(head, data.j_identity));

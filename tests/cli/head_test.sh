@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# The performance head end to end: head-data killed with -9 and run again ends with the chunk
+# files of an uninterrupted run, extends to more terrains, refuses another J or a damaged chunk;
+# head-train is deterministic; export --head makes a schema-3 model that robogan ranks by
+# predicted J, and refuses a head of another J. Refusals are one line with the right exit code.
+set -u
+T=${1:?usage: head_test.sh path/to/robogan-train path/to/robogan}
+R=${2:?usage: head_test.sh path/to/robogan-train path/to/robogan}
+dir=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
+source "$(dirname "$0")/check_lib.sh"
+small=(--chunk-terrains 2 --designs-per-terrain 6 --duration 3)
+
+for sub in head-data head-train; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done
+check no-out 2 "--out" -- "$T" head-data --terrains 2
+check bad-designs 2 "--designs-per-terrain" -- "$T" head-data --out "$dir/x" --designs-per-terrain 0
+
+check data-a 0 "" -- "$T" head-data --out "$dir/a" --terrains 6 --threads 2 --json "${small[@]}"
+grep -q '"chunks_complete":3' "$dir/out" && ok || bad "data-a: $(cat "$dir/out")"
+[ "$(ls "$dir/a" | wc -l)" -eq 3 ] && ok || bad "data-a: $(ls "$dir/a")"
+# Killed mid-run, then run again: the same files.
+"$T" head-data --out "$dir/b" --terrains 6 --threads 2 "${small[@]}" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 400); do [ -f "$dir/b/head-samples-00000.csv" ] && break; sleep 0.05; done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+ls "$dir/b" | grep -vq '^head-samples-0000[0-2].csv$' && bad "kill -9 left a partial file: $(ls "$dir/b")" || ok
+check data-b 0 "" -- "$T" head-data --out "$dir/b" --terrains 6 --threads 1 "${small[@]}"
+diff -r "$dir/a" "$dir/b" >/dev/null && ok || bad "resumed head-data differs from the uninterrupted run"
+check extend 0 "" -- "$T" head-data --out "$dir/b" --terrains 8 --json "${small[@]}"
+grep -q '"chunks_written":1' "$dir/out" && ok || bad "extend: $(cat "$dir/out")"
+check other-j 1 "holds J of" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 6 --duration 4
+check other-spec 1 "another --seed" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 5 --duration 3
+cp -r "$dir/a" "$dir/damaged"
+head -c 200 "$dir/a/head-samples-00001.csv" >"$dir/damaged/head-samples-00001.csv"
+check damaged-chunk 1 "head-samples-00001.csv" -- "$T" head-data --out "$dir/damaged" --terrains 6 "${small[@]}"
+check train-damaged 1 "head-samples-00001.csv" -- "$T" head-train --data "$dir/damaged" --out "$dir/h.bin"
+
+# head-train: deterministic, figures in --json.
+hs=(--steps 30 --hidden 16 --feature-dim 4 --channels 2 --terrains-per-batch 2)
+check head-train 0 "" -- "$T" head-train --data "$dir/a" --out "$dir/h1.bin" --json "${hs[@]}" --validation-fraction 0.3
+grep -q '"validation_spearman"' "$dir/out" && grep -q '"samples":36' "$dir/out" && ok || bad "head-train: $(cat "$dir/out")"
+check head-train-again 0 "" -- "$T" head-train --data "$dir/a" --out "$dir/h2.bin" "${hs[@]}" --validation-fraction 0.3
+cmp -s "$dir/h1.bin" "$dir/h2.bin" && ok || bad "head-train is not deterministic"
+check no-data 1 "x-empty" -- "$T" head-train --data "$dir/x-empty" --out "$dir/h.bin"
+mkdir -p "$dir/empty"
+check empty-data 1 "no head-samples" -- "$T" head-train --data "$dir/empty" --out "$dir/h.bin"
+
+# export --head: a tiny run of the same J (3-s episodes), then the model ranks by predicted J.
+cat >"$dir/tiny.json" <<'JSON'
+{"preset": "quick", "iterations": 2, "terrains_per_iteration": 2, "designs_per_terrain": 4,
+ "bgan_samples": 2, "feature_dim": 8, "hidden": 16, "duration_s": 3, "episodes": 2, "checkpoint_every": 2}
+JSON
+check run 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/run" --threads 2
+check export-head 0 "" -- "$T" export --run-dir "$dir/run" --head "$dir/h1.bin" --out "$dir/m.rgm" --json
+check export-plain 0 "" -- "$T" export --run-dir "$dir/run" --out "$dir/plain.rgm"
+check info 0 "" -- "$R" model info --json "$dir/m.rgm"
+grep -q '"schema_version":3' "$dir/out" && grep -q '"performance_head":{' "$dir/out" && ok || bad "info: $(cat "$dir/out")"
+check design-head 0 "" -- "$R" design --model "$dir/m.rgm" --terrain-seed 1001 --max wheel=0 --count 4 --json
+python3 - "$dir/out" <<'PY' && ok || bad "design-head: $(cat "$dir/out")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["ranking"] == "predicted_j", d["ranking"]
+js = [x["predicted_j_m"] for x in d["designs"]]
+assert len(js) == 4 and js == sorted(js, reverse=True), js
+assert all("w" not in x["design"] for x in d["designs"])
+PY
+check design-probability 0 "" -- "$R" design --model "$dir/m.rgm" --terrain-seed 1001 --rank probability --json
+grep -q '"ranking":"probability"' "$dir/out" && grep -q '"predicted_j_m":null' "$dir/out" && ok || bad "design --rank probability"
+check design-no-head 2 "no performance head" -- "$R" design --model "$dir/plain.rgm" --terrain-seed 1001 --rank predicted
+check design-bad-rank 2 "--rank" -- "$R" design --model "$dir/m.rgm" --terrain-seed 1001 --rank best
+check export-garbage 1 "not a performance head file" -- "$T" export --run-dir "$dir/run" --head "$dir/tiny.json" --out "$dir/g.rgm"
+# A head trained on another J (4-s episodes) is refused.
+check data-4s 0 "" -- "$T" head-data --out "$dir/c" --terrains 2 --chunk-terrains 2 --designs-per-terrain 6 --duration 4
+check head-4s 0 "" -- "$T" head-train --data "$dir/c" --out "$dir/h4.bin" "${hs[@]}" --validation-fraction 0
+check export-other-j 1 "predicts J of" -- "$T" export --run-dir "$dir/run" --head "$dir/h4.bin" --out "$dir/o.rgm"
+[ ! -e "$dir/o.rgm" ] && [ ! -e "$dir/g.rgm" ] && ok || bad "a refused export wrote a model file"
+
+echo "head_cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
