@@ -37,8 +37,10 @@ struct Batch {
   std::vector<int> terrain_of;
 };
 
+// mirrored[k]: terrain k enters as its mirror image with every design mirrored too, the same J
+// (J averages the mirror pair, so it is exactly mirror-symmetric): twice the terrains for free.
 Batch make_batch(const HeadData& data, const std::vector<std::size_t>& terrains, const std::vector<nn::Vec>& maps,
-                 double j_scale_m) {
+                 const std::vector<nn::Vec>& mirrored_maps, const std::vector<bool>& mirrored, double j_scale_m) {
   Batch b;
   std::size_t n = 0;
   for (std::size_t t : terrains) n += data.designs[t].size();
@@ -48,10 +50,11 @@ Batch make_batch(const HeadData& data, const std::vector<std::size_t>& terrains,
   b.target.resize(1, static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < terrains.size(); ++k) {
     const std::size_t t = terrains[k];
-    b.maps.col(static_cast<Eigen::Index>(k)) = maps[t];
+    const bool m = !mirrored.empty() && mirrored[k];
+    b.maps.col(static_cast<Eigen::Index>(k)) = m ? mirrored_maps[t] : maps[t];
     for (std::size_t i = 0; i < data.designs[t].size(); ++i) {
       b.target(0, static_cast<Eigen::Index>(ds.size())) = data.j_m[t][i] / j_scale_m;
-      ds.push_back(data.designs[t][i]);
+      ds.push_back(m ? mirror(data.designs[t][i]) : data.designs[t][i]);
       b.terrain_of.push_back(static_cast<int>(k));
     }
   }
@@ -59,10 +62,13 @@ Batch make_batch(const HeadData& data, const std::vector<std::size_t>& terrains,
   return b;
 }
 
-std::vector<nn::Vec> terrain_maps(const HeadData& data, const NetConfig& net) {
+std::vector<nn::Vec> terrain_maps(const HeadData& data, const NetConfig& net, bool mirrored = false) {
   std::vector<nn::Vec> maps;
   maps.reserve(data.terrain_seeds.size());
-  for (std::uint64_t s : data.terrain_seeds) maps.push_back(encoder_input(terrain_from_seed(s), net));
+  for (std::uint64_t s : data.terrain_seeds) {
+    const Terrain t = terrain_from_seed(s);
+    maps.push_back(encoder_input(mirrored ? mirror(t) : t, net));
+  }
   return maps;
 }
 
@@ -123,7 +129,7 @@ HeadFit evaluate_head(PerformanceHead& head, const HeadData& data) {
   double se_train = 0, se_val = 0, rho = 0;
   std::size_t n_train = 0, n_val = 0;
   for (std::size_t t = 0; t < data.terrain_seeds.size(); ++t) {
-    const Batch b = make_batch(data, {t}, maps, head.config.j_scale_m);
+    const Batch b = make_batch(data, {t}, maps, {}, {}, head.config.j_scale_m);
     const Mat pred = head.predict_m(b.maps, b.terrain_of, b.designs);
     const Eigen::Index n = pred.cols();
     const double se = ((pred.row(0) - b.target.row(0) * head.config.j_scale_m).array().square()).sum();
@@ -152,15 +158,17 @@ HeadFit train_head(PerformanceHead& head, const HeadData& data, const std::funct
   for (std::size_t t = 0; t < held.size(); ++t)
     if (!held[t]) train.push_back(t);
   if (train.empty()) throw std::runtime_error("head-train: no training terrains left after the validation split");
-  const std::vector<nn::Vec> maps = terrain_maps(data, c.net);
+  const std::vector<nn::Vec> maps = terrain_maps(data, c.net), mirrored_maps = terrain_maps(data, c.net, true);
   nn::Adam adam(head.net.params(), nn::AdamConfig{c.lr, 0.9, 0.999, 1e-8});
   Rng rng(mix_seed(c.seed, kBatchStream));
   const std::size_t per = std::min<std::size_t>(static_cast<std::size_t>(c.terrains_per_batch), train.size());
   for (int step = 0; step < c.steps; ++step) {
     // A batch of distinct terrains: a partial Fisher-Yates shuffle.
     for (std::size_t i = 0; i < per; ++i) std::swap(train[i], train[i + rng.below(static_cast<std::uint32_t>(train.size() - i))]);
+    std::vector<bool> mirrored(per);
+    for (std::size_t i = 0; i < per; ++i) mirrored[i] = rng.bernoulli(0.5);
     const Batch b = make_batch(data, std::vector<std::size_t>(train.begin(), train.begin() + static_cast<std::ptrdiff_t>(per)),
-                               maps, c.j_scale_m);
+                               maps, mirrored_maps, mirrored, c.j_scale_m);
     const Mat pred = head.net.forward(b.maps, b.terrain_of, b.designs);
     const Mat grad = 2.0 * (pred - b.target) / static_cast<double>(pred.cols());
     head.net.backward(grad);
