@@ -81,6 +81,18 @@ assert key(a) == key(b) and a["designs"], (key(a)[:3], key(b)[:3])
 for x in a["designs"]:
     assert x["inventory"]["leg"] <= 3 and x["inventory"]["wheel"] <= 1 and x["inventory"]["legwheel"] <= 1, x
 PY
+# A model with a performance head: the log's inventory limits the designs it scores as --max does.
+"$MAKE" "$d/h.rgm" 3 --head >/dev/null || { echo "FAIL make_test_model --head"; exit 1; }
+"$R" design --model "$d/h.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --json >"$d/h-log.json" 2>/dev/null
+"$R" design --model "$d/h.rgm" --terrain-seed 1 --max leg=3,wheel=1,legwheel=1 --json >"$d/h-max.json" 2>/dev/null
+python3 - "$d/h-log.json" "$d/h-max.json" <<'PY' && ok || bad head-log "a CAN inventory does not drive the head's ranking as --max does"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+key = lambda d: [(x["design"], x["predicted_j_m"]) for x in d["designs"]]
+assert a["ranking"] == "predicted_j" and key(a) == key(b) and a["designs"], (key(a)[:3], key(b)[:3])
+for x in a["designs"]:
+    assert x["inventory"]["leg"] <= 3 and x["inventory"]["wheel"] <= 1 and x["inventory"]["legwheel"] <= 1, x
+PY
 check design-log-missing 1 "$d/none.log: cannot open" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$d/none.log"
 check design-both 2 "excludes" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --iface can0
 check design-missing-iface 1 "can9: no such CAN interface" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --iface can9
