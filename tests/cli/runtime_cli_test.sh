@@ -199,8 +199,12 @@ import json, math, sys
 got, want = (json.load(open(p)) for p in sys.argv[1:3])
 for k in ("timing_us", "model"):
     got.pop(k, None); want.pop(k, None)
+# The assembly sheet and the performance head's fields came later: the sheet is derived from the
+# design and limits alone, and a model without a head ranks by probability with no prediction.
+assert got.pop("ranking") == "probability"
 for x in got["designs"]:
-    x.pop("assembly")  # the assembly sheet came later; derived from the design and limits alone
+    x.pop("assembly")
+    assert x.pop("predicted_j_m") is None
 def same(a, b):
     if isinstance(a, float) or isinstance(b, float):
         return math.isclose(a, b, rel_tol=1e-4, abs_tol=1e-9)
