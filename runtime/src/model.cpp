@@ -274,6 +274,10 @@ Status Model::check_head() {
     return fail(Status::kBadHeadShape, "performance_head.layers[1]: %d -> %d%s, expected %d -> 1 without ReLU",
                 head_output_.in_features, head_output_.out_features, head_output_.relu ? " with ReLU" : "",
                 head_hidden_.out_features);
+  head_prior_weight_m_ = head->prior_weight_m();
+  if (!std::isfinite(head_prior_weight_m_) || head_prior_weight_m_ < 0.0f)
+    return fail(Status::kBadHeadShape, "performance_head.prior_weight_m %g, expected a finite value >= 0",
+                static_cast<double>(head_prior_weight_m_));
   has_head_ = true;
   return Status::kOk;
 }

@@ -59,6 +59,7 @@ ArenaPlan plan_arena(const Model& m, int max_samples) {
   p.head_base = a.take<float>(sz(head_width));
   p.head_ports = a.take<float>(sz(kLogits * head_width));
   p.head_partial = a.take<float>(sz((kPortCount + 1) * head_width));
+  p.head_scores = a.take<float>(m.has_head() ? sz(kDesignCount) : 0);
 
   // Encoder scratch (both trunks, one after the other): the height map and each conv output
   // alternate between ping and pong.
@@ -329,7 +330,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
 
   if (by_head) {
     int kept = 0;
-    const int scored = rank_by_head(options.limits, out, capacity, &kept);
+    const int scored = rank_by_head(options.limits, n, out, capacity, &kept);
     for (int i = 0; i < kept; ++i) describe(out[i], mass_of(out[i].design));
     if (written) *written = kept;
     if (stats) *stats = QueryStats{n, scored, fallbacks, feasible_mass};
@@ -381,37 +382,59 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
 // ports keeps the hidden layer's input sum after each port (plan.head_partial), so a design costs
 // its last port's sum, a ReLU and the output's dot product. The best `capacity` land in out, best
 // first (ties: lower design index, the walk's order). Returns the number of designs scored.
-int Sampler::rank_by_head(const ModuleLimits& limits, RankedDesign* out, int capacity, int* kept) {
+int Sampler::rank_by_head(const ModuleLimits& limits, int n, RankedDesign* out, int capacity, int* kept) {
   const Model& m = *model_;
   const int width = m.head_hidden().out_features;
   const float* ports = f32(plan_.head_ports);
   float* partial = f32(plan_.head_partial);
+  float* scores = f32(plan_.head_scores);
   const float* w_out = m.head_output().weight;
   const float b_out = m.head_output().bias[0];
+  // The generator as a prior: per port and type, prior_weight_m x log of its probability averaged
+  // over the query's latent samples.
+  float prior[kLogits] = {};
+  const float weight = m.head_prior_weight_m();
+  if (weight > 0.0f) {
+    const float* probs = f32(plan_.probs);
+    for (int i = 0; i < kLogits; ++i) {
+      double mean = 0;
+      for (int k = 0; k < n; ++k) mean += static_cast<double>(probs[k * kLogits + i]);
+      prior[i] = weight * static_cast<float>(std::log(std::max(mean / n, 1e-30)));
+    }
+  }
   int remaining[kModuleTypeCount] = {kPortCount, 0, 0, 0};
   for (int t = 1; t < kModuleTypeCount; ++t) remaining[t] = std::min(limits.max[static_cast<std::size_t>(t)], kPortCount);
   std::memcpy(partial, f32(plan_.head_base), sz(width) * sizeof(float));
   int scored = 0, count = 0;
-  auto offer = [&](int index, float score) {
+  capacity = std::min(capacity, kDesignCount);
+  auto offer = [&](int index, float predicted, float score) {
     ++scored;
-    if (capacity == 0 || (count == capacity && !(score > out[count - 1].predicted_j_m))) return;
+    if (capacity == 0 || (count == capacity && !(score > scores[count - 1]))) return;
     int pos = count < capacity ? count++ : capacity - 1;
-    for (; pos > 0 && out[pos - 1].predicted_j_m < score; --pos) out[pos] = out[pos - 1];
+    for (; pos > 0 && scores[pos - 1] < score; --pos) {
+      out[pos] = out[pos - 1];
+      scores[pos] = scores[pos - 1];
+    }
     out[pos] = RankedDesign{};
     out[pos].design = design_from_index(index);
-    out[pos].predicted_j_m = score;
+    out[pos].predicted_j_m = predicted;
+    scores[pos] = score;
   };
-  // Iterative walk: index holds the types of ports 0..p-1, choice[p] the type port p tries.
+  // Iterative walk: index holds the types of ports 0..p-1, choice[p] the type port p tries,
+  // prior_sum[p] the prior of ports 0..p-1.
   int choice[kPortCount];
+  float prior_sum[kPortCount + 1];
   int p = 0, index = 0;
   choice[0] = -1;
+  prior_sum[0] = 0.0f;
   while (p >= 0) {
     const float* acc = partial + static_cast<long>(p) * width;
     if (p == kPortCount - 1) {  // the last port: score each type it may take, then back up
       for (int t = 0; t < kModuleTypeCount; ++t) {
         if (remaining[t] == 0) continue;
         const float* col = ports + static_cast<long>(p * kModuleTypeCount + t) * width;
-        offer(index * kModuleTypeCount + t, b_out + relu_sum_dot(acc, col, w_out, width));
+        const float predicted = b_out + relu_sum_dot(acc, col, w_out, width);
+        offer(index * kModuleTypeCount + t, predicted, predicted + prior_sum[p] + prior[p * kModuleTypeCount + t]);
       }
       --p;
       index /= kModuleTypeCount;
@@ -430,6 +453,7 @@ int Sampler::rank_by_head(const ModuleLimits& limits, RankedDesign* out, int cap
     const float* col = ports + static_cast<long>(p * kModuleTypeCount + t) * width;
     float* next = partial + static_cast<long>(p + 1) * width;
     for (int o = 0; o < width; ++o) next[o] = acc[o] + col[o];
+    prior_sum[p + 1] = prior_sum[p] + prior[p * kModuleTypeCount + t];
     index = index * kModuleTypeCount + t;
     choice[++p] = -1;
   }

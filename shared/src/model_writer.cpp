@@ -31,7 +31,7 @@ std::string model_payload(const GeneratorWeights& g) {
     const auto head_encoder = dense(g.head->encoder_dense);
     std::vector<flatbuffers::Offset<fm::Dense>> layers;
     for (const DenseWeights& d : g.head->layers) layers.push_back(dense(d));
-    head = fm::CreatePerformanceHeadDirect(fbb, &head_convs, head_encoder, &layers);
+    head = fm::CreatePerformanceHeadDirect(fbb, &head_convs, head_encoder, &layers, g.head->prior_weight_m);
   }
   std::vector<flatbuffers::Offset<flatbuffers::String>> types;
   for (const std::string& t : g.module_types) types.push_back(fbb.CreateString(t));

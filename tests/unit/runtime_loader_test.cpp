@@ -188,6 +188,9 @@ TEST(RuntimeLoader, PerformanceHeadIsCheckedAndOnlyFromSchemaVersion3) {
   GeneratorWeights nan = g;
   nan.head->layers[1].bias[0] = std::nanf("");
   EXPECT_EQ(load_weights(nan), Status::kNonFiniteWeight);
+  GeneratorWeights negative_prior = g;
+  negative_prior.head->prior_weight_m = -1.0f;
+  EXPECT_EQ(load_weights(negative_prior), Status::kBadHeadShape);
 }
 
 TEST(RuntimeLoader, InventoryInputIsNoneOrTheThreeModuleCountsFromSchemaVersion2) {

@@ -363,6 +363,54 @@ TEST(RuntimeSampler, PerformanceHeadRanksEveryFeasibleDesignByPredictedJ) {
   }
 }
 
+// With a prior weight w the ranking score is predicted J + w * sum_p log(mean_k P_k(port p's module)).
+TEST(RuntimeSampler, PerformanceHeadWithTheGeneratorAsPriorRanksByTheBlendedScore) {
+  GeneratorWeights g = testing::random_headed_generator(9);
+  g.head->prior_weight_m = 2.0f;
+  Loaded l(g);
+  const std::vector<float> map = height_map(4);
+  ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  QueryOptions o;
+  o.samples = 12;
+  o.seed = 21;
+  o.limits.set(Module::kWheel, 1);
+  std::array<double, kPortCount * kModuleTypeCount> mean{};
+  for (const auto& z : testing::runtime_latents(o.seed, o.samples, 64)) {
+    const Probs p = testing::reference_port_probabilities(g, map, z);
+    for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += p[i] / o.samples;
+  }
+  std::vector<std::pair<double, int>> score;
+  for (int i = 0; i < kDesignCount; ++i) {
+    const Design d = design_from_index(i);
+    if (!satisfies(d, o.limits)) continue;
+    double prior = 0;
+    for (int p = 0; p < kPortCount; ++p) prior += std::log(mean[static_cast<std::size_t>(p * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(p)]))]);
+    score.push_back({testing::reference_predicted_j(g, map, d) + 2.0 * prior, i});
+  }
+  std::stable_sort(score.begin(), score.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  RankedDesign out[6];
+  int written = 0;
+  ASSERT_EQ(l.sampler.query(o, out, 6, &written), Status::kOk);
+  ASSERT_EQ(written, 6);
+  for (int i = 0; i < written; ++i) {
+    const int index = design_index(out[i].design);
+    double mine = 0;
+    for (const auto& [s, d] : score)
+      if (d == index) mine = s;
+    EXPECT_NEAR(mine, score[static_cast<std::size_t>(i)].first, 2e-3) << i << " " << to_string(out[i].design);
+    EXPECT_NEAR(out[i].predicted_j_m, testing::reference_predicted_j(g, map, out[i].design), 1e-3);
+  }
+  // The prior changes the answer: without it the first design differs or the order does.
+  g.head->prior_weight_m = 0.0f;
+  Loaded plain(g);
+  ASSERT_EQ(plain.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+  RankedDesign out0[6];
+  ASSERT_EQ(plain.sampler.query(o, out0, 6, &written), Status::kOk);
+  bool differs = false;
+  for (int i = 0; i < 6; ++i) differs |= out0[i].design != out[i].design;
+  EXPECT_TRUE(differs);
+}
+
 TEST(RuntimeSampler, RankingByProbabilityIgnoresTheHeadAndPredictedJNeedsOne) {
   GeneratorWeights headed = testing::random_headed_generator(8);
   GeneratorWeights plain = headed;

@@ -260,6 +260,7 @@ const char* checkpoint_file(bool best) { return best ? "best.bin" : "checkpoint.
 
 struct ExportCmd {
   std::string run_dir, out, head_file;
+  float prior_weight_m = gan::kDefaultPriorWeight_m;
   bool as_json = false, best = false;
 
   void add(CLI::App& app) {
@@ -269,6 +270,11 @@ struct ExportCmd {
     c->add_flag("--best", best, kBestHelp);
     c->add_option("--head", head_file, "also ship this performance head (from head-train; the same J as the run's) to rank the "
                                        "designs of a query");
+    c->add_option("--head-prior-weight", prior_weight_m,
+                  "with --head: rank by predicted J + this x log of the generator's per-port probability (m per nat; 0: "
+                  "predicted J alone)")
+        ->check(CLI::Range(0.0, 100.0))
+        ->capture_default_str();
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
   }
@@ -289,6 +295,7 @@ struct ExportCmd {
                       weights.training.j_identity + "\"");
       }
       weights.head = gan::head_weights(head);
+      weights.head->prior_weight_m = prior_weight_m;
     }
     const std::string bytes = model_file_bytes(weights);
     // The runtime's own loader is the check: nothing it would refuse gets written.

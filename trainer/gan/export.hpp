@@ -18,6 +18,8 @@ GeneratorWeights fold_generator(Generator& g);
 // The performance head as model-file layers, j_scale_m folded into its output layer (the
 // runtime's output is J in metres).
 HeadWeights head_weights(const PerformanceHead& head);
+// export --head's default prior weight (m per nat), measured on the validation terrains (README).
+inline constexpr float kDefaultPriorWeight_m = 0.3f;
 // fold_generator plus the training record of the run.
 GeneratorWeights export_weights(Trainer& trainer);
 

@@ -44,6 +44,7 @@ struct HeadWeights {
   std::vector<ConvWeights> convs;
   DenseWeights encoder_dense;
   std::vector<DenseWeights> layers;
+  float prior_weight_m = 0.0f;  // ranking: predicted J + this x log of the generator's per-port marginal
 };
 
 // Defaults: HeightMapGeometry of terrain.hpp.

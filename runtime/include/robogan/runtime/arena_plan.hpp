@@ -33,6 +33,7 @@ struct ArenaPlan {
   std::size_t head_base = 0;     // float[H]: W_h h + b of its hidden layer
   std::size_t head_ports = 0;    // float[24][H]: the hidden layer's design columns, by (port, type)
   std::size_t head_partial = 0;  // float[7][H]: the enumeration's sums after 0..6 ports
+  std::size_t head_scores = 0;   // float[4096]: ranking scores of the designs kept
   // Scratch, shared: the encoder's buffers while encoding, the generator's while querying.
   std::size_t ping = 0, pong = 0, columns = 0;  // encoder: activations and im2col
   std::size_t act_a = 0, act_b = 0;             // generator: float[width][K]

@@ -84,6 +84,8 @@ class Model {
   const DenseLayer& head_encoder() const { return head_encoder_; }
   const DenseLayer& head_hidden() const { return head_hidden_; }  // over [feature, one-hot design], ReLU
   const DenseLayer& head_output() const { return head_output_; }  // one output, J in metres
+  // Ranking score: predicted J + this x sum_p log of the generator's mean P(port p's module).
+  float head_prior_weight_m() const { return head_prior_weight_m_; }
 
   // Arena bytes a Sampler needs for up to max_samples latent samples per query (TFLM style:
   // the caller asks, then hands over one aligned buffer of that size).
@@ -112,6 +114,7 @@ class Model {
   int head_conv_count_ = 0;
   ConvLayer head_convs_[kMaxConvLayers];
   DenseLayer head_encoder_, head_hidden_, head_output_;
+  float head_prior_weight_m_ = 0.0f;
 };
 
 }  // namespace robogan::runtime

@@ -9,7 +9,8 @@
 // With a performance head (schema version 3) a query instead ranks every design within the
 // limits by the head's predicted J (its hidden layer's terrain part is also computed once per
 // terrain, and each design adds its six port columns), and reports the generator's probability
-// beside it.
+// beside it. A head with a prior weight w ranks by predicted J + w * sum_p log Pbar_p(module),
+// Pbar_p the generator's probability of port p's module averaged over the latent samples.
 //
 // A query draws `samples` latent vectors z ~ N(0, I) from its seed, runs the generator on all
 // of them as one batch (the terrain part of the first layer, W_t t + b, is computed once by
@@ -107,7 +108,7 @@ class Sampler {
  private:
   void run_generator(int n, const ModuleLimits& limits);
   void run_trunk(const ConvLayer* convs, int count, const DenseLayer& dense, float* feature);
-  int rank_by_head(const ModuleLimits& limits, RankedDesign* out, int capacity, int* kept);
+  int rank_by_head(const ModuleLimits& limits, int n, RankedDesign* out, int capacity, int* kept);
   float* f32(std::size_t offset) const;
 
   const Model* model_ = nullptr;
