@@ -46,7 +46,8 @@ json model_json(const LoadedModel& lm) {
          {"mlp", mlp},
          {"performance_head", m.has_head() ? json{{"feature_dim", m.head_encoder().out_features},
                                                   {"hidden", m.head_hidden().out_features},
-                                                  {"convs", m.head_conv_count()}}
+                                                  {"convs", m.head_conv_count()},
+                                                  {"prior_weight_m", m.head_prior_weight_m()}}
                                            : json(nullptr)},
          {"parameters", m.parameter_count()},
          {"arena_bytes_64_samples", m.arena_bytes(64)}};
@@ -90,6 +91,7 @@ void print_info(const LoadedModel& lm) {
     }
     std::printf("  head          encoder %s, hidden %s, output %s: predicted J ranks the designs within the limits\n",
                 layer_text(m.head_encoder()).c_str(), layer_text(m.head_hidden()).c_str(), layer_text(m.head_output()).c_str());
+    std::printf("  head prior    %g m per nat of the generator's per-port probability\n", static_cast<double>(m.head_prior_weight_m()));
   } else {
     std::printf("  head          none: designs are ranked by probability\n");
   }
