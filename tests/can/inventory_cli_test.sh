@@ -69,30 +69,25 @@ out_has design-log-node7 "node 7 legwheel: not operational: stopped"
 out_has design-log-limits "limits: leg <= 3, wheel <= 1, legwheel <= 1"
 check design-log-max 0 "" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --max leg=2 --json
 out_has design-log-max-tighter '"limits":{"leg":2,"legwheel":1,"wheel":1}'
-# An inventory-conditioned model: the log's inventory is the network's input exactly as --max is.
-"$MAKE" "$d/c.rgm" 2 --conditioned >/dev/null || { echo "FAIL make_test_model --conditioned"; exit 1; }
-"$R" design --model "$d/c.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --json >"$d/c-log.json" 2>/dev/null
-"$R" design --model "$d/c.rgm" --terrain-seed 1 --max leg=3,wheel=1,legwheel=1 --json >"$d/c-max.json" 2>/dev/null
-python3 - "$d/c-log.json" "$d/c-max.json" <<'PY' && ok || bad conditioned-log "a CAN inventory does not drive the conditioned query as --max does"
+# The log's inventory drives a model's query exactly as --max does: an inventory-conditioned
+# model (the limits are the network's input) and one with a performance head (they bound the
+# designs it scores). log_as_max NAME MODEL_KIND SEED
+log_as_max() {
+  "$MAKE" "$d/$1.rgm" "$3" "$2" >/dev/null || { bad "$1" "make_test_model $2"; return; }
+  "$R" design --model "$d/$1.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --json >"$d/$1-log.json" 2>/dev/null
+  "$R" design --model "$d/$1.rgm" --terrain-seed 1 --max leg=3,wheel=1,legwheel=1 --json >"$d/$1-max.json" 2>/dev/null
+  python3 - "$d/$1-log.json" "$d/$1-max.json" <<'PY' && ok || bad "$1" "a CAN inventory does not drive the query as --max does"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
-key = lambda d: [(x["design"], x["probability"]) for x in d["designs"]]
+key = lambda d: [(x["design"], x["probability"], x["predicted_j_m"]) for x in d["designs"]]
 assert key(a) == key(b) and a["designs"], (key(a)[:3], key(b)[:3])
 for x in a["designs"]:
     assert x["inventory"]["leg"] <= 3 and x["inventory"]["wheel"] <= 1 and x["inventory"]["legwheel"] <= 1, x
 PY
-# A model with a performance head: the log's inventory limits the designs it scores as --max does.
-"$MAKE" "$d/h.rgm" 3 --head >/dev/null || { echo "FAIL make_test_model --head"; exit 1; }
-"$R" design --model "$d/h.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --json >"$d/h-log.json" 2>/dev/null
-"$R" design --model "$d/h.rgm" --terrain-seed 1 --max leg=3,wheel=1,legwheel=1 --json >"$d/h-max.json" 2>/dev/null
-python3 - "$d/h-log.json" "$d/h-max.json" <<'PY' && ok || bad head-log "a CAN inventory does not drive the head's ranking as --max does"
-import json, sys
-a, b = (json.load(open(p)) for p in sys.argv[1:3])
-key = lambda d: [(x["design"], x["predicted_j_m"]) for x in d["designs"]]
-assert a["ranking"] == "predicted_j" and key(a) == key(b) and a["designs"], (key(a)[:3], key(b)[:3])
-for x in a["designs"]:
-    assert x["inventory"]["leg"] <= 3 and x["inventory"]["wheel"] <= 1 and x["inventory"]["legwheel"] <= 1, x
-PY
+}
+log_as_max conditioned-log --conditioned 2
+log_as_max head-log --head 3
+grep -q '"ranking":"predicted_j"' "$d/head-log-log.json" && ok || bad head-log "the head model did not rank by predicted J"
 check design-log-missing 1 "$d/none.log: cannot open" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$d/none.log"
 check design-both 2 "excludes" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --iface can0
 check design-missing-iface 1 "can9: no such CAN interface" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --iface can9
