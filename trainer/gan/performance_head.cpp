@@ -172,8 +172,6 @@ HeadFit train_head(PerformanceHead& head, const HeadData& data, const std::funct
     const Mat pred = head.net.forward(b.maps, b.terrain_of, b.designs);
     const Mat grad = 2.0 * (pred - b.target) / static_cast<double>(pred.cols());
     head.net.backward(grad);
-    // Linear decay to a tenth of the rate over the run: large steps first, fine ones at the end.
-    adam.config.lr = c.lr * (1.0 - 0.9 * static_cast<double>(step) / static_cast<double>(c.steps));
     adam.step();
     if (progress) progress(step + 1, c.steps);
   }
