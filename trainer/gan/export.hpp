@@ -19,7 +19,7 @@ GeneratorWeights fold_generator(Generator& g);
 // runtime's output is J in metres).
 HeadWeights head_weights(const PerformanceHead& head);
 // export --head's default prior weight (m per nat), measured on the validation terrains (README).
-inline constexpr float kDefaultPriorWeight_m = 0.2f;
+inline constexpr float kDefaultPriorWeight_m = 0.3f;
 // fold_generator plus the training record of the run.
 GeneratorWeights export_weights(Trainer& trainer);
 
