@@ -4,6 +4,8 @@
 // queries must not add one. Own binary, without sanitizers (they replace malloc themselves).
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
@@ -82,6 +84,7 @@ TEST(RuntimeNoHeap, TheCounterSeesAllocations) {
 // The paper's model, the inventory-conditioned one and one with a performance head.
 enum class Kind { kPaper, kConditioned, kHead };
 const char* kind_name(Kind k) { return k == Kind::kPaper ? "paper" : k == Kind::kConditioned ? "conditioned" : "head"; }
+void PrintTo(Kind k, std::ostream* os) { *os << kind_name(k); }
 class RuntimeNoHeapModels : public ::testing::TestWithParam<Kind> {};
 
 TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
