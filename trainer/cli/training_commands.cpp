@@ -294,6 +294,11 @@ struct ExportCmd {
         throw Failure("export: " + head_file + " predicts J of \"" + head_identity + "\", the run was trained on \"" +
                       weights.training.j_identity + "\"");
       }
+      // Both trunks read the one height map of the model file, at its input scale.
+      if (static_cast<float>(head.config.net.input_scale_per_m) != weights.height_map.input_scale_per_m) {
+        throw Failure("export: " + head_file + " scales heights by " + std::to_string(head.config.net.input_scale_per_m) +
+                      " per m, the generator by " + std::to_string(weights.height_map.input_scale_per_m));
+      }
       weights.head = gan::head_weights(head);
       weights.head->prior_weight_m = prior_weight_m;
     }
