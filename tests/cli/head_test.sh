@@ -69,6 +69,16 @@ check design-probability 0 "" -- "$R" design --model "$dir/m.rgm" --terrain-seed
 grep -q '"ranking":"probability"' "$dir/out" && grep -q '"predicted_j_m":null' "$dir/out" && ok || bad "design --rank probability"
 check design-no-head 2 "no performance head" -- "$R" design --model "$dir/plain.rgm" --terrain-seed 1001 --rank predicted
 check design-bad-rank 2 "--rank" -- "$R" design --model "$dir/m.rgm" --terrain-seed 1001 --rank best
+# export --model: the generator of a model file with another (or a first) head; re-exporting the
+# run's model with the same head gives the same bytes.
+check export-model 0 "" -- "$T" export --model "$dir/m.rgm" --head "$dir/h1.bin" --out "$dir/m2.rgm"
+cmp -s "$dir/m.rgm" "$dir/m2.rgm" && ok || bad "export --model with the same head changed the model"
+check export-model-plain 0 "" -- "$T" export --model "$dir/plain.rgm" --head "$dir/h1.bin" --out "$dir/m3.rgm"
+cmp -s "$dir/m.rgm" "$dir/m3.rgm" && ok || bad "export --model added a head unlike export --run-dir --head"
+check export-model-no-head 2 "--head FILE is required" -- "$T" export --model "$dir/m.rgm" --out "$dir/x.rgm"
+check export-both 2 "excludes" -- "$T" export --model "$dir/m.rgm" --run-dir "$dir/run" --head "$dir/h1.bin" --out "$dir/x.rgm"
+check export-neither 2 "--run-dir DIR or --model FILE" -- "$T" export --out "$dir/x.rgm"
+check export-model-garbage 1 "tiny.json" -- "$T" export --model "$dir/tiny.json" --head "$dir/h1.bin" --out "$dir/x.rgm"
 check export-garbage 1 "not a performance head file" -- "$T" export --run-dir "$dir/run" --head "$dir/tiny.json" --out "$dir/g.rgm"
 # A head trained on another J (4-s episodes) is refused.
 check data-4s 0 "" -- "$T" head-data --out "$dir/c" --terrains 2 --chunk-terrains 2 --designs-per-terrain 6 --duration 4

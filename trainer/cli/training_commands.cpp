@@ -258,14 +258,44 @@ struct TrainCmd {
 constexpr const char* kBestHelp = "use best.bin, the checkpoint that scored best on train's --validate-seeds, not the last";
 const char* checkpoint_file(bool best) { return best ? "best.bin" : "checkpoint.bin"; }
 
+// The generator of a model file as the writer's weights: what export --model re-exports with a
+// new performance head. `file` has passed the runtime's loader.
+GeneratorWeights generator_of(const runtime::Model& m) {
+  namespace fm = robogan::model;
+  const fm::Model& f = *m.flatbuffer();
+  auto floats = [](const flatbuffers::Vector<float>* v) { return std::vector<float>(v->begin(), v->end()); };
+  auto dense = [&](const fm::Dense* d) {
+    return DenseWeights{d->in_features(), d->out_features(), d->relu(), floats(d->weight()), floats(d->bias())};
+  };
+  GeneratorWeights w;
+  w.height_map.input_scale_per_m = f.height_map()->input_scale_per_m();
+  for (const fm::Conv2d* c : *f.convs())
+    w.convs.push_back(ConvWeights{c->in_channels(), c->out_channels(), c->kernel(), c->stride(), c->relu(), floats(c->weight()),
+                                  floats(c->bias())});
+  w.encoder_dense = dense(f.encoder_dense());
+  w.feature_dim = f.feature_dim();
+  w.latent_dim = f.latent_dim();
+  w.inventory_dim = f.inventory_dim();
+  for (const fm::Dense* d : *f.mlp()) w.mlp.push_back(dense(d));
+  if (const fm::TrainingInfo* t = f.training()) {
+    auto str = [](const flatbuffers::String* x) { return x ? x->str() : std::string(); };
+    w.training = TrainingRecord{t->seed(), str(t->preset()), str(t->config_json()), t->iterations(), t->evaluations(),
+                                t->cache_hits(), t->wall_s(), t->final_mean_j_m(), t->crowding(), str(t->j_identity())};
+  }
+  return w;
+}
+
 struct ExportCmd {
-  std::string run_dir, out, head_file;
+  std::string run_dir, out, head_file, model_file;
   float prior_weight_m = gan::kDefaultPriorWeight_m;
   bool as_json = false, best = false;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("export", "Freeze the run's generator (batch norm folded) into a model file for the field runtime.");
-    c->add_option("--run-dir", run_dir, "training run (its checkpoint)")->required();
+    auto* run_opt = c->add_option("--run-dir", run_dir, "training run (its checkpoint)");
+    c->add_option("--model", model_file, "instead of a run: a model file whose generator is kept and whose performance head "
+                                         "--head replaces (or adds)")
+        ->excludes(run_opt);
     c->add_option("--out", out, "model file to write (.rgm); replaced atomically")->required();
     c->add_flag("--best", best, kBestHelp);
     c->add_option("--head", head_file, "also ship this performance head (from head-train; the same J as the run's) to rank the "
@@ -280,8 +310,25 @@ struct ExportCmd {
   }
 
   void run() {
-    auto trainer = load_trainer(run_dir, checkpoint_file(best));
-    GeneratorWeights weights = gan::export_weights(*trainer);
+    if (run_dir.empty() && model_file.empty()) throw UsageError("export: one of --run-dir DIR or --model FILE is required");
+    if (!model_file.empty() && head_file.empty()) throw UsageError("export --model: --head FILE is required (the head to put in)");
+    std::unique_ptr<gan::Trainer> trainer;
+    GeneratorWeights weights;
+    int iteration = 0;
+    if (!model_file.empty()) {
+      std::unique_ptr<experiments::GeneratorProposer> source;
+      try {
+        source = std::make_unique<experiments::GeneratorProposer>(read_or_fail(model_file, "export"), 1);
+      } catch (const std::exception& e) {
+        throw Failure("export: " + model_file + ": " + e.what());
+      }
+      weights = generator_of(source->model());
+      iteration = weights.training.iterations;
+    } else {
+      trainer = load_trainer(run_dir, checkpoint_file(best));
+      weights = gan::export_weights(*trainer);
+      iteration = trainer->iteration();
+    }
     if (!head_file.empty()) {
       std::string head_identity;
       gan::PerformanceHead head;
@@ -316,10 +363,10 @@ struct ExportCmd {
     std::snprintf(crc, sizeof crc, "%08x", model.crc32());
     if (as_json) {
       std::cout << json{{"file", out}, {"bytes", bytes.size()}, {"crc32", crc}, {"parameters", model.parameter_count()},
-                        {"iteration", trainer->iteration()}}.dump() << "\n";
+                        {"iteration", iteration}}.dump() << "\n";
     } else {
       std::printf("wrote %s: %zu bytes, %zu parameters, crc32 %s, generator of iteration %d\n", out.c_str(), bytes.size(),
-                  model.parameter_count(), crc, trainer->iteration());
+                  model.parameter_count(), crc, iteration);
     }
   }
 };
