@@ -283,21 +283,16 @@ Status Model::check_head() {
 }
 
 std::size_t Model::parameter_count() const {
-  std::size_t n = 0;
-  for (int i = 0; i < conv_count_; ++i) {
-    const ConvLayer& c = convs_[i];
-    n += static_cast<std::size_t>(c.out_channels) * static_cast<std::size_t>(c.in_channels * c.kernel * c.kernel + 1);
-  }
   auto dense = [](const DenseLayer& d) { return static_cast<std::size_t>(d.out_features) * static_cast<std::size_t>(d.in_features + 1); };
-  n += dense(encoder_);
+  auto trunk = [&](const ConvLayer* convs, int count, const DenseLayer& encoder) {
+    std::size_t n = dense(encoder);
+    for (int i = 0; i < count; ++i)
+      n += static_cast<std::size_t>(convs[i].out_channels) * static_cast<std::size_t>(convs[i].in_channels * convs[i].kernel * convs[i].kernel + 1);
+    return n;
+  };
+  std::size_t n = trunk(convs_, conv_count_, encoder_);
   for (int i = 0; i < mlp_count_; ++i) n += dense(mlp_[i]);
-  if (has_head_) {
-    for (int i = 0; i < head_conv_count_; ++i) {
-      const ConvLayer& c = head_convs_[i];
-      n += static_cast<std::size_t>(c.out_channels) * static_cast<std::size_t>(c.in_channels * c.kernel * c.kernel + 1);
-    }
-    n += dense(head_encoder_) + dense(head_hidden_) + dense(head_output_);
-  }
+  if (has_head_) n += trunk(head_convs_, head_conv_count_, head_encoder_) + dense(head_hidden_) + dense(head_output_);
   return n;
 }
 

@@ -109,7 +109,6 @@ Registered& registered() {
   static Registered r;
   return r;
 }
-std::shared_ptr<const ModularPolicy>& registered_policy() { return registered().policy; }
 }  // namespace
 
 void set_learned_policy(std::shared_ptr<const ModularPolicy> policy) {
@@ -123,8 +122,8 @@ std::unique_ptr<Controller> make_controller(ControllerKind kind) {
   switch (kind) {
     case ControllerKind::kTripod: return std::make_unique<TripodController>();
     case ControllerKind::kLearned:
-      if (!registered_policy()) throw std::runtime_error("the learned controller has no policy loaded (--controller learned=FILE)");
-      return std::make_unique<LearnedController>(registered_policy());
+      if (!registered().policy) throw std::runtime_error("the learned controller has no policy loaded (--controller learned=FILE)");
+      return std::make_unique<LearnedController>(registered().policy);
   }
   return nullptr;
 }
