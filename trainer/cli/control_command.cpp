@@ -55,9 +55,10 @@ struct ControlTrainCmd {
     c->callback([this] { run(); });
   }
 
+  // The checkpoint last: a run killed between these writes resumes from the previous checkpoint,
+  // drops the metrics rows after it and writes the same rows and policy again.
   void save(const control::EsState& s, const std::vector<std::string>& rows) {
     std::string err;
-    if (!write_file_atomic((fs::path(run_dir) / "checkpoint.bin").string(), control::serialize_state(s), &err)) throw Failure(err);
     std::string csv = kMetricsHeader;
     for (const std::string& r : rows) csv += r;
     write_or_fail(fs::path(run_dir) / "metrics.csv", csv);
@@ -66,6 +67,7 @@ struct ControlTrainCmd {
       p.parameters() = s.best_theta;
       if (!sim::save_policy_file((fs::path(run_dir) / "policy.rgc").string(), p, &err)) throw Failure(err);
     }
+    if (!write_file_atomic((fs::path(run_dir) / "checkpoint.bin").string(), control::serialize_state(s), &err)) throw Failure(err);
   }
 
   void run() {
