@@ -12,6 +12,8 @@ check help 0 "" -- "$T" experiment --help
 check bad-seeds 2 "--terrain-seeds" -- "$T" experiment --quick --out "$dir/x" --terrain-seeds 10x
 check bad-controller 2 "--controller" -- "$T" experiment --quick --out "$dir/x" --controller neural
 check no-out 2 "--out" -- "$T" experiment --quick
+check bad-train-seeds 2 "--train-seeds" -- "$T" experiment --quick --out "$dir/x" --train-seeds 0
+check validation-is-test 2 "also a test terrain" -- "$T" experiment --quick --out "$dir/x" --validation-seeds 1002
 
 check run-a 0 "" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2 --json
 python3 - "$dir/a" <<'PY' && ok || bad "suite a: figures not sane"
@@ -21,8 +23,9 @@ runs = json.load(open(f"{d}/runs.json"))
 methods = ["random", "ga-20", "ga-50", "ga-crowding", "fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"]
 real_time = {"random", "fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"}
 problems = []
-keys = {(r["method"], r["terrain_seed"], r["run"]) for r in runs}
-want = {(m, t, k) for m in methods for t in (1001, 1002) for k in (0, 1)}
+learned = {"fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"}
+keys = {(r["method"], r["train_seed"], r["terrain_seed"], r["run"]) for r in runs}
+want = {(m, s, t, k) for m in methods for s in ((0, 1) if m in learned else (0,)) for t in (1001, 1002) for k in (0, 1)}
 if keys != want or len(runs) != len(want):
     problems.append(f"runs: {len(runs)} records, missing {sorted(want - keys)[:5]}")
 for r in runs:
@@ -35,6 +38,9 @@ for r in runs:
     if r["method"] in real_time:
         for k in ("emergency_filter_j_m", "emergency_constrained_j_m"):
             if r[k] is None or not (0 <= r[k] <= r["emergency_optimum_m"] + 1e-9): problems.append(f"{tag}: {k} {r[k]}")
+        for k in ("kit_filter_j_m", "kit_constrained_j_m"):
+            if r[k] is None or not (0 <= r[k] <= r["kit_optimum_m"] + 1e-9): problems.append(f"{tag}: {k} {r[k]}")
+        if not r["kit_limits"]: problems.append(f"{tag}: no random inventory")
         if not (r["query_s"] and r["query_s"] > 0): problems.append(f"{tag}: query time {r['query_s']}")
         if r["candidates"] < 1 or r["candidates"] > 10: problems.append(f"{tag}: {r['candidates']} candidates")
     else:
@@ -46,12 +52,26 @@ for r in runs:
 s = json.load(open(f"{d}/summary.json"))
 by = {m["method"]: m for m in s["methods"]}
 if sorted(by) != sorted(methods): problems.append(f"summary methods {sorted(by)}")
-budget = by["robogan"]["training_evaluations"]
-for m in ("fit2form", "q-learning", "molgan"):
-    if not (budget > 0 and by[m]["training_evaluations"] >= budget): problems.append(f"{m}: trained {by[m]['training_evaluations']} of {budget}")
+# Every learned method: two training runs, each within seed k's RoboGAN budget, queried at the
+# checkpoint its validation.csv scored best (best.bin).
+for k in (0, 1):
+    budget = by["robogan"]["trainings"][k]["evaluations"]
+    for m in learned:
+        t = by[m]["trainings"]
+        if len(t) != 2: problems.append(f"{m}: {len(t)} training runs"); continue
+        if m != "robogan" and not (budget > 0 and t[k]["evaluations"] >= budget): problems.append(f"{m} seed {k}: trained {t[k]['evaluations']} of {budget}")
+        rows = [l.split(",") for l in open(f"{d}/train/{m}/seed-{k}/validation.csv").read().split("\n")[1:] if l]
+        best = max(rows, key=lambda x: float(x[1]))
+        if int(best[0]) != t[k]["chosen_iteration"] or abs(float(best[1]) - t[k]["chosen_validation_score"]) > 1e-6:
+            problems.append(f"{m} seed {k}: chose iteration {t[k]['chosen_iteration']}, validation best {best}")
+        if not os.path.exists(f"{d}/train/{m}/seed-{k}/best.bin"): problems.append(f"{m} seed {k}: no best.bin")
+        if by[m]["max_j_m"]["train_seeds"] != 2: problems.append(f"{m}: figures over {by[m]['max_j_m']['train_seeds']} seeds")
+for m in ("random", "ga-50"):
+    if by[m]["trainings"] or by[m]["max_j_m"]["train_seeds"] != 1: problems.append(f"{m}: has training seeds")
 if len(s["claims"]) != 5 or any(type(c["held"]) is not bool for c in s["claims"]): problems.append("claims")
 report = open(f"{d}/report.md").read()
-for needle in ["## Table I", "## Table II", "## Ground truth", "Regret", "GA-50", "RoboGAN-crowding", "MolGAN", "Q-learning", "Fit2form"]:
+for needle in ["## Table I", "## Table II", "## Ground truth", "Regret", "GA-50", "RoboGAN-crowding", "MolGAN", "Q-learning", "Fit2form",
+               "## Query-to-query spread", "Random inventory, constrained query", "| 5.73 ± 0.22 |", "validation terrains (2001,"]:
     if needle not in report: problems.append(f"report lacks {needle}")
 if report.lower().count("held**") != 5: problems.append("report: not 5 claims")  # "**Held**" and "**Not held**"
 renders = sorted(f for f in os.listdir(d) if f.startswith("top_design_") and f.endswith(".png"))
@@ -73,7 +93,7 @@ check other-settings 2 "other settings" -- "$T" experiment --quick --out "$dir/a
 # Stopped with SIGINT during training, then continued: the same results as the straight run.
 "$T" experiment --suite paper --quick --out "$dir/b" --threads 2 >"$dir/b.out" 2>"$dir/b.err" &
 pid=$!
-for _ in $(seq 1 200); do [ -f "$dir/b/train/robogan-crowding/checkpoint.bin" ] && break; sleep 0.1; done
+for _ in $(seq 1 200); do [ -f "$dir/b/train/robogan-crowding/seed-0/checkpoint.bin" ] && break; sleep 0.1; done
 kill -INT "$pid"
 wait "$pid"; rc=$?
 if [ "$rc" -eq 1 ]; then
@@ -83,9 +103,9 @@ elif [ "$rc" -ne 0 ]; then
   bad "SIGINT: exit $rc: $(cat "$dir/b.err")"
 fi
 # What a kill -9 inside an atomic write leaves behind; the continued suite removes it.
-mkdir -p "$dir/b/train/robogan" "$dir/b/ground-truth"
+mkdir -p "$dir/b/train/robogan/seed-1" "$dir/b/ground-truth"
 printf 'partial' >"$dir/b/runs.json.tmp.AbC123"
-printf 'partial' >"$dir/b/train/robogan/checkpoint.bin.tmp.AbC123"
+printf 'partial' >"$dir/b/train/robogan/seed-1/checkpoint.bin.tmp.AbC123"
 printf 'partial' >"$dir/b/ground-truth/exhaustive-seed1001-e1.csv.tmp.AbC123"
 check resume-b 0 "" -- "$T" experiment --suite paper --quick --out "$dir/b" --threads 2
 [ -z "$(find "$dir/b" -name '*.tmp.*')" ] && ok || bad "temporaries left in the suite dir: $(find "$dir/b" -name '*.tmp.*')"
@@ -95,7 +115,7 @@ def load(p):
     out = {}
     for r in json.load(open(p)):
         r.pop("query_s")  # wall time, the only figure that may differ
-        out[(r["method"], r["terrain_seed"], r["run"])] = r
+        out[(r["method"], r["train_seed"], r["terrain_seed"], r["run"])] = r
     return out
 a, b = load(sys.argv[1]), load(sys.argv[2])
 diff = [k for k in a if a[k] != b.get(k)]
@@ -107,7 +127,7 @@ PY
 table=$(ls "$dir/a/ground-truth"/exhaustive-seed1001-*.csv | head -1)
 want=$(head -1 "$table")
 sed -i '1s/^# j: terrain [0-9]*/# j: terrain 1/' "$table"
-check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$dir/c" --ground-truth "$dir/a/ground-truth" --threads 2
+check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$dir/c" --ground-truth "$dir/a/ground-truth" --train-seeds 1 --threads 2
 [ "$(head -1 "$table")" = "$want" ] && ok || bad "table of another J was not recomputed: $(head -1 "$table")"
 
 echo "experiment_test: $pass passed, $fail failed"

@@ -204,6 +204,26 @@ TEST(Summary, MeansOverTerrainsThenSpreadOverRuns) {
   EXPECT_TRUE(std::isnan(s[2].max_j.mean));
 }
 
+TEST(Summary, SpreadIsOverTrainingSeedsAndQuerySpreadApart) {
+  // Seed 0: runs give 4 and 6 (mean 5, sd 1); seed 1: runs give 8 and 8 (mean 8, sd 0).
+  std::vector<RunRecord> runs{rec("a", 1, 0, 4, 10), rec("a", 1, 1, 6, 10), rec("a", 1, 0, 8, 10), rec("a", 1, 1, 8, 10)};
+  runs[2].train_seed = runs[3].train_seed = 1;
+  MethodInfo a{"a", "A", true};
+  a.trainings = {{100, 1.0, 3, 2, 0.5}, {300, 1.0, 3, 3, 0.6}};
+  const MethodSummary s = summarise({a}, runs)[0];
+  EXPECT_DOUBLE_EQ(s.max_j.mean, 6.5);
+  EXPECT_DOUBLE_EQ(s.max_j.sd, 1.5);      // over the two seeds' means, 5 and 8
+  EXPECT_DOUBLE_EQ(s.max_j.run_sd, 0.5);  // within a seed: 1 and 0
+  EXPECT_EQ(s.max_j.seeds, 2);
+  EXPECT_EQ(s.max_j.n, 4);
+  EXPECT_DOUBLE_EQ(s.training_evaluations, 200.0);
+  // One seed: the spread is over runs, as the paper's.
+  runs.resize(2);
+  const MethodSummary one = summarise({a}, runs)[0];
+  EXPECT_DOUBLE_EQ(one.max_j.sd, 1.0);
+  EXPECT_DOUBLE_EQ(one.max_j.run_sd, 1.0);
+}
+
 TEST(Claims, HeldOrNotByTheFigures) {
   auto make = [](const char* name, bool rt, double j, double distinct, double emergency, double q) {
     MethodSummary m;
@@ -244,7 +264,7 @@ TEST(Records, JsonRoundTripKeepsMissingFiguresMissing) {
   EXPECT_EQ(back.top, r.top);
   EXPECT_THROW(run_from_json(nlohmann::json{{"method", "x"}}), nlohmann::json::exception);
   const std::string csv = runs_csv({r});
-  EXPECT_NE(csv.find("ga-50,1003,2,5.500000"), std::string::npos);
+  EXPECT_NE(csv.find("ga-50,0,1003,2,5.500000"), std::string::npos);
 }
 
 TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
@@ -256,9 +276,10 @@ TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
   in.terrains = {{1, 0.05, "wwwwww", 6, 3}};
   in.pictures = {"max_distance.png"};
   const std::string md = report_markdown(in);
-  for (const char* s : {"(--quick smoke run)", "1 test terrains (seeds 1-1", "random sampling with 10 uniform designs",
+  for (const char* s : {"(--quick smoke run)", "1 test terrains (seeds 1, never used", "random sampling with 10 uniform designs",
                         "within 0.5 m of the terrain's optimum", "Designs within 0.5 m", "## Table I", "## Table II", "GA-50",
-                        "RoboGAN-crowding", "| 1 | 0.050 | `wwwwww` | 6.00 | 3 |",
+                        "RoboGAN-crowding", "| 1 | 0.050 | `wwwwww` | 6.00 | 3 |", "| 5.73 ± 0.22 |", "| 71.9 ± 1.3 min |",
+                        "## Query-to-query spread",
                         "**Not held**", "![max_distance.png](max_distance.png)"})
     EXPECT_NE(md.find(s), std::string::npos) << s;
 }

@@ -1,5 +1,6 @@
 // robogan-train experiment: the experiment suite (experiments/suite_runner.hpp) from the command
 // line: its options, and the summary it prints.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -12,9 +13,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ExperimentCmd {
-  std::string suite = "paper", out, ground_truth, controller = "tripod", terrain_seeds;
+  std::string suite = "paper", out, ground_truth, controller = "tripod", terrain_seeds, validation_seeds;
   bool quick = false, as_json = false;
-  int runs = 0, threads = 0;
+  int runs = 0, threads = 0, train_seeds = 0;
   std::uint64_t seed = 1;
 
   void add(CLI::App& app) {
@@ -29,6 +30,10 @@ struct ExperimentCmd {
                   "the robots' controller (paper §V-D): tripod (the hand-crafted gait) or learned[=FILE] (default: the shipped "
                   "controller.rgc)");
     c->add_option("--terrain-seeds", terrain_seeds, "test terrains (default 1001-1010; --quick: 1001-1002)");
+    c->add_option("--validation-seeds", validation_seeds,
+                  "terrains on which each learned method's checkpoint is chosen (default 2001-2015; --quick: 2001); never test terrains");
+    c->add_option("--train-seeds", train_seeds, "training runs per learned method, figures mean ± sd over them (default 2; --quick: 2)")
+        ->check(CLI::Range(1, 100));
     c->add_option("--runs", runs, "independent runs per method and terrain (default 20; --quick: 2)")->check(CLI::Range(1, 1000));
     c->add_option("--seed", seed, "seed of every random choice of the suite");
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
@@ -44,6 +49,11 @@ struct ExperimentCmd {
     apply_controller(controller, chosen);  // loads and registers a learned policy
     s.controller = chosen.controller;
     if (!terrain_seeds.empty()) s.terrains = parse_seed_range(terrain_seeds, "--terrain-seeds");
+    if (!validation_seeds.empty()) s.validation_terrains = parse_seed_range(validation_seeds, "--validation-seeds");
+    for (std::uint64_t v : s.validation_terrains)
+      if (std::find(s.terrains.begin(), s.terrains.end(), v) != s.terrains.end())
+        throw UsageError("--validation-seeds: terrain " + std::to_string(v) + " is also a test terrain (--terrain-seeds)");
+    if (train_seeds > 0) s.train_seeds = train_seeds;
     if (runs > 0) s.runs = runs;
     const fs::path dir(out);
     const experiments::SuiteResult r = experiments::run_suite(s, dir, ground_truth.empty() ? dir / "ground-truth" : fs::path(ground_truth));

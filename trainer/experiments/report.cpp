@@ -41,6 +41,7 @@ std::string seconds(double s) {
 
 json to_json(const RunRecord& r) {
   return json{{"method", r.method},
+              {"train_seed", r.train_seed},
               {"terrain_seed", r.terrain_seed},
               {"run", r.run},
               {"max_j_m", r.max_j_m},
@@ -54,6 +55,10 @@ json to_json(const RunRecord& r) {
               {"emergency_optimum_m", r.emergency_optimum_m},
               {"emergency_filter_j_m", num(r.emergency_filter_j_m)},
               {"emergency_constrained_j_m", num(r.emergency_constrained_j_m)},
+              {"kit_limits", r.kit_limits},
+              {"kit_optimum_m", r.kit_optimum_m},
+              {"kit_filter_j_m", num(r.kit_filter_j_m)},
+              {"kit_constrained_j_m", num(r.kit_constrained_j_m)},
               {"query_s", num(r.query_s)},
               {"evaluations", r.evaluations},
               {"top", r.top}};
@@ -62,6 +67,7 @@ json to_json(const RunRecord& r) {
 RunRecord run_from_json(const json& j) {
   RunRecord r;
   r.method = j.at("method").get<std::string>();
+  r.train_seed = j.at("train_seed").get<int>();
   r.terrain_seed = j.at("terrain_seed").get<std::uint64_t>();
   r.run = j.at("run").get<int>();
   r.max_j_m = j.at("max_j_m").get<double>();
@@ -75,6 +81,10 @@ RunRecord run_from_json(const json& j) {
   r.emergency_optimum_m = j.at("emergency_optimum_m").get<double>();
   r.emergency_filter_j_m = num_of(j, "emergency_filter_j_m");
   r.emergency_constrained_j_m = num_of(j, "emergency_constrained_j_m");
+  r.kit_limits = j.at("kit_limits").get<std::string>();
+  r.kit_optimum_m = j.at("kit_optimum_m").get<double>();
+  r.kit_filter_j_m = num_of(j, "kit_filter_j_m");
+  r.kit_constrained_j_m = num_of(j, "kit_constrained_j_m");
   r.query_s = num_of(j, "query_s");
   r.evaluations = j.at("evaluations").get<long long>();
   r.top = j.at("top").get<std::vector<std::string>>();
@@ -83,45 +93,65 @@ RunRecord run_from_json(const json& j) {
 
 std::string runs_csv(const std::vector<RunRecord>& runs) {
   std::string out =
-      "method,terrain_seed,run,max_j_m,candidates,distinct,near_optimal_found,optimum_m,true_near_optimal,regret_m,limits,"
-      "emergency_optimum_m,emergency_filter_j_m,emergency_constrained_j_m,query_s,evaluations,top\n";
-  char line[512];
+      "method,train_seed,terrain_seed,run,max_j_m,candidates,distinct,near_optimal_found,optimum_m,true_near_optimal,regret_m,limits,"
+      "emergency_optimum_m,emergency_filter_j_m,emergency_constrained_j_m,kit_limits,kit_optimum_m,kit_filter_j_m,"
+      "kit_constrained_j_m,query_s,evaluations,top\n";
+  char line[640];
   for (const RunRecord& r : runs) {
     std::string top;
     for (const auto& t : r.top) {
       if (!top.empty()) top += ' ';
       top += t;
     }
-    std::snprintf(line, sizeof line, "%s,%llu,%d,%.6f,%d,%d,%d,%.6f,%d,%.6f,%s,%.6f,%.6f,%.6f,%.9f,%lld,%s\n", r.method.c_str(),
-                  static_cast<unsigned long long>(r.terrain_seed), r.run, r.max_j_m, r.candidates, r.distinct,
-                  r.near_optimal_found, r.optimum_m, r.true_near_optimal, r.regret_m, r.limits.c_str(), r.emergency_optimum_m,
-                  r.emergency_filter_j_m, r.emergency_constrained_j_m, r.query_s, r.evaluations, top.c_str());
+    // Limits hold commas: quoted.
+    std::snprintf(line, sizeof line, "%s,%d,%llu,%d,%.6f,%d,%d,%d,%.6f,%d,%.6f,\"%s\",%.6f,%.6f,%.6f,\"%s\",%.6f,%.6f,%.6f,%.9f,%lld,%s\n",
+                  r.method.c_str(), r.train_seed, static_cast<unsigned long long>(r.terrain_seed), r.run, r.max_j_m, r.candidates,
+                  r.distinct, r.near_optimal_found, r.optimum_m, r.true_near_optimal, r.regret_m, r.limits.c_str(),
+                  r.emergency_optimum_m, r.emergency_filter_j_m, r.emergency_constrained_j_m, r.kit_limits.c_str(), r.kit_optimum_m,
+                  r.kit_filter_j_m, r.kit_constrained_j_m, r.query_s, r.evaluations, top.c_str());
     out += line;
   }
   return out;
 }
 
 namespace {
-// Per run index: the mean over terrains; then mean and sd over runs.
+double mean_of(const std::vector<double>& x) {
+  double m = 0;
+  for (double v : x) m += v / static_cast<double>(x.size());
+  return m;
+}
+double sd_of(const std::vector<double>& x) {
+  const double m = mean_of(x);
+  double v = 0;
+  for (double e : x) v += (e - m) * (e - m) / static_cast<double>(x.size());
+  return std::sqrt(v);
+}
+
+// Per (training seed, run): the mean over terrains; per seed, mean and sd over runs; then over seeds
+// (Stat).
 Stat over_runs(const std::vector<const RunRecord*>& rs, double (*value)(const RunRecord&)) {
-  std::map<int, std::pair<double, int>> by_run;
+  std::map<int, std::map<int, std::pair<double, int>>> by_seed_run;
   for (const RunRecord* r : rs) {
     const double v = value(*r);
     if (!std::isfinite(v)) continue;
-    auto& [sum, n] = by_run[r->run];
+    auto& [sum, n] = by_seed_run[r->train_seed][r->run];
     sum += v;
     ++n;
   }
   Stat s;
-  if (by_run.empty()) return s;
-  std::vector<double> means;
-  for (const auto& [run, sn] : by_run) means.push_back(sn.first / sn.second);
-  double m = 0, v = 0;
-  for (double x : means) m += x / static_cast<double>(means.size());
-  for (double x : means) v += (x - m) * (x - m) / static_cast<double>(means.size());
-  s.mean = m;
-  s.sd = std::sqrt(v);
-  s.n = static_cast<int>(means.size());
+  if (by_seed_run.empty()) return s;
+  std::vector<double> seed_means, seed_sds;
+  for (const auto& [seed, by_run] : by_seed_run) {
+    std::vector<double> means;
+    for (const auto& [run, sn] : by_run) means.push_back(sn.first / sn.second);
+    seed_means.push_back(mean_of(means));
+    seed_sds.push_back(sd_of(means));
+    s.n += static_cast<int>(means.size());
+  }
+  s.seeds = static_cast<int>(seed_means.size());
+  s.mean = mean_of(seed_means);
+  s.run_sd = mean_of(seed_sds);
+  s.sd = s.seeds > 1 ? sd_of(seed_means) : s.run_sd;
   return s;
 }
 }  // namespace
@@ -150,6 +180,11 @@ std::vector<MethodSummary> summarise(const std::vector<MethodInfo>& methods, con
     s.emergency_filter_regret = over_runs(rs, [](const RunRecord& r) { return r.emergency_optimum_m - r.emergency_filter_j_m; });
     s.emergency_constrained_regret =
         over_runs(rs, [](const RunRecord& r) { return r.emergency_optimum_m - r.emergency_constrained_j_m; });
+    s.kit_filter = over_runs(rs, [](const RunRecord& r) { return r.kit_filter_j_m; });
+    s.kit_constrained = over_runs(rs, [](const RunRecord& r) { return r.kit_constrained_j_m; });
+    s.kit_constrained_regret = over_runs(rs, [](const RunRecord& r) { return r.kit_optimum_m - r.kit_constrained_j_m; });
+    for (const TrainingInfo& t : m.trainings)
+      s.training_evaluations += static_cast<double>(t.evaluations) / static_cast<double>(m.trainings.size());
     if (!q.empty()) {
       std::sort(q.begin(), q.end());
       const std::size_t h = q.size() / 2;
@@ -227,9 +262,16 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
 }
 
 namespace {
+std::string seed_list(const std::vector<std::uint64_t>& seeds) {
+  if (seeds.empty()) return "none";
+  return seeds.size() == 1 ? std::to_string(seeds.front()) : std::to_string(seeds.front()) + "-" + std::to_string(seeds.back());
+}
+
 std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>& terrains) {
   const std::string near = fmt("%g", kNearOptimal_m);
-  const std::string seeds = terrains.empty() ? "none" : std::to_string(terrains.front().seed) + "-" + std::to_string(terrains.back().seed);
+  std::vector<std::uint64_t> test;
+  for (const TerrainTruth& t : terrains) test.push_back(t.seed);
+  const std::string seeds = seed_list(test);
   return "Protocol (paper §V): " + std::to_string(terrains.size()) + " test terrains (seeds " + seeds +
          ", never used in training: training terrains have bit 63 of their seed set), " + std::to_string(p.runs) +
          " independent runs each, controller `" + p.controller + "`, J = " + std::to_string(p.episodes) + " episode(s) of " +
@@ -249,8 +291,41 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          " m of the terrain's optimum. Emergency constraints: per (terrain, run) one random module type limited to 0-3, "
          "the same for every method; \"filter\" keeps the proposals within the limits, else one random feasible design "
          "(the paper's way); \"constrained query\" asks the method itself under the limits (runtime's exact constrained "
-         "sampler; masked Q-learning; random feasible designs). Figures: mean over runs of the terrain-averaged value ± its "
-         "standard deviation over runs.";
+         "sampler; masked Q-learning; random feasible designs). Random inventory: per (terrain, run) also one inventory "
+         "of the emergency-answers kinds (one type missing, one short, two short, a random kit, in turn by run), the same "
+         "for every method, each queried under it its own way. Training seeds: every learned method trains " +
+         std::to_string(p.train_seeds) + " time(s), seed k = the suite's seed + k, with seed k's RoboGAN evaluations as "
+         "its budget; each is queried at its checkpoint that scored best on the validation terrains (" + seed_list(p.validation_terrains) +
+         ", never the test terrains) by one rule for all: per terrain the best of the candidates over the optimum, averaged "
+         "with the best answer under four random inventories over the best design within them. Figures: for a learned "
+         "method the mean over training seeds of (mean over runs of the terrain-averaged value) ± its standard deviation "
+         "over training seeds; for the others, ± over runs. The query-to-query spread is in its own table.";
+}
+
+// The paper's Tables I and II (NaN: not given).
+struct PaperFigures {
+  const char* name;
+  double max_j_m, max_j_sd, distinct, distinct_sd, emergency_m, emergency_sd, runtime_min, runtime_sd;
+};
+constexpr PaperFigures kPaper[] = {
+    {"random", 0.72, 0.64, kNaN, kNaN, 0.63, 0.69, kNaN, kNaN},
+    {"ga-20", 4.21, 1.43, 1.8, 0.8, kNaN, kNaN, 25.4, 0.7},
+    {"ga-50", 5.63, 0.34, 2.0, 1.4, kNaN, kNaN, 71.9, 1.3},
+    {"ga-crowding", 5.33, 0.25, 6.4, 1.3, kNaN, kNaN, 97.6, 2.1},
+    {"fit2form", 4.03, 0.91, 1.2, 0.2, 2.55, 1.31, kNaN, kNaN},
+    {"q-learning", 4.31, 0.26, 2.7, 0.9, 3.10, 0.92, kNaN, kNaN},
+    {"molgan", 3.82, 0.55, 1.8, 0.3, 2.93, 1.00, kNaN, kNaN},
+    {"robogan", 5.10, 0.42, 2.2, 0.7, 3.77, 1.18, 0.003, kNaN},
+    {"robogan-crowding", 5.73, 0.22, 5.8, 1.5, 5.36, 0.52, 0.003, kNaN},
+};
+const PaperFigures* paper_of(const std::string& name) {
+  for (const PaperFigures& p : kPaper)
+    if (name == p.name) return &p;
+  return nullptr;
+}
+std::string paper_pm(double mean, double sd, const char* f = "%.2f") {
+  if (!std::isfinite(mean)) return "–";
+  return std::isfinite(sd) ? fmt(f, mean) + " ± " + fmt(f, sd) : fmt(f, mean);
 }
 }  // namespace
 
@@ -262,30 +337,49 @@ std::string report_markdown(const ReportInputs& in) {
         "already in place when the suite started is not redone, and its time is not in the session figure.\n\n";
 
   md += "## Table I: real-time methods\n\n";
-  md += "| Method | Max distance travelled (m) ↑ | # distinct solutions ↑ | Max dist., emergency constraints, filter (m) ↑ | "
-        "… constrained query (m) ↑ | Regret (m) ↓ | Regret, emergency, filter (m) ↓ | Near-optimal found ↑ | Query time ↓ |\n";
-  md += "|---|---|---|---|---|---|---|---|---|\n";
+  md += "The paper's figures (its Table I, on its own simulator, terrains and neural controller) are beside ours.\n\n";
+  md += "| Method | Max distance travelled (m) ↑ | paper | # distinct solutions ↑ | paper | Max dist., emergency constraints, "
+        "filter (m) ↑ | paper | … constrained query (m) ↑ | Random inventory, constrained query (m) ↑ | Regret (m) ↓ | "
+        "Regret, emergency, filter (m) ↓ | Near-optimal found ↑ | Query time ↓ |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : in.summary) {
     if (!m.info.real_time) continue;
-    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + pm(m.distinct, "%.1f") + " | " + pm(m.emergency_filter) + " | " +
-          pm(m.emergency_constrained) + " | " + pm(m.regret) + " | " + pm(m.emergency_filter_regret) + " | " +
-          pm(m.near_optimal_found, "%.1f") + " | " + seconds(m.query_s_median) + " |\n";
+    const PaperFigures* p = paper_of(m.info.name);
+    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + (p ? paper_pm(p->max_j_m, p->max_j_sd) : "–") + " | " +
+          pm(m.distinct, "%.1f") + " | " + (p ? paper_pm(p->distinct, p->distinct_sd, "%.1f") : "–") + " | " +
+          pm(m.emergency_filter) + " | " + (p ? paper_pm(p->emergency_m, p->emergency_sd) : "–") + " | " +
+          pm(m.emergency_constrained) + " | " + pm(m.kit_constrained) + " | " + pm(m.regret) + " | " +
+          pm(m.emergency_filter_regret) + " | " + pm(m.near_optimal_found, "%.1f") + " | " + seconds(m.query_s_median) + " |\n";
   }
   md += "\n## Table II: all methods, with the searches\n\n";
   md += "Avg. runtime of a search: its timed run's seconds per simulation (one core, the real simulator) times its mean "
-        "simulations per query; of a real-time method: the median query.\n\n";
-  md += "| Method | Max distance travelled (m) ↑ | # distinct solutions ↑ | Avg. runtime ↓ | Simulations per query | Regret (m) ↓ | "
-        "Near-optimal found ↑ |\n|---|---|---|---|---|---|---|\n";
+        "simulations per query; of a real-time method: the median query. The paper's runtimes are minutes on its 8-core "
+        "desktop with PyBullet.\n\n";
+  md += "| Method | Max distance travelled (m) ↑ | paper | # distinct solutions ↑ | paper | Avg. runtime ↓ | paper | "
+        "Simulations per query | Regret (m) ↓ | Near-optimal found ↑ |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : in.summary) {
-    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + pm(m.distinct, "%.1f") + " | " + seconds(m.runtime_s) + " | " +
-          fmt("%.0f", m.evaluations_mean) + " | " + pm(m.regret) + " | " + pm(m.near_optimal_found, "%.1f") + " |\n";
+    const PaperFigures* p = paper_of(m.info.name);
+    md += "| " + m.info.label + " | " + pm(m.max_j) + " | " + (p ? paper_pm(p->max_j_m, p->max_j_sd) : "–") + " | " +
+          pm(m.distinct, "%.1f") + " | " + (p ? paper_pm(p->distinct, p->distinct_sd, "%.1f") : "–") + " | " +
+          seconds(m.runtime_s) + " | " + (p && std::isfinite(p->runtime_min) ? paper_pm(p->runtime_min, p->runtime_sd, "%g") + " min" : "–") +
+          " | " + fmt("%.0f", m.evaluations_mean) + " | " + pm(m.regret) + " | " + pm(m.near_optimal_found, "%.1f") + " |\n";
   }
-  md += "\n## Training budget (simulator evaluations)\n\n| Method | Evaluations | Iterations | Wall time |\n|---|---|---|---|\n";
+  md += "\n## Query-to-query spread\n\nStandard deviation over runs within a training seed (averaged over seeds), beside "
+        "the tables' spread over training seeds.\n\n| Method | Training seeds | Max distance (m) | # distinct | Emergency, "
+        "filter (m) | Emergency, constrained query (m) | Random inventory, constrained query (m) |\n|---|---|---|---|---|---|---|\n";
+  auto spread = [](const Stat& x, const char* f = "%.2f") { return fmt(f, x.run_sd); };
   for (const auto& m : in.summary)
-    if (m.info.training_evaluations > 0)
-      md += "| " + m.info.label + " | " + std::to_string(m.info.training_evaluations) + " | " +
-            std::to_string(m.info.training_iterations) + " | " + seconds(m.info.training_wall_s) + " |\n";
-
+    md += "| " + m.info.label + " | " + std::to_string(m.max_j.seeds) + " | " + spread(m.max_j) + " | " + spread(m.distinct, "%.1f") +
+          " | " + spread(m.emergency_filter) + " | " + spread(m.emergency_constrained) + " | " + spread(m.kit_constrained) + " |\n";
+  md += "\n## Training budget (simulator evaluations) and the chosen checkpoints\n\n| Method | Training seed | Evaluations | "
+        "Iterations | Chosen checkpoint (iteration) | Its validation score | Wall time |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& m : in.summary)
+    for (std::size_t k = 0; k < m.info.trainings.size(); ++k) {
+      const TrainingInfo& t = m.info.trainings[k];
+      md += "| " + m.info.label + " | " + std::to_string(k) + " | " + std::to_string(t.evaluations) + " | " +
+            std::to_string(t.iterations) + " | " + std::to_string(t.chosen_iteration) + " | " + fmt("%.3f", t.chosen_score) + " | " +
+            seconds(t.wall_s) + " |\n";
+    }
   md += "\n## Ground truth: each test terrain's exhaustive optimum\n\n| Terrain seed | Max block height (m) | Optimum | J (m) | "
         "Designs within " + fmt("%g", kNearOptimal_m) + " m |";
   for (const auto& m : in.summary) md += " " + m.info.label + " |";
@@ -304,7 +398,7 @@ std::string report_markdown(const ReportInputs& in) {
     }
     md += "\n";
   }
-  md += "\nMethod columns: mean over runs of the best candidate's J on that terrain, m.\n";
+  md += "\nMethod columns: mean over runs (and training seeds) of the best candidate's J on that terrain, m.\n";
 
   md += "\n## The paper's claims on our simulator\n\n";
   for (const Claim& c : check_claims(in.summary))
@@ -317,7 +411,19 @@ std::string report_markdown(const ReportInputs& in) {
 }
 
 json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
-  auto stat = [](const Stat& s) { return json{{"mean", num(s.mean)}, {"sd", num(s.sd)}, {"runs", s.n}}; };
+  auto trainings = [](const std::vector<TrainingInfo>& ts) {
+    json a = json::array();
+    for (const TrainingInfo& t : ts)
+      a.push_back({{"evaluations", t.evaluations},
+                   {"iterations", t.iterations},
+                   {"wall_s", t.wall_s},
+                   {"chosen_iteration", t.chosen_iteration},
+                   {"chosen_validation_score", num(t.chosen_score)}});
+    return a;
+  };
+  auto stat = [](const Stat& s) {
+    return json{{"mean", num(s.mean)}, {"sd", num(s.sd)}, {"runs", s.n}, {"train_seeds", s.seeds}, {"run_sd", num(s.run_sd)}};
+  };
   json methods = json::array();
   for (const auto& m : in.summary)
     methods.push_back({{"method", m.info.name},
@@ -335,8 +441,11 @@ json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
                        {"query_s_median", num(m.query_s_median)},
                        {"runtime_s", num(m.runtime_s)},
                        {"evaluations_per_query", m.evaluations_mean},
-                       {"training_evaluations", m.info.training_evaluations},
-                       {"training_wall_s", m.info.training_wall_s}});
+                       {"kit_filter_j_m", stat(m.kit_filter)},
+                       {"kit_constrained_j_m", stat(m.kit_constrained)},
+                       {"kit_constrained_regret_m", stat(m.kit_constrained_regret)},
+                       {"training_evaluations", m.training_evaluations},
+                       {"trainings", trainings(m.info.trainings)}});
   json cl = json::array();
   for (const Claim& c : claims) cl.push_back({{"claim", c.text}, {"held", c.held}, {"evidence", c.evidence}});
   json terrains = json::array();

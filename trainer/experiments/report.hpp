@@ -15,6 +15,7 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct RunRecord {
   std::string method;
+  int train_seed = 0;              // which training run of a learned method answered (0 for the others)
   std::uint64_t terrain_seed = 0;
   int run = 0;
   double max_j_m = 0;              // best J among the method's candidates
@@ -28,6 +29,10 @@ struct RunRecord {
   double emergency_optimum_m = 0;  // the best design within those limits
   double emergency_filter_j_m = kNaN;       // paper: candidates within limits, else a random feasible design
   double emergency_constrained_j_m = kNaN;  // the method queried with the limits (runtime sampler, masked Q)
+  std::string kit_limits;                   // the run's random inventory (emergency-answers kinds), e.g. "leg=2,wheel=1"
+  double kit_optimum_m = 0;                 // the best design within it
+  double kit_filter_j_m = kNaN;             // as emergency_filter_j_m, under the random inventory
+  double kit_constrained_j_m = kNaN;        // as emergency_constrained_j_m, under the random inventory
   double query_s = kNaN;           // measured wall time of the query (GA: on its timed run only)
   long long evaluations = 0;       // distinct designs simulated to answer the query
   std::vector<std::string> top;    // the first candidates (up to 4), best guess first
@@ -36,32 +41,45 @@ nlohmann::json to_json(const RunRecord& r);
 RunRecord run_from_json(const nlohmann::json& j);  // throws nlohmann::json::exception on a bad record
 std::string runs_csv(const std::vector<RunRecord>& runs);
 
+// One training run of a learned method, and the checkpoint the suite chose from it.
+struct TrainingInfo {
+  long long evaluations = 0;
+  double wall_s = 0;
+  int iterations = 0;
+  int chosen_iteration = -1;   // best on the validation terrains
+  double chosen_score = kNaN;  // its validation score
+};
+
 struct MethodInfo {
   std::string name;        // as in RunRecord::method
   std::string label;       // as the paper's tables print it
   bool real_time = false;  // Table I (constant query time) as opposed to a search
-  long long training_evaluations = 0;
-  double training_wall_s = 0;
-  int training_iterations = 0;
+  std::vector<TrainingInfo> trainings{};  // per training seed; empty for a method that does not learn
 };
 
-// Mean over runs of the terrain-averaged value, and its standard deviation over runs (the paper's
-// "averaged over 10 terrains, each with 20 independent runs", ± over the runs).
+// Per training seed, the mean over runs of the terrain-averaged value (the paper's "averaged over
+// 10 terrains, each with 20 independent runs"); mean is the mean of those over seeds. sd is their
+// standard deviation over training seeds when there are two or more, else (a method that does not
+// learn, or one seed) the standard deviation over runs. run_sd: the query-to-query spread, the
+// standard deviation over runs within a seed, averaged over seeds.
 struct Stat {
   double mean = kNaN, sd = kNaN;
-  int n = 0;
+  int n = 0;                // runs, over all seeds
+  double run_sd = kNaN;
+  int seeds = 0;
 };
 
 struct MethodSummary {
   MethodInfo info;
   Stat max_j, distinct, near_optimal_found, regret, emergency_filter, emergency_constrained, emergency_filter_regret,
-      emergency_constrained_regret;
+      emergency_constrained_regret, kit_filter, kit_constrained, kit_constrained_regret;
   double query_s_median = kNaN;  // over the runs that measured it
   // Mean wall time of a query: real-time methods, query_s_median; searches, their timed runs'
   // seconds per simulation times their mean simulations per query.
   double runtime_s = kNaN;
   double evaluations_mean = 0;
   int runs = 0;
+  double training_evaluations = 0;  // mean over training seeds (0: does not learn)
 };
 
 std::vector<MethodSummary> summarise(const std::vector<MethodInfo>& methods, const std::vector<RunRecord>& runs);
@@ -92,6 +110,8 @@ struct Protocol {
   int samples = 0;         // latent samples of a runtime query
   int ga_iterations = 0;
   double q_query_epsilon = 0;
+  int train_seeds = 1;
+  std::vector<std::uint64_t> validation_terrains;
 };
 
 struct ReportInputs {

@@ -14,6 +14,7 @@
 #include "baselines/random_search.hpp"
 #include "cli/common.hpp"
 #include "cli/progress.hpp"
+#include "experiments/emergency_quality.hpp"
 #include "experiments/generator_proposer.hpp"
 #include "gan/export.hpp"
 #include "gan/trainer.hpp"
@@ -49,21 +50,58 @@ struct Learner {
   std::function<int()> iteration;
   std::function<std::string(sim::CachedEvaluator&)> step;  // one iteration: its metrics.csv row
   std::function<std::string()> save;                       // the checkpoint
+  // The method as the queries see it, from a checkpoint's bytes (std::exception on bad bytes).
+  std::function<std::unique_ptr<SuiteMethod>(const std::string&)> method_from;
   std::function<std::pair<std::size_t, std::size_t>()> progress;
 };
 
-// Trains until done or stopped in out/train/<name>, writing metrics.csv and the checkpoint every
-// checkpoint_every iterations and at the end; a resumed run keeps the rows its checkpoint holds.
-// Returns metrics.csv.
-std::string train(const MethodContext& c, const fs::path& dir, const Learner& l) {
+struct Trained {
+  std::string metrics_csv;
+  std::string chosen;  // the checkpoint the queries use
+  int chosen_iteration = -1;
+  double chosen_score = kNaN;
+};
+
+constexpr const char* kValidationHeader = "iteration,validation_score\n";
+
+// Trains until done or stopped in `dir`, writing metrics.csv and the checkpoint every
+// checkpoint_every iterations and at the end. Each checkpoint is scored on the validation
+// terrains first (validation.csv; the best so far is best.bin): a run killed between those writes
+// and checkpoint.bin redoes the iteration and writes the same again. A resumed run keeps the rows
+// its checkpoint holds. Without validation terrains the last checkpoint is the chosen one.
+Trained train(const MethodContext& c, const fs::path& dir, const Learner& l) {
   std::vector<std::string> rows = cli::iteration_rows_up_to((dir / "metrics.csv").string(), l.iteration());
+  std::vector<std::string> validated = cli::iteration_rows_up_to((dir / "validation.csv").string(), l.iteration());
+  Trained t;
+  int last_validated = 0;
+  for (const std::string& row : validated) {
+    last_validated = std::atoi(row.c_str());
+    const double score = std::atof(row.c_str() + row.find(',') + 1);
+    if (t.chosen_iteration < 0 || score > t.chosen_score) t.chosen_score = score, t.chosen_iteration = last_validated;
+  }
+  std::string last;
   auto save = [&] {
+    last = l.save();
+    const int it = l.iteration();
+    if (!c.validation.empty() && it > last_validated) {
+      const double score = validation_score(*l.method_from(last), c.validation, c.suite.seed);
+      char row[64];
+      std::snprintf(row, sizeof row, "%d,%.6f\n", it, score);
+      validated.push_back(row);
+      cli::write_or_fail(dir / "validation.csv", joined(kValidationHeader, validated));
+      last_validated = it;
+      if (t.chosen_iteration < 0 || score > t.chosen_score) {
+        cli::write_or_fail(dir / "best.bin", last);
+        t.chosen_score = score;
+        t.chosen_iteration = it;
+      }
+    }
     cli::write_or_fail(dir / "metrics.csv", joined(l.header, rows));
-    cli::write_or_fail(dir / "checkpoint.bin", l.save());
+    cli::write_or_fail(dir / "checkpoint.bin", last);
   };
   if (!l.done()) {
     sim::CachedEvaluator evaluator(cli::make_batch_evaluator(c.suite.sim(), c.suite.threads));
-    cli::Progress progress("train " + std::string(c.name));
+    cli::Progress progress("train " + std::string(c.name) + " seed " + std::to_string(c.train_seed));
     while (!l.done() && !c.stop.load()) {
       rows.push_back(l.step(evaluator));
       if (l.iteration() % l.checkpoint_every == 0 || l.done()) save();
@@ -73,7 +111,14 @@ std::string train(const MethodContext& c, const fs::path& dir, const Learner& l)
     save();
     throw_if_stopped(c.stop, c.out);
   }
-  return joined(l.header, rows);
+  t.metrics_csv = joined(l.header, rows);
+  if (c.validation.empty()) {
+    t.chosen = last.empty() ? l.save() : last;
+    t.chosen_iteration = l.iteration();
+  } else {
+    t.chosen = cli::read_or_fail(dir / "best.bin", "validated checkpoint");
+  }
+  return t;
 }
 
 // ---- the methods ---------------------------------------------------------------------------
@@ -87,8 +132,10 @@ class RandomSampling final : public SuiteMethod {
     a.candidates = baselines::random_designs(candidates_, rng);
     a.query_s = seconds_since(t0);
     a.evaluations = static_cast<long long>(a.candidates.size());  // it simulates its designs to pick the best
-    a.constrained.emplace();
-    for (int i = 0; i < candidates_; ++i) a.constrained->push_back(baselines::random_feasible_design(q.limits, rng));
+    for (const ModuleLimits& limits : q.limits) {
+      std::vector<Design>& c = a.constrained.emplace_back();
+      for (int i = 0; i < candidates_; ++i) c.push_back(baselines::random_feasible_design(limits, rng));
+    }
     return a;
   }
 
@@ -147,7 +194,7 @@ class RuntimeGenerator final : public SuiteMethod {
     double query_s = 0;
     a.candidates = proposer_.propose(t.terrain, candidates_, q.seed, ModuleLimits{}, true, &query_s);
     a.query_s = query_s;
-    a.constrained = proposer_.propose(t.terrain, candidates_, q.seed, q.limits, true);
+    for (const ModuleLimits& limits : q.limits) a.constrained.push_back(proposer_.propose(t.terrain, candidates_, q.seed, limits, true));
     return a;
   }
 
@@ -165,7 +212,7 @@ class BaselineProposer final : public SuiteMethod {
     const auto t0 = std::chrono::steady_clock::now();
     a.candidates = b_->propose(t.terrain, candidates_, q.seed, ModuleLimits{});
     a.query_s = seconds_since(t0);
-    a.constrained = b_->propose(t.terrain, candidates_, q.seed, q.limits);
+    for (const ModuleLimits& limits : q.limits) a.constrained.push_back(b_->propose(t.terrain, candidates_, q.seed, limits));
     return a;
   }
 
@@ -182,13 +229,21 @@ std::unique_ptr<SuiteMethod> ga(const MethodContext& c) {
   return std::make_unique<GaSearch>(c, population, crowding);
 }
 
+// A training run's directory: one per method and training seed.
+fs::path training_dir(const MethodContext& c) { return c.out / "train" / std::string(c.name) / ("seed-" + std::to_string(c.train_seed)); }
+
+Training training_of(long long evaluations, double wall_s, int iterations, Trained&& t) {
+  return Training{evaluations, wall_s, iterations, std::move(t.metrics_csv), t.chosen_iteration, t.chosen_score};
+}
+
 // A budget (RoboGAN-crowding's) also ends the run once spent: crowding evaluates two children per
 // pair, so at equal iterations it would spend twice RoboGAN's.
 template <bool crowding>
 std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
   gan::TrainConfig config = c.suite.robogan;
   config.evolution.crowding = crowding;
-  const fs::path dir = c.out / "train" / std::string(c.name);
+  config.seed += static_cast<std::uint64_t>(c.train_seed);
+  const fs::path dir = training_dir(c);
   std::unique_ptr<gan::Trainer> trainer;
   if (fs::exists(dir / "checkpoint.bin")) {
     trainer = cli::load_trainer(dir.string());
@@ -208,27 +263,30 @@ std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
   l.iteration = [&] { return trainer->iteration(); };
   l.step = [&](sim::CachedEvaluator& e) { return gan::metrics_csv_row(trainer->step(e)); };
   l.save = [&] { return trainer->save_checkpoint(); };
+  l.method_from = [&](const std::string& bytes) -> std::unique_ptr<SuiteMethod> {
+    return std::make_unique<RuntimeGenerator>(gan::export_weights(*gan::Trainer::load_checkpoint(bytes)), c.suite);
+  };
   l.progress = [&]() -> std::pair<std::size_t, std::size_t> {
     if (budget > 0) return {static_cast<std::size_t>(std::min(budget, trainer->total_evaluations())), static_cast<std::size_t>(budget)};
     return {static_cast<std::size_t>(trainer->iteration() - start), static_cast<std::size_t>(config.iterations - start)};
   };
-  std::string metrics = train(c, dir, l);
-  auto m = std::make_unique<RuntimeGenerator>(gan::export_weights(*trainer), c.suite);
-  m->training = Training{trainer->total_evaluations(), trainer->wall_s(), trainer->iteration(), std::move(metrics)};
+  Trained t = train(c, dir, l);
+  auto m = l.method_from(t.chosen);
+  m->training = training_of(trainer->total_evaluations(), trainer->wall_s(), trainer->iteration(), std::move(t));
   return m;
 }
 
 // The learned baselines get RoboGAN's training budget in simulator evaluations.
 std::unique_ptr<SuiteMethod> learned_baseline(const MethodContext& c) {
   baselines::BaselineConfig config;
-  config.seed = c.suite.seed;
+  config.seed = c.suite.seed + static_cast<std::uint64_t>(c.train_seed);
   config.budget_evaluations = c.budget_evaluations;
   config.net = c.suite.robogan.net;
   config.net.inventory_inputs = 0;  // the paper's baselines: the terrain is their only condition
   config.terrains_per_iteration = c.suite.robogan.terrains_per_iteration;
   config.designs_per_terrain = c.suite.robogan.designs_per_terrain;
   std::unique_ptr<baselines::LearnedBaseline> b = baselines::make_baseline(c.name, config);
-  const fs::path dir = c.out / "train" / std::string(c.name);
+  const fs::path dir = training_dir(c);
   const fs::path checkpoint = dir / "checkpoint.bin";
   if (fs::exists(checkpoint)) {
     try {
@@ -249,31 +307,61 @@ std::unique_ptr<SuiteMethod> learned_baseline(const MethodContext& c) {
   l.iteration = [&] { return b->iteration(); };
   l.step = [&](sim::CachedEvaluator& e) { return baselines::baseline_metrics_csv_row(b->step(e)); };
   l.save = [&] { return b->save(); };
+  l.method_from = [&](const std::string& bytes) -> std::unique_ptr<SuiteMethod> {
+    std::unique_ptr<baselines::LearnedBaseline> copy = baselines::make_baseline(c.name, config);
+    copy->load(bytes);
+    if (gan::Generator* g = copy->generator()) return std::make_unique<RuntimeGenerator>(gan::fold_generator(*g), c.suite);
+    return std::make_unique<BaselineProposer>(std::move(copy), c.suite.candidates);
+  };
   l.progress = [&]() -> std::pair<std::size_t, std::size_t> {
     return {static_cast<std::size_t>(std::min(total, b->evaluations() - start)), static_cast<std::size_t>(total)};
   };
-  std::string metrics = train(c, dir, l);
-  Training training{b->evaluations(), b->wall_s(), b->iteration(), std::move(metrics)};
-  std::unique_ptr<SuiteMethod> m;
-  if (gan::Generator* g = b->generator()) m = std::make_unique<RuntimeGenerator>(gan::fold_generator(*g), c.suite);
-  else m = std::make_unique<BaselineProposer>(std::move(b), c.suite.candidates);
-  m->training = std::move(training);
+  Trained t = train(c, dir, l);
+  auto m = l.method_from(t.chosen);
+  m->training = training_of(b->evaluations(), b->wall_s(), b->iteration(), std::move(t));
   return m;
 }
 
 }  // namespace
 
 const std::array<MethodEntry, 9> kMethods = {{
-    {"random", "Random sampling", MethodKind::kRealTime, random_sampling},
-    {"ga-20", "GA-20", MethodKind::kSearch, ga<20, false>},
-    {"ga-50", "GA-50", MethodKind::kSearch, ga<50, false>},
-    {"ga-crowding", "GA-crowding", MethodKind::kSearch, ga<50, true>},
-    {"fit2form", "Fit2form", MethodKind::kRealTime, learned_baseline},
-    {"q-learning", "Q-learning", MethodKind::kRealTime, learned_baseline},
-    {"molgan", "MolGAN", MethodKind::kRealTime, learned_baseline},
-    {"robogan", "RoboGAN", MethodKind::kRealTime, robogan<false>},
-    {"robogan-crowding", "RoboGAN-crowding", MethodKind::kRealTime, robogan<true>},
+    {"random", "Random sampling", MethodKind::kRealTime, false, random_sampling},
+    {"ga-20", "GA-20", MethodKind::kSearch, false, ga<20, false>},
+    {"ga-50", "GA-50", MethodKind::kSearch, false, ga<50, false>},
+    {"ga-crowding", "GA-crowding", MethodKind::kSearch, false, ga<50, true>},
+    {"fit2form", "Fit2form", MethodKind::kRealTime, true, learned_baseline},
+    {"q-learning", "Q-learning", MethodKind::kRealTime, true, learned_baseline},
+    {"molgan", "MolGAN", MethodKind::kRealTime, true, learned_baseline},
+    {"robogan", "RoboGAN", MethodKind::kRealTime, true, robogan<false>},
+    {"robogan-crowding", "RoboGAN-crowding", MethodKind::kRealTime, true, robogan<true>},
 }};
+
+double j_of(const TestTerrain& t, const Design& d) { return t.table[static_cast<std::size_t>(design_index(d))]; }
+
+double best_j(const TestTerrain& t, std::span<const Design> ds) {
+  double best = 0;
+  for (const Design& d : ds) best = std::max(best, j_of(t, d));
+  return best;
+}
+
+double validation_score(SuiteMethod& method, std::span<const TestTerrain> terrains, std::uint64_t seed) {
+  constexpr int kInventories = 4;  // one of each limited kind
+  double sum = 0;
+  for (const TestTerrain& t : terrains) {
+    Query q;
+    q.seed = mix_seed(seed, t.seed);
+    for (const EmergencyQuery& e : random_emergency_queries({t.seed}, kInventories, seed))
+      if (!e.limits.unlimited()) q.limits.push_back(e.limits);
+    const Answer a = method.query(t, q);
+    double limited = 0;
+    for (std::size_t i = 0; i < q.limits.size(); ++i) {
+      const double optimum_m = constrained_optimum(t.table, q.limits[i]);
+      limited += optimum_m > 0 ? best_j(t, a.constrained[i]) / optimum_m : 1.0;
+    }
+    sum += 0.5 * (best_j(t, a.candidates) / t.optimum_m + limited / static_cast<double>(q.limits.size()));
+  }
+  return sum / static_cast<double>(terrains.size());
+}
 
 const MethodEntry* find_method(std::string_view name) {
   for (const MethodEntry& m : kMethods)

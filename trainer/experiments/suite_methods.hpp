@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,25 +29,31 @@ struct TestTerrain {
   int near_optimal = 0;  // count_near_optimal of the table
 };
 
+// J of a design on a test terrain, from its table; the best of several (0 for none).
+double j_of(const TestTerrain& t, const Design& d);
+double best_j(const TestTerrain& t, std::span<const Design> ds);
+
 struct Query {
-  std::uint64_t seed = 0;  // the query's own random stream
-  ModuleLimits limits;     // the run's emergency constraint
-  bool timed = false;      // searches: repeat this run with the real simulator for its wall time
+  std::uint64_t seed = 0;            // the query's own random stream
+  std::vector<ModuleLimits> limits;  // emergency constraints: a real-time method also answers under each
+  bool timed = false;                // searches: repeat this run with the real simulator for its wall time
 };
 
 struct Answer {
   std::vector<Design> candidates;  // best guess first
   double query_s = kNaN;           // measured wall time of the query
   long long evaluations = 0;       // designs simulated to answer it
-  std::optional<std::vector<Design>> constrained;  // real-time methods: their answer under the limits
+  std::vector<std::vector<Design>> constrained;  // real-time methods: their answer under each of the query's limits
 };
 
-// A learned method's training run.
+// A learned method's training run, and the checkpoint its queries use.
 struct Training {
   long long evaluations = 0;  // simulator evaluations spent
   double wall_s = 0;
   int iterations = 0;
-  std::string metrics_csv;  // its metrics.csv
+  std::string metrics_csv;     // its metrics.csv
+  int chosen_iteration = -1;   // the checkpoint that scored best on the validation terrains
+  double chosen_score = kNaN;  // its validation_score
 };
 
 class SuiteMethod {
@@ -59,10 +66,18 @@ class SuiteMethod {
 struct MethodContext {
   std::string_view name;
   const SuiteSettings& suite;
-  std::filesystem::path out;         // the suite's directory; a training run goes in train/<name>
-  long long budget_evaluations = 0;  // RoboGAN's training evaluations; 0 while RoboGAN itself trains
+  std::filesystem::path out;         // the suite's directory; a training run goes in train/<name>/seed-<k>
+  long long budget_evaluations = 0;  // RoboGAN's training evaluations (same seed); 0 while RoboGAN itself trains
   const std::atomic<bool>& stop;
+  int train_seed = 0;                         // k of the suite's training seeds: the method's seed is the suite's + k
+  std::span<const TestTerrain> validation;    // terrains on which every checkpoint is scored (validation_score)
 };
+
+// The suite's checkpoint rule, the same for every learned method: per validation terrain, the best
+// of the method's candidates over the terrain's optimum, averaged with the best of its answers under
+// four random inventories (one of each limited kind of the emergency-answers figures) over the best
+// design within them; then the mean over terrains.
+double validation_score(SuiteMethod& method, std::span<const TestTerrain> terrains, std::uint64_t seed);
 
 enum class MethodKind { kRealTime, kSearch };  // Table I (constant query time), or a search (Table II)
 
@@ -70,6 +85,7 @@ struct MethodEntry {
   std::string_view name;   // as in RunRecord::method
   std::string_view label;  // as the paper's tables print it
   MethodKind kind;
+  bool learned;  // trains: one instance per training seed
   std::unique_ptr<SuiteMethod> (*make)(const MethodContext& c);
 };
 extern const std::array<MethodEntry, 9> kMethods;

@@ -11,6 +11,7 @@
 #include "cli/common.hpp"
 #include "cli/ground_truth.hpp"
 #include "cli/progress.hpp"
+#include "experiments/emergency_quality.hpp"
 #include "experiments/plots.hpp"
 #include "experiments/render.hpp"
 #include "experiments/solution_metrics.hpp"
@@ -36,6 +37,7 @@ std::string SuiteSettings::controller_label() const {
 
 json SuiteSettings::to_json() const {
   return json{{"suite", "paper"},          {"quick", quick},     {"terrains", terrains},
+              {"validation_terrains", validation_terrains}, {"train_seeds", train_seeds},
               {"runs", runs},              {"candidates", candidates}, {"samples", samples},
               {"ga_iterations", ga_iterations}, {"controller", controller_label()}, {"seed", seed},
               {"robogan", json::parse(gan::config_to_json(robogan))}};
@@ -49,6 +51,8 @@ SuiteSettings paper_suite(bool quick, std::uint64_t seed) {
   s.robogan.seed = seed;
   const int terrains = quick ? 2 : 10;
   for (int k = 0; k < terrains; ++k) s.terrains.push_back(kFirstTestTerrain + static_cast<std::uint64_t>(k));
+  const int validation = quick ? 1 : 15;
+  for (int k = 0; k < validation; ++k) s.validation_terrains.push_back(kFirstValidationTerrain + static_cast<std::uint64_t>(k));
   if (quick) {
     s.robogan.iterations = 6;
     s.robogan.duration_s = 3.0;
@@ -66,20 +70,13 @@ namespace {
 constexpr std::uint64_t kLimitsStream = 0x11A17000;  // + run: the run's emergency constraint, the same for every method
 constexpr std::uint64_t kQueryStream = 0x9E000;      // + run: the method's query
 constexpr std::uint64_t kFallbackStream = 0xFA11;    // the emergency filter's random fallback, apart from the query's draws
+constexpr std::uint64_t kKitStream = 0x1C17000;      // + run: the run's random inventory, the same for every method
 
 constexpr std::size_t kTopKept = 4;         // candidates a record keeps: top_designs.png draws them
 constexpr std::size_t kCurveWindow = 10;    // learning curves: mean over this many iterations
 constexpr std::size_t kPicturedTerrains = 4;
 // top_designs.png: the paper's method's proposals.
 constexpr std::string_view kPicturedMethod = "robogan-crowding";
-
-double j_of(const TestTerrain& t, const Design& d) { return t.table[static_cast<std::size_t>(design_index(d))]; }
-
-double best_j(const TestTerrain& t, const std::vector<Design>& ds) {
-  double best = 0;
-  for (const Design& d : ds) best = std::max(best, j_of(t, d));
-  return best;
-}
 
 class SuiteRunner {
  public:
@@ -128,7 +125,7 @@ class SuiteRunner {
     // truth_dir elsewhere may be another process's, mid-write.
     remove_interrupted_writes(out_);
     if (truth_dir_ == out_ / "ground-truth") remove_interrupted_writes(truth_dir_);
-    for (const auto& entry : fs::directory_iterator(out_ / "train", ec)) {
+    for (const auto& entry : fs::recursive_directory_iterator(out_ / "train", ec)) {  // train/<method>/seed-<k>
       if (entry.is_directory()) remove_interrupted_writes(entry.path());
     }
   }
@@ -140,7 +137,7 @@ class SuiteRunner {
       if (!pool) pool = cli::make_batch_evaluator(s_.sim(), s_.threads);
       return *pool;
     };
-    for (std::uint64_t seed : s_.terrains) {
+    auto load = [&](std::uint64_t seed) {
       throw_if_stopped(stop_, out_);
       TestTerrain t;
       t.seed = seed;
@@ -152,19 +149,26 @@ class SuiteRunner {
       t.lookup = std::make_unique<sim::CachedEvaluator>(std::make_unique<sim::SerialEvaluator>(s_.sim()));
       for (int i = 0; i < kDesignCount; ++i)
         t.lookup->insert({design_from_index(i), &t.terrain}, {t.table[static_cast<std::size_t>(i)], sim::StopReason::kTimeUp, 0.f});
-      terrains_.push_back(std::move(t));
-    }
+      return t;
+    };
+    for (std::uint64_t seed : s_.terrains) terrains_.push_back(load(seed));
+    for (std::uint64_t seed : s_.validation_terrains) validation_.push_back(load(seed));
   }
 
   // ---- stage 2: training (in the factories) --------------------------------------------------
+  // Per training seed k: RoboGAN first, whose evaluations are seed k's budget, then the others;
+  // a method that does not learn is made once.
   void make_methods() {
-    auto make = [&](std::size_t i, long long budget) {
-      methods_[i] = kMethods[i].make({kMethods[i].name, s_, out_, budget, stop_});
-    };
     const std::size_t first = static_cast<std::size_t>(find_method(kBudgetMethod) - kMethods.data());
-    make(first, 0);
-    for (std::size_t i = 0; i < kMethods.size(); ++i)
-      if (i != first) make(i, methods_[first]->training->evaluations);
+    auto make = [&](std::size_t i, int k, long long budget) {
+      methods_[i].push_back(kMethods[i].make({kMethods[i].name, s_, out_, budget, stop_, k, validation_}));
+    };
+    for (int k = 0; k < s_.train_seeds; ++k) {
+      make(first, k, 0);
+      const long long budget = methods_[first].back()->training->evaluations;
+      for (std::size_t i = 0; i < kMethods.size(); ++i)
+        if (i != first && (kMethods[i].learned || k == 0)) make(i, k, budget);
+    }
   }
 
   // ---- stage 3: the queries ------------------------------------------------------------------
@@ -173,16 +177,24 @@ class SuiteRunner {
     Rng rng(mix_seed(mix_seed(s_.seed, terrain), kLimitsStream + static_cast<std::uint64_t>(run)));
     return random_emergency_limits(rng);
   }
+  // The run's random inventory as the emergency-answers figures draw them: the limited kinds in
+  // turn by run, the same for every method on (terrain, run).
+  ModuleLimits kit_for(std::uint64_t terrain, int run) const {
+    constexpr auto kLimited = std::span(gan::kInventoryKinds).subspan(1);
+    Rng rng(mix_seed(mix_seed(s_.seed, terrain), kKitStream + static_cast<std::uint64_t>(run)));
+    return gan::draw_inventory(kLimited[static_cast<std::size_t>(run) % kLimited.size()], rng);
+  }
 
-  RunRecord query(std::size_t method, const TestTerrain& t, int run) {
+  RunRecord query(std::size_t method, int train_seed, const TestTerrain& t, int run) {
     Query q;
     q.seed = mix_seed(mix_seed(s_.seed, t.seed), kQueryStream + static_cast<std::uint64_t>(run));
-    q.limits = limits_for(t.seed, run);
+    q.limits = {limits_for(t.seed, run), kit_for(t.seed, run)};
     q.timed = t.seed == s_.terrains.front() && run == 0;  // searches: the first run on the first terrain
-    const Answer a = methods_[method]->query(t, q);
+    const Answer a = methods_[method][static_cast<std::size_t>(train_seed)]->query(t, q);
     const std::vector<Design>& c = a.candidates;
     RunRecord r;
     r.method = kMethods[method].name;
+    r.train_seed = train_seed;
     r.terrain_seed = t.seed;
     r.run = run;
     std::vector<double> j;
@@ -194,38 +206,43 @@ class SuiteRunner {
     r.optimum_m = t.optimum_m;
     r.true_near_optimal = t.near_optimal;
     r.regret_m = t.optimum_m - r.max_j_m;
-    r.limits = limits_text(q.limits);
-    for (int i = 0; i < kDesignCount; ++i)
-      if (satisfies(design_from_index(i), q.limits)) r.emergency_optimum_m = std::max(r.emergency_optimum_m, t.table[static_cast<std::size_t>(i)]);
+    r.limits = limits_text(q.limits[0]);
+    r.emergency_optimum_m = constrained_optimum(t.table, q.limits[0]);
+    r.kit_limits = limits_text(q.limits[1]);
+    r.kit_optimum_m = constrained_optimum(t.table, q.limits[1]);
     for (std::size_t i = 0; i < c.size() && i < kTopKept; ++i) r.top.push_back(to_string(c[i]));
     r.query_s = a.query_s;
     r.evaluations = a.evaluations;
-    if (a.constrained) {
+    if (!a.constrained.empty()) {
       Rng fallback_rng(mix_seed(q.seed, kFallbackStream));
-      r.emergency_filter_j_m = best_j(t, filter_or_fallback(c, q.limits, fallback_rng));
-      r.emergency_constrained_j_m = best_j(t, *a.constrained);
+      r.emergency_filter_j_m = best_j(t, filter_or_fallback(c, q.limits[0], fallback_rng));
+      r.emergency_constrained_j_m = best_j(t, a.constrained[0]);
+      r.kit_filter_j_m = best_j(t, filter_or_fallback(c, q.limits[1], fallback_rng));
+      r.kit_constrained_j_m = best_j(t, a.constrained[1]);
     }
     return r;
   }
 
   void run_queries() {
-    std::set<std::tuple<std::string, std::uint64_t, int>> done;
-    for (const RunRecord& r : runs_) done.insert({r.method, r.terrain_seed, r.run});
-    const std::size_t total = kMethods.size() * terrains_.size() * static_cast<std::size_t>(s_.runs);
+    std::set<std::tuple<std::string, int, std::uint64_t, int>> done;
+    for (const RunRecord& r : runs_) done.insert({r.method, r.train_seed, r.terrain_seed, r.run});
+    std::size_t total = 0;
+    for (const auto& seeds : methods_) total += seeds.size() * terrains_.size() * static_cast<std::size_t>(s_.runs);
     cli::Progress progress("queries");
     std::size_t n = done.size();
     for (std::size_t m = 0; m < kMethods.size(); ++m)
-      for (const TestTerrain& t : terrains_) {
-        bool added = false;
-        for (int run = 0; run < s_.runs; ++run) {
-          if (done.count({std::string(kMethods[m].name), t.seed, run})) continue;
-          throw_if_stopped(stop_, out_);
-          runs_.push_back(query(m, t, run));
-          added = true;
-          progress.update(++n, total);
+      for (int k = 0; k < static_cast<int>(methods_[m].size()); ++k)
+        for (const TestTerrain& t : terrains_) {
+          bool added = false;
+          for (int run = 0; run < s_.runs; ++run) {
+            if (done.count({std::string(kMethods[m].name), k, t.seed, run})) continue;
+            throw_if_stopped(stop_, out_);
+            runs_.push_back(query(m, k, t, run));
+            added = true;
+            progress.update(++n, total);
+          }
+          if (added) save_runs();
         }
-        if (added) save_runs();
-      }
     for (const TestTerrain& t : terrains_)
       if (t.lookup->misses() > 0) throw Failure("experiment: a query needed a design missing from the exhaustive tables");
   }
@@ -283,7 +300,10 @@ class SuiteRunner {
     bars("distinct.png", std::string("Distinct solutions within ") + near + " m of the set's best", "designs", {{"distinct", &MS::distinct}},
          kNaN, "");
     bars("emergency.png", "Max distance under random emergency constraints", "m",
-         {{"filter + random fallback", &MS::emergency_filter}, {"constrained query", &MS::emergency_constrained}}, kNaN, "");
+         {{"filter + random fallback", &MS::emergency_filter},
+          {"constrained query", &MS::emergency_constrained},
+          {"random inventory, constrained query", &MS::kit_constrained}},
+         kNaN, "");
     bars("regret.png", "Regret against the exhaustive optimum", "m", {{"regret", &MS::regret}}, kNaN, "");
 
     LineChart lc;
@@ -291,8 +311,8 @@ class SuiteRunner {
     lc.x_label = "simulator evaluations";
     lc.y_label = "mean J, m (10-iteration mean)";
     for (std::size_t i = 0; i < kMethods.size(); ++i) {
-      if (!methods_[i]->training) continue;
-      const auto pts = curve(*methods_[i]->training);
+      if (!methods_[i].front()->training) continue;
+      const auto pts = curve(*methods_[i].front()->training);  // the first training seed's
       if (pts.empty()) continue;
       LineSeries ls;
       ls.name = kMethods[i].label;
@@ -334,11 +354,9 @@ class SuiteRunner {
     std::vector<MethodInfo> methods;
     for (std::size_t i = 0; i < kMethods.size(); ++i) {
       MethodInfo m{std::string(kMethods[i].name), std::string(kMethods[i].label), kMethods[i].kind == MethodKind::kRealTime};
-      if (const auto& t = methods_[i]->training) {
-        m.training_evaluations = t->evaluations;
-        m.training_wall_s = t->wall_s;
-        m.training_iterations = t->iterations;
-      }
+      for (const auto& method : methods_[i])
+        if (const auto& t = method->training)
+          m.trainings.push_back({t->evaluations, t->wall_s, t->iterations, t->chosen_iteration, t->chosen_score});
       methods.push_back(m);
     }
     ReportInputs in;
@@ -351,7 +369,9 @@ class SuiteRunner {
                    .candidates = s_.candidates,
                    .samples = s_.samples,
                    .ga_iterations = s_.ga_iterations,
-                   .q_query_epsilon = baselines::BaselineConfig{}.q_query_epsilon};
+                   .q_query_epsilon = baselines::BaselineConfig{}.q_query_epsilon,
+                   .train_seeds = s_.train_seeds,
+                   .validation_terrains = s_.validation_terrains};
     in.summary = summarise(methods, runs_);
     in.runs = runs_;
     in.wall_s = wall;
@@ -380,7 +400,9 @@ class SuiteRunner {
   fs::path out_, truth_dir_;
   const std::atomic<bool>& stop_;
   std::vector<TestTerrain> terrains_;
-  std::vector<std::unique_ptr<SuiteMethod>> methods_ = std::vector<std::unique_ptr<SuiteMethod>>(kMethods.size());  // as kMethods
+  std::vector<TestTerrain> validation_;
+  // As kMethods; per method one instance per training seed (one for a method that does not learn).
+  std::vector<std::vector<std::unique_ptr<SuiteMethod>>> methods_ = std::vector<std::vector<std::unique_ptr<SuiteMethod>>>(kMethods.size());
   std::vector<RunRecord> runs_;
   double previous_s_ = 0, session_s_ = 0;
 };

@@ -22,11 +22,15 @@ namespace robogan::experiments {
 
 // Test terrains: seeds below 2^63, which training never draws (its terrains have bit 63 set).
 inline constexpr std::uint64_t kFirstTestTerrain = 1001;
+// Validation terrains: the learned methods' checkpoints are chosen on these, never on test terrains.
+inline constexpr std::uint64_t kFirstValidationTerrain = 2001;
 
 struct SuiteSettings {
   bool quick = false;
-  std::vector<std::uint64_t> terrains;  // test terrain seeds
-  int runs = 20;                        // independent runs per method and terrain
+  std::vector<std::uint64_t> terrains;             // test terrain seeds
+  std::vector<std::uint64_t> validation_terrains;  // checkpoint selection (validation_score); disjoint from terrains
+  int train_seeds = 2;                  // training runs per learned method: figures are mean ± sd over them
+  int runs = 20;                        // independent runs per method, training seed and terrain
   int candidates = 10;                  // designs a real-time method proposes per query
   int samples = 64;                     // latent samples of a runtime query
   int ga_iterations = 50;
@@ -40,8 +44,9 @@ struct SuiteSettings {
   nlohmann::json to_json() const;  // suite.json: a suite continues only with the same
 };
 
-// The paper's suite: the default preset on 10 test terrains, 20 runs; quick: a smoke run of a few
-// minutes that checks every stage and method runs, not the paper's numbers.
+// The paper's suite: the default preset on 10 test terrains, 20 runs, 2 training seeds, checkpoints
+// chosen on 15 validation terrains; quick: a smoke run of a few minutes that checks every stage and
+// method runs, not the paper's numbers.
 SuiteSettings paper_suite(bool quick, std::uint64_t seed);
 
 struct SuiteResult {
