@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# robogan-train under mpirun, on this machine over loopback: exhaustive search and a
-# short training run give bit-identical results with 2 and 3 ranks and in a single process; a
+# robogan-train under mpirun, on this machine over loopback: exhaustive search, a short training
+# run and the experiment suite give bit-identical results with 2 and 3 ranks and in a single process; a
 # worker rank killed with -9 or stopped (hung) ends the job with a clear line and a checkpoint
 # that --resume continues, with fewer ranks, to the state of the uninterrupted run.
 set -u
@@ -106,6 +106,27 @@ interrupt hung STOP "MPI rank [12] has sent nothing for" -- --rank-timeout 3
 mpi 2 exhaustive --duration 1 >/dev/null 2>"$dir/err"; rc=$?
 [ "$rc" -eq 2 ] && grep -q "^robogan-train: one of --terrain FILE or --terrain-seed N is required" "$dir/err" && ok ||
   { bad "usage error under mpirun: exit $rc"; cat "$dir/err"; }
+
+# The experiment suite: on 3 ranks the same records as in one process (but for wall times).
+exq=(experiment --quick --train-seeds 1 --runs 1 --terrain-seeds 1001)
+"$T" "${exq[@]}" --out "$dir/exp1" --threads 2 >/dev/null 2>"$dir/err" || bad "experiment local: $(cat "$dir/err")"
+if mpi 3 "${exq[@]}" --out "$dir/exp3" --ground-truth "$dir/exp1/ground-truth" >/dev/null 2>"$dir/err"; then
+  python3 - "$dir/exp1/runs.json" "$dir/exp3/runs.json" <<'PY' && ok || bad "experiment on 3 ranks differs from the local run"
+import json, sys
+def load(p):
+    out = {}
+    for r in json.load(open(p)):
+        r.pop("query_s")
+        out[(r["method"], r["train_seed"], r["terrain_seed"], r["run"])] = r
+    return out
+a, b = load(sys.argv[1]), load(sys.argv[2])
+diff = [k for k in a if a[k] != b.get(k)]
+print(diff[:5])
+sys.exit(1 if diff or len(a) != len(b) or not a else 0)
+PY
+else
+  bad "experiment on 3 ranks failed: $(cat "$dir/err")"
+fi
 
 echo "mpi_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
