@@ -285,7 +285,7 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          std::to_string(kDesignCount) +
          " designs by the same simulator), so regret = optimum - achieved is exact; the searches' runtime is measured on the "
          "first run of the first terrain with the real simulator on one core. Learned methods train on fresh training "
-         "terrains; their budget is RoboGAN's simulator evaluations (table below; RoboGAN-crowding's run stops when it has "
+         "terrains; RoboGAN trains " + std::to_string(p.robogan_iterations) + " iterations, and the others' budget is its simulator evaluations (table below; RoboGAN-crowding's run stops when it has "
          "spent it). Distinct solutions: the CEC 2013 niching benchmark's how_many_goptima (delta = 1, epsilon = " + near +
          " m of the set's best); near-optimal found: the same within " + near +
          " m of the terrain's optimum. Emergency constraints: per (terrain, run) one random module type limited to 0-3, "

@@ -111,6 +111,7 @@ struct Protocol {
   int ga_iterations = 0;
   double q_query_epsilon = 0;
   int train_seeds = 1;
+  int robogan_iterations = 0;
   std::vector<std::uint64_t> validation_terrains;
 };
 

@@ -25,6 +25,9 @@ inline constexpr std::uint64_t kFirstTestTerrain = 1001;
 // Validation terrains: the learned methods' checkpoints are chosen on these, never on test terrains.
 inline constexpr std::uint64_t kFirstValidationTerrain = 2001;
 
+// RoboGAN's iterations in the full suite; its evaluations are every learned method's budget.
+inline constexpr int kSuiteIterations = 150;
+
 struct SuiteSettings {
   bool quick = false;
   std::vector<std::uint64_t> terrains;             // test terrain seeds
