@@ -102,6 +102,18 @@ HeadConfig small_config() {
   return c;
 }
 
+TEST(HeadSamples, RunEvaluationsAreGroupedByTerrainWhateverTheirOrder) {
+  // A training run scores its terrains' designs interleaved (generated, immigrants, offspring).
+  const Design a = *parse_design("wwwwww"), b = *parse_design("llllll");
+  const HeadData data = head_data_from({{7, a, 1.0}, {9, a, 2.0}, {7, b, 3.0}, {9, b, 4.0}, {7, a, 1.0}}, "j");
+  EXPECT_EQ(data.j_identity, "j");
+  ASSERT_EQ(data.terrain_seeds, (std::vector<std::uint64_t>{7, 9}));
+  EXPECT_EQ(data.designs[0], (std::vector<Design>{a, b, a}));
+  EXPECT_EQ(data.j_m[0], (std::vector<double>{1.0, 3.0, 1.0}));
+  EXPECT_EQ(data.j_m[1], (std::vector<double>{2.0, 4.0}));
+  EXPECT_EQ(data.samples(), 5u);
+}
+
 TEST(PerformanceHead, LearnsAJThatDependsOnTheTerrainAndIsDeterministic) {
   const HeadData data = synthetic_data(48, 40, 9);
   PerformanceHead untrained(small_config());

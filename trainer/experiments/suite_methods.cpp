@@ -17,7 +17,9 @@
 #include "experiments/emergency_quality.hpp"
 #include "experiments/generator_proposer.hpp"
 #include "gan/export.hpp"
+#include "gan/performance_head.hpp"
 #include "gan/trainer.hpp"
+#include "sim/j_identity.hpp"
 
 namespace robogan::experiments {
 
@@ -50,6 +52,7 @@ struct Learner {
   std::function<int()> iteration;
   std::function<std::string(sim::CachedEvaluator&)> step;  // one iteration: its metrics.csv row
   std::function<std::string()> save;                       // the checkpoint
+  std::function<void()> before_checkpoint;                 // writes the run's other files, if any
   // The method as the queries see it, from a checkpoint's bytes (std::exception on bad bytes).
   std::function<std::unique_ptr<SuiteMethod>(const std::string&)> method_from;
   std::function<std::pair<std::size_t, std::size_t>()> progress;
@@ -97,6 +100,7 @@ Trained train(const MethodContext& c, const fs::path& dir, const Learner& l) {
       }
     }
     cli::write_or_fail(dir / "metrics.csv", joined(l.header, rows));
+    if (l.before_checkpoint) l.before_checkpoint();
     cli::write_or_fail(dir / "checkpoint.bin", last);
   };
   if (!l.done()) {
@@ -236,6 +240,60 @@ Training training_of(long long evaluations, double wall_s, int iterations, Train
   return Training{evaluations, wall_s, iterations, std::move(t.metrics_csv), t.chosen_iteration, t.chosen_score};
 }
 
+// A RoboGAN run's own evaluations, each (terrain, design) once: evaluations.csv, rows
+// "iteration,terrain_seed,design,j_m", kept up to the checkpoint's iteration on resume.
+struct OwnEvaluations {
+  static constexpr const char* kHeader = "iteration,terrain_seed,design,j_m\n";
+  std::vector<std::string> rows;
+  std::vector<gan::HeadSample> samples;
+  std::set<std::pair<std::uint64_t, int>> seen;
+
+  void add(int iteration, const gan::HeadSample& e) {
+    if (!seen.insert({e.terrain_seed, design_index(e.design)}).second) return;
+    samples.push_back(e);
+    char row[96];
+    std::snprintf(row, sizeof row, "%d,%llu,%s,%.9g\n", iteration, static_cast<unsigned long long>(e.terrain_seed),
+                  to_string(e.design).c_str(), e.j_m);
+    rows.push_back(row);
+  }
+  void load(const fs::path& path, int up_to) {
+    for (const std::string& row : cli::iteration_rows_up_to(path.string(), up_to)) {
+      std::istringstream in(row);
+      std::string it, seed, design, j;
+      std::getline(in, it, ',');
+      std::getline(in, seed, ',');
+      std::getline(in, design, ',');
+      std::getline(in, j);
+      const std::optional<Design> d = parse_design(design);
+      if (!d) throw Failure(path.string() + ": bad row \"" + row.substr(0, row.size() - 1) + "\"; remove the run to retrain");
+      add(std::atoi(it.c_str()), {std::strtoull(seed.c_str(), nullptr, 10), *d, std::atof(j.c_str())});
+    }
+  }
+};
+
+// Steps of the head's training in the suite: about a minute each.
+constexpr int kSuiteHeadSteps = 1500;
+
+// The run's performance head (head.bin once trained), trained on its own evaluations only.
+gan::PerformanceHead own_head(const fs::path& dir, const OwnEvaluations& own, const gan::TrainConfig& config) {
+  const fs::path path = dir / "head.bin";
+  const std::string identity = sim::j_identity(config.sim_config());
+  if (fs::exists(path)) {
+    std::string theirs;
+    gan::PerformanceHead head = gan::parse_head_file(cli::read_or_fail(path, "performance head"), path.string(), &theirs);
+    if (theirs == identity) return head;
+  }
+  gan::HeadConfig hc;
+  hc.steps = kSuiteHeadSteps;
+  hc.seed = config.seed;
+  hc.validation_fraction = 0;
+  hc.net.input_scale_per_m = config.net.input_scale_per_m;
+  gan::PerformanceHead head(hc);
+  gan::train_head(head, gan::head_data_from(own.samples, identity));
+  cli::write_or_fail(path, gan::head_file_bytes(head, identity));
+  return head;
+}
+
 // A budget (RoboGAN-crowding's) also ends the run once spent: crowding evaluates two children per
 // pair, so at equal iterations it would spend twice RoboGAN's.
 template <bool crowding>
@@ -270,8 +328,22 @@ std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
     if (budget > 0) return {static_cast<std::size_t>(std::min(budget, trainer->total_evaluations())), static_cast<std::size_t>(budget)};
     return {static_cast<std::size_t>(trainer->iteration() - start), static_cast<std::size_t>(config.iterations - start)};
   };
+  OwnEvaluations own;
+  if (c.suite.robogan_head) {
+    own.load(dir / "evaluations.csv", trainer->iteration());
+    trainer->set_evaluation_sink([&](const gan::HeadSample& e) { own.add(trainer->iteration() + 1, e); });
+    l.before_checkpoint = [&] { cli::write_or_fail(dir / "evaluations.csv", joined(OwnEvaluations::kHeader, own.rows)); };
+  }
   Trained t = train(c, dir, l);
-  auto m = l.method_from(t.chosen);
+  std::unique_ptr<SuiteMethod> m;
+  if (c.suite.robogan_head) {
+    GeneratorWeights w = gan::export_weights(*gan::Trainer::load_checkpoint(t.chosen));
+    w.head = gan::head_weights(own_head(dir, own, config));
+    w.head->prior_weight_m = gan::kDefaultPriorWeight_m;
+    m = std::make_unique<RuntimeGenerator>(w, c.suite);
+  } else {
+    m = l.method_from(t.chosen);
+  }
   m->training = training_of(trainer->total_evaluations(), trainer->wall_s(), trainer->iteration(), std::move(t));
   return m;
 }

@@ -36,11 +36,13 @@ std::string SuiteSettings::controller_label() const {
 }
 
 json SuiteSettings::to_json() const {
-  return json{{"suite", "paper"},          {"quick", quick},     {"terrains", terrains},
+  json j{{"suite", "paper"},          {"quick", quick},     {"terrains", terrains},
               {"validation_terrains", validation_terrains}, {"train_seeds", train_seeds},
               {"runs", runs},              {"candidates", candidates}, {"samples", samples},
               {"ga_iterations", ga_iterations}, {"controller", controller_label()}, {"seed", seed},
               {"robogan", json::parse(gan::config_to_json(robogan))}};
+  if (robogan_head) j["robogan_head"] = true;  // only when set: suites from before the option continue
+  return j;
 }
 
 SuiteSettings paper_suite(bool quick, std::uint64_t seed) {

@@ -33,6 +33,9 @@ struct SuiteSettings {
   std::vector<std::uint64_t> terrains;             // test terrain seeds
   std::vector<std::uint64_t> validation_terrains;  // checkpoint selection (validation_score); disjoint from terrains
   int train_seeds = 2;                  // training runs per learned method: figures are mean ± sd over them
+  // RoboGAN's rows with a performance head trained on the run's own evaluations (no simulation
+  // beyond its budget), ranking designs under limits as the shipped model does.
+  bool robogan_head = false;
   int runs = 20;                        // independent runs per method, training seed and terrain
   int candidates = 10;                  // designs a real-time method proposes per query
   int samples = 64;                     // latent samples of a runtime query

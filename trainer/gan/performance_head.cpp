@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "nn/adam.hpp"
 #include "nn/serialize.hpp"
@@ -89,25 +90,35 @@ HeadData load_head_data(const std::string& dir) {
   if (ec) throw std::runtime_error(dir + ": " + ec.message());
   if (files.empty()) throw std::runtime_error(dir + ": no head-samples-*.csv files (make them with head-data)");
   std::sort(files.begin(), files.end());
-  HeadData data;
+  std::vector<HeadSample> samples;
+  std::string j_identity;
   for (const fs::path& p : files) {
     std::string err;
     const auto text = read_file(p.string(), &err);
     if (!text) throw std::runtime_error(err);
     const HeadChunk c = parse_chunk_csv(*text, p.string());
-    if (data.terrain_seeds.empty()) data.j_identity = c.j_identity;
-    if (c.j_identity != data.j_identity) {
-      throw std::runtime_error(p.string() + " holds J of \"" + c.j_identity + "\", the others \"" + data.j_identity + "\"");
+    if (p == files.front()) j_identity = c.j_identity;
+    if (c.j_identity != j_identity) {
+      throw std::runtime_error(p.string() + " holds J of \"" + c.j_identity + "\", the others \"" + j_identity + "\"");
     }
-    for (const HeadSample& s : c.rows) {
-      if (data.terrain_seeds.empty() || data.terrain_seeds.back() != s.terrain_seed) {
-        data.terrain_seeds.push_back(s.terrain_seed);
-        data.designs.emplace_back();
-        data.j_m.emplace_back();
-      }
-      data.designs.back().push_back(s.design);
-      data.j_m.back().push_back(s.j_m);
+    samples.insert(samples.end(), c.rows.begin(), c.rows.end());
+  }
+  return head_data_from(samples, j_identity);
+}
+
+HeadData head_data_from(const std::vector<HeadSample>& samples, std::string j_identity) {
+  HeadData data;
+  data.j_identity = std::move(j_identity);
+  std::unordered_map<std::uint64_t, std::size_t> group;
+  for (const HeadSample& s : samples) {
+    const auto [at, is_new] = group.emplace(s.terrain_seed, data.terrain_seeds.size());
+    if (is_new) {
+      data.terrain_seeds.push_back(s.terrain_seed);
+      data.designs.emplace_back();
+      data.j_m.emplace_back();
     }
+    data.designs[at->second].push_back(s.design);
+    data.j_m[at->second].push_back(s.j_m);
   }
   return data;
 }

@@ -41,6 +41,8 @@ struct HeadData {
   std::size_t samples() const;
 };
 
+// Samples grouped by terrain seed, terrains in order of first appearance.
+HeadData head_data_from(const std::vector<HeadSample>& samples, std::string j_identity);
 // Every chunk file of `dir` (head-data's output); std::runtime_error naming the file when one is
 // malformed, of another J than the first, or when there are none.
 HeadData load_head_data(const std::string& dir);

@@ -82,6 +82,14 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
   const std::vector<Terrain>& terrains = tb.terrains;
   const Mat& maps = tb.maps;
   const std::vector<int>& terrain_of = tb.terrain_of;
+  // score() through the evaluation sink, with each terrain's seed.
+  const auto score_and_log = [&](std::span<const Design> designs, std::span<const int> on) {
+    Scored s = score(evaluator, designs, on, terrains);
+    if (sink_)
+      for (std::size_t i = 0; i < designs.size(); ++i)
+        sink_({training_terrain_seed(config_.seed, iteration_, on[i]), designs[i], s.j_m[i]});
+    return s;
+  };
 
   // Generate. Under a terrain's inventory, evolution starts from the generated designs repaired
   // to it and stays within it; the generated designs themselves, feasible or not, are the fake
@@ -95,7 +103,7 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
   std::vector<Design> feasible;
   for (int i = 0; i < batch; ++i)
     feasible.push_back(repair_to_limits(generated[static_cast<std::size_t>(i)], limits_of(i / per), rng));
-  Scored scored = score(evaluator, feasible, terrain_of, terrains);
+  Scored scored = score_and_log(feasible, terrain_of);
   long long failures = scored.failures;
 
   // Evolve each terrain's population; offspring of all terrains are evaluated in one batch.
@@ -113,7 +121,7 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
         imm.push_back(repair_to_limits(design_from_index(static_cast<int>(rng.below(kDesignCount))), limits_of(k), rng));
         imm_terrain.push_back(k);
       }
-    const Scored is = score(evaluator, imm, imm_terrain, terrains);
+    const Scored is = score_and_log(imm, imm_terrain);
     failures += is.failures;
     for (int k = 0; k < n_terrains; ++k) {
       Population& p = pops[static_cast<std::size_t>(k)];
@@ -139,7 +147,7 @@ IterationMetrics Trainer::step(sim::CachedEvaluator& evaluator) {
         all_terrain.push_back(k);
       }
     }
-    const Scored ks = score(evaluator, all, all_terrain, terrains);
+    const Scored ks = score_and_log(all, all_terrain);
     failures += ks.failures;
     std::size_t at = 0;
     for (int k = 0; k < n_terrains; ++k) {

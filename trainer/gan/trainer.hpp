@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "gan/head_samples.hpp"
 #include "gan/networks.hpp"
 #include "gan/train_config.hpp"
 #include "nn/adam.hpp"
@@ -47,6 +48,10 @@ class Trainer {
   void run(sim::CachedEvaluator& evaluator, const std::atomic<bool>& stop,
            const std::function<void(const IterationMetrics&)>& on_iteration);
   IterationMetrics step(sim::CachedEvaluator& evaluator);
+  // Called with every design an iteration scores (simulated or from the cache) and its J on the
+  // training terrain (seed) it was scored on: the run's own evaluations, which a performance head
+  // can learn from without a simulation more. Not part of the checkpoint.
+  void set_evaluation_sink(std::function<void(const HeadSample&)> sink) { sink_ = std::move(sink); }
 
   // Checkpoint: the whole state (config, counters, both networks with batch-norm statistics,
   // both optimisers). load throws std::runtime_error naming nothing; callers add the file.
@@ -75,6 +80,7 @@ class Trainer {
   int iteration_ = 0;
   long long total_evaluations_ = 0, total_hits_ = 0;
   double wall_s_ = 0, last_mean_j_ = 0;
+  std::function<void(const HeadSample&)> sink_;
 };
 
 // J of each design on its terrain through the evaluator (failures score 0).
