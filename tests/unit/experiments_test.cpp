@@ -251,6 +251,27 @@ TEST(Claims, HeldOrNotByTheFigures) {
   EXPECT_FALSE(claims[4].held);
 }
 
+TEST(Goals, RoboGanMustLeadByMoreThanTheSeedSpread) {
+  auto make = [](const char* name, double j, double sd, double near) {
+    MethodSummary m;
+    m.info = {name, name, true};
+    m.max_j = {j, sd, 4};
+    m.emergency_filter = m.emergency_constrained = m.kit_constrained = {j, sd, 4};
+    m.near_optimal_found = {near, 0.1, 4};
+    return m;
+  };
+  std::vector<MethodSummary> s{make("q-learning", 5.0, 0.2, 1.0), make("robogan", 5.5, 0.3, 0.5), make("robogan-crowding", 5.1, 0.1, 2.0)};
+  auto goals = check_goals(s);
+  ASSERT_EQ(goals.size(), 5u);
+  for (const auto& g : goals) EXPECT_TRUE(g.held) << g.text << ": " << g.evidence;  // 0.5 m ahead, spread 0.3 m
+  s[1].max_j.sd = 0.6;  // now within RoboGAN's own seed spread
+  s[2].near_optimal_found.mean = 0.9;
+  goals = check_goals(s);
+  EXPECT_FALSE(goals[0].held);
+  EXPECT_TRUE(goals[1].held);
+  EXPECT_FALSE(goals[4].held);
+}
+
 TEST(Records, JsonRoundTripKeepsMissingFiguresMissing) {
   RunRecord r = rec("ga-50", 1003, 2, 5.5, 6);
   r.emergency_filter_j_m = kNaN;
@@ -279,7 +300,7 @@ TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
   for (const char* s : {"(--quick smoke run)", "1 test terrains (seeds 1, never used", "random sampling with 10 uniform designs",
                         "within 0.5 m of the terrain's optimum", "Designs within 0.5 m", "## Table I", "## Table II", "GA-50",
                         "RoboGAN-crowding", "| 1 | 0.050 | `wwwwww` | 6.00 | 3 |", "| 5.73 ± 0.22 |", "| 71.9 ± 1.3 min |",
-                        "## Query-to-query spread",
+                        "## Query-to-query spread", "## Our goals for RoboGAN (issue 18)",
                         "**Not held**", "![max_distance.png](max_distance.png)"})
     EXPECT_NE(md.find(s), std::string::npos) << s;
 }

@@ -261,6 +261,43 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
   return out;
 }
 
+std::vector<Claim> check_goals(const std::vector<MethodSummary>& s) {
+  std::vector<Claim> out;
+  auto is_robogan = [](const MethodSummary& m) { return m.info.name == "robogan" || m.info.name == "robogan-crowding"; };
+  const std::pair<const char*, Stat MethodSummary::*> columns[] = {{"max distance", &MethodSummary::max_j},
+                                                                   {"emergency constraints, filter", &MethodSummary::emergency_filter},
+                                                                   {"emergency constraints, constrained query", &MethodSummary::emergency_constrained},
+                                                                   {"random inventory, constrained query", &MethodSummary::kit_constrained}};
+  for (const auto& [what, member] : columns) {
+    const MethodSummary *ours = nullptr, *theirs = nullptr;
+    for (const auto& m : s) {
+      if (!m.info.real_time || !std::isfinite((m.*member).mean)) continue;
+      const MethodSummary*& best = is_robogan(m) ? ours : theirs;
+      if (!best || (m.*member).mean > (best->*member).mean) best = &m;
+    }
+    if (!ours || !theirs) continue;
+    const Stat &a = ours->*member, &b = theirs->*member;
+    const double margin = a.mean - b.mean, spread = std::max(a.sd, b.sd);
+    out.push_back({std::string("RoboGAN is the best real-time method on ") + what + " by more than the training-seed spread",
+                   margin > spread,
+                   ours->info.label + " " + pm(a) + " m, the best other " + theirs->info.label + " " + pm(b) + " m: ahead by " +
+                       fmt("%.2f", margin) + " m, spread " + fmt("%.2f", spread) + " m"});
+  }
+  if (const auto crowd = std::find_if(s.begin(), s.end(), [](const MethodSummary& m) { return m.info.name == "robogan-crowding"; });
+      crowd != s.end()) {
+    const MethodSummary* best_other = nullptr;
+    for (const auto& m : s)
+      if (m.info.real_time && &m != &*crowd && (!best_other || m.near_optimal_found.mean > best_other->near_optimal_found.mean))
+        best_other = &m;
+    if (best_other)
+      out.push_back({"RoboGAN-crowding finds the most near-optimal distinct designs of any real-time method",
+                     crowd->near_optimal_found.mean > best_other->near_optimal_found.mean,
+                     "RoboGAN-crowding " + pm(crowd->near_optimal_found, "%.1f") + ", the best other " + best_other->info.label + " " +
+                         pm(best_other->near_optimal_found, "%.1f")});
+  }
+  return out;
+}
+
 namespace {
 std::string seed_list(const std::vector<std::uint64_t>& seeds) {
   if (seeds.empty()) return "none";
@@ -403,6 +440,9 @@ std::string report_markdown(const ReportInputs& in) {
   md += "\n## The paper's claims on our simulator\n\n";
   for (const Claim& c : check_claims(in.summary))
     md += std::string("- **") + (c.held ? "Held" : "Not held") + "**: " + c.text + ". " + c.evidence + ".\n";
+  md += "\n## Our goals for RoboGAN (issue 18)\n\n";
+  for (const Claim& c : check_goals(in.summary))
+    md += std::string("- **") + (c.held ? "Met" : "Not met") + "**: " + c.text + ". " + c.evidence + ".\n";
   if (!in.pictures.empty()) {
     md += "\n## Pictures\n\n";
     for (const auto& p : in.pictures) md += "![" + p + "](" + p + ")\n\n";
@@ -446,12 +486,13 @@ json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
                        {"kit_constrained_regret_m", stat(m.kit_constrained_regret)},
                        {"training_evaluations", m.training_evaluations},
                        {"trainings", trainings(m.info.trainings)}});
-  json cl = json::array();
+  json cl = json::array(), goals = json::array();
   for (const Claim& c : claims) cl.push_back({{"claim", c.text}, {"held", c.held}, {"evidence", c.evidence}});
+  for (const Claim& c : check_goals(in.summary)) goals.push_back({{"goal", c.text}, {"met", c.held}, {"evidence", c.evidence}});
   json terrains = json::array();
   for (const auto& t : in.terrains)
     terrains.push_back({{"seed", t.seed}, {"optimum_design", t.optimum_design}, {"optimum_m", t.optimum_m}, {"near_optimal", t.near_optimal}});
-  return json{{"wall_s", in.wall_s}, {"methods", methods}, {"claims", cl}, {"terrains", terrains}};
+  return json{{"wall_s", in.wall_s}, {"methods", methods}, {"claims", cl}, {"goals", goals}, {"terrains", terrains}};
 }
 
 }  // namespace robogan::experiments

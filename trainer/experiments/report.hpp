@@ -90,6 +90,10 @@ struct Claim {
   std::string evidence;  // our figures
 };
 std::vector<Claim> check_claims(const std::vector<MethodSummary>& s);
+// The product's goals (issue 18): the better RoboGAN variant is the best real-time method on max
+// distance and on each emergency column by more than the training-seed spread (the larger sd of
+// the two methods compared), and RoboGAN-crowding finds the most near-optimal designs.
+std::vector<Claim> check_goals(const std::vector<MethodSummary>& s);
 
 struct TerrainTruth {
   std::uint64_t seed = 0;
