@@ -65,6 +65,19 @@ struct Trained {
   double chosen_score = kNaN;
 };
 
+// The suite's shared simulator (MethodContext::simulator), behind a run's own cache.
+class ForwardingEvaluator final : public sim::Evaluator {
+ public:
+  explicit ForwardingEvaluator(std::function<sim::Evaluator&()> to) : to_(std::move(to)) {}
+  std::vector<sim::EvalResult> evaluate(std::span<const sim::EvalJob> jobs, const sim::ProgressFn& progress = {}) override {
+    return to_().evaluate(jobs, progress);
+  }
+  int workers() const override { return to_().workers(); }
+
+ private:
+  std::function<sim::Evaluator&()> to_;
+};
+
 constexpr const char* kValidationHeader = "iteration,validation_score\n";
 
 // Trains until done or stopped in `dir`, writing metrics.csv and the checkpoint every
@@ -104,7 +117,7 @@ Trained train(const MethodContext& c, const fs::path& dir, const Learner& l) {
     cli::write_or_fail(dir / "checkpoint.bin", last);
   };
   if (!l.done()) {
-    sim::CachedEvaluator evaluator(cli::make_batch_evaluator(c.suite.sim(), c.suite.threads));
+    sim::CachedEvaluator evaluator(std::make_unique<ForwardingEvaluator>(c.simulator));
     cli::Progress progress("train " + std::string(c.name) + " seed " + std::to_string(c.train_seed));
     while (!l.done() && !c.stop.load()) {
       rows.push_back(l.step(evaluator));

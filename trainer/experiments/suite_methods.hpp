@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -71,6 +72,11 @@ struct MethodContext {
   const std::atomic<bool>& stop;
   int train_seed = 0;                         // k of the suite's training seeds: the method's seed is the suite's + k
   std::span<const TestTerrain> validation;    // terrains on which every checkpoint is scored (validation_score)
+  // The suite's simulator with a J cache shared by all training runs (the methods of one training
+  // seed draw the same training terrains), made on first use. Each run still counts its own
+  // evaluations in a cache of its own in front of it, so budgets are as without it; J is
+  // deterministic, so the records are too.
+  std::function<sim::Evaluator&()> simulator;
 };
 
 // The suite's checkpoint rule, the same for every learned method: per validation terrain, the best

@@ -166,7 +166,10 @@ class SuiteRunner {
   void make_methods() {
     const std::size_t first = static_cast<std::size_t>(find_method(kBudgetMethod) - kMethods.data());
     auto make = [&](std::size_t i, int k, long long budget) {
-      methods_[i].push_back(kMethods[i].make({kMethods[i].name, s_, out_, budget, stop_, k, validation_}));
+      methods_[i].push_back(kMethods[i].make({kMethods[i].name, s_, out_, budget, stop_, k, validation_, [this]() -> sim::Evaluator& {
+        if (!simulator_) simulator_ = std::make_unique<sim::CachedEvaluator>(cli::make_batch_evaluator(s_.sim(), s_.threads));
+        return *simulator_;
+      }}));
     };
     for (int k = 0; k < s_.train_seeds; ++k) {
       make(first, k, 0);
@@ -407,6 +410,7 @@ class SuiteRunner {
   const std::atomic<bool>& stop_;
   std::vector<TestTerrain> terrains_;
   std::vector<TestTerrain> validation_;
+  std::unique_ptr<sim::CachedEvaluator> simulator_;  // the training runs' shared simulator and J cache
   // As kMethods; per method one instance per training seed (one for a method that does not learn).
   std::vector<std::vector<std::unique_ptr<SuiteMethod>>> methods_ = std::vector<std::vector<std::unique_ptr<SuiteMethod>>>(kMethods.size());
   std::vector<RunRecord> runs_;
