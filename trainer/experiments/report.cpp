@@ -283,11 +283,10 @@ std::vector<Claim> check_goals(const std::vector<MethodSummary>& s) {
                    ours->info.label + " " + pm(a) + " m, the best other " + theirs->info.label + " " + pm(b) + " m: ahead by " +
                        fmt("%.2f", margin) + " m, spread " + fmt("%.2f", spread) + " m"});
   }
-  if (const auto crowd = std::find_if(s.begin(), s.end(), [](const MethodSummary& m) { return m.info.name == "robogan-crowding"; });
-      crowd != s.end()) {
+  if (const MethodSummary* crowd = find(s, "robogan-crowding")) {
     const MethodSummary* best_other = nullptr;
     for (const auto& m : s)
-      if (m.info.real_time && &m != &*crowd && (!best_other || m.near_optimal_found.mean > best_other->near_optimal_found.mean))
+      if (m.info.real_time && &m != crowd && (!best_other || m.near_optimal_found.mean > best_other->near_optimal_found.mean))
         best_other = &m;
     if (best_other)
       out.push_back({"RoboGAN-crowding finds the most near-optimal distinct designs of any real-time method",

@@ -256,18 +256,24 @@ Training training_of(long long evaluations, double wall_s, int iterations, Train
 // A RoboGAN run's own evaluations, each (terrain, design) once: evaluations.csv, rows
 // "iteration,terrain_seed,design,j_m", kept up to the checkpoint's iteration on resume.
 struct OwnEvaluations {
-  static constexpr const char* kHeader = "iteration,terrain_seed,design,j_m\n";
-  std::vector<std::string> rows;
+  std::vector<int> iterations;  // of each sample
   std::vector<gan::HeadSample> samples;
   std::set<std::pair<std::uint64_t, int>> seen;
 
   void add(int iteration, const gan::HeadSample& e) {
     if (!seen.insert({e.terrain_seed, design_index(e.design)}).second) return;
+    iterations.push_back(iteration);
     samples.push_back(e);
+  }
+  std::string csv() const {
+    std::string out = "iteration,terrain_seed,design,j_m\n";
     char row[96];
-    std::snprintf(row, sizeof row, "%d,%llu,%s,%.9g\n", iteration, static_cast<unsigned long long>(e.terrain_seed),
-                  to_string(e.design).c_str(), e.j_m);
-    rows.push_back(row);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      std::snprintf(row, sizeof row, "%d,%llu,%s,%.9g\n", iterations[i], static_cast<unsigned long long>(samples[i].terrain_seed),
+                    to_string(samples[i].design).c_str(), samples[i].j_m);
+      out += row;
+    }
+    return out;
   }
   void load(const fs::path& path, int up_to) {
     for (const std::string& row : cli::iteration_rows_up_to(path.string(), up_to)) {
@@ -334,8 +340,9 @@ std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
   l.iteration = [&] { return trainer->iteration(); };
   l.step = [&](sim::CachedEvaluator& e) { return gan::metrics_csv_row(trainer->step(e)); };
   l.save = [&] { return trainer->save_checkpoint(); };
+  auto weights_of = [](const std::string& bytes) { return gan::export_weights(*gan::Trainer::load_checkpoint(bytes)); };
   l.method_from = [&](const std::string& bytes) -> std::unique_ptr<SuiteMethod> {
-    return std::make_unique<RuntimeGenerator>(gan::export_weights(*gan::Trainer::load_checkpoint(bytes)), c.suite);
+    return std::make_unique<RuntimeGenerator>(weights_of(bytes), c.suite);
   };
   l.progress = [&]() -> std::pair<std::size_t, std::size_t> {
     if (budget > 0) return {static_cast<std::size_t>(std::min(budget, trainer->total_evaluations())), static_cast<std::size_t>(budget)};
@@ -345,12 +352,12 @@ std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
   if (c.suite.robogan_head) {
     own.load(dir / "evaluations.csv", trainer->iteration());
     trainer->set_evaluation_sink([&](const gan::HeadSample& e) { own.add(trainer->iteration() + 1, e); });
-    l.before_checkpoint = [&] { cli::write_or_fail(dir / "evaluations.csv", joined(OwnEvaluations::kHeader, own.rows)); };
+    l.before_checkpoint = [&] { cli::write_or_fail(dir / "evaluations.csv", own.csv()); };
   }
   Trained t = train(c, dir, l);
   std::unique_ptr<SuiteMethod> m;
   if (c.suite.robogan_head) {
-    GeneratorWeights w = gan::export_weights(*gan::Trainer::load_checkpoint(t.chosen));
+    GeneratorWeights w = weights_of(t.chosen);
     w.head = gan::head_weights(own_head(dir, own, config));
     w.head->prior_weight_m = gan::kDefaultPriorWeight_m;
     m = std::make_unique<RuntimeGenerator>(w, c.suite);
