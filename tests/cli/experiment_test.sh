@@ -78,7 +78,7 @@ renders = sorted(f for f in os.listdir(d) if f.startswith("top_design_") and f.e
 if renders != ["top_design_1001.png", "top_design_1002.png"]: problems.append(f"top-design renders: {renders}")
 for png in ["max_distance.png", "distinct.png", "emergency.png", "regret.png", "learning_curves.png"] + renders:
     b = open(f"{d}/{png}", "rb").read()
-    if not (b.startswith(b"\x89PNG\r\n\x1a\n") and len(b) > 2000) or f"]({png})" not in report: problems.append(f"picture {png}")
+    if not (b.startswith(b"\x89PNG\r\n\x1a\n") and len(b) > 2000) or report.count(f"]({png})") != 1: problems.append(f"picture {png}")
 if open(f"{d}/runs.csv").read().count("\n") != len(want) + 1: problems.append("runs.csv rows")
 print("\n".join(problems))
 sys.exit(1 if problems else 0)
@@ -99,6 +99,8 @@ wait "$pid"; rc=$?
 if [ "$rc" -eq 1 ]; then
   grep -qF "interrupted" "$dir/b.err" && ok || bad "SIGINT: no 'interrupted' message: $(cat "$dir/b.err")"
   [ -f "$dir/b/report.md" ] && bad "SIGINT: the stopped suite wrote a report" || ok
+  # Its wall time up to the last finished stage is kept, and the continued suite adds to it.
+  stopped_wall=$(cat "$dir/b/wall_s" 2>/dev/null) && ok || bad "SIGINT: the stopped suite kept no wall time"
 elif [ "$rc" -ne 0 ]; then
   bad "SIGINT: exit $rc: $(cat "$dir/b.err")"
 fi
@@ -108,6 +110,8 @@ printf 'partial' >"$dir/b/runs.json.tmp.AbC123"
 printf 'partial' >"$dir/b/train/robogan/seed-1/checkpoint.bin.tmp.AbC123"
 printf 'partial' >"$dir/b/ground-truth/exhaustive-seed1001-e1.csv.tmp.AbC123"
 check resume-b 0 "" -- "$T" experiment --suite paper --quick --out "$dir/b" --threads 2
+python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1]))["wall_s"] >= float(sys.argv[2]) else 1)' \
+  "$dir/b/summary.json" "${stopped_wall:-0}" && ok || bad "the continued suite's wall time does not include the stopped session's"
 [ -z "$(find "$dir/b" -name '*.tmp.*')" ] && ok || bad "temporaries left in the suite dir: $(find "$dir/b" -name '*.tmp.*')"
 python3 - "$dir/a/runs.json" "$dir/b/runs.json" <<'PY' && ok || bad "interrupted suite differs from the straight one"
 import json, sys

@@ -77,10 +77,10 @@ constexpr std::uint64_t kQueryStream = 0x9E000;      // + run: the method's quer
 constexpr std::uint64_t kFallbackStream = 0xFA11;    // the emergency filter's random fallback, apart from the query's draws
 constexpr std::uint64_t kKitStream = 0x1C17000;      // + run: the run's random inventory, the same for every method
 
-constexpr std::size_t kTopKept = 4;         // candidates a record keeps: top_designs.png draws them
+constexpr std::size_t kTopKept = 4;         // candidates a record keeps: top_design_<seed>.png draws their best
 constexpr std::size_t kCurveWindow = 10;    // learning curves: mean over this many iterations
 constexpr std::size_t kPicturedTerrains = 4;
-// top_designs.png: the paper's method's proposals.
+// top_design_<seed>.png: the paper's method's proposals.
 constexpr std::string_view kPicturedMethod = "robogan-crowding";
 
 class SuiteRunner {
@@ -89,12 +89,12 @@ class SuiteRunner {
       : s_(s), out_(std::move(out)), truth_dir_(std::move(truth_dir)), stop_(cli::stop_on_signals()) {}
 
   SuiteResult run() {
-    const auto t0 = std::chrono::steady_clock::now();
+    t0_ = std::chrono::steady_clock::now();
     prepare_out_dir();
     ground_truth();
+    save_wall();
     make_methods();
     run_queries();
-    session_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return write_report();
   }
 
@@ -170,6 +170,7 @@ class SuiteRunner {
         if (!simulator_) simulator_ = std::make_unique<sim::CachedEvaluator>(cli::make_batch_evaluator(s_.sim(), s_.threads));
         return *simulator_;
       }}));
+      save_wall();
     };
     for (int k = 0; k < s_.train_seeds; ++k) {
       make(first, k, 0);
@@ -336,7 +337,8 @@ class SuiteRunner {
     for (std::size_t k = 0; k < terrains_.size() && k < kPicturedTerrains; ++k) {
       const TestTerrain& t = terrains_[k];
       for (const RunRecord& r : runs_) {
-        if (r.method != kPicturedMethod || r.terrain_seed != t.seed || r.run != 0 || r.top.empty()) continue;
+        if (r.method != kPicturedMethod || r.terrain_seed != t.seed || r.run != 0 || r.train_seed != 0 || r.top.empty())
+          continue;  // one picture per terrain: training seed 0's first run
         Design best = *parse_design(r.top.front());
         for (const auto& name : r.top)
           if (j_of(t, *parse_design(name)) > j_of(t, best)) best = *parse_design(name);
@@ -356,9 +358,16 @@ class SuiteRunner {
     }
   }
 
-  SuiteResult write_report() {
-    const double wall = previous_s_ + session_s_;
+  // The suite's wall time over all its sessions, saved after every stage so that an interrupted
+  // session counts up to its last finished stage.
+  double save_wall() {
+    const double wall = previous_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
     cli::write_or_fail(out_ / "wall_s", std::to_string(wall) + "\n");
+    return wall;
+  }
+
+  SuiteResult write_report() {
+    const double wall = save_wall();
     std::vector<MethodInfo> methods;
     for (std::size_t i = 0; i < kMethods.size(); ++i) {
       MethodInfo m{std::string(kMethods[i].name), std::string(kMethods[i].label), kMethods[i].kind == MethodKind::kRealTime};
@@ -414,7 +423,8 @@ class SuiteRunner {
   // As kMethods; per method one instance per training seed (one for a method that does not learn).
   std::vector<std::vector<std::unique_ptr<SuiteMethod>>> methods_ = std::vector<std::vector<std::unique_ptr<SuiteMethod>>>(kMethods.size());
   std::vector<RunRecord> runs_;
-  double previous_s_ = 0, session_s_ = 0;
+  double previous_s_ = 0;
+  std::chrono::steady_clock::time_point t0_;
 };
 
 }  // namespace
