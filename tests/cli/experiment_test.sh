@@ -99,7 +99,7 @@ wait "$pid"; rc=$?
 if [ "$rc" -eq 1 ]; then
   grep -qF "interrupted" "$dir/b.err" && ok || bad "SIGINT: no 'interrupted' message: $(cat "$dir/b.err")"
   [ -f "$dir/b/report.md" ] && bad "SIGINT: the stopped suite wrote a report" || ok
-  # Its wall time up to the last finished stage is kept, and the continued suite adds to it.
+  # Its wall time is kept, and the continued suite adds to it.
   stopped_wall=$(cat "$dir/b/wall_s" 2>/dev/null) && ok || bad "SIGINT: the stopped suite kept no wall time"
 elif [ "$rc" -ne 0 ]; then
   bad "SIGINT: exit $rc: $(cat "$dir/b.err")"

@@ -91,10 +91,18 @@ class SuiteRunner {
   SuiteResult run() {
     t0_ = std::chrono::steady_clock::now();
     prepare_out_dir();
-    ground_truth();
-    save_wall();
-    make_methods();
-    run_queries();
+    try {
+      ground_truth();
+      save_wall();
+      make_methods();
+      run_queries();
+    } catch (...) {  // stopped (SIGINT, SIGTERM) or failed: the session's time still counts
+      try {
+        save_wall();
+      } catch (...) {
+      }
+      throw;
+    }
     return write_report();
   }
 
@@ -358,8 +366,8 @@ class SuiteRunner {
     }
   }
 
-  // The suite's wall time over all its sessions, saved after every stage so that an interrupted
-  // session counts up to its last finished stage.
+  // The suite's wall time over all its sessions, saved after every stage and when a session stops,
+  // so that only a kill -9 loses time (back to the last finished stage).
   double save_wall() {
     const double wall = previous_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
     cli::write_or_fail(out_ / "wall_s", std::to_string(wall) + "\n");

@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""How far J repeats on a terrain: its best designs measured again from other starts.
+
+J of E episodes is E/2 mirror pairs, the first at the start and the others 5 cm apart to the
+side (`--episodes`, README). For each terrain the exhaustive table's --top best designs run with
+`robogan-train eval --episodes 2E`, so J_other = 2 J_2E - J_E is a J of as many episodes from the
+other starts: a second measurement of the same physics (J_E is the table's J for E = 2, one more
+`eval --episodes 4` for E = 4). Per terrain it prints J_other of J_E's best design over its J_E,
+and the best of 10 designs picked by J_other (an oracle that knows the physics but not the
+start's luck), scored by J_E, over J_E's best. Both only look among the table's top designs, so
+they are optimistic. Usage:
+
+  tools/j-repeatability.py --robogan-train build/release/trainer/robogan-train \\
+      --ground-truth gt --terrain-seeds 1001-1020 [--episodes 2|4] [--top 200] [--jobs 2] [--json]
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+
+
+def seeds_of(text):
+    out = []
+    for part in text.split(","):
+        a, _, b = part.partition("-")
+        out.extend(range(int(a), int(b or a) + 1))
+    return out
+
+
+def table(path):
+    j = {}
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#") or line.startswith("rank"):
+                continue
+            _, design, value = line.split(",")[:3]
+            j[design] = float(value)
+    return j
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--robogan-train", required=True, help="the robogan-train binary")
+    p.add_argument("--ground-truth", required=True, help="directory of exhaustive-seed<N>-e2.csv tables")
+    p.add_argument("--terrain-seeds", required=True, help="e.g. 1001-1020")
+    p.add_argument("--episodes", type=int, choices=(2, 4), default=2, help="the J whose repeatability is measured")
+    p.add_argument("--top", type=int, default=200, help="table designs re-measured per terrain")
+    p.add_argument("--jobs", type=int, default=2, help="evaluations run at once")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    a = p.parse_args()
+    try:
+        seeds = seeds_of(a.terrain_seeds)
+    except ValueError:
+        print(f"--terrain-seeds {a.terrain_seeds}: not a list of seeds or ranges", file=sys.stderr)
+        return 2
+    if a.top < 10:
+        print(f"--top {a.top}: must be at least 10", file=sys.stderr)
+        return 2
+    tables = {}
+    for s in seeds:
+        path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
+        try:
+            tables[s] = table(path)
+        except (OSError, ValueError) as e:
+            print(f"table {path}: {e}", file=sys.stderr)
+            return 1
+
+    def measure(job):
+        s, design, episodes = job
+        r = subprocess.run([a.robogan_train, "eval", "--design", design, "--terrain-seed", str(s), "--episodes", str(episodes), "--json"],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            raise RuntimeError(f"eval {design} on {s}: {r.stderr.strip()}")
+        return s, design, episodes, json.loads(r.stdout)["distance_m"]
+
+    e = a.episodes
+    candidates = {s: sorted(tables[s], key=lambda d: -tables[s][d])[: a.top] for s in seeds}
+    jobs = [(s, d, n) for s in seeds for d in candidates[s] for n in ((2 * e,) if e == 2 else (e, 2 * e))]
+    measured = {}
+    try:
+        with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+            for s, design, n, value in pool.map(measure, jobs):
+                measured[(s, design, n)] = value
+    except RuntimeError as err:
+        print(err, file=sys.stderr)
+        return 1
+    rows = []
+    for s in seeds:
+        j = {d: tables[s][d] if e == 2 else measured[(s, d, e)] for d in candidates[s]}
+        other = {d: 2 * measured[(s, d, 2 * e)] - j[d] for d in candidates[s]}
+        best = max(j, key=j.get)
+        picked = sorted(other, key=lambda d: -other[d])[:10]
+        rows.append({"terrain_seed": s, "optimum_design": best, "optimum_m": j[best],
+                     "optimum_shifted_m": other[best], "oracle_best_of_10_ratio": max(j[d] for d in picked) / j[best]})
+    summary = {"terrains": len(rows), "top": a.top, "episodes": e,
+               "mean_oracle_best_of_10_ratio": sum(r["oracle_best_of_10_ratio"] for r in rows) / len(rows),
+               "mean_optimum_shifted_ratio": sum(r["optimum_shifted_m"] / r["optimum_m"] for r in rows) / len(rows),
+               "per_terrain": rows}
+    if a.json:
+        print(json.dumps(summary))
+        return 0
+    for r in rows:
+        print(f"{r['terrain_seed']}: optimum {r['optimum_design']} {r['optimum_m']:.2f} m, from the shifted starts "
+              f"{r['optimum_shifted_m']:.2f} m; oracle best of 10 {r['oracle_best_of_10_ratio']:.3f}")
+    print(f"J of {e} episodes, mean over {len(rows)} terrains: the optimum from the shifted starts {summary['mean_optimum_shifted_ratio']:.3f} "
+          f"of its J; oracle best of 10 {summary['mean_oracle_best_of_10_ratio']:.3f} of the optimum")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
