@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# tools/j-repeatability.py end to end: J from the other starts is 2 J_2E - J_E of eval's own
+# figures (E = 2 from the table, E = 4 from eval), the optimum is J_E's best, and bad input gets
+# one line with exit 2 (usage) or 1 (a missing table).
+#   usage: j_repeatability_test.sh path/to/robogan-train
+set -u
+T=${1:?usage: j_repeatability_test.sh path/to/robogan-train}
+R="$(dirname "$0")/../../tools/j-repeatability.py"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+. "$(dirname "$0")/check_lib.sh"
+
+check help 0 "" -- python3 "$R" --help
+check bad-seeds 2 "--terrain-seeds abc" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds abc
+check small-top 2 "--top 5" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 5
+check no-table 1 "exhaustive-seed1001-e2.csv" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001
+
+# A table of 10 designs with made-up J (the tool trusts the table for E = 2 and re-measures the rest).
+designs="wwwwww bbbbbb llllll wnwnwn bwbwbw lwlwlw wwbbww nwwwww bbwwbb lblblb"
+{ echo "# j: made up for the test"; echo "rank,design,distance_m,stop,sim_time_s"
+  k=1; for d in $designs; do echo "$k,$d,$((11 - k)).0,time_up,20.000"; k=$((k + 1)); done; } >"$dir/exhaustive-seed1001-e2.csv"
+for e in 2 4; do
+  check run-e$e 0 "" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 10 --episodes $e --json
+  cp "$dir/out" "$dir/e$e.json"
+done
+for d in $designs; do
+  for n in 4 8; do echo "$d $n $("$T" eval --design $d --terrain-seed 1001 --episodes $n --json)"; done
+done >"$dir/eval.txt"
+python3 - "$dir" <<'PY' && ok || bad "figures differ from eval's"
+import json, sys
+d = sys.argv[1]
+table = {l.split(",")[1]: float(l.split(",")[2]) for l in open(f"{d}/exhaustive-seed1001-e2.csv") if l[0].isdigit()}
+ev = {}
+for line in open(f"{d}/eval.txt"):
+    design, n, js = line.split(" ", 2)
+    ev[(design, int(n))] = json.loads(js)["distance_m"]
+problems = []
+for e, j in ((2, table), (4, {k: ev[(k, 4)] for k in table})):
+    r = json.load(open(f"{d}/e{e}.json"))
+    row = r["per_terrain"][0]
+    best = max(j, key=j.get)
+    other = {k: 2 * ev[(k, 2 * e)] - j[k] for k in j}
+    if row["optimum_design"] != best or abs(row["optimum_m"] - j[best]) > 1e-9: problems.append(f"E={e}: optimum {row}")
+    if abs(row["optimum_shifted_m"] - other[best]) > 1e-9: problems.append(f"E={e}: shifted {row['optimum_shifted_m']} != {other[best]}")
+    if abs(row["oracle_best_of_10_ratio"] - 1.0) > 1e-12: problems.append(f"E={e}: 10 of 10 picked, ratio {row['oracle_best_of_10_ratio']}")
+    if r["episodes"] != e or r["terrains"] != 1: problems.append(f"E={e}: header {r}")
+print("\n".join(problems))
+sys.exit(1 if problems else 0)
+PY
+echo "j_repeatability_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
