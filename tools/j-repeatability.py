@@ -63,8 +63,8 @@ def main():
         path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
         try:
             tables[s] = table(path)
-        except (OSError, ValueError) as e:
-            print(f"table {path}: {e}", file=sys.stderr)
+        except (OSError, ValueError) as err:
+            print(f"table {path}: {err}", file=sys.stderr)
             return 1
 
     def measure(job):
