@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """How far J repeats on a terrain: its best designs measured again from other starts.
 
-J of E episodes is E/2 mirror pairs, the first at the start and the others 5 cm apart to the
-side (`--episodes`, README). For each terrain the exhaustive table's --top best designs run with
-`robogan-train eval --episodes 2E`, so J_other = 2 J_2E - J_E is a J of as many episodes from the
-other starts: a second measurement of the same physics (J_E is the table's J for E = 2, one more
-`eval --episodes 4` for E = 4). Per terrain it prints J_other of J_E's best design over its J_E,
+J of 2 episodes is the mirror pair on the centre line; J of 4 is the mirror pairs started 5 cm to
+either side, without the centre; J of 8 adds the pairs 10 cm aside (`--episodes`, README). So for
+each terrain the exhaustive table's --top best designs run again from other starts: J_other is
+`eval --episodes 4` for E = 2 (J_E from the table), and 2 J_8 - J_4 (the 10-cm pairs) for E = 4.
+Either way J_other is a 4-episode J from starts J_E never used: a second measurement of the same
+physics. Per terrain it prints J_other of J_E's best design over its J_E,
 and the best of 10 designs picked by J_other (an oracle that knows the physics but not the
 start's luck), scored by J_E, over J_E's best. Both only look among the table's top designs, so
 they are optimistic. Usage:
@@ -77,7 +78,7 @@ def main():
 
     e = a.episodes
     candidates = {s: sorted(tables[s], key=lambda d: -tables[s][d])[: a.top] for s in seeds}
-    jobs = [(s, d, n) for s in seeds for d in candidates[s] for n in ((2 * e,) if e == 2 else (e, 2 * e))]
+    jobs = [(s, d, n) for s in seeds for d in candidates[s] for n in ((4,) if e == 2 else (4, 8))]
     measured = {}
     try:
         with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
@@ -89,7 +90,7 @@ def main():
     rows = []
     for s in seeds:
         j = {d: tables[s][d] if e == 2 else measured[(s, d, e)] for d in candidates[s]}
-        other = {d: 2 * measured[(s, d, 2 * e)] - j[d] for d in candidates[s]}
+        other = {d: measured[(s, d, 4)] if e == 2 else 2 * measured[(s, d, 8)] - j[d] for d in candidates[s]}
         best = max(j, key=j.get)
         picked = sorted(other, key=lambda d: -other[d])[:10]
         rows.append({"terrain_seed": s, "optimum_design": best, "optimum_m": j[best],

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# tools/j-repeatability.py end to end: J from the other starts is 2 J_2E - J_E of eval's own
-# figures (E = 2 from the table, E = 4 from eval), the optimum is J_E's best, and bad input gets
+# tools/j-repeatability.py end to end: J from the other starts is eval's --episodes 4 for E = 2
+# (the table's J, centre pair) and 2 J_8 - J_4 for E = 4 (the 10-cm pairs), the optimum is J_E's
+# best, and bad input gets
 # one line with exit 2 (usage) or 1 (a missing table).
 #   usage: j_repeatability_test.sh path/to/robogan-train
 set -u
@@ -39,7 +40,7 @@ for e, j in ((2, table), (4, {k: ev[(k, 4)] for k in table})):
     r = json.load(open(f"{d}/e{e}.json"))
     row = r["per_terrain"][0]
     best = max(j, key=j.get)
-    other = {k: 2 * ev[(k, 2 * e)] - j[k] for k in j}
+    other = {k: ev[(k, 4)] if e == 2 else 2 * ev[(k, 8)] - j[k] for k in j}
     if row["optimum_design"] != best or abs(row["optimum_m"] - j[best]) > 1e-9: problems.append(f"E={e}: optimum {row}")
     if abs(row["optimum_shifted_m"] - other[best]) > 1e-9: problems.append(f"E={e}: shifted {row['optimum_shifted_m']} != {other[best]}")
     if abs(row["oracle_best_of_10_ratio"] - 1.0) > 1e-12: problems.append(f"E={e}: 10 of 10 picked, ratio {row['oracle_best_of_10_ratio']}")

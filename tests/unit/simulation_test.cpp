@@ -76,6 +76,24 @@ TEST(Simulation, WheelsRollAtTheDrivesTopSpeedOnFlatGround) {
   }
 }
 
+// --episodes 4 is the mirror pairs started 5 cm to either side, without the centre pair of the
+// default J: tools/j-repeatability.py reads it as a measurement from other starts.
+TEST(Simulation, FourEpisodesAreThePairsStartedAside) {
+  const Terrain t = terrain_from_seed(3);
+  const Design d = D("lwblwb");
+  SimConfig four;
+  set_episodes(four, 4);
+  const auto controller = make_controller(four);
+  double sum_m = 0;
+  for (double dy_m : {-0.05, 0.05}) {
+    Terrain shifted = t;
+    for (Block& b : shifted.blocks) b.y_m -= dy_m;
+    sum_m += simulate_episode(d, shifted, four, *controller).distance_m;
+    sum_m += simulate_episode(mirror(d), mirror(shifted), four, *controller).distance_m;
+  }
+  EXPECT_NEAR(simulate(d, t, four).distance_m, sum_m / 4, 1e-9);
+}
+
 TEST(Simulation, SameInputsGiveBitIdenticalResults) {
   const Terrain t = terrain_from_seed(3);
   const EvalResult a = simulate(D("lwblwb"), t);
