@@ -86,8 +86,8 @@ check landscape-help 0 "" -- "$T" landscape --help
 check landscape-seeds 2 "--terrain-seeds" -- "$T" landscape --terrain-seeds 3-x
 check landscape-episodes 2 "--episodes" -- "$T" landscape --episodes 3
 check landscape-run 0 "" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --threads 2 --ground-truth "$dir/lgt" --json --picture "$dir/land.png"
-python3 - "$dir/out" "$dir/lgt" "$dir/land.png" <<'PY' && pass=$((pass+1)) || { echo "FAIL landscape figures do not follow from its tables"; fail=$((fail+1)); }
-import json, sys, glob
+python3 - "$dir/out" "$dir/lgt" "$dir/land.png" "$T" <<'PY' && pass=$((pass+1)) || { echo "FAIL landscape figures do not follow from its tables"; fail=$((fail+1)); }
+import json, subprocess, sys, glob
 out = json.load(open(sys.argv[1]))
 assert out["j_identity"].startswith("terrain 2, ") and "1 episodes x 1.5 s" in out["j_identity"], out["j_identity"]
 assert [t["terrain_seed"] for t in out["terrains"]] == [2, 5]
@@ -102,6 +102,10 @@ for t in out["terrains"]:
     assert t["within_0_5_m"] == sum(v >= t["optimum_m"] - 0.5 for v in j.values())
     assert j[out["best_fixed_design"]] == t["fixed_design_m"]
     assert 0 < t["random_best_of_10_m"] <= t["optimum_m"]
+    terrain_file = f'{sys.argv[2]}/terrain-{t["terrain_seed"]}.json'
+    subprocess.run([sys.argv[4], "terrain", "--seed", str(t["terrain_seed"]), "--out", terrain_file], capture_output=True, check=True)
+    params = json.load(open(terrain_file))["params"]
+    assert (t["max_height_m"], t["min_spacing_m"]) == (params["max_height_m"], params["min_spacing_m"]), (t, params)
 assert sum(out["families"].values()) == 2
 assert 0 < out["best_fixed_mean_ratio"] <= 1 and 0 < out["random_best_of_10_mean_ratio"] < out["best_fixed_mean_ratio"]
 assert open(sys.argv[3], "rb").read(8) == b"\x89PNG\r\n\x1a\n"

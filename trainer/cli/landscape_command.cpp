@@ -65,7 +65,9 @@ struct LandscapeCmd {
       for (std::size_t k = 0; k < seeds.size(); ++k) {
         const experiments::TerrainLandscape& t = sum.terrains[k];
         const Design opt = design_from_index(t.optimum_index);
-        rows.push_back({{"terrain_seed", seeds[k]}, {"optimum_design", to_string(opt)}, {"optimum_m", t.optimum_m},
+        const TerrainParams p = draw_terrain_params(seeds[k]);
+        rows.push_back({{"terrain_seed", seeds[k]}, {"max_height_m", p.max_height_m}, {"min_spacing_m", p.min_spacing_m},
+                        {"optimum_design", to_string(opt)}, {"optimum_m", t.optimum_m},
                         {"family", experiments::module_family(opt)}, {"random_best_of_10_m", t.random_best_of_10_m},
                         {"fixed_design_m", tables[k][static_cast<std::size_t>(sum.best_fixed_index)]},
                         {"within_0_5_m", t.near_optimal}});
@@ -83,12 +85,15 @@ struct LandscapeCmd {
                 << "\n";
       return;
     }
-    std::printf("terrain  optimum  family     J (m)  fixed %s  random best of 10  within 0.5 m\n", to_string(fixed).c_str());
+    // The highest block and the spacing say why a family wins (README, Terrains).
+    std::printf("terrain  highest block (m)  spacing (m)  optimum  family     J (m)  fixed %s  random best of 10  within 0.5 m\n",
+                to_string(fixed).c_str());
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       const experiments::TerrainLandscape& t = sum.terrains[k];
       const Design opt = design_from_index(t.optimum_index);
-      std::printf("%7llu  %s   %-9s %6.2f  %12.2f  %17.2f  %12d\n", static_cast<unsigned long long>(seeds[k]),
-                  to_string(opt).c_str(), experiments::module_family(opt).c_str(), t.optimum_m,
+      const TerrainParams p = draw_terrain_params(seeds[k]);
+      std::printf("%7llu  %17.3f  %11.2f  %s   %-9s %6.2f  %12.2f  %17.2f  %12d\n", static_cast<unsigned long long>(seeds[k]),
+                  p.max_height_m, p.min_spacing_m, to_string(opt).c_str(), experiments::module_family(opt).c_str(), t.optimum_m,
                   tables[k][static_cast<std::size_t>(sum.best_fixed_index)], t.random_best_of_10_m, t.near_optimal);
     }
     std::printf("families of the optima:");
