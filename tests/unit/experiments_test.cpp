@@ -303,6 +303,10 @@ TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
                         "## Query-to-query spread", "## Our goals for RoboGAN (issue 18)",
                         "**Not held**", "![max_distance.png](max_distance.png)"})
     EXPECT_NE(md.find(s), std::string::npos) << s;
+  // A reader must see from the report alone whether RoboGAN's rows were ranked by a head.
+  EXPECT_EQ(md.find("--robogan-head"), std::string::npos);
+  in.protocol.robogan_head = true;
+  EXPECT_NE(report_markdown(in).find("performance head trained on each run's own evaluations"), std::string::npos);
 }
 
 bool is_png(const std::string& bytes) { return bytes.size() > 100 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }

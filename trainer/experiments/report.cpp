@@ -313,7 +313,11 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          " independent runs each, controller `" + p.controller + "`, J = " + std::to_string(p.episodes) + " episode(s) of " +
          fmt("%.0f", p.duration_s) + " s at dt " + fmt("%.3f", p.dt_s) + " s. Real-time methods propose " +
          std::to_string(p.candidates) + " designs per query; the learned generators answer through the field runtime (" +
-         std::to_string(p.samples) + " latent samples), Q-learning greedily then epsilon-greedily (epsilon " +
+         std::to_string(p.samples) + " latent samples" +
+         (p.robogan_head ? "; RoboGAN's and RoboGAN-crowding's ranked by a performance head trained on each run's own "
+                           "evaluations after its training, no simulation beyond the budget (`--robogan-head`)"
+                         : "") +
+         "), Q-learning greedily then epsilon-greedily (epsilon " +
          fmt("%g", p.q_query_epsilon) + "), random sampling with " + std::to_string(p.candidates) +
          " uniform designs. The searches run " + std::to_string(p.ga_iterations) +
          " generations from uniform random designs (GA-20 and GA-50: classical GA, population 20 and 50; GA-crowding: "

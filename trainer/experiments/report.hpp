@@ -116,6 +116,7 @@ struct Protocol {
   double q_query_epsilon = 0;
   int train_seeds = 1;
   int robogan_iterations = 0;
+  bool robogan_head = false;  // RoboGAN's rows rank with a head trained on the run's own evaluations
   std::vector<std::uint64_t> validation_terrains;
 };
 

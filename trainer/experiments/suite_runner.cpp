@@ -397,6 +397,7 @@ class SuiteRunner {
                    .q_query_epsilon = baselines::BaselineConfig{}.q_query_epsilon,
                    .train_seeds = s_.train_seeds,
                    .robogan_iterations = s_.robogan.iterations,
+                   .robogan_head = s_.robogan_head,
                    .validation_terrains = s_.validation_terrains};
     in.summary = summarise(methods, runs_);
     in.runs = runs_;
