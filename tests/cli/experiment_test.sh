@@ -131,15 +131,16 @@ PY
 table=$(ls "$dir/a/ground-truth"/exhaustive-seed1001-*.csv | head -1)
 want=$(head -1 "$table")
 sed -i '1s/^# j: terrain [0-9]*/# j: terrain 1/' "$table"
-# (With --robogan-head too, checked after.)
-check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$dir/c" --ground-truth "$dir/a/ground-truth" --train-seeds 1 --robogan-head --threads 2
+# (With --no-robogan-head too, checked after.)
+check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$dir/c" --ground-truth "$dir/a/ground-truth" --train-seeds 1 --no-robogan-head --threads 2
 [ "$(head -1 "$table")" = "$want" ] && ok || bad "table of another J was not recomputed: $(head -1 "$table")"
 
-# --robogan-head: each RoboGAN run keeps its own evaluations, every simulated (terrain, design) once,
-# and its performance head (head.bin) trained on them alone; the J it recorded is the simulator's.
+# The head (the default): each RoboGAN run keeps its own evaluations, every simulated (terrain,
+# design) once, and its performance head (head.bin) trained on them alone; the J it recorded is the
+# simulator's. --no-robogan-head trains none.
 for m in robogan robogan-crowding; do
-  run="$dir/c/train/$m/seed-0"
-  python3 - "$run" "$dir/c/summary.json" "$m" <<'PY' && ok || bad "$m: evaluations.csv does not hold the run's evaluations"
+  run="$dir/a/train/$m/seed-0"
+  python3 - "$run" "$dir/a/summary.json" "$m" <<'PY' && ok || bad "$m: evaluations.csv does not hold the run's evaluations"
 import json, sys
 run, summary, m = sys.argv[1:4]
 rows = [l.split(",") for l in open(f"{run}/evaluations.csv").read().split("\n")[1:] if l]
@@ -150,16 +151,19 @@ print(len(rows), len(pairs), trained["evaluations"])
 sys.exit(0 if ok else 1)
 PY
   head -c 4 "$run/head.bin" | grep -q RGH1 && ok || bad "$m: no head.bin"
+  [ ! -e "$dir/c/train/$m/seed-0/head.bin" ] && ok || bad "$m: --no-robogan-head trained a head"
 done
-row=$(sed -n 2p "$dir/c/train/robogan/seed-0/evaluations.csv")
+row=$(sed -n 2p "$dir/a/train/robogan/seed-0/evaluations.csv")
 IFS=, read -r _ seed design j <<<"$row"
 got=$("$T" eval --design "$design" --terrain-seed "$seed" --episodes 1 --duration 3 --json | python3 -c 'import json,sys; print("%.9g" % json.load(sys.stdin)["distance_m"])')
 [ "$got" = "$j" ] && ok || bad "evaluations.csv J $j of $design on $seed, the simulator's $got"
 python3 - "$dir/c/suite.json" "$dir/a/suite.json" <<'PY' && ok || bad "suite.json: robogan_head not recorded (or recorded when unset)"
 import json, sys
 c, a = (json.load(open(p)) for p in sys.argv[1:3])
-sys.exit(0 if c.get("robogan_head") is True and "robogan_head" not in a else 1)
+sys.exit(0 if a.get("robogan_head") is True and "robogan_head" not in c else 1)
 PY
+grep -q "performance head trained on each run's own evaluations" "$dir/a/report.md" && ok || bad "report.md of a does not say it ranks by a head"
+grep -q "performance head" "$dir/c/report.md" && bad "report.md of c names a head it did not train" || ok
 
 echo "experiment_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 struct ExperimentCmd {
   std::string suite = "paper", out, ground_truth, controller = "tripod", terrain_seeds, validation_seeds;
-  bool quick = false, as_json = false, robogan_head = false;
+  bool quick = false, as_json = false, robogan_head = true;
   int runs = 0, threads = 0, train_seeds = 0;
   std::uint64_t seed = 1;
 
@@ -34,8 +34,9 @@ struct ExperimentCmd {
                   "terrains on which each learned method's checkpoint is chosen (default 2001-2015; --quick: 2001); never test terrains");
     c->add_option("--train-seeds", train_seeds, "training runs per learned method, figures mean ± sd over them (default 2; --quick: 2)")
         ->check(CLI::Range(1, 100));
-    c->add_flag("--robogan-head", robogan_head,
-                "RoboGAN's rows rank designs with a performance head trained on the run's own evaluations (README, Experiments)");
+    c->add_flag("--robogan-head,!--no-robogan-head", robogan_head,
+                "RoboGAN's rows rank designs with a performance head trained on the run's own evaluations (the default; "
+                "--no-robogan-head: by the generator alone, as the paper's; README, Experiments)");
     c->add_option("--runs", runs, "independent runs per method and terrain (default 20; --quick: 2)")->check(CLI::Range(1, 1000));
     c->add_option("--seed", seed, "seed of every random choice of the suite");
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
