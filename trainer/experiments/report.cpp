@@ -315,7 +315,8 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          std::to_string(p.candidates) + " designs per query; the learned generators answer through the field runtime (" +
          std::to_string(p.samples) + " latent samples" +
          (p.robogan_head ? "; RoboGAN's and RoboGAN-crowding's ranked by a performance head trained on each run's own "
-                           "evaluations after its training, no simulation beyond the budget (`--robogan-head`)"
+                           "evaluations after its training, no simulation beyond the budget (the default; `--no-robogan-head` ranks by "
+                           "the generator alone)"
                          : "") +
          "), Q-learning greedily then epsilon-greedily (epsilon " +
          fmt("%g", p.q_query_epsilon) + "), random sampling with " + std::to_string(p.candidates) +
