@@ -123,7 +123,7 @@ target_include_directories(runtime_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(runtime_test_support PUBLIC robogan_model_writer robogan_shared)
 robogan_warnings(runtime_test_support)
 
-add_executable(runtime_tests unit/runtime_loader_test.cpp unit/runtime_sampler_test.cpp)
+add_executable(runtime_tests unit/runtime_loader_test.cpp unit/runtime_sampler_test.cpp unit/hedge_test.cpp)
 target_link_libraries(runtime_tests PRIVATE robogan_runtime runtime_test_support GTest::gtest_main)
 robogan_warnings(runtime_tests)
 target_compile_definitions(runtime_tests PRIVATE ROBOGAN_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
@@ -163,6 +163,9 @@ else()
 endif()
 add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh ${run_robogan} ${run_make_test_model})
 set_tests_properties(runtime_cli PROPERTIES TIMEOUT 600 LABELS "cli;fast")
+# tools/hedge-figures.py against robogan design's own answers and a made-up table.
+add_test(NAME hedge_figures_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hedge_figures_test.sh ${run_robogan} ${run_make_test_model})
+set_tests_properties(hedge_figures_cli PROPERTIES TIMEOUT 300 LABELS "cli;fast")
 
 # The loader's fuzzer, a bounded smoke run (when clang is installed, runtime/CMakeLists.txt).
 if(ROBOGAN_FUZZER)

@@ -21,24 +21,7 @@ import os
 import subprocess
 import sys
 
-
-def seeds_of(text):
-    out = []
-    for part in text.split(","):
-        a, _, b = part.partition("-")
-        out.extend(range(int(a), int(b or a) + 1))
-    return out
-
-
-def table(path):
-    j = {}
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") or line.startswith("rank"):
-                continue
-            _, design, value = line.split(",")[:3]
-            j[design] = float(value)
-    return j
+from robogan_tables import seeds_of, table
 
 
 def main():

@@ -1,5 +1,5 @@
 // robogan design [--model FILE | --model-dir DIR] (--terrain FILE | --terrain-seed N)
-//                [--max leg=2,wheel=4,legwheel=0] [--count K] [--samples S] [--seed S]
+//                [--max leg=2,wheel=4,legwheel=0] [--count K] [--hedge N] [--samples S] [--seed S]
 //                [--mode exact|filter] [--json]
 //                [--iface can0 [--listen-ms MS] | --inventory-log FILE.log] [--timeout-periods N]
 //                [--sheet]
@@ -20,6 +20,7 @@
 #include "commands.hpp"
 #include "inventory_cmd.hpp"
 #include "model_store.hpp"
+#include "robogan/hedge.hpp"
 #include "robogan/hardware.hpp"
 #include "robogan/module_limits.hpp"
 #include "robogan/runtime/sampler.hpp"
@@ -156,6 +157,7 @@ struct DesignCmd {
   std::optional<std::uint64_t> terrain_seed;
   std::string max = "";
   int count = 5;
+  int hedge = 0;
   int samples = 64;
   std::uint64_t seed = 0;
   std::string mode = "exact";
@@ -168,6 +170,7 @@ struct DesignCmd {
     // Inputs first, so a usage problem is reported before any file is read.
     ModuleLimits limits = parse_limits_or_throw(max);
     if (!terrain_seed && terrain_file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
+    if (hedge >= count) throw UsageError("--hedge " + std::to_string(hedge) + ": must be less than --count (" + std::to_string(count) + ")");
     std::optional<LiveInventory> inventory;
     if (!iface.empty() || !inventory_log.empty()) {
       LiveInventory inv;
@@ -203,6 +206,7 @@ struct DesignCmd {
     q.samples = samples;
     q.limits = limits;
     q.seed = seed;
+    q.hedge = hedge;
     q.mode = mode == "filter" ? runtime::ConstraintMode::kFilterFallback : runtime::ConstraintMode::kExact;
     q.ranking = rank == "probability" ? runtime::Ranking::kProbability
                 : rank == "predicted" ? runtime::Ranking::kPredictedJ
@@ -231,6 +235,7 @@ struct DesignCmd {
                        {"probability", r.probability},
                        {"probability_given_limits", r.probability_given_limits},
                        {"chosen_by_samples", r.chosen_by_samples},
+                       {"hedges", r.hedges == Module::kNone ? json(nullptr) : json(module_name(r.hedges))},
                        {"inventory", {{"leg", c[1]}, {"wheel", c[2]}, {"legwheel", c[3]}}},
                        {"assembly", assembly_json(r.design, limits)}});
       }
@@ -256,6 +261,7 @@ struct DesignCmd {
                         {"ranking", by_head ? "predicted_j" : "probability"},
                         {"samples", samples},
                         {"seed", seed},
+                        {"hedge", hedge},
                         {"designs", out},
                         {"candidates", stats.candidates},
                         {"fallbacks", stats.fallbacks},
@@ -280,8 +286,9 @@ struct DesignCmd {
       const runtime::RankedDesign& r = designs[static_cast<std::size_t>(i)];
       char predicted[32] = "";
       if (by_head) std::snprintf(predicted, sizeof predicted, "%9.2f m  ", static_cast<double>(r.predicted_j_m));
-      std::printf("%4d  %s  %s%11.4f  %13.4f  %s\n", i + 1, to_string(r.design).c_str(), predicted, r.probability,
-                  r.probability_given_limits, inventory_text(r.design).c_str());
+      std::printf("%4d  %s  %s%11.4f  %13.4f  %s%s%s\n", i + 1, to_string(r.design).c_str(), predicted, r.probability,
+                  r.probability_given_limits, inventory_text(r.design).c_str(), r.hedges == Module::kNone ? "" : "; hedge: no ",
+                  r.hedges == Module::kNone ? "" : module_name(r.hedges));
       std::printf("%s\n", chassis_drawing(r.design, "      ").c_str());
       if (sheet) std::printf("%s\n", assembly_text(assembly_json(r.design, limits), "      ").c_str());
     }
@@ -299,6 +306,10 @@ void register_design_commands(CLI::App& app) {
   tf->excludes(ts);
   c->add_option("--max", cmd->max, "module limits, e.g. leg=2,wheel=4,legwheel=0 (types not named: no limit)");
   c->add_option("--count", cmd->count, "designs to list")->check(CLI::Range(1, kMaxCount));
+  c->add_option("--hedge", cmd->hedge,
+                "the last N designs (0-3) each do without the module type the designs above rely on most, so a shortage of "
+                "it leaves a ready second choice (README, Hedged answers)")
+      ->check(CLI::Range(0, kMaxHedge));
   c->add_option("--samples", cmd->samples, "latent samples drawn")->check(CLI::Range(1, kMaxSamples));
   c->add_option("--seed", cmd->seed, "seed of the latent samples and draws");
   c->add_option("--mode", cmd->mode, "exact: most probable designs within the limits; filter: the paper's filter and random fallback")

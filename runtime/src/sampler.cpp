@@ -7,6 +7,7 @@
 #include "robogan/runtime/arena_plan.hpp"
 #include "constrained.hpp"
 #include "kernels.hpp"
+#include "robogan/hedge.hpp"
 #include "robogan/model_format.hpp"
 #include "robogan/random.hpp"
 
@@ -33,6 +34,9 @@ std::size_t sz(int v) { return static_cast<std::size_t>(v); }
 // Streams of a query's seed: latent draws, then the draws that pick designs.
 constexpr std::uint64_t kLatentStream = 1;
 constexpr std::uint64_t kDesignStream = 2;
+
+
+const Design& design_of(const RankedDesign& r) { return r.design; }
 
 }  // namespace
 
@@ -240,6 +244,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
   const int n = options.samples;
   if (n < 1 || n > max_samples_) return Status::kBadSampleCount;
   if (capacity < 0 || (capacity > 0 && out == nullptr)) return Status::kBadCount;
+  if (options.hedge < 0 || options.hedge > kMaxHedge) return Status::kBadHedge;
   for (int t = 1; t < kModuleTypeCount; ++t) {
     const int v = options.limits.max[static_cast<std::size_t>(t)];
     if (v < 0 || v > kPortCount) return Status::kBadLimits;
@@ -331,6 +336,12 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
   if (by_head) {
     int kept = 0;
     const int scored = rank_by_head(options.limits, n, out, capacity, &kept);
+    kept = hedge_tail(out, kept, options.hedge, design_of, [&](Module t, RankedDesign* pick) {
+      int one = 0;
+      rank_by_head(without_type(options.limits, t), n, pick, 1, &one);
+      pick->hedges = t;
+      return one == 1;
+    });
     for (int i = 0; i < kept; ++i) describe(out[i], mass_of(out[i].design));
     if (written) *written = kept;
     if (stats) *stats = QueryStats{n, scored, fallbacks, feasible_mass};
@@ -367,14 +378,25 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
     candidates[pos] = d;
     mass[pos] = md;
   }
-  const int kept = std::min(count, capacity);
+  int kept = std::min(count, capacity);
   for (int i = 0; i < kept; ++i) {
     out[i] = RankedDesign{};
     out[i].design = design_from_index(candidates[i]);
     describe(out[i], mass[i]);
   }
+  const QueryStats main_stats{n, count, fallbacks, feasible_mass};
+  // Without a head a hedge is a query of its own (the arena then holds its samples).
+  kept = hedge_tail(out, kept, options.hedge, design_of, [&](Module t, RankedDesign* pick) {
+    QueryOptions o = options;
+    o.limits = without_type(options.limits, t);
+    o.hedge = 0;
+    int one = 0;
+    const bool ok = query(o, pick, 1, &one) == Status::kOk && one == 1;
+    pick->hedges = t;
+    return ok;
+  });
   if (written) *written = kept;
-  if (stats) *stats = QueryStats{n, count, fallbacks, feasible_mass};
+  if (stats) *stats = main_stats;
   return Status::kOk;
 }
 

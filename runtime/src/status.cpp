@@ -50,6 +50,7 @@ StatusText text(Status s) {
     case Status::kBadInventoryDim: return {"bad_inventory_dim", "model's inventory input is neither absent nor the 3 module counts"};
     case Status::kBadHeadShape: return {"bad_head_shape", "model's performance head is not an encoder, a hidden layer and one output"};
     case Status::kNoPerformanceHead: return {"no_performance_head", "ranking by predicted J needs a model with a performance head"};
+    case Status::kBadHedge: return {"bad_hedge", "hedged answers must be 0 to 3 (one per module type)"};
   }
   return {"unknown", "unknown status"};
 }

@@ -44,11 +44,12 @@ void counters(benchmark::State& state, Kind kind = Kind::kPaper) {
   state.counters["model_bytes"] = static_cast<double>(setup(kind).file.size());
 }
 
-void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited, Kind kind = Kind::kPaper) {
+void query(benchmark::State& state, runtime::ConstraintMode mode, bool limited, Kind kind = Kind::kPaper, int hedge = 0) {
   Setup& s = setup(kind);
   runtime::QueryOptions q;
   q.samples = 64;
   q.mode = mode;
+  q.hedge = hedge;
   if (limited) q.limits = s.limits;
   runtime::RankedDesign out[5];
   std::uint64_t seed = 0;
@@ -71,6 +72,8 @@ void BM_QueryConditioned(benchmark::State& state) { query(state, runtime::Constr
 // With a performance head (hidden 256): every feasible design scored, beside the generator.
 void BM_QueryHead(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, true, Kind::kHead); }
 void BM_QueryHeadUnlimited(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, false, Kind::kHead); }
+// Two of the five answers hedged (README, Hedged answers): a walk over the designs without a type each.
+void BM_QueryHeadHedged(benchmark::State& state) { query(state, runtime::ConstraintMode::kExact, false, Kind::kHead, 2); }
 
 void BM_EncodeTerrain(benchmark::State& state) {
   Setup& s = setup();
@@ -94,6 +97,7 @@ BENCHMARK(BM_QueryFilterFallback)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryConditioned)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryHead)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryHeadUnlimited)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QueryHeadHedged)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EncodeTerrain)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LoadModel)->Unit(benchmark::kMicrosecond);
 

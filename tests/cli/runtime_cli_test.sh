@@ -41,6 +41,8 @@ check both-terrains 2 "excludes" -- "$R" design "${M[@]}" --terrain x.json --ter
 check count-zero 2 "--count" -- "$R" design "${M[@]}" --terrain-seed 1 --count 0
 check samples-zero 2 "--samples" -- "$R" design "${M[@]}" --terrain-seed 1 --samples 0
 check bad-mode 2 "--mode" -- "$R" design "${M[@]}" --terrain-seed 1 --mode greedy
+check hedge-too-many 2 "--hedge" -- "$R" design "${M[@]}" --terrain-seed 1 --count 10 --hedge 4
+check hedge-not-below-count 2 "--hedge 2: must be less than --count (2)" -- "$R" design "${M[@]}" --terrain-seed 1 --count 2 --hedge 2
 check model-and-dir 2 "excludes" -- "$R" design --model a.rgm --model-dir d --terrain-seed 1
 
 # Missing or bad models and terrains: failures (1) naming the file.
@@ -202,9 +204,11 @@ for k in ("timing_us", "model"):
 # The assembly sheet and the performance head's fields came later: the sheet is derived from the
 # design and limits alone, and a model without a head ranks by probability with no prediction.
 assert got.pop("ranking") == "probability"
+assert got.pop("hedge") == 0
 for x in got["designs"]:
     x.pop("assembly")
     assert x.pop("predicted_j_m") is None
+    assert x.pop("hedges") is None
 def same(a, b):
     if isinstance(a, float) or isinstance(b, float):
         return math.isclose(a, b, rel_tol=1e-4, abs_tol=1e-9)
@@ -216,6 +220,39 @@ def same(a, b):
 assert same(got, want), (got, want)
 PY
 done
+# Hedged answers, with a head and without: the first answers are the unhedged ones, each hedge
+# does without the type every answer above it uses and is the best answer without it.
+"$MAKE" "$dir/head.rgm" 5 --head || bad "make_test_model --head"
+for model in "$dir/head.rgm" "$dir/m1.rgm"; do
+  for lim in "" "leg=2"; do
+    ok_all=1
+    for h in 0 2; do
+      "$R" design --model "$model" --terrain-seed 1001 --count 8 --hedge $h ${lim:+--max $lim} --json >"$dir/hedge$h.json" 2>"$dir/err" || ok_all=0
+    done
+    for t in leg wheel legwheel; do
+      "$R" design --model "$model" --terrain-seed 1001 --count 1 --max "${lim:+$lim,}$t=0" --json >"$dir/without-$t.json" 2>"$dir/err" || ok_all=0
+    done
+    [ $ok_all = 1 ] && python3 - "$dir" <<'PY' && ok || bad "hedged answers of $model with limits '$lim'"
+import json, sys
+d = sys.argv[1]
+plain, hedged = (json.load(open(f"{d}/hedge{h}.json")) for h in (0, 2))
+assert hedged["hedge"] == 2
+p, h = plain["designs"], hedged["designs"]
+assert [x["design"] for x in h[:len(p) - 2]] == [x["design"] for x in p[:len(p) - 2]], (p, h)
+assert len({x["design"] for x in h}) == len(h), h
+for i, x in enumerate(h):
+    if x["hedges"] is None:
+        continue
+    assert i >= len(p) - 2, (i, x)
+    t = x["hedges"]
+    assert x["inventory"][t] == 0, x
+    assert all(y["inventory"][t] > 0 for y in h[:i]), (t, h[:i])
+    assert x["design"] == json.load(open(f"{d}/without-{t}.json"))["designs"][0]["design"], x
+PY
+  done
+done
+"$R" design --model "$dir/head.rgm" --terrain-seed 1001 --count 8 --hedge 2 >"$dir/out" 2>"$dir/err" && grep -q "hedge: no " "$dir/out" && ok || bad "the text output names the type a hedged design does without"
+
 # An inventory-conditioned model: the limits reach the network, the answers stay feasible.
 "$MAKE" "$dir/cond.rgm" 4 --conditioned || bad "make_test_model --conditioned"
 for lim in "wheel=0" "leg=1,legwheel=0"; do

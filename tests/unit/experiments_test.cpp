@@ -307,6 +307,10 @@ TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
   EXPECT_EQ(md.find("--robogan-head"), std::string::npos);
   in.protocol.robogan_head = true;
   EXPECT_NE(report_markdown(in).find("performance head trained on each run's own evaluations"), std::string::npos);
+  // Likewise whether the proposals were hedged, and how many.
+  EXPECT_EQ(md.find("hedges"), std::string::npos);
+  in.protocol.hedge = 2;
+  EXPECT_NE(report_markdown(in).find("every real-time method hedges: the last 2 of its proposals"), std::string::npos);
 }
 
 bool is_png(const std::string& bytes) { return bytes.size() > 100 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }

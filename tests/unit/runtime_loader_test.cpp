@@ -270,7 +270,7 @@ TEST(RuntimeLoader, WrongShapesEachHaveTheirStatus) {
 
 TEST(RuntimeLoader, StatusesHaveDistinctNamesAndMessages) {
   std::vector<std::string> names;
-  for (int i = 0; i <= static_cast<int>(Status::kBadCount); ++i) {
+  for (int i = 0; i <= static_cast<int>(Status::kBadHedge); ++i) {
     const auto s = static_cast<Status>(i);
     EXPECT_STRNE(runtime::status_name(s), "unknown");
     EXPECT_GT(std::strlen(runtime::to_string(s)), 1u);

@@ -124,6 +124,7 @@ TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
     q.limits = limits[i % 3];
     q.mode = i % 5 == 4 ? runtime::ConstraintMode::kFilterFallback : runtime::ConstraintMode::kExact;
     q.samples = 8 + i % (kMaxSamples - 7);
+    q.hedge = i % 4;  // hedged answers too (one more query per hedge on a model without a head)
     int n = 0;
     if (worst == Status::kOk) worst = sampler.query(q, out, 5, &n);
     ++queries;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "model_fixtures.hpp"
+#include "robogan/hedge.hpp"
 #include "robogan/module_limits.hpp"
 #include "robogan/random.hpp"
 #include "robogan/runtime/model.hpp"
@@ -438,6 +439,74 @@ TEST(RuntimeSampler, RankingByProbabilityIgnoresTheHeadAndPredictedJNeedsOne) {
   EXPECT_EQ(nb, 0);
   EXPECT_EQ(with.sampler.query(o, a, 10, &na), Status::kOk);
   EXPECT_GT(na, 0);
+}
+
+// Hedged answers: the first answers are the unhedged query's, each hedge is the best-ranked design
+// within the limits that does without the type every answer above it uses, and the query's
+// answers fill the rest; with a head (one walk per hedge) and without (a query per hedge).
+TEST(RuntimeSampler, HedgedAnswersDoWithoutTheTypeTheAnswersAboveRelyOn) {
+  GeneratorWeights headed = testing::random_headed_generator(12);
+  GeneratorWeights plain = headed;
+  plain.head.reset();
+  Rng rng(5);
+  for (GeneratorWeights* w : {&headed, &plain}) {
+    Loaded l(*w);
+    int total_hedges = 0;
+    for (std::uint64_t terrain : {1u, 4u}) {
+      const std::vector<float> map = height_map(terrain);
+      ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
+      for (int q = 0; q < 4; ++q) {
+        QueryOptions o;
+        o.samples = 16;
+        o.seed = static_cast<std::uint64_t>(q);
+        if (q > 1) o.limits = random_limits(rng);
+        RankedDesign plain_out[10], hedged_out[10];
+        int np = 0, nh = 0;
+        ASSERT_EQ(l.sampler.query(o, plain_out, 10, &np), Status::kOk);
+        o.hedge = 2;
+        ASSERT_EQ(l.sampler.query(o, hedged_out, 10, &nh), Status::kOk);
+        const std::string what = format_limits(o.limits, LimitsStyle::kArgument) + (w->head ? " (head)" : " (no head)");
+        ASSERT_LE(nh, np) << what;
+        std::set<int> seen;
+        Reliance above;
+        int hedges = 0;
+        for (int i = 0; i < nh; ++i) {
+          const RankedDesign& r = hedged_out[i];
+          EXPECT_TRUE(satisfies(r.design, o.limits)) << what;
+          EXPECT_TRUE(seen.insert(design_index(r.design)).second) << what << ": " << to_string(r.design) << " twice";
+          if (i < np - 2) {
+            EXPECT_EQ(r.design, plain_out[i].design) << what;
+            EXPECT_EQ(r.hedges, Module::kNone);
+          } else if (r.hedges != Module::kNone) {
+            ++hedges;
+            EXPECT_EQ(r.hedges, above.most_relied_on()) << what;
+            EXPECT_EQ(module_counts(r.design)[static_cast<std::size_t>(r.hedges)], 0) << what;
+            // The best of the query's own ranking without that type.
+            QueryOptions without = o;
+            without.hedge = 0;
+            without.limits = without_type(o.limits, r.hedges);
+            RankedDesign best[1];
+            int nb = 0;
+            ASSERT_EQ(l.sampler.query(without, best, 1, &nb), Status::kOk);
+            ASSERT_EQ(nb, 1);
+            EXPECT_EQ(r.design, best[0].design) << what;
+          } else {
+            EXPECT_EQ(above.most_relied_on(), Module::kNone) << what << ": answer " << i << " was not hedged";
+          }
+          above.add(r.design);
+        }
+        total_hedges += hedges;
+      }
+    }
+    EXPECT_GT(total_hedges, 0) << (w->head ? "head" : "no head") << ": no query was hedged";
+    QueryOptions bad;
+    bad.hedge = kMaxHedge + 1;
+    RankedDesign out[10];
+    int n = 0;
+    EXPECT_EQ(l.sampler.query(bad, out, 10, &n), Status::kBadHedge);
+    bad.hedge = -1;
+    EXPECT_EQ(l.sampler.query(bad, out, 10, &n), Status::kBadHedge);
+  }
 }
 
 }  // namespace

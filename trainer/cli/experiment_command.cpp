@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "experiments/suite_runner.hpp"
+#include "robogan/hedge.hpp"
 
 namespace robogan::cli {
 namespace {
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 struct ExperimentCmd {
   std::string suite = "paper", out, ground_truth, controller = "tripod", terrain_seeds, validation_seeds;
   bool quick = false, as_json = false, robogan_head = true;
-  int runs = 0, threads = 0, train_seeds = 0;
+  int runs = 0, threads = 0, train_seeds = 0, hedge = 2;
   std::uint64_t seed = 1;
 
   void add(CLI::App& app) {
@@ -37,6 +38,10 @@ struct ExperimentCmd {
     c->add_flag("--robogan-head,!--no-robogan-head", robogan_head,
                 "RoboGAN's rows rank designs with a performance head trained on the run's own evaluations (the default; "
                 "--no-robogan-head: by the generator alone, as the paper's; README, Experiments)");
+    c->add_option("--hedge", hedge,
+                  "each real-time method's last N proposals (0-3) do without the module type its proposals above rely on most, "
+                  "its own best answer without it (default 2; 0: the paper's protocol; README, Hedged answers)")
+        ->check(CLI::Range(0, kMaxHedge));
     c->add_option("--runs", runs, "independent runs per method and terrain (default 20; --quick: 2)")->check(CLI::Range(1, 1000));
     c->add_option("--seed", seed, "seed of every random choice of the suite");
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
@@ -58,6 +63,7 @@ struct ExperimentCmd {
         throw UsageError("--validation-seeds: terrain " + std::to_string(v) + " is also a test terrain (--terrain-seeds)");
     if (train_seeds > 0) s.train_seeds = train_seeds;
     s.robogan_head = robogan_head;
+    s.hedge = hedge;
     if (runs > 0) s.runs = runs;
     const fs::path dir(out);
     const experiments::SuiteResult r = experiments::run_suite(s, dir, ground_truth.empty() ? dir / "ground-truth" : fs::path(ground_truth));

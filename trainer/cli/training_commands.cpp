@@ -22,6 +22,7 @@
 #include "gan/trainer.hpp"
 #include "progress.hpp"
 #include "robogan/atomic_file.hpp"
+#include "robogan/hedge.hpp"
 #include "robogan/model_writer.hpp"
 #include "robogan/robogan_model_generated.h"
 #include "robogan/runtime/model.hpp"
@@ -375,7 +376,7 @@ struct ExportCmd {
 struct QualityCmd {
   std::string run_dir, model_file, limits, terrain_seeds = "1001-1020", ground_truth;
   experiments::QualitySettings settings;
-  int threads = 0, inventories = 8;
+  int threads = 0, inventories = 8, hedge = 0;
   double min_ratio = 0;
   bool as_json = false, best = false;
   CLI::Option* top_option = nullptr;
@@ -388,6 +389,10 @@ struct QualityCmd {
     c->add_option("--limits", limits,
                   "emergency answers: \"random\" (per terrain, all available plus --inventories drawn of each kind: a type "
                   "missing, one short, two short, a random kit) or a FILE of limits, one per line (--max syntax)");
+    c->add_option("--hedge", hedge,
+                  "with --limits: the last N (0-3) of the proposed designs do without the module type the ones above rely on "
+                  "most (README, Hedged answers)")
+        ->check(CLI::Range(0, kMaxHedge));
     c->add_option("--inventories", inventories, "with --limits random: limited inventories per terrain")->check(CLI::Range(1, 1000));
     c->add_option("--terrain-seeds", terrain_seeds, "evaluation terrains, e.g. 1001-1020 (training never uses seeds below 2^63)");
     c->add_option("--ground-truth", ground_truth, "directory of exhaustive tables; missing ones are computed and written there");
@@ -409,6 +414,7 @@ struct QualityCmd {
   void run() {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
     if (run_dir.empty() && model_file.empty()) throw UsageError("quality: --run-dir (or, with --limits, --model) is required");
+    if (hedge > 0 && limits.empty()) throw UsageError("--hedge needs --limits (the answers through the runtime)");
     if (!limits.empty()) return run_limits(seeds);
     if (!model_file.empty()) throw UsageError("--model needs --limits");
     auto trainer = load_trainer(run_dir, checkpoint_file(best));
@@ -474,6 +480,8 @@ struct QualityCmd {
     experiments::EmergencySettings es;
     es.top = top_option->count() > 0 ? settings.top : 5;
     es.seed = settings.seed;
+    es.hedge = hedge;
+    if (hedge >= es.top) throw UsageError("--hedge " + std::to_string(hedge) + ": must be less than --top (" + std::to_string(es.top) + ")");
     json summary = experiments::emergency_quality(*model, seeds, tables, queries, es);
     summary["model"] = model_file.empty() ? run_dir : model_file;
     summary["inventory_conditioned"] = model->model().inventory_dim() > 0;

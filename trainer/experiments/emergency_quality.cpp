@@ -106,7 +106,7 @@ nlohmann::json emergency_quality(GeneratorProposer& model, const std::vector<std
     const auto j = [&](const Design& d) { return table[static_cast<std::size_t>(design_index(d))]; };
     const double optimum = constrained_optimum(table, q.limits);
     const auto ratio = [&](double v) { return optimum > 0 ? v / optimum : 1.0; };
-    const std::vector<Design> proposed = model.propose(terrains[q.terrain_seed], s.top, s.seed, q.limits, true);
+    const std::vector<Design> proposed = model.propose(terrains[q.terrain_seed], s.top, s.seed, q.limits, true, nullptr, s.hedge);
     double best = 0;
     nlohmann::json designs = nlohmann::json::array();
     for (const Design& d : proposed) {

@@ -37,6 +37,7 @@ double constrained_optimum(const std::vector<double>& table, const ModuleLimits&
 
 struct EmergencySettings {
   int top = 5;             // feasible designs the model proposes per query
+  int hedge = 0;           // of them hedged (runtime::QueryOptions::hedge)
   std::uint64_t seed = 1;  // of the queries' latent samples
 };
 

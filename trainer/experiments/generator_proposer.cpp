@@ -18,13 +18,14 @@ GeneratorProposer::GeneratorProposer(std::string_view model_file, int samples) :
 }
 
 std::vector<Design> GeneratorProposer::propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits,
-                                               bool exact, double* query_s) {
+                                               bool exact, double* query_s, int hedge) {
   const HeightMap map = rasterize(terrain);
   std::vector<runtime::RankedDesign> ranked(static_cast<std::size_t>(k));
   runtime::QueryOptions q;
   q.samples = samples_;
   q.limits = limits;
   q.seed = seed;
+  q.hedge = hedge;
   q.mode = exact ? runtime::ConstraintMode::kExact : runtime::ConstraintMode::kFilterFallback;
   int written = 0;
   const auto t0 = std::chrono::steady_clock::now();

@@ -26,9 +26,10 @@ class GeneratorProposer {
   GeneratorProposer& operator=(const GeneratorProposer&) = delete;
   const runtime::Model& model() const { return model_; }
   // The `k` most probable designs within the limits. exact: the runtime's constrained sampler;
-  // otherwise its filter-and-fallback mode. Wall time of encode + query in *query_s.
+  // otherwise its filter-and-fallback mode; the last `hedge` hedged (runtime::QueryOptions::hedge).
+  // Wall time of encode + query in *query_s.
   std::vector<Design> propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits, bool exact,
-                              double* query_s = nullptr);
+                              double* query_s = nullptr, int hedge = 0);
 
  private:
   struct alignas(16) Block {

@@ -319,8 +319,12 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
                            "the generator alone)"
                          : "") +
          "), Q-learning greedily then epsilon-greedily (epsilon " +
-         fmt("%g", p.q_query_epsilon) + "), random sampling with " + std::to_string(p.candidates) +
-         " uniform designs. The searches run " + std::to_string(p.ga_iterations) +
+         fmt("%g", p.q_query_epsilon) + "), random sampling with " + std::to_string(p.candidates) + " uniform designs" +
+         (p.hedge > 0 ? "; every real-time method hedges: the last " + std::to_string(p.hedge) +
+                            " of its proposals each do without the module type its proposals above rely on most, its own best "
+                            "answer without that type (the default; `--hedge 0` is the paper's protocol)"
+                      : "") +
+         ". The searches run " + std::to_string(p.ga_iterations) +
          " generations from uniform random designs (GA-20 and GA-50: classical GA, population 20 and 50; GA-crowding: "
          "deterministic crowding, population 50). Every design is scored by the terrain's exhaustive table (J of all " +
          std::to_string(kDesignCount) +

@@ -117,6 +117,7 @@ struct Protocol {
   int train_seeds = 1;
   int robogan_iterations = 0;
   bool robogan_head = false;  // RoboGAN's rows rank with a head trained on the run's own evaluations
+  int hedge = 0;              // real-time methods' hedged proposals per query (SuiteSettings::hedge)
   std::vector<std::uint64_t> validation_terrains;
 };
 

@@ -19,6 +19,7 @@
 #include "gan/export.hpp"
 #include "gan/performance_head.hpp"
 #include "gan/trainer.hpp"
+#include "robogan/hedge.hpp"
 #include "sim/j_identity.hpp"
 
 namespace robogan::experiments {
@@ -139,6 +140,20 @@ Trained train(const MethodContext& c, const fs::path& dir, const Learner& l) {
 }
 
 // ---- the methods ---------------------------------------------------------------------------
+constexpr std::uint64_t kHedgeStream = 0x4ED6E;  // random sampling's hedges: their own draws
+
+// Hedged candidates for a method that does not answer through the runtime (which hedges in its
+// Sampler): best_within(limits) is the method's own best answer within them.
+template <class BestWithin>
+void hedge(std::vector<Design>& candidates, int slots, BestWithin&& best_within) {
+  const int kept = hedge_tail(candidates.data(), static_cast<int>(candidates.size()), slots, [](const Design& d) -> const Design& { return d; },
+                              [&](Module t, Design* pick) {
+                                *pick = best_within(without_type(ModuleLimits{}, t));
+                                return true;
+                              });
+  candidates.resize(static_cast<std::size_t>(kept));
+}
+
 class RandomSampling final : public SuiteMethod {
  public:
   explicit RandomSampling(int candidates) : candidates_(candidates) {}
@@ -147,6 +162,8 @@ class RandomSampling final : public SuiteMethod {
     Answer a;
     const auto t0 = std::chrono::steady_clock::now();
     a.candidates = baselines::random_designs(candidates_, rng);
+    Rng hedge_rng(mix_seed(q.seed, kHedgeStream));
+    hedge(a.candidates, q.hedge, [&](const ModuleLimits& l) { return baselines::random_feasible_design(l, hedge_rng); });
     a.query_s = seconds_since(t0);
     a.evaluations = static_cast<long long>(a.candidates.size());  // it simulates its designs to pick the best
     for (const ModuleLimits& limits : q.limits) {
@@ -209,7 +226,7 @@ class RuntimeGenerator final : public SuiteMethod {
   Answer query(const TestTerrain& t, const Query& q) override {
     Answer a;
     double query_s = 0;
-    a.candidates = proposer_.propose(t.terrain, candidates_, q.seed, ModuleLimits{}, true, &query_s);
+    a.candidates = proposer_.propose(t.terrain, candidates_, q.seed, ModuleLimits{}, true, &query_s, q.hedge);
     a.query_s = query_s;
     for (const ModuleLimits& limits : q.limits) a.constrained.push_back(proposer_.propose(t.terrain, candidates_, q.seed, limits, true));
     return a;
@@ -228,6 +245,7 @@ class BaselineProposer final : public SuiteMethod {
     Answer a;
     const auto t0 = std::chrono::steady_clock::now();
     a.candidates = b_->propose(t.terrain, candidates_, q.seed, ModuleLimits{});
+    hedge(a.candidates, q.hedge, [&](const ModuleLimits& l) { return b_->propose(t.terrain, 1, q.seed, l).front(); });
     a.query_s = seconds_since(t0);
     for (const ModuleLimits& limits : q.limits) a.constrained.push_back(b_->propose(t.terrain, candidates_, q.seed, limits));
     return a;

@@ -38,6 +38,7 @@ struct Query {
   std::uint64_t seed = 0;            // the query's own random stream
   std::vector<ModuleLimits> limits;  // emergency constraints: a real-time method also answers under each
   bool timed = false;                // searches: repeat this run with the real simulator for its wall time
+  int hedge = 0;                     // real-time methods: hedged candidates (SuiteSettings::hedge)
 };
 
 struct Answer {

@@ -42,6 +42,7 @@ json SuiteSettings::to_json() const {
               {"ga_iterations", ga_iterations}, {"controller", controller_label()}, {"seed", seed},
               {"robogan", json::parse(gan::config_to_json(robogan))}};
   if (robogan_head) j["robogan_head"] = true;  // only when set: suites from before the option continue
+  if (hedge > 0) j["hedge"] = hedge;
   return j;
 }
 
@@ -207,6 +208,7 @@ class SuiteRunner {
     q.seed = mix_seed(mix_seed(s_.seed, t.seed), kQueryStream + static_cast<std::uint64_t>(run));
     q.limits = {limits_for(t.seed, run), kit_for(t.seed, run)};
     q.timed = t.seed == s_.terrains.front() && run == 0;  // searches: the first run on the first terrain
+    q.hedge = s_.hedge;
     const Answer a = methods_[method][static_cast<std::size_t>(train_seed)]->query(t, q);
     const std::vector<Design>& c = a.candidates;
     RunRecord r;
@@ -398,6 +400,7 @@ class SuiteRunner {
                    .train_seeds = s_.train_seeds,
                    .robogan_iterations = s_.robogan.iterations,
                    .robogan_head = s_.robogan_head,
+                   .hedge = s_.hedge,
                    .validation_terrains = s_.validation_terrains};
     in.summary = summarise(methods, runs_);
     in.runs = runs_;

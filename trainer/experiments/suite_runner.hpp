@@ -36,6 +36,10 @@ struct SuiteSettings {
   // RoboGAN's rows with a performance head trained on the run's own evaluations (no simulation
   // beyond its budget), ranking designs under limits as the shipped model does.
   bool robogan_head = false;
+  // Hedged answers (README): each real-time method's last `hedge` proposals of a query do without
+  // the module type its proposals above rely on most, each its own best answer without that type.
+  // 0: the paper's protocol. Queries only: training and the checkpoint choice are the same.
+  int hedge = 0;
   int runs = 20;                        // independent runs per method, training seed and terrain
   int candidates = 10;                  // designs a real-time method proposes per query
   int samples = 64;                     // latent samples of a runtime query

@@ -58,6 +58,12 @@ struct QueryOptions {
   ConstraintMode mode = ConstraintMode::kExact;
   Ranking ranking = Ranking::kModelDefault;
   std::uint64_t seed = 0;
+  // Hedged answers, 0..kMaxHedge (module_limits.hpp): the last `hedge` of the answers are each the
+  // best-ranked design that does without the module type the answers above it rely on most, so
+  // a shortage of that type leaves a ready second choice; once every type is missing from some
+  // answer, the remaining slots keep the ranking's own answers. With a head this costs a walk
+  // over the designs without that type; without one, a second query.
+  int hedge = 0;
 };
 
 struct RankedDesign {
@@ -71,6 +77,8 @@ struct RankedDesign {
   int chosen_by_samples = 0;
   // The performance head's predicted J, m (0 when the answer is ranked by probability).
   float predicted_j_m = 0;
+  // A hedged answer (QueryOptions::hedge): the module type it does without; else kNone.
+  Module hedges = Module::kNone;
 };
 
 struct QueryStats {

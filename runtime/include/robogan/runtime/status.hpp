@@ -53,6 +53,7 @@ enum class Status : std::uint8_t {
   kBadHeadShape,            // a performance head other than trunk, hidden layer (ReLU), one output
   // Sampling (added later).
   kNoPerformanceHead,       // ranking by predicted J asked of a model without a head
+  kBadHedge,                // hedged answers outside 0..kMaxHedge
 };
 
 // Identifier-like name, e.g. "crc_mismatch" (for --json and tests).
