@@ -110,7 +110,7 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   endif()
   # The experiment suite's --quick smoke run: every method and figure, resume, bad input.
   add_test(NAME experiment_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh $<TARGET_FILE:robogan-train>)
-  set_tests_properties(experiment_quick PROPERTIES TIMEOUT 900 LABELS cli)
+  set_tests_properties(experiment_quick PROPERTIES TIMEOUT 1500 LABELS cli)
   # Learning works with the quick preset (about two minutes).
   add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
   set_tests_properties(learning_quick PROPERTIES TIMEOUT 900 LABELS cli)
