@@ -35,7 +35,6 @@ std::size_t sz(int v) { return static_cast<std::size_t>(v); }
 constexpr std::uint64_t kLatentStream = 1;
 constexpr std::uint64_t kDesignStream = 2;
 
-
 const Design& design_of(const RankedDesign& r) { return r.design; }
 
 }  // namespace
