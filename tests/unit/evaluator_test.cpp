@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <random>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "sim/evaluator.hpp"
 
 namespace robogan::sim {
@@ -69,6 +73,35 @@ TEST(ProcessPool, AStalledWorkerIsReplacedAndItsJobReported) {
     EXPECT_EQ(r.reason, StopReason::kWorkerFailed);
     EXPECT_EQ(r.distance_m, 0.0);
   }
+}
+
+TEST(ProcessPool, APausedRunComesBackWithTheSameResults) {
+  // kill -STOP of the whole job (Ctrl-Z) for longer than the timeout, mid-evaluation: on SIGCONT
+  // no episode counts as failed and the results are a straight run's. The test runs in a process
+  // group of its own so that the stop reaches only it and its workers.
+  ASSERT_EQ(setpgid(0, 0), 0);
+  const Terrain t = terrain_from_seed(1);
+  std::vector<EvalJob> jobs;
+  for (int i = 0; i < 8; ++i) jobs.push_back({design_from_index(i * 331), &t});
+  SimConfig c;
+  c.duration_s = 30;
+  c.early_stops = false;
+  const auto straight = SerialEvaluator(c).evaluate(jobs);
+  const pid_t group = getpgrp();
+  const pid_t stopper = fork();
+  ASSERT_GE(stopper, 0);
+  if (stopper == 0) {
+    setpgid(0, 0);  // outside the group it stops
+    usleep(200'000);
+    kill(-group, SIGSTOP);
+    sleep(3);
+    kill(-group, SIGCONT);
+    _exit(0);
+  }
+  const auto paused = ProcessPoolEvaluator(c, 2, 2.0).evaluate(jobs);
+  int status = 0;
+  waitpid(stopper, &status, 0);
+  EXPECT_EQ(paused, straight);
 }
 
 TEST(Cache, SecondLookupIsAHitWithTheSameResult) {

@@ -62,6 +62,9 @@ bool read_all(int fd, void* p, std::size_t n) {
   return true;
 }
 
+// Longer than poll() can overrun on a busy machine: beyond it the pool was stopped.
+constexpr std::chrono::seconds kStallSlack{1};
+
 struct Worker {
   pid_t pid = -1;
   int to_child = -1, from_child = -1;
@@ -160,12 +163,19 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
     give(pool.back());
   }
   std::vector<pollfd> fds(n_workers);
+  const int poll_ms = static_cast<int>(std::clamp(job_timeout_s_ * 250.0, 10.0, 1000.0));
+  auto polled = std::chrono::steady_clock::now();
   while (done < jobs.size()) {
     for (std::size_t i = 0; i < n_workers; ++i) fds[i] = {pool[i].job >= 0 ? pool[i].from_child : -1, POLLIN, 0};
-    const int poll_ms = static_cast<int>(std::clamp(job_timeout_s_ * 250.0, 10.0, 1000.0));
     const int r = ::poll(fds.data(), fds.size(), poll_ms);
     if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
     const auto now = std::chrono::steady_clock::now();
+    // Time the pool itself did not run (Ctrl-Z, kill -STOP of the job) stopped its workers too:
+    // it is no job's running time, else a paused run would come back with failed episodes.
+    const auto stalled = now - polled - std::chrono::milliseconds(poll_ms) - kStallSlack;
+    if (stalled > std::chrono::steady_clock::duration::zero())
+      for (Worker& w : pool) w.started += stalled;
+    polled = now;
     for (std::size_t i = 0; i < n_workers; ++i) {
       Worker& w = pool[i];
       if (w.job < 0) continue;

@@ -48,7 +48,8 @@ class SerialEvaluator final : public Evaluator {
 class ProcessPoolEvaluator final : public Evaluator {
  public:
   // workers <= 0: one per online core. A job running longer than job_timeout_s wall seconds,
-  // or whose worker dies, gets StopReason::kWorkerFailed and a fresh worker takes over.
+  // or whose worker dies, gets StopReason::kWorkerFailed and a fresh worker takes over. Time the
+  // whole pool was stopped (SIGSTOP, Ctrl-Z) does not count.
   explicit ProcessPoolEvaluator(SimConfig config = {}, int workers = 0, double job_timeout_s = 120.0);
   std::vector<EvalResult> evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress = {}) override;
   int workers() const override { return workers_; }
