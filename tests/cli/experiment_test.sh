@@ -131,8 +131,8 @@ PY
 table=$(ls "$dir/a/ground-truth"/exhaustive-seed1001-*.csv | head -1)
 want=$(head -1 "$table")
 sed -i '1s/^# j: terrain [0-9]*/# j: terrain 1/' "$table"
-# (With --no-robogan-head and --hedge 0 too, checked after.)
-check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$dir/c" --ground-truth "$dir/a/ground-truth" --train-seeds 1 --no-robogan-head --hedge 0 --threads 2
+# (With --no-robogan-head and --hedge 2 too, checked after.)
+check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$dir/c" --ground-truth "$dir/a/ground-truth" --train-seeds 1 --no-robogan-head --hedge 2 --threads 2
 [ "$(head -1 "$table")" = "$want" ] && ok || bad "table of another J was not recomputed: $(head -1 "$table")"
 
 # The head (the default): each RoboGAN run keeps its own evaluations, every simulated (terrain,
@@ -164,14 +164,14 @@ sys.exit(0 if a.get("robogan_head") is True and "robogan_head" not in c else 1)
 PY
 grep -q "performance head trained on each run's own evaluations" "$dir/a/report.md" && ok || bad "report.md of a does not say it ranks by a head"
 grep -q "performance head" "$dir/c/report.md" && bad "report.md of c names a head it did not train" || ok
-# Hedged proposals (the default, 2) are recorded and named; --hedge 0 is the paper's protocol.
+# Hedged proposals (--hedge 2) are recorded and named; the default, 0, is the paper's protocol.
 python3 - "$dir/c/suite.json" "$dir/a/suite.json" <<'PY' && ok || bad "suite.json: hedge not recorded (or recorded when 0)"
 import json, sys
 c, a = (json.load(open(p)) for p in sys.argv[1:3])
-sys.exit(0 if a.get("hedge") == 2 and "hedge" not in c else 1)
+sys.exit(0 if c.get("hedge") == 2 and "hedge" not in a else 1)
 PY
-grep -q "every real-time method hedges: the last 2 of its proposals" "$dir/a/report.md" && ok || bad "report.md of a does not say its proposals are hedged"
-grep -q "hedges" "$dir/c/report.md" && bad "report.md of c names hedging it did not do" || ok
+grep -q "every real-time method hedges: the last 2 of its proposals" "$dir/c/report.md" && ok || bad "report.md of c does not say its proposals are hedged"
+grep -q "hedges" "$dir/a/report.md" && bad "report.md of a names hedging it did not do" || ok
 check hedge-too-many 2 "--hedge" -- "$T" experiment --quick --out "$dir/d" --hedge 4
 
 echo "experiment_test: $pass passed, $fail failed"

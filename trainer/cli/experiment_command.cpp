@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 struct ExperimentCmd {
   std::string suite = "paper", out, ground_truth, controller = "tripod", terrain_seeds, validation_seeds;
   bool quick = false, as_json = false, robogan_head = true;
-  int runs = 0, threads = 0, train_seeds = 0, hedge = 2;
+  int runs = 0, threads = 0, train_seeds = 0, hedge = 0;
   std::uint64_t seed = 1;
 
   void add(CLI::App& app) {
@@ -40,7 +40,7 @@ struct ExperimentCmd {
                 "--no-robogan-head: by the generator alone, as the paper's; README, Experiments)");
     c->add_option("--hedge", hedge,
                   "each real-time method's last N proposals (0-3) do without the module type its proposals above rely on most, "
-                  "its own best answer without it (default 2; 0: the paper's protocol; README, Hedged answers)")
+                  "its own best answer without it (default 0, the paper's protocol; README, Experiments)")
         ->check(CLI::Range(0, kMaxHedge));
     c->add_option("--runs", runs, "independent runs per method and terrain (default 20; --quick: 2)")->check(CLI::Range(1, 1000));
     c->add_option("--seed", seed, "seed of every random choice of the suite");

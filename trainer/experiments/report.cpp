@@ -322,7 +322,7 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          fmt("%g", p.q_query_epsilon) + "), random sampling with " + std::to_string(p.candidates) + " uniform designs" +
          (p.hedge > 0 ? "; every real-time method hedges: the last " + std::to_string(p.hedge) +
                             " of its proposals each do without the module type its proposals above rely on most, its own best "
-                            "answer without that type (the default; `--hedge 0` is the paper's protocol)"
+                            "answer without that type (beyond the paper, `--hedge " + std::to_string(p.hedge) + "`)"
                       : "") +
          ". The searches run " + std::to_string(p.ga_iterations) +
          " generations from uniform random designs (GA-20 and GA-50: classical GA, population 20 and 50; GA-crowding: "
