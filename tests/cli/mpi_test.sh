@@ -102,6 +102,18 @@ interrupt() {  # interrupt NAME SIGNAL EXPECTED_STDERR -- extra train options
 interrupt killed KILL "MPI job ended by SIGTERM" --
 interrupt hung STOP "MPI rank [12] has sent nothing for" -- --rank-timeout 3
 
+# The whole job paused (kill -STOP of mpirun and every process under it, as Ctrl-Z does) for longer
+# than --rank-timeout, then continued: no rank counts as hung, and the run ends as the straight one.
+tree() { local p; for p in $(pgrep -P "$1"); do echo "$p"; tree "$p"; done; }
+mpi 3 train --config "$dir/tiny.json" --run-dir "$dir/paused" --rank-timeout 3 --json >"$dir/paused.json" 2>"$dir/paused.err" &
+launcher=$!
+for _ in $(seq 1200); do [ "$(rows "$dir/paused/metrics.csv")" -ge 2 ] && break; sleep 0.05; done
+job="$launcher $(tree "$launcher")"
+# shellcheck disable=SC2086
+kill -STOP $job 2>/dev/null; sleep 5; kill -CONT $job 2>/dev/null  # (evaluators come and go)
+wait "$launcher" && ok || { bad "paused: the continued job failed:"; cat "$dir/paused.err"; }
+[ "$(digest "$dir/paused.json")" = "$(digest "$dir/t1.json")" ] && ok || bad "paused: digest $(digest "$dir/paused.json") != $(digest "$dir/t1.json")"
+
 # Usage errors keep exit 2 under mpirun, and the workers leave with rank 0.
 mpi 2 exhaustive --duration 1 >/dev/null 2>"$dir/err"; rc=$?
 [ "$rc" -eq 2 ] && grep -q "^robogan-train: one of --terrain FILE or --terrain-seed N is required" "$dir/err" && ok ||

@@ -123,6 +123,9 @@ std::vector<char> receive(const MPI_Status& probed) {
 
 // Polls instead of blocking: Open MPI's blocking calls spin a core, which an idle worker (while
 // rank 0 trains) or rank 0 (while workers simulate) must not take from the simulation.
+// Longer than one turn of rank 0's loop can take on a busy machine: beyond it the job was stopped.
+constexpr std::chrono::seconds kStallSlack{2};
+
 class Backoff {
  public:
   void reset() { wait_ = std::chrono::microseconds(20); }
@@ -354,6 +357,7 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
   }
 
   Backoff wait;
+  Clock::time_point checked = Clock::now();
   while (done < jobs.size()) {
     if (g_terminated != 0) fail("MPI job ended by SIGTERM while evaluating (mpirun sends it when a rank dies; see its message)");
     int flag = 0;
@@ -381,6 +385,11 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
       continue;
     }
     const auto now = Clock::now();
+    // Time the job was stopped (Ctrl-Z, kill -STOP of mpirun) silenced every rank: not a hang.
+    const auto stalled = now - checked - kStallSlack;
+    if (stalled > Clock::duration::zero())
+      for (Rank& r : ranks) r.last_heard += stalled;
+    checked = now;
     for (int w = 1; w < g_size; ++w) {
       const Rank& r = ranks[static_cast<std::size_t>(w)];
       if (r.in_flight.empty()) continue;
