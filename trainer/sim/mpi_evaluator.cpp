@@ -121,11 +121,11 @@ std::vector<char> receive(const MPI_Status& probed) {
   return buf;
 }
 
-// Polls instead of blocking: Open MPI's blocking calls spin a core, which an idle worker (while
-// rank 0 trains) or rank 0 (while workers simulate) must not take from the simulation.
 // Longer than one turn of rank 0's loop can take on a busy machine: beyond it the job was stopped.
 constexpr std::chrono::seconds kStallSlack{2};
 
+// Polls instead of blocking: Open MPI's blocking calls spin a core, which an idle worker (while
+// rank 0 trains) or rank 0 (while workers simulate) must not take from the simulation.
 class Backoff {
  public:
   void reset() { wait_ = std::chrono::microseconds(20); }
