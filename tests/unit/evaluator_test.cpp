@@ -75,6 +75,13 @@ TEST(ProcessPool, AStalledWorkerIsReplacedAndItsJobReported) {
   }
 }
 
+TEST(StoppedBetween, IsTheGapBeyondOneTurnAndNeverNegative) {
+  using namespace std::chrono;
+  const steady_clock::time_point t0{};
+  EXPECT_EQ(stopped_between(t0, t0 + seconds(5), seconds(1)), seconds(4));
+  EXPECT_EQ(stopped_between(t0, t0 + milliseconds(300), seconds(1)), steady_clock::duration::zero());
+}
+
 TEST(ProcessPool, APausedRunComesBackWithTheSameResults) {
   // kill -STOP of the whole job (Ctrl-Z) for longer than the timeout, mid-evaluation: on SIGCONT
   // no episode counts as failed and the results are a straight run's. The test runs in a process

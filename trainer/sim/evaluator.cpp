@@ -170,11 +170,8 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
     const int r = ::poll(fds.data(), fds.size(), poll_ms);
     if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
     const auto now = std::chrono::steady_clock::now();
-    // Time the pool itself did not run (Ctrl-Z, kill -STOP of the job) stopped its workers too:
-    // it is no job's running time, else a paused run would come back with failed episodes.
-    const auto stalled = now - polled - std::chrono::milliseconds(poll_ms) - kStallSlack;
-    if (stalled > std::chrono::steady_clock::duration::zero())
-      for (Worker& w : pool) w.started += stalled;
+    const auto stopped = stopped_between(polled, now, std::chrono::milliseconds(poll_ms) + kStallSlack);
+    for (Worker& w : pool) w.started += stopped;
     polled = now;
     for (std::size_t i = 0; i < n_workers; ++i) {
       Worker& w = pool[i];

@@ -8,6 +8,8 @@
 // A distributed backend implements the same interface.
 #pragma once
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -80,5 +82,14 @@ class CachedEvaluator final : public Evaluator {
 };
 
 int online_cores();
+
+// Of the time between two turns of a polling loop, what lies beyond `turn`, the longest a turn may
+// take: time the whole job was stopped (Ctrl-Z, kill -STOP), which no episode or rank spent, so
+// the pool's episode limit and rank 0's hang check leave it out.
+inline std::chrono::steady_clock::duration stopped_between(std::chrono::steady_clock::time_point before,
+                                                           std::chrono::steady_clock::time_point now,
+                                                           std::chrono::steady_clock::duration turn) {
+  return std::max(now - before - turn, std::chrono::steady_clock::duration::zero());
+}
 
 }  // namespace robogan::sim

@@ -385,10 +385,8 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
       continue;
     }
     const auto now = Clock::now();
-    // Time the job was stopped (Ctrl-Z, kill -STOP of mpirun) silenced every rank: not a hang.
-    const auto stalled = now - checked - kStallSlack;
-    if (stalled > Clock::duration::zero())
-      for (Rank& r : ranks) r.last_heard += stalled;
+    const auto stopped = stopped_between(checked, now, kStallSlack);  // silenced every rank: no hang
+    for (Rank& r : ranks) r.last_heard += stopped;
     checked = now;
     for (int w = 1; w < g_size; ++w) {
       const Rank& r = ranks[static_cast<std::size_t>(w)];
