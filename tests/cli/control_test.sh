@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # control-train and control-plot end to end: a short run, kill -9 mid-run and --resume ending in
 # the uninterrupted run's state (checkpoint, policy and metrics byte for byte), the policy file
-# taken by --controller learned=FILE, refusals in one line with the right exit code.
+# taken by --controller learned=FILE (train too: kept in its run dir and named by its J),
+# refusals in one line with the right exit code.
 set -u
 T=${1:?usage: control_test.sh path/to/robogan-train}
 dir=$(mktemp -d)
@@ -55,6 +56,45 @@ check bad-controller 2 "--controller wheels" -- "$T" eval --design llllll --terr
 check tripod-file 2 "only learned takes a file" -- "$T" eval --design llllll --terrain-seed 3 --controller "tripod=$dir/a/policy.rgc"
 "$T" exhaustive --terrain-seed 3 --duration 1 --top 0 --controller "learned=$dir/a/policy.rgc" --out "$dir/t.csv" >/dev/null 2>&1
 head -1 "$dir/t.csv" | grep -q "learned 1 policy [0-9a-f]\{8\}" && ok || bad "exhaustive table identity: $(head -1 "$dir/t.csv")"
+
+# train with the learned policy: the run dir keeps it, its J (checkpoint, tables, model) names it,
+# and a resume after kill -9 drives with it again, to the uninterrupted run's state.
+"$T" control-train --run-dir "$dir/o" --iterations 2 --threads 2 --pairs 2 --episode 1.5 --validate-every 2 --validation-tasks 2 --seed 5 >/dev/null 2>&1
+hash=$(head -1 "$dir/t.csv" | sed -n 's/.*policy \([0-9a-f]\{8\}\).*/\1/p')
+cat >"$dir/tiny.json" <<'JSON'
+{"preset": "quick", "iterations": 8, "terrains_per_iteration": 2, "designs_per_terrain": 8,
+ "bgan_samples": 4, "feature_dim": 8, "hidden": 16, "duration_s": 1.5, "checkpoint_every": 1}
+JSON
+digest() { sed -n 's/.*"state_digest":\([0-9]*\).*/\1/p' "$1"; }
+check train-learned 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/ra" --controller "learned=$dir/a/policy.rgc" --threads 2 --json
+cp "$dir/out" "$dir/ra.json"
+cmp -s "$dir/a/policy.rgc" "$dir/ra/controller.rgc" && ok || bad "the run dir does not keep the policy it trained with"
+grep -q '"controller": "learned"' "$dir/ra/config.json" && grep -q "\"policy_hash\": \"$hash\"" "$dir/ra/config.json" && ok ||
+  bad "config.json does not name the policy $hash: $(grep -E 'controller|policy' "$dir/ra/config.json")"
+check train-tripod 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/rt" --threads 2 --json
+[ "$(digest "$dir/out")" != "$(digest "$dir/ra.json")" ] && [ ! -e "$dir/rt/controller.rgc" ] && ok || bad "the tripod run equals the learned one"
+"$T" train --config "$dir/tiny.json" --run-dir "$dir/rb" --controller "learned=$dir/a/policy.rgc" --threads 2 >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 600); do [ -f "$dir/rb/metrics.csv" ] && [ "$(wc -l <"$dir/rb/metrics.csv")" -ge 4 ] && break; sleep 0.02; done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+check train-learned-resume 0 "" -- "$T" train --run-dir "$dir/rb" --resume --threads 1 --json
+[ -n "$(digest "$dir/out")" ] && [ "$(digest "$dir/out")" = "$(digest "$dir/ra.json")" ] && ok || bad "learned run resumed after kill -9: digest $(digest "$dir/out") != $(digest "$dir/ra.json")"
+check quality-learned 0 "" -- "$T" quality --run-dir "$dir/ra" --terrain-seeds 3 --ground-truth "$dir/gt" --top 3 --samples 20 --sampled 8 --json
+head -1 "$dir/gt/exhaustive-seed3-e1-d1.5-dt0.02-learned-$hash.csv" | grep -q "learned 1 policy $hash" && ok || bad "quality's table is not the learned policy's: $(ls "$dir/gt")"
+check export-learned 0 "" -- "$T" export --run-dir "$dir/ra" --out "$dir/ra.rgm"
+echo wheel=6 >"$dir/all.txt"
+check quality-model-policy 0 "" -- "$T" quality --model "$dir/ra.rgm" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
+check quality-model-other 1 "not $hash, the one its J names" -- "$T" quality --model "$dir/ra.rgm" --policy "$dir/o/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
+check quality-run-policy 2 "--policy goes with --model" -- "$T" quality --run-dir "$dir/ra" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
+check resume-controller 2 "--controller" -- "$T" train --run-dir "$dir/ra" --resume --controller tripod
+cp "$dir/o/policy.rgc" "$dir/rb/controller.rgc"
+check resume-other-policy 1 "rb/controller.rgc is the learned policy" -- "$T" train --run-dir "$dir/rb" --resume
+rm "$dir/rb/controller.rgc"
+check resume-no-policy 1 "rb/controller.rgc" -- "$T" train --run-dir "$dir/rb" --resume
+printf '{"preset": "quick", "controller": "learned", "policy_hash": "%s"}' "$hash" >"$dir/learned.json"
+check config-learned-no-file 2 "pass --controller learned=FILE" -- "$T" train --config "$dir/learned.json" --run-dir "$dir/rc"
+printf '{"preset": "quick", "controller": "learned", "policy_hash": "xyz"}' >"$dir/badhash.json"
+check config-bad-hash 1 "\"policy_hash\" must be 8 hex digits" -- "$T" train --config "$dir/badhash.json" --run-dir "$dir/rc"
 
 check plot 0 "" -- "$T" control-plot --run-dir "$dir/a" --designs llllll --terrain-seed 3 --json
 for f in learning-curve.png trajectories.png; do

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # robogan-train under mpirun, on this machine over loopback: exhaustive search, a short training
-# run and the experiment suite give bit-identical results with 2 and 3 ranks and in a single process; a
+# run, the controller's training and the experiment suite give bit-identical results with 2 and 3 ranks and in a single process; a
 # worker rank killed with -9 or stopped (hung) ends the job with a clear line and a checkpoint
 # that --resume continues, with fewer ranks, to the state of the uninterrupted run.
 set -u
@@ -59,6 +59,25 @@ if mpi 2 "${exl[@]}" --out "$dir/exl2.csv" >/dev/null 2>"$dir/err"; then
 else
   bad "learned exhaustive on 2 ranks failed: $(cat "$dir/err")"
 fi
+
+# control-train itself: each iteration's perturbed policies travel with their jobs; the same
+# checkpoint (but for the wall time it records), policy and metrics on 2 and 3 ranks as in one process.
+ct=(control-train --iterations 3 --pairs 3 --episode 1 --validate-every 1 --validation-tasks 2 --seed 6)
+"$T" "${ct[@]}" --run-dir "$dir/c1" --threads 2 >/dev/null 2>"$dir/err" || bad "control-train local: $(cat "$dir/err")"
+for n in 2 3; do
+  if mpi "$n" "${ct[@]}" --run-dir "$dir/c$n" >/dev/null 2>"$dir/err"; then
+    python3 - "$dir/c1/checkpoint.bin" "$dir/c$n/checkpoint.bin" <<'PY' && ok || bad "control-train on $n ranks: checkpoint differs"
+import sys
+a, b = (open(p, "rb").read() for p in sys.argv[1:3])
+assert len(a) == len(b) and a[16:92] == b[16:92] and a[100:] == b[100:]
+PY
+    cmp -s "$dir/c1/policy.rgc" "$dir/c$n/policy.rgc" && ok || bad "control-train on $n ranks: policy.rgc differs"
+    diff <(cut -d, -f1,2,4- "$dir/c1/metrics.csv") <(cut -d, -f1,2,4- "$dir/c$n/metrics.csv") >/dev/null && ok ||
+      bad "control-train on $n ranks: metrics differ"
+  else
+    bad "control-train on $n ranks failed: $(cat "$dir/err")"
+  fi
+done
 
 # Training: the same state digest and learning metrics in one process and on 2 and 3 ranks.
 cat >"$dir/tiny.json" <<'JSON'

@@ -195,6 +195,29 @@ TEST(LearnedController, JIsMirrorSymmetricAndTheSameInAnyWorkerCount) {
   for (std::size_t i = 0; i < a.size(); i += 2) EXPECT_EQ(a[i].distance_m, a[i + 1].distance_m);
 }
 
+// A job's own policy drives it, in any evaluator, as that policy registered for the process would;
+// jobs without one keep the evaluator's controller. The cache refuses them: no key names a policy.
+TEST(LearnedController, AJobsOwnPolicyDrivesItInEveryEvaluator) {
+  const auto p = random_policy(6, 0.5), q = random_policy(8, 0.5);
+  const Terrain t = terrain_from_seed(1003);
+  SimConfig cfg;
+  cfg.duration_s = 4;
+  SimConfig with_p = cfg;
+  use_learned_policy(with_p, p);
+  const Design d = *parse_design("bblwbb");
+  const EvalResult by_p = simulate(d, t, with_p), tripod = simulate(d, t, cfg);
+  std::vector<EvalJob> jobs{{d, &t, p.get()}, {d, &t, q.get()}, {d, &t}};
+  SerialEvaluator serial(cfg);
+  ProcessPoolEvaluator pool(cfg, 2);
+  const auto a = serial.evaluate(jobs), b = pool.evaluate(jobs);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a[0], by_p);
+  EXPECT_NE(a[1].distance_m, a[0].distance_m);
+  EXPECT_EQ(a[2], tripod);
+  CachedEvaluator cached(std::make_unique<SerialEvaluator>(cfg));
+  EXPECT_THROW(cached.evaluate(jobs), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace robogan::sim
 
@@ -211,11 +234,27 @@ EsConfig small_config() {
   return c;
 }
 
+// The evaluators of a run: in this process, or on `workers` forked processes.
+struct Evaluators {
+  std::unique_ptr<sim::Evaluator> training, validation;
+  explicit Evaluators(const EsConfig& c, int workers) {
+    if (workers == 1) {
+      training = std::make_unique<sim::SerialEvaluator>(training_sim_config(c));
+      validation = std::make_unique<sim::SerialEvaluator>(sim::SimConfig{});
+    } else {
+      training = std::make_unique<sim::ProcessPoolEvaluator>(training_sim_config(c), workers);
+      validation = std::make_unique<sim::ProcessPoolEvaluator>(sim::SimConfig{}, workers);
+    }
+  }
+  EsEvaluators operator()() { return {*training, *validation}; }
+};
+
 TEST(PolicyEs, IterationsDoNotDependOnTheWorkerCount) {
   EsState a = initial_state(small_config()), b = a;
+  Evaluators one(small_config(), 1), two(small_config(), 2);
   for (int i = 0; i < 2; ++i) {
-    es_iteration(a, 1);
-    es_iteration(b, 2);
+    es_iteration(a, one());
+    es_iteration(b, two());
   }
   EXPECT_EQ(a.theta, b.theta);
   EXPECT_NE(a.theta, initial_state(small_config()).theta);
@@ -223,14 +262,15 @@ TEST(PolicyEs, IterationsDoNotDependOnTheWorkerCount) {
 }
 
 TEST(PolicyEs, ResumingFromACheckpointContinuesExactly) {
+  Evaluators two(small_config(), 2);
   EsState straight = initial_state(small_config());
-  for (int i = 0; i < 4; ++i) es_iteration(straight, 2);
+  for (int i = 0; i < 4; ++i) es_iteration(straight, two());
   EsState first = initial_state(small_config());
-  for (int i = 0; i < 2; ++i) es_iteration(first, 2);
+  for (int i = 0; i < 2; ++i) es_iteration(first, two());
   EsState resumed;
   std::string err;
   ASSERT_TRUE(parse_state(serialize_state(first), &resumed, &err)) << err;
-  for (int i = 0; i < 2; ++i) es_iteration(resumed, 2);
+  for (int i = 0; i < 2; ++i) es_iteration(resumed, two());
   EXPECT_EQ(resumed.theta, straight.theta);
   EXPECT_EQ(resumed.adam_m, straight.adam_m);
   EXPECT_EQ(resumed.adam_v, straight.adam_v);

@@ -124,6 +124,17 @@ TEST(Evolution, TypeSwapRateAppliesToEveryChildOfBothEAsAndIsAConfigKey) {
   EXPECT_THROW(apply_config_json(R"({"type_swap_rate": -0.1})", "x", t), std::runtime_error);
 }
 
+// What apply_config_json says of `text` read as my.json ("" when it takes it).
+std::string config_error(const std::string& text) {
+  TrainConfig t;
+  try {
+    apply_config_json(text, "my.json", t);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(TrainConfig, PresetsAndConfigErrorsNameTheSourceAndKey) {
   EXPECT_TRUE(preset_config("default"));
   EXPECT_TRUE(preset_config("quick"));
@@ -132,25 +143,39 @@ TEST(TrainConfig, PresetsAndConfigErrorsNameTheSourceAndKey) {
   apply_config_json(R"({"iterations": 7, "crowding": true})", "x.json", c);
   EXPECT_EQ(c.iterations, 7);
   EXPECT_TRUE(c.evolution.crowding);
-  auto message = [](const std::string& text) {
-    TrainConfig t;
-    try {
-      apply_config_json(text, "my.json", t);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_EQ(message(R"({"iteratons": 7})"), "my.json: unknown setting \"iteratons\"");
-  EXPECT_EQ(message(R"({"episodes": 3})"), "my.json: \"episodes\" must be 1, 2, 4 or 8");
-  EXPECT_EQ(message("{\"iterations\": "), "my.json: not valid JSON (byte 16)");
-  EXPECT_EQ(message(R"({"g_lr": "fast"})"), "my.json: \"g_lr\" must be a number");
-  EXPECT_EQ(message(R"({"designs_per_terrain": 8, "immigrants_per_terrain": 8})"),
+  EXPECT_EQ(config_error(R"({"iteratons": 7})"), "my.json: unknown setting \"iteratons\"");
+  EXPECT_EQ(config_error(R"({"episodes": 3})"), "my.json: \"episodes\" must be 1, 2, 4 or 8");
+  EXPECT_EQ(config_error("{\"iterations\": "), "my.json: not valid JSON (byte 16)");
+  EXPECT_EQ(config_error(R"({"g_lr": "fast"})"), "my.json: \"g_lr\" must be a number");
+  EXPECT_EQ(config_error(R"({"designs_per_terrain": 8, "immigrants_per_terrain": 8})"),
             "my.json: \"immigrants_per_terrain\" must be below \"designs_per_terrain\" (8)");
   // Round trip through the JSON the run dir keeps.
   TrainConfig back;
   apply_config_json(config_to_json(c), "round trip", back);
   EXPECT_EQ(config_to_json(back), config_to_json(c));
+}
+
+// A run trained with a learned policy names it in its J (checkpoint, tables, model), and its
+// config.json reads back to the same J; a tripod run's JSON is as it was before the key existed.
+TEST(TrainConfig, TheControllerIsPartOfTheRunsJ) {
+  TrainConfig tripod = *preset_config("default");
+  EXPECT_EQ(config_to_json(tripod).find("controller"), std::string::npos);
+  TrainConfig learned = tripod;
+  learned.controller = sim::ControllerKind::kLearned;
+  learned.policy_hash = "a92bca62";
+  const std::string identity = sim::j_identity(learned.sim_config());
+  EXPECT_NE(identity.find("learned 1 policy a92bca62"), std::string::npos) << identity;
+  EXPECT_NE(identity, sim::j_identity(tripod.sim_config()));
+  TrainConfig back;
+  apply_config_json(config_to_json(learned), "round trip", back);
+  EXPECT_EQ(back.controller, sim::ControllerKind::kLearned);
+  EXPECT_EQ(sim::j_identity(back.sim_config()), identity);
+  EXPECT_EQ(config_error(R"({"controller": "learned"})"),
+            "my.json: \"policy_hash\" goes with \"controller\": \"learned\", and only with it");
+  EXPECT_EQ(config_error(R"({"policy_hash": "a92bca62"})"),
+            "my.json: \"policy_hash\" goes with \"controller\": \"learned\", and only with it");
+  EXPECT_EQ(config_error(R"({"controller": "neural"})"), "my.json: \"controller\" must be \"tripod\" or \"learned\"");
+  EXPECT_EQ(config_error(R"({"controller": "learned", "policy_hash": "A92BCA6"})"), "my.json: \"policy_hash\" must be 8 hex digits");
 }
 
 TEST(TrainConfig, TrainingTerrainsNeverCollideWithEvaluationSeeds) {

@@ -102,11 +102,15 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std
     throw Failure("run dir " + run_dir + ": no checkpoint.bin (not a training run, or not started)");
   }
   const std::string bytes = read_or_fail(path, "checkpoint");
+  std::unique_ptr<gan::Trainer> trainer;
   try {
-    return gan::Trainer::load_checkpoint(bytes);
+    trainer = gan::Trainer::load_checkpoint(bytes);
   } catch (const std::exception& e) {
     throw Failure("checkpoint " + path + ": " + e.what());
   }
+  // A run trained with a learned policy keeps the file: its J simulates with that policy again.
+  load_controller_of(trainer->config(), (fs::path(run_dir) / kRunControllerFile).string(), "run dir " + run_dir);
+  return trainer;
 }
 
 void write_or_fail(const std::filesystem::path& path, std::string_view bytes) {
@@ -134,6 +138,26 @@ void apply_controller(const std::string& choice, sim::SimConfig& config) {
   auto policy = sim::load_policy_file(file, &err);
   if (!policy) throw Failure("--controller: " + err);
   sim::use_learned_policy(config, std::make_shared<const sim::ModularPolicy>(std::move(*policy)));
+}
+
+void apply_controller(const std::string& choice, gan::TrainConfig& config) {
+  sim::SimConfig s;
+  apply_controller(choice, s);
+  config.controller = s.controller;
+  config.policy_hash = s.policy_hash.data();
+}
+
+void load_controller_of(const gan::TrainConfig& config, const std::string& file, const std::string& what) {
+  if (config.controller != sim::ControllerKind::kLearned) return;
+  const std::string path = file.empty() ? shipped_controller_path() : file;
+  std::string err;
+  auto policy = sim::load_policy_file(path, &err);
+  if (!policy) throw Failure(what + ": " + err);
+  sim::SimConfig s;
+  sim::use_learned_policy(s, std::make_shared<const sim::ModularPolicy>(std::move(*policy)));
+  if (config.policy_hash != s.policy_hash.data())
+    throw Failure(what + ": " + path + " is the learned policy " + s.policy_hash.data() + ", not " + config.policy_hash +
+                  ", the one its J names");
 }
 
 std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to, int from) {

@@ -22,6 +22,7 @@
 
 namespace robogan::gan {
 class Trainer;
+struct TrainConfig;
 }
 
 namespace robogan::cli {
@@ -50,6 +51,12 @@ struct TerrainChoice {
 // shipped share/robogan/controller.rgc beside this program) and registered for the process and
 // its workers. UsageError for another name, Failure naming the file when it cannot be read.
 void apply_controller(const std::string& choice, sim::SimConfig& config);
+// The same into a training configuration: its controller and the policy's hash.
+void apply_controller(const std::string& choice, gan::TrainConfig& config);
+// Loads and registers the learned policy `config` names from `file` (empty: the shipped one), for
+// a command that simulates with a run's or a model's J; Failure starting with `what` when the
+// file is missing, damaged or another policy. Nothing for the tripod.
+void load_controller_of(const gan::TrainConfig& config, const std::string& file, const std::string& what);
 // The shipped policy file: ../share/robogan/controller.rgc from this program's directory.
 std::string shipped_controller_path();
 
@@ -99,7 +106,9 @@ std::string read_or_fail(const std::filesystem::path& path, const std::string& w
 void write_or_fail(const std::filesystem::path& path, std::string_view bytes);
 
 // The training run in run_dir (its checkpoint.bin, or another checkpoint file there such as
-// best.bin); Failure naming the file when it is missing or damaged.
+// best.bin); Failure naming the file when it is missing or damaged. A run trained with a learned
+// policy has it registered from the run dir's copy (kRunControllerFile).
+inline constexpr const char* kRunControllerFile = "controller.rgc";
 std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std::string& file = "checkpoint.bin");
 
 // The rows of a per-iteration CSV such as metrics.csv or validation.csv (header dropped) whose

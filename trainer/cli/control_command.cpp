@@ -41,6 +41,7 @@ struct ControlTrainCmd {
     c->add_option("--run-dir", run_dir, "directory of the run")->required();
     c->add_flag("--resume", resume, "continue the run in --run-dir from its checkpoint (its settings; --iterations may extend it)");
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
+    add_mpi_options(c);
     c->add_option("--iterations", iterations, "iterations in all (default 300)")->check(CLI::Range(1, 1000000));
     c->add_option("--seed", config.seed, "seed of the whole run");
     c->add_option("--pairs", config.pairs, "antithetic pairs (tasks) per iteration")->check(CLI::Range(1, 4096));
@@ -74,6 +75,16 @@ struct ControlTrainCmd {
     const fs::path dir(run_dir);
     const fs::path checkpoint = dir / "checkpoint.bin";
     control::EsState state;
+    // Signals before the evaluators: under MPI they install their own SIGTERM handler, which must win.
+    const std::atomic<bool>& stop = stop_on_signals();
+    std::unique_ptr<sim::Evaluator> training, validation;
+    auto evaluators = [&]() -> control::EsEvaluators {
+      if (!training) {
+        training = make_batch_evaluator(control::training_sim_config(state.config), threads);
+        validation = make_batch_evaluator(sim::SimConfig{}, threads);
+      }
+      return {*training, *validation};
+    };
     std::vector<std::string> rows;
     if (resume) {
       if (!fs::exists(checkpoint)) throw Failure(checkpoint.string() + ": no checkpoint to resume");
@@ -93,8 +104,7 @@ struct ControlTrainCmd {
       // Iteration 0: the initial network adds nothing to the tripod, so this is the tripod's score.
       sim::ModularPolicy p;
       p.parameters() = state.theta;
-      const int workers = threads > 0 ? threads : sim::online_cores();
-      state.best_validation_m = control::validation_score(state.config, p, workers, &state.episodes);
+      state.best_validation_m = control::validation_score(state.config, p, evaluators().validation, &state.episodes);
       state.best_iteration = 0;
       state.best_theta = state.theta;
       char row[200];
@@ -103,15 +113,13 @@ struct ControlTrainCmd {
       rows.push_back(row);
       save(state, rows);
     }
-    const int workers = threads > 0 ? threads : sim::online_cores();
-    const std::atomic<bool>& stop = stop_on_signals();
     Progress progress("control-train");
     const int total = state.config.iterations;
     const int first = state.iteration;
     auto session_start = std::chrono::steady_clock::now();
     const double wall_before = state.wall_s;
     while (state.iteration < total && !stop) {
-      const control::IterationReport rep = control::es_iteration(state, workers);
+      const control::IterationReport rep = control::es_iteration(state, evaluators());
       state.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count();
       char row[240];
       std::snprintf(row, sizeof row, "%d,%llu,%.1f,%.6f,%s,%.6f\n", rep.iteration, static_cast<unsigned long long>(state.episodes),

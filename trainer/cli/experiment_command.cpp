@@ -53,9 +53,7 @@ struct ExperimentCmd {
   void run() {
     experiments::SuiteSettings s = experiments::paper_suite(quick, seed);
     s.threads = threads;
-    sim::SimConfig chosen;
-    apply_controller(controller, chosen);  // loads and registers a learned policy
-    s.controller = chosen.controller;
+    apply_controller(controller, s.robogan);  // loads and registers a learned policy
     if (!terrain_seeds.empty()) s.terrains = parse_seed_range(terrain_seeds, "--terrain-seeds");
     if (!validation_seeds.empty()) s.validation_terrains = parse_seed_range(validation_seeds, "--validation-seeds");
     for (std::uint64_t v : s.validation_terrains)

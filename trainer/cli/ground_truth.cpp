@@ -16,18 +16,16 @@ namespace robogan::cli {
 namespace fs = std::filesystem;
 
 // The exhaustive table of one terrain: J of every design, by design index.
-std::string table_name(std::uint64_t seed, const gan::TrainConfig& c, sim::ControllerKind controller) {
+std::string table_name(std::uint64_t seed, const gan::TrainConfig& c) {
   std::string name = "exhaustive-seed" + std::to_string(seed) + "-e" + std::to_string(c.episodes);
   if (c.duration_s != 20.0 || c.dt_s != 0.02) {
     char extra[64];
     std::snprintf(extra, sizeof extra, "-d%g-dt%g", c.duration_s, c.dt_s);
     name += extra;
   }
-  if (controller != sim::ControllerKind::kTripod) {
-    sim::SimConfig s;
-    sim::set_controller(s, controller);  // a learned policy's tables are named by its hash too
-    name += std::string("-") + sim::controller_name(controller) + (s.policy_hash[0] ? std::string("-") + s.policy_hash.data() : "");
-  }
+  // A learned policy's tables are named by its hash too.
+  if (c.controller != sim::ControllerKind::kTripod)
+    name += std::string("-") + sim::controller_name(c.controller) + (c.policy_hash.empty() ? "" : "-" + c.policy_hash);
   return name + ".csv";
 }
 
@@ -83,17 +81,12 @@ std::optional<std::vector<double>> current_table(const std::string& path, const 
 }  // namespace
 
 
-std::string table_identity(const gan::TrainConfig& c, sim::ControllerKind controller) {
-  sim::SimConfig s = c.sim_config();
-  sim::set_controller(s, controller);
-  return sim::j_identity(s);
-}
+std::string table_identity(const gan::TrainConfig& c) { return sim::j_identity(c.sim_config()); }
 
 std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed, const gan::TrainConfig& c,
-                                     const Terrain& terrain, const std::function<sim::Evaluator&()>& pool,
-                                     sim::ControllerKind controller) {
-  const std::string path = (fs::path(dir) / table_name(seed, c, controller)).string();
-  const std::string identity = table_identity(c, controller);
+                                     const Terrain& terrain, const std::function<sim::Evaluator&()>& pool) {
+  const std::string path = (fs::path(dir) / table_name(seed, c)).string();
+  const std::string identity = table_identity(c);
   if (auto t = current_table(path, identity)) return *t;
   std::vector<sim::EvalJob> jobs;
   for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &terrain});

@@ -13,15 +13,14 @@
 
 namespace robogan::cli {
 
-// exhaustive-seed<N>-e<episodes>[-d<duration>-dt<dt>][-<controller>].csv
-std::string table_name(std::uint64_t seed, const gan::TrainConfig& c, sim::ControllerKind controller);
-// The identity of the J that exhaustive_table computes for c and controller.
-std::string table_identity(const gan::TrainConfig& c, sim::ControllerKind controller);
+// exhaustive-seed<N>-e<episodes>[-d<duration>-dt<dt>][-learned-<policy hash>].csv
+std::string table_name(std::uint64_t seed, const gan::TrainConfig& c);
+// The identity of the J that exhaustive_table computes for c (its controller included).
+std::string table_identity(const gan::TrainConfig& c);
 // The table of `seed` in `dir`, computed with `pool()` (with progress) and written there when
 // missing or of another J (its first line "# j: ..." names the J; a table of another J gets one
 // line on stderr and is recomputed, never mixed in); `pool` is called only then, so callers can create it lazily.
 std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed, const gan::TrainConfig& c,
-                                     const Terrain& terrain, const std::function<sim::Evaluator&()>& pool,
-                                     sim::ControllerKind controller = sim::ControllerKind::kTripod);
+                                     const Terrain& terrain, const std::function<sim::Evaluator&()>& pool);
 
 }  // namespace robogan::cli

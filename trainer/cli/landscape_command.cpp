@@ -46,16 +46,15 @@ struct LandscapeCmd {
 
   void run() {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
-    sim::SimConfig sim_config = config.sim_config();
-    apply_controller(controller, sim_config);
-    const sim::ControllerKind kind = sim_config.controller;
+    apply_controller(controller, config);
+    const sim::SimConfig sim_config = config.sim_config();
     std::unique_ptr<sim::Evaluator> pool;  // only when a table must be computed
     std::vector<std::vector<double>> tables;
     auto lazy_pool = [&]() -> sim::Evaluator& {
       if (!pool) pool = make_batch_evaluator(sim_config, threads);
       return *pool;
     };
-    for (std::uint64_t s : seeds) tables.push_back(exhaustive_table(ground_truth, s, config, terrain_from_seed(s), lazy_pool, kind));
+    for (std::uint64_t s : seeds) tables.push_back(exhaustive_table(ground_truth, s, config, terrain_from_seed(s), lazy_pool));
     const experiments::LandscapeSummary sum = experiments::summarize_landscape(tables);
     const Design fixed = design_from_index(sum.best_fixed_index);
     if (!picture.empty()) draw(seeds, tables, sum);
@@ -75,7 +74,7 @@ struct LandscapeCmd {
       json hist = json::object();
       for (const auto& [family, n] : sum.family_histogram) hist[family] = n;
       std::cout << json{{"terrain_version", kTerrainVersion},
-                        {"j_identity", table_identity(config, kind)},
+                        {"j_identity", table_identity(config)},
                         {"terrains", rows},
                         {"families", hist},
                         {"best_fixed_design", to_string(fixed)},

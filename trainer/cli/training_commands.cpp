@@ -26,6 +26,7 @@
 #include "robogan/model_writer.hpp"
 #include "robogan/robogan_model_generated.h"
 #include "robogan/runtime/model.hpp"
+#include "sim/modular_policy.hpp"
 #ifdef ROBOGAN_HAVE_MPI
 #include "sim/mpi_evaluator.hpp"
 #endif
@@ -70,7 +71,7 @@ struct Validation {
 };
 
 struct TrainCmd {
-  std::string preset = "default", config_file, run_dir, validate_seeds, ground_truth;
+  std::string preset = "default", config_file, run_dir, validate_seeds, ground_truth, controller;
   bool crowding = false, resume = false, as_json = false;
   int threads = 0;
   std::optional<int> iterations;
@@ -81,6 +82,9 @@ struct TrainCmd {
     c->add_option("--preset", preset, "named settings: default, quick, or paper (the paper's method as written)")->check(CLI::IsMember({"default", "quick", "paper"}));
     c->add_option("--config", config_file, "JSON file of settings over the preset (see README)");
     c->add_flag("--crowding", crowding, "evolve with deterministic crowding instead of the classical GA");
+    c->add_option("--controller", controller,
+                  "the robots' controller in training: tripod (the default) or learned[=FILE] (default: the shipped "
+                  "controller.rgc); the run dir keeps the policy, and its J, tables and model name it");
     c->add_option("--run-dir", run_dir, "directory for config.json, checkpoint.bin, metrics.csv")->required();
     c->add_flag("--resume", resume, "continue the run in --run-dir from its checkpoint");
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
@@ -111,9 +115,21 @@ struct TrainCmd {
     if (crowding) config.evolution.crowding = true;
     if (iterations) config.iterations = *iterations;
     if (seed) config.seed = *seed;
+    if (!controller.empty()) {
+      apply_controller(controller, config);
+    } else if (config.controller == sim::ControllerKind::kLearned) {
+      throw UsageError("config " + config_file + " names the learned policy " + config.policy_hash +
+                       ": pass --controller learned=FILE with that policy");
+    }
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
+    if (config.controller == sim::ControllerKind::kLearned) {
+      std::string err;
+      if (!sim::save_policy_file((dir / kRunControllerFile).string(), *sim::learned_policy(), &err)) throw Failure(err);
+    } else {
+      fs::remove(dir / kRunControllerFile);
+    }
     write_or_fail(dir / "config.json", gan::config_to_json(config));
     write_or_fail(dir / "metrics.csv", gan::metrics_csv_header());
     fs::remove(dir / "validation.json");
@@ -128,9 +144,10 @@ struct TrainCmd {
   }
 
   std::unique_ptr<gan::Trainer> resume_run(const fs::path& dir) {
-    if (!config_file.empty() || crowding || iterations || seed || !validate_seeds.empty() || !ground_truth.empty())
+    if (!config_file.empty() || crowding || iterations || seed || !validate_seeds.empty() || !ground_truth.empty() ||
+        !controller.empty())
       throw UsageError("--resume continues with the run's own settings: drop --config, --crowding, --iterations, --seed, "
-                       "--validate-seeds and --ground-truth");
+                       "--validate-seeds, --ground-truth and --controller");
     auto trainer = load_trainer(run_dir);
     remove_interrupted_writes(dir);
     // Keep the metrics of the iterations the checkpoint holds; later rows are redone.
@@ -374,7 +391,7 @@ struct ExportCmd {
 
 // ---- quality ----------------------------------------------------------------------------
 struct QualityCmd {
-  std::string run_dir, model_file, limits, terrain_seeds = "1001-1020", ground_truth;
+  std::string run_dir, model_file, limits, terrain_seeds = "1001-1020", ground_truth, policy_file;
   experiments::QualitySettings settings;
   int threads = 0, inventories = 8, hedge = 0;
   double min_ratio = 0;
@@ -386,6 +403,9 @@ struct QualityCmd {
                                             "with --ground-truth, against each terrain's exhaustive optimum.");
     auto* run_opt = c->add_option("--run-dir", run_dir, "training run (its checkpoint)");
     c->add_option("--model", model_file, "with --limits: a model file (.rgm) instead of a run")->excludes(run_opt);
+    c->add_option("--policy", policy_file,
+                  "with --model of a generator trained with a learned controller: its policy file, for the tables' J "
+                  "(default: the shipped controller.rgc; a run dir keeps its own)");
     c->add_option("--limits", limits,
                   "emergency answers: \"random\" (per terrain, all available plus --inventories drawn of each kind: a type "
                   "missing, one short, two short, a random kit) or a FILE of limits, one per line (--max syntax)");
@@ -415,6 +435,7 @@ struct QualityCmd {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
     if (run_dir.empty() && model_file.empty()) throw UsageError("quality: --run-dir (or, with --limits, --model) is required");
     if (hedge > 0 && limits.empty()) throw UsageError("--hedge needs --limits (the answers through the runtime)");
+    if (!policy_file.empty() && model_file.empty()) throw UsageError("--policy goes with --model (a run dir keeps its own policy)");
     if (!limits.empty()) return run_limits(seeds);
     if (!model_file.empty()) throw UsageError("--model needs --limits");
     auto trainer = load_trainer(run_dir, checkpoint_file(best));
@@ -465,6 +486,7 @@ struct QualityCmd {
       model = std::make_unique<experiments::GeneratorProposer>(read_or_fail(model_file, "model"), settings.samples);
       const auto* t = model->model().flatbuffer()->training();
       if (t != nullptr && t->config_json() != nullptr) gan::apply_config_json(t->config_json()->str(), model_file, config);
+      load_controller_of(config, policy_file, "model " + model_file);
     } else {
       auto trainer = load_trainer(run_dir, checkpoint_file(best));
       config = trainer->config();

@@ -1,9 +1,5 @@
 #include "policy_es.hpp"
 
-#include <sys/mman.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -45,14 +41,17 @@ std::vector<double> noise(std::uint64_t seed, int iteration, int pair, std::size
   return eps;
 }
 
-double episode_distance(const Task& task, const std::vector<double>& theta, double duration_s) {
-  auto policy = std::make_shared<sim::ModularPolicy>();
-  policy->parameters() = theta;
-  sim::LearnedController controller(policy);
-  sim::SimConfig cfg;
-  cfg.duration_s = duration_s;
-  const sim::EvalResult r = sim::simulate_episode(task.design, terrain_from_seed(task.terrain_seed), cfg, controller);
-  return r.distance_m;
+// The distances of `jobs`; std::runtime_error naming the first failed one.
+std::vector<double> distances(sim::Evaluator& evaluator, std::span<const sim::EvalJob> jobs) {
+  const std::vector<sim::EvalResult> res = evaluator.evaluate(jobs);
+  std::vector<double> d(res.size());
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    if (sim::is_failure(res[i].reason))
+      throw std::runtime_error("the policy-training episode of " + to_string(jobs[i].design) + " on terrain " +
+                               std::to_string(jobs[i].terrain->params.seed) + " failed (" + sim::stop_reason_name(res[i].reason) + ")");
+    d[i] = res[i].distance_m;
+  }
+  return d;
 }
 
 }  // namespace
@@ -77,64 +76,50 @@ EsState initial_state(const EsConfig& config) {
   return s;
 }
 
-std::vector<double> parallel_map(int n, int workers, const std::function<double(int)>& fn) {
-  std::vector<double> out(static_cast<std::size_t>(n));
-  if (workers <= 1 || n <= 1) {
-    for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = fn(i);
-    return out;
-  }
-  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(n);
-  void* shared = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (shared == MAP_FAILED) throw std::runtime_error(std::string("mmap: ") + std::strerror(errno));
-  auto* results = static_cast<double*>(shared);
-  std::vector<pid_t> pids;
-  for (int w = 0; w < workers; ++w) {
-    const pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-    if (pid == 0) {
-      for (int i = w; i < n; i += workers) results[i] = fn(i);
-      _exit(0);
-    }
-    pids.push_back(pid);
-  }
-  bool failed = false;
-  for (pid_t pid : pids) {
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-    failed |= !WIFEXITED(status) || WEXITSTATUS(status) != 0;
-  }
-  std::copy(results, results + n, out.begin());
-  munmap(shared, bytes);
-  if (failed) throw std::runtime_error("a policy-training worker process died");
-  return out;
+sim::SimConfig training_sim_config(const EsConfig& config) {
+  sim::SimConfig cfg;
+  cfg.duration_s = config.episode_s;
+  sim::set_episodes(cfg, 1);
+  return cfg;
 }
 
-double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, int workers, std::uint64_t* episodes) {
+double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, sim::Evaluator& validation, std::uint64_t* episodes) {
   const int n = config.validation_tasks;
-  const std::vector<double> j = parallel_map(n, workers, [&](int i) {
+  std::vector<Terrain> terrains;
+  std::vector<sim::EvalJob> jobs;
+  terrains.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
     const Task task = validation_task(config.seed, i);
-    auto p = std::make_shared<sim::ModularPolicy>(policy);
-    sim::LearnedController controller(p);
-    return sim::simulate(task.design, terrain_from_seed(task.terrain_seed), sim::SimConfig{}, controller).distance_m;
-  });
+    terrains.push_back(terrain_from_seed(task.terrain_seed));
+    jobs.push_back({task.design, &terrains.back(), &policy});
+  }
+  const std::vector<double> j = distances(validation, jobs);
   if (episodes) *episodes += static_cast<std::uint64_t>(2 * n);
   return std::accumulate(j.begin(), j.end(), 0.0) / n;
 }
 
-IterationReport es_iteration(EsState& s, int workers) {
+IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
   const EsConfig& c = s.config;
   const int it = s.iteration + 1;
   const std::size_t dim = s.theta.size();
   const int n = 2 * c.pairs;
   // Episode 2k runs theta + sigma eps_k, 2k+1 theta - sigma eps_k, both on task k.
-  const std::vector<double> f = parallel_map(n, workers, [&](int e) {
-    const int k = e / 2;
+  std::vector<Terrain> terrains;
+  std::vector<sim::ModularPolicy> policies(static_cast<std::size_t>(n));
+  std::vector<sim::EvalJob> jobs;
+  terrains.reserve(static_cast<std::size_t>(c.pairs));
+  for (int k = 0; k < c.pairs; ++k) {
+    const Task task = training_task(c, it, k);
+    terrains.push_back(terrain_from_seed(task.terrain_seed));
     const std::vector<double> eps = noise(c.seed, it, k, dim);
-    std::vector<double> theta = s.theta;
-    const double sign = e % 2 == 0 ? 1.0 : -1.0;
-    for (std::size_t i = 0; i < dim; ++i) theta[i] += sign * c.sigma * eps[i];
-    return episode_distance(training_task(c, it, k), theta, c.episode_s);
-  });
+    for (int sign = 1; sign >= -1; sign -= 2) {
+      sim::ModularPolicy& p = policies[jobs.size()];
+      p.parameters() = s.theta;
+      for (std::size_t i = 0; i < dim; ++i) p.parameters()[i] += sign * c.sigma * eps[i];
+      jobs.push_back({task.design, &terrains.back(), &p});
+    }
+  }
+  const std::vector<double> f = distances(evaluators.training, jobs);
   s.episodes += static_cast<std::uint64_t>(n);
   // Signed ranks of |difference|: robust to the tasks' different scales (a wheeled robot's
   // difference is metres, a stuck leg's centimetres).
@@ -173,7 +158,7 @@ IterationReport es_iteration(EsState& s, int workers) {
   if (c.validate_every > 0 && it % c.validate_every == 0) {
     sim::ModularPolicy p;
     p.parameters() = s.theta;
-    rep.validation_m = validation_score(c, p, workers, &s.episodes);
+    rep.validation_m = validation_score(c, p, evaluators.validation, &s.episodes);
     rep.validated = true;
     if (rep.validation_m > s.best_validation_m) {
       s.best_validation_m = rep.validation_m;

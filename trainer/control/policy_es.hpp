@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/evaluator.hpp"
 #include "sim/modular_policy.hpp"
 #include "sim/simulation.hpp"
 
@@ -68,19 +69,27 @@ struct IterationReport {
   bool validated = false;
 };
 
-// One iteration on `workers` forked processes (1: in this process).
-IterationReport es_iteration(EsState& state, int workers);
+// What a run simulates with, local forked workers or MPI ranks alike (make_batch_evaluator):
+// `training` with training_sim_config (one episode of episode_s from the centre start), and
+// `validation` with the full J (sim::SimConfig{}). Every job carries its own policy
+// (EvalJob::policy), so results depend on the jobs alone, not on who ran them.
+sim::SimConfig training_sim_config(const EsConfig& config);
+struct EsEvaluators {
+  sim::Evaluator& training;
+  sim::Evaluator& validation;
+};
 
-// Mean J of a policy over the validation tasks (with the same workers); also what the tripod
-// scores there when policy has zero output layers.
-double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, int workers, std::uint64_t* episodes = nullptr);
+// One iteration. std::runtime_error when an episode fails (its worker died or ran away): a lost
+// episode would bias the gradient, so the iteration is not taken; resume from the checkpoint.
+IterationReport es_iteration(EsState& state, const EsEvaluators& evaluators);
+
+// Mean J of a policy over the validation tasks; also what the tripod scores there when policy
+// has zero output layers.
+double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, sim::Evaluator& validation,
+                        std::uint64_t* episodes = nullptr);
 
 // The checkpoint file: "RGES", version, payload bytes, CRC32, then the state.
 std::string serialize_state(const EsState& state);
 bool parse_state(std::string_view bytes, EsState* state, std::string* error);
-
-// Runs fn(i) for i in [0, n) on `workers` forked processes, each result a double written to
-// shared memory; results in index order. A worker that dies throws std::runtime_error.
-std::vector<double> parallel_map(int n, int workers, const std::function<double(int)>& fn);
 
 }  // namespace robogan::control

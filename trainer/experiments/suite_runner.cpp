@@ -24,15 +24,10 @@ namespace fs = std::filesystem;
 using cli::Failure;
 using nlohmann::json;
 
-sim::SimConfig SuiteSettings::sim() const {
-  sim::SimConfig c = robogan.sim_config();
-  sim::set_controller(c, controller);
-  return c;
-}
+sim::SimConfig SuiteSettings::sim() const { return robogan.sim_config(); }
 
 std::string SuiteSettings::controller_label() const {
-  const sim::SimConfig c = sim();
-  return std::string(sim::controller_name(controller)) + (c.policy_hash[0] ? std::string(" ") + c.policy_hash.data() : "");
+  return std::string(sim::controller_name(robogan.controller)) + (robogan.policy_hash.empty() ? "" : " " + robogan.policy_hash);
 }
 
 json SuiteSettings::to_json() const {
@@ -156,7 +151,7 @@ class SuiteRunner {
       TestTerrain t;
       t.seed = seed;
       t.terrain = terrain_from_seed(seed);
-      t.table = cli::exhaustive_table(truth_dir_.string(), seed, s_.robogan, t.terrain, lazy_pool, s_.controller);
+      t.table = cli::exhaustive_table(truth_dir_.string(), seed, s_.robogan, t.terrain, lazy_pool);
       t.optimum_m = *std::max_element(t.table.begin(), t.table.end());
       t.near_optimal = count_near_optimal(t.table, t.optimum_m);
       // The table holds J of every design, so the lookup never simulates (a miss would).

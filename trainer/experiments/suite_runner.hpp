@@ -44,8 +44,7 @@ struct SuiteSettings {
   int candidates = 10;                  // designs a real-time method proposes per query
   int samples = 64;                     // latent samples of a runtime query
   int ga_iterations = 50;
-  gan::TrainConfig robogan;             // RoboGAN's training, and the J of every table
-  sim::ControllerKind controller = sim::ControllerKind::kTripod;
+  gan::TrainConfig robogan;             // RoboGAN's training, and the J of every table (its controller too)
   std::uint64_t seed = 1;               // of every random choice of the suite
   int threads = 0;                      // simulation workers: not part of the suite's identity
 

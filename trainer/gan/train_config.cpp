@@ -2,6 +2,7 @@
 
 #include "robogan/module_limits.hpp"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -14,6 +15,11 @@ sim::SimConfig TrainConfig::sim_config() const {
   c.duration_s = duration_s;
   c.dt_s = dt_s;
   sim::set_episodes(c, episodes);
+  c.controller = controller;
+  if (controller == sim::ControllerKind::kLearned) {
+    const std::size_t n = std::min(policy_hash.size(), c.policy_hash.size() - 1);
+    std::copy_n(policy_hash.begin(), n, c.policy_hash.begin());
+  }
   return c;
 }
 
@@ -98,7 +104,7 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   // The settings are the keys config_to_json writes, so every config.json a run wrote reads back.
   static const json known = json::parse(config_to_json(TrainConfig{}));
   for (const auto& [key, value] : j.items()) {
-    if (!known.contains(key)) throw std::runtime_error(source + ": unknown setting \"" + key + "\"");
+    if (!known.contains(key) && key != "controller" && key != "policy_hash") throw std::runtime_error(source + ": unknown setting \"" + key + "\"");
   }
   if (j.contains("preset")) {
     if (!j["preset"].is_string()) throw std::runtime_error(source + ": \"preset\" must be a string");
@@ -140,10 +146,26 @@ void apply_config_json(const std::string& text, const std::string& source, Train
   take(j, "duration_s", c.duration_s, source, 0.1, 600);
   take(j, "dt_s", c.dt_s, source, 1e-4, 0.05);
   take(j, "checkpoint_every", c.checkpoint_every, source, 1, 1e7);
+  if (j.contains("controller")) {
+    const json& v = j["controller"];
+    const auto kind = v.is_string() ? sim::parse_controller(v.get<std::string>()) : std::nullopt;
+    if (!kind) throw std::runtime_error(source + ": \"controller\" must be \"tripod\" or \"learned\"");
+    c.controller = *kind;
+    c.policy_hash.clear();
+  }
+  if (j.contains("policy_hash")) {
+    const json& v = j["policy_hash"];
+    const std::string h = v.is_string() ? v.get<std::string>() : "";
+    if (h.size() != 8 || h.find_first_not_of("0123456789abcdef") != std::string::npos)
+      throw std::runtime_error(source + ": \"policy_hash\" must be 8 hex digits");
+    c.policy_hash = h;
+  }
+  if ((c.controller == sim::ControllerKind::kLearned) != !c.policy_hash.empty())
+    throw std::runtime_error(source + ": \"policy_hash\" goes with \"controller\": \"learned\", and only with it");
 }
 
 std::string config_to_json(const TrainConfig& c) {
-  const json j = {{"preset", c.preset},
+  json j = {{"preset", c.preset},
                   {"seed", c.seed},
                   {"iterations", c.iterations},
                   {"terrains_per_iteration", c.terrains_per_iteration},
@@ -170,6 +192,10 @@ std::string config_to_json(const TrainConfig& c) {
                   {"duration_s", c.duration_s},
                   {"dt_s", c.dt_s},
                   {"checkpoint_every", c.checkpoint_every}};
+  if (c.controller != sim::ControllerKind::kTripod) {
+    j["controller"] = sim::controller_name(c.controller);
+    j["policy_hash"] = c.policy_hash;
+  }
   return j.dump(2) + "\n";
 }
 

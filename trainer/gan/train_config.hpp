@@ -38,6 +38,11 @@ struct TrainConfig {
   int episodes = sim::episodes_of(sim::SimConfig{});  // the one J, as eval and exhaustive use
   double duration_s = 20.0;
   double dt_s = 0.02;
+  // The robots' controller during training (README, Learned controller): the tripod, or a
+  // learned policy named by its file's hash; a run dir keeps the file itself as controller.rgc.
+  // config.json holds both keys only for a learned one, so older runs read back unchanged.
+  sim::ControllerKind controller = sim::ControllerKind::kTripod;
+  std::string policy_hash;  // kLearned: 8 hex digits
   int checkpoint_every = 10;
 
   int batch() const { return terrains_per_iteration * designs_per_terrain; }

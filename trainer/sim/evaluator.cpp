@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "learned_controller.hpp"
 #include "robogan/random.hpp"
 
 namespace robogan::sim {
@@ -21,11 +22,18 @@ int online_cores() {
   return n > 0 ? static_cast<int>(n) : 1;
 }
 
+EvalResult evaluate_job(const EvalJob& job, const SimConfig& config) {
+  if (job.policy == nullptr) return simulate(job.design, *job.terrain, config);
+  // Not owned: the job's policy outlives the call.
+  LearnedController controller(std::shared_ptr<const ModularPolicy>(std::shared_ptr<void>(), job.policy));
+  return simulate(job.design, *job.terrain, config, controller);
+}
+
 std::vector<EvalResult> SerialEvaluator::evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress) {
   std::vector<EvalResult> out;
   out.reserve(jobs.size());
   for (const EvalJob& job : jobs) {
-    out.push_back(simulate(job.design, *job.terrain, config_));
+    out.push_back(evaluate_job(job, config_));
     if (progress) progress(out.size(), jobs.size());
   }
   return out;
@@ -79,7 +87,7 @@ struct Worker {
   signal(SIGTERM, SIG_IGN);
   std::uint32_t index = 0;
   while (read_all(in, &index, sizeof index)) {
-    WireResult w{index, simulate(jobs[index].design, *jobs[index].terrain, cfg)};
+    WireResult w{index, evaluate_job(jobs[index], cfg)};
     if (!write_all(out, &w, sizeof w)) break;
   }
   _exit(0);
@@ -207,6 +215,7 @@ std::vector<EvalResult> CachedEvaluator::evaluate(std::span<const EvalJob> jobs,
   std::unordered_map<std::uint64_t, std::size_t> in_batch;  // duplicates within the batch run once
   std::vector<std::size_t> slot(jobs.size());
   for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (jobs[i].policy != nullptr) throw std::invalid_argument("CachedEvaluator: a job with its own policy has no cache key");
     const std::uint64_t k = key(jobs[i]);
     if (const auto hit = cache_.find(k); hit != cache_.end()) {
       ++hits_;

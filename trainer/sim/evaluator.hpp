@@ -24,7 +24,14 @@ namespace robogan::sim {
 struct EvalJob {
   Design design;
   const Terrain* terrain = nullptr;  // must outlive the evaluate() call
+  // When set, the job drives with this learned policy instead of the evaluator's controller:
+  // the controller's training (control/policy_es.hpp) runs a batch of perturbed policies at once.
+  // Must outlive the evaluate() call; CachedEvaluator refuses such jobs (a policy has no cache key).
+  const ModularPolicy* policy = nullptr;
 };
+
+// J of one job with `config` (its own policy, if it names one): what every evaluator computes.
+EvalResult evaluate_job(const EvalJob& job, const SimConfig& config);
 
 // Called as results arrive: (done, total).
 using ProgressFn = std::function<void(std::size_t, std::size_t)>;

@@ -113,6 +113,25 @@ Terrain get_terrain(Reader& r) {
   return t;
 }
 
+void put_policy(Writer& w, const ModularPolicy& p) {
+  const std::string bytes = serialize_policy(p);
+  w.put(static_cast<std::uint32_t>(bytes.size()));
+  w.bytes.insert(w.bytes.end(), bytes.begin(), bytes.end());
+}
+
+ModularPolicy get_policy(Reader& r, const char* what) {
+  std::string bytes(r.get<std::uint32_t>(), '\0');
+  for (char& ch : bytes) ch = r.get<char>();
+  std::string err;
+  auto p = parse_policy(bytes, &err);
+  if (!p) fail(std::string("MPI: ") + what + ": " + err);
+  return std::move(*p);
+}
+
+// A batch entry: design index, terrain slot, policy slot (kNoPolicy: the context's controller).
+constexpr std::size_t kJobBytes = 6;
+constexpr std::uint16_t kNoPolicy = 0xffff;
+
 std::vector<char> receive(const MPI_Status& probed) {
   int count = 0;
   check(MPI_Get_count(&probed, MPI_BYTE, &count), "get_count");
@@ -215,6 +234,7 @@ int mpi_worker_loop() {
   SimConfig config;
   double job_timeout_s = 120.0;
   std::vector<Terrain> terrains;
+  std::vector<ModularPolicy> policies;  // the jobs' own, by slot
   Outbox out;
   Backoff wait;
   for (;;) {
@@ -233,26 +253,24 @@ int mpi_worker_loop() {
     if (st.MPI_TAG == kContext) {
       config = in.get<SimConfig>();
       job_timeout_s = in.get<double>();
-      std::string policy(in.get<std::uint32_t>(), '\0');
-      for (char& ch : policy) ch = in.get<char>();
-      if (!policy.empty()) {
-        std::string err;
-        auto p = parse_policy(policy, &err);
-        if (!p) fail("MPI: the learned policy of the context: " + err);
-        set_learned_policy(std::make_shared<const ModularPolicy>(std::move(*p)));
-      }
+      if (in.get<std::uint8_t>() != 0) set_learned_policy(std::make_shared<const ModularPolicy>(get_policy(in, "the context's learned policy")));
       terrains.resize(in.get<std::uint32_t>());
       for (Terrain& t : terrains) t = get_terrain(in);
+      policies.clear();
+      for (std::uint32_t k = in.get<std::uint32_t>(); k > 0; --k) policies.push_back(get_policy(in, "a job's learned policy"));
       continue;
     }
     if (st.MPI_TAG != kBatch) continue;
     const auto batch = in.get<std::uint32_t>();
-    std::vector<EvalJob> jobs((msg.size() - in.at) / 4);
+    std::vector<EvalJob> jobs((msg.size() - in.at) / kJobBytes);
     for (EvalJob& j : jobs) {
       const auto design = in.get<std::uint16_t>();
       const auto slot = in.get<std::uint16_t>();
+      const auto policy = in.get<std::uint16_t>();
       if (slot >= terrains.size()) fail("MPI: batch names terrain " + std::to_string(slot) + " of " + std::to_string(terrains.size()));
-      j = {design_from_index(design), &terrains[slot]};
+      if (policy != kNoPolicy && policy >= policies.size())
+        fail("MPI: batch names policy " + std::to_string(policy) + " of " + std::to_string(policies.size()));
+      j = {design_from_index(design), &terrains[slot], policy == kNoPolicy ? nullptr : &policies[policy]};
     }
     // One forked process, as the local pool uses: a crash or a runaway episode scores
     // kWorkerFailed here too instead of taking the rank down.
@@ -299,20 +317,30 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
   context.put(config_);
   context.put(job_timeout_s_);
   // A learned controller's policy travels with the context: every rank drives with the same one.
-  std::string policy;
-  if (config_.controller == ControllerKind::kLearned && learned_policy()) policy = serialize_policy(*learned_policy());
-  context.put(static_cast<std::uint32_t>(policy.size()));
-  for (char ch : policy) context.put(ch);
+  const bool learned = config_.controller == ControllerKind::kLearned && learned_policy();
+  context.put(static_cast<std::uint8_t>(learned));
+  if (learned) put_policy(context, *learned_policy());
+  // The distinct terrains and job policies of this call, by slot.
   std::unordered_map<const Terrain*, std::uint16_t> slot;
   std::vector<const Terrain*> terrains;
+  std::unordered_map<const ModularPolicy*, std::uint16_t> policy_slot;
+  std::vector<const ModularPolicy*> policies;
   for (const EvalJob& j : jobs) {
-    if (slot.contains(j.terrain)) continue;
-    if (terrains.size() == 0xffff) throw std::invalid_argument("MpiEvaluator: more than 65535 terrains in one batch");
-    slot.emplace(j.terrain, static_cast<std::uint16_t>(terrains.size()));
-    terrains.push_back(j.terrain);
+    if (!slot.contains(j.terrain)) {
+      if (terrains.size() == 0xffff) throw std::invalid_argument("MpiEvaluator: more than 65535 terrains in one batch");
+      slot.emplace(j.terrain, static_cast<std::uint16_t>(terrains.size()));
+      terrains.push_back(j.terrain);
+    }
+    if (j.policy != nullptr && !policy_slot.contains(j.policy)) {
+      if (policies.size() == kNoPolicy) throw std::invalid_argument("MpiEvaluator: more than 65534 policies in one batch");
+      policy_slot.emplace(j.policy, static_cast<std::uint16_t>(policies.size()));
+      policies.push_back(j.policy);
+    }
   }
   context.put(static_cast<std::uint32_t>(terrains.size()));
   for (const Terrain* t : terrains) put_terrain(context, *t);
+  context.put(static_cast<std::uint32_t>(policies.size()));
+  for (const ModularPolicy* p : policies) put_policy(context, *p);
 
   struct Batch {
     std::uint32_t id;
@@ -345,6 +373,7 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
     for (std::size_t i = next; i < next + size; ++i) {
       batch.put(static_cast<std::uint16_t>(design_index(jobs[i].design)));
       batch.put(slot.at(jobs[i].terrain));
+      batch.put(jobs[i].policy == nullptr ? kNoPolicy : policy_slot.at(jobs[i].policy));
     }
     outbox.send(std::move(batch.bytes), w, kBatch);
     if (r.in_flight.empty()) r.last_heard = Clock::now();
