@@ -121,6 +121,31 @@ interrupt() {  # interrupt NAME SIGNAL EXPECTED_STDERR -- extra train options
 interrupt killed KILL "MPI job ended by SIGTERM" --
 interrupt hung STOP "MPI rank [12] has sent nothing for" -- --rank-timeout 3
 
+# control-train: a worker rank killed mid-run ends the job with one line naming the checkpoint;
+# --resume on 2 ranks ends in the uninterrupted run's checkpoint (but for wall time) and policy.
+ck=(control-train --iterations 60 --pairs 4 --episode 3 --validate-every 10 --validation-tasks 2 --seed 7)
+"$T" "${ck[@]}" --run-dir "$dir/k1" --threads 2 >/dev/null 2>"$dir/err" || bad "control-train local: $(cat "$dir/err")"
+mpi 3 "${ck[@]}" --run-dir "$dir/k3" >/dev/null 2>"$dir/k3.err" &
+launcher=$!
+for _ in $(seq 1200); do [ "$(rows "$dir/k3/metrics.csv")" -ge 4 ] && break; sleep 0.02; done
+victim=$(rank_pid "$launcher" 1)
+[ -n "$victim" ] && kill -KILL "$victim"
+wait "$launcher"; rc=$?
+at=$(rows "$dir/k3/metrics.csv")
+[ -n "$victim" ] && [ "$at" -lt 61 ] && [ "$rc" -ne 0 ] && ok || bad "control-train killed: not stopped mid-run (pid '$victim', rows $at, exit $rc)"
+[ "$(grep -c '^robogan-train: ' "$dir/k3.err")" -eq 1 ] && grep -q "^robogan-train: MPI job ended by SIGTERM.*checkpoint.bin holds iteration [0-9]*: continue with --resume" "$dir/k3.err" && ok ||
+  { bad "control-train killed: want one line naming the checkpoint:"; cat "$dir/k3.err"; }
+if mpi 2 control-train --run-dir "$dir/k3" --resume >/dev/null 2>"$dir/err"; then
+  python3 - "$dir/k1/checkpoint.bin" "$dir/k3/checkpoint.bin" <<'PY' && ok || bad "control-train resumed on 2 ranks: checkpoint differs"
+import sys
+a, b = (open(p, "rb").read() for p in sys.argv[1:3])
+assert len(a) == len(b) and a[16:92] == b[16:92] and a[100:] == b[100:]
+PY
+  cmp -s "$dir/k1/policy.rgc" "$dir/k3/policy.rgc" && ok || bad "control-train resumed on 2 ranks: policy.rgc differs"
+else
+  bad "control-train resume on 2 ranks failed: $(cat "$dir/err")"
+fi
+
 # The whole job paused (kill -STOP of mpirun and every process under it, as Ctrl-Z does) for longer
 # than --rank-timeout, then continued: no rank counts as hung, and the run ends as the straight one.
 tree() { local p; for p in $(pgrep -P "$1"); do echo "$p"; tree "$p"; done; }

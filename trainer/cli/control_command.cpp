@@ -17,6 +17,9 @@
 #include "sim/learned_controller.hpp"
 #include "progress.hpp"
 #include "robogan/atomic_file.hpp"
+#ifdef ROBOGAN_HAVE_MPI
+#include "sim/mpi_evaluator.hpp"
+#endif
 
 namespace robogan::cli {
 
@@ -118,17 +121,31 @@ struct ControlTrainCmd {
     const int first = state.iteration;
     auto session_start = std::chrono::steady_clock::now();
     const double wall_before = state.wall_s;
-    while (state.iteration < total && !stop) {
-      const control::IterationReport rep = control::es_iteration(state, evaluators());
-      state.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count();
-      char row[240];
-      std::snprintf(row, sizeof row, "%d,%llu,%.1f,%.6f,%s,%.6f\n", rep.iteration, static_cast<unsigned long long>(state.episodes),
-                    state.wall_s, rep.train_mean_m, rep.validated ? std::to_string(rep.validation_m).c_str() : "",
-                    state.best_validation_m);
-      rows.push_back(row);
-      save(state, rows);
-      progress.update(static_cast<std::size_t>(state.iteration - first), static_cast<std::size_t>(total - first));
+    int saved = state.iteration;  // the iteration checkpoint.bin holds
+    auto run_iterations = [&] {
+      while (state.iteration < total && !stop) {
+        const control::IterationReport rep = control::es_iteration(state, evaluators());
+        state.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count();
+        char row[240];
+        std::snprintf(row, sizeof row, "%d,%llu,%.1f,%.6f,%s,%.6f\n", rep.iteration, static_cast<unsigned long long>(state.episodes),
+                      state.wall_s, rep.train_mean_m, rep.validated ? std::to_string(rep.validation_m).c_str() : "",
+                      state.best_validation_m);
+        rows.push_back(row);
+        save(state, rows);
+        saved = state.iteration;
+        progress.update(static_cast<std::size_t>(state.iteration - first), static_cast<std::size_t>(total - first));
+      }
+    };
+#ifdef ROBOGAN_HAVE_MPI
+    try {
+      run_iterations();
+    } catch (const sim::RankFailure& e) {
+      throw sim::RankFailure(std::string(e.what()) + "; " + checkpoint.string() + " holds iteration " + std::to_string(saved) +
+                             ": continue with --resume, with any number of ranks");
     }
+#else
+    run_iterations();
+#endif
     const json summary = {{"run_dir", run_dir},
                           {"iterations", state.iteration},
                           {"episodes", state.episodes},
