@@ -234,7 +234,7 @@ int mpi_worker_loop() {
   SimConfig config;
   double job_timeout_s = 120.0;
   std::vector<Terrain> terrains;
-  std::vector<ModularPolicy> policies;  // the jobs' own, by slot
+  std::unordered_map<std::uint16_t, ModularPolicy> policies;  // the jobs' own of this call, by slot
   Outbox out;
   Backoff wait;
   for (;;) {
@@ -257,20 +257,23 @@ int mpi_worker_loop() {
       terrains.resize(in.get<std::uint32_t>());
       for (Terrain& t : terrains) t = get_terrain(in);
       policies.clear();
-      for (std::uint32_t k = in.get<std::uint32_t>(); k > 0; --k) policies.push_back(get_policy(in, "a job's learned policy"));
       continue;
     }
     if (st.MPI_TAG != kBatch) continue;
     const auto batch = in.get<std::uint32_t>();
+    for (std::uint32_t k = in.get<std::uint32_t>(); k > 0; --k) {
+      const auto at = in.get<std::uint16_t>();
+      policies.insert_or_assign(at, get_policy(in, "a job's learned policy"));
+    }
     std::vector<EvalJob> jobs((msg.size() - in.at) / kJobBytes);
     for (EvalJob& j : jobs) {
       const auto design = in.get<std::uint16_t>();
       const auto slot = in.get<std::uint16_t>();
       const auto policy = in.get<std::uint16_t>();
       if (slot >= terrains.size()) fail("MPI: batch names terrain " + std::to_string(slot) + " of " + std::to_string(terrains.size()));
-      if (policy != kNoPolicy && policy >= policies.size())
-        fail("MPI: batch names policy " + std::to_string(policy) + " of " + std::to_string(policies.size()));
-      j = {design_from_index(design), &terrains[slot], policy == kNoPolicy ? nullptr : &policies[policy]};
+      const auto known = policies.find(policy);
+      if (policy != kNoPolicy && known == policies.end()) fail("MPI: batch names policy " + std::to_string(policy) + ", never sent");
+      j = {design_from_index(design), &terrains[slot], policy == kNoPolicy ? nullptr : &known->second};
     }
     // One forked process, as the local pool uses: a crash or a runaway episode scores
     // kWorkerFailed here too instead of taking the rank down.
@@ -320,7 +323,8 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
   const bool learned = config_.controller == ControllerKind::kLearned && learned_policy();
   context.put(static_cast<std::uint8_t>(learned));
   if (learned) put_policy(context, *learned_policy());
-  // The distinct terrains and job policies of this call, by slot.
+  // The distinct terrains and job policies of this call, by slot (terrains go with the context,
+  // policies with the batches).
   std::unordered_map<const Terrain*, std::uint16_t> slot;
   std::vector<const Terrain*> terrains;
   std::unordered_map<const ModularPolicy*, std::uint16_t> policy_slot;
@@ -339,8 +343,6 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
   }
   context.put(static_cast<std::uint32_t>(terrains.size()));
   for (const Terrain* t : terrains) put_terrain(context, *t);
-  context.put(static_cast<std::uint32_t>(policies.size()));
-  for (const ModularPolicy* p : policies) put_policy(context, *p);
 
   struct Batch {
     std::uint32_t id;
@@ -348,6 +350,7 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
   };
   struct Rank {
     bool has_context = false;
+    std::vector<bool> has_policy;  // by slot: sent with an earlier batch of this call
     std::deque<Batch> in_flight;
     Clock::time_point last_heard;
   };
@@ -368,8 +371,24 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
     // batches are large (few messages) and the last ones small (ranks finish together).
     const std::size_t left = jobs.size() - next;
     const std::size_t size = std::clamp<std::size_t>(left / (4 * static_cast<std::size_t>(n_workers)), 1, 256);
+    // A job's own policy goes with the first batch that needs it on this rank: each policy
+    // travels once per rank that runs it, not to every rank (a policy is 33 KB).
     Writer batch;
     batch.put(batch_id);
+    std::vector<std::uint16_t> fresh;
+    r.has_policy.resize(policies.size());
+    for (std::size_t i = next; i < next + size; ++i) {
+      if (jobs[i].policy == nullptr) continue;
+      const std::uint16_t p = policy_slot.at(jobs[i].policy);
+      if (r.has_policy[p]) continue;
+      r.has_policy[p] = true;
+      fresh.push_back(p);
+    }
+    batch.put(static_cast<std::uint32_t>(fresh.size()));
+    for (std::uint16_t p : fresh) {
+      batch.put(p);
+      put_policy(batch, *policies[p]);
+    }
     for (std::size_t i = next; i < next + size; ++i) {
       batch.put(static_cast<std::uint16_t>(design_index(jobs[i].design)));
       batch.put(slot.at(jobs[i].terrain));

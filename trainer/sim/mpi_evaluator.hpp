@@ -3,10 +3,10 @@
 // (ROBOGAN_MPI, see the top-level CMakeLists.txt).
 //
 // Protocol (MPI_COMM_WORLD, one message kind per tag, messages between a pair never overtake):
-//   0 -> w  context   the SimConfig (with its learned policy, if any), the terrains and the jobs'
-//                     own policies (EvalJob::policy) of one evaluate() call, once per call and
-//                     worker, before that worker's first batch of the call;
-//   0 -> w  batch     (design index, terrain slot, policy slot) triples: 6 bytes per job;
+//   0 -> w  context   the SimConfig (with its learned policy, if any) and the terrains of one
+//                     evaluate() call, once per call and worker, before that worker's first batch;
+//   0 -> w  batch     the jobs' own policies (EvalJob::policy) this worker has not had in this
+//                     call, then (design index, terrain slot, policy slot) triples: 6 bytes per job;
 //   w -> 0  results   the batch's EvalResults in batch order: 16 bytes per job;
 //   w -> 0  alive     a heartbeat, at most one a second, while a long batch runs;
 //   0 -> w  stop      leave the worker loop.
