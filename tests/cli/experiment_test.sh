@@ -65,13 +65,16 @@ for k in (0, 1):
         if int(best[0]) != t[k]["chosen_iteration"] or abs(float(best[1]) - t[k]["chosen_validation_score"]) > 1e-6:
             problems.append(f"{m} seed {k}: chose iteration {t[k]['chosen_iteration']}, validation best {best}")
         if not os.path.exists(f"{d}/train/{m}/seed-{k}/best.bin"): problems.append(f"{m} seed {k}: no best.bin")
+        # Every learned method records its failed evaluations (a lost worker scores 0), as RoboGAN does.
+        if type(t[k].get("failed_evaluations")) is not int: problems.append(f"{m} seed {k}: failed evaluations {t[k].get('failed_evaluations')}")
         if by[m]["max_j_m"]["train_seeds"] != 2: problems.append(f"{m}: figures over {by[m]['max_j_m']['train_seeds']} seeds")
 for m in ("random", "ga-50"):
     if by[m]["trainings"] or by[m]["max_j_m"]["train_seeds"] != 1: problems.append(f"{m}: has training seeds")
 if len(s["claims"]) != 5 or any(type(c["held"]) is not bool for c in s["claims"]): problems.append("claims")
 report = open(f"{d}/report.md").read()
 for needle in ["## Table I", "## Table II", "## Ground truth", "Regret", "GA-50", "RoboGAN-crowding", "MolGAN", "Q-learning", "Fit2form",
-               "## Query-to-query spread", "Random inventory, constrained query", "| 5.73 ± 0.22 |", "validation terrains (2001,"]:
+               "## Query-to-query spread", "Random inventory, constrained query", "| 5.73 ± 0.22 |", "validation terrains (2001,",
+               "| Failed evaluations |"]:
     if needle not in report: problems.append(f"report lacks {needle}")
 if report.lower().count("held**") != 5: problems.append("report: not 5 claims")  # "**Held**" and "**Not held**"
 renders = sorted(f for f in os.listdir(d) if f.startswith("top_design_") and f.endswith(".png"))

@@ -107,6 +107,16 @@ TEST(SuiteMethods, TrainingMetricsAreReadByColumnName) {
   ASSERT_EQ(baseline.size(), 2u);
   EXPECT_EQ(baseline[1].evaluations, 128);
   EXPECT_DOUBLE_EQ(baseline[1].mean_j_m, 0.75);
+  EXPECT_EQ(failed_evaluations(baseline), -1);  // no failures column: not recorded
+  EXPECT_EQ(failed_evaluations(gan), 0);
+  // A learned baseline resumed from before its failures column: the old rows still count, and
+  // the training's failures are then unknown, not 0.
+  const auto resumed = read_training_metrics(
+      "iteration,evaluations,mean_j_m,best_j_m,loss,wall_s,failures\n1,64,0.5,1,0,1.0\n2,128,0.75,1,0,2.0,3\n");
+  ASSERT_EQ(resumed.size(), 2u);
+  EXPECT_EQ(resumed[1].failures, 3);
+  EXPECT_EQ(failed_evaluations(resumed), -1);
+  EXPECT_EQ(failed_evaluations({resumed[1]}), 3);
   EXPECT_TRUE(read_training_metrics("iteration,evaluations,mean_j_m\n").empty());
   EXPECT_THROW(read_training_metrics("iteration,mean_j_m\n1,2\n"), std::runtime_error);
 }

@@ -11,7 +11,7 @@ Fit2Form::Fit2Form(const BaselineConfig& config)
 LearnedBaseline::StepResult Fit2Form::train_step(const gan::TerrainBatch& batch, sim::Evaluator& evaluator, Rng& rng) {
   const gan::GeneratedBatch gen = gan::generate_batch(g_, batch.maps, batch.inventory, batch.terrain_of, rng);
   StepResult r;
-  r.j_m = simulate_batch(evaluator, gen.designs, batch);
+  r.j_m = simulate_batch(evaluator, gen.designs, batch, &r.failures);
   for (double j : r.j_m) r.loss -= j / static_cast<double>(r.j_m.size());  // -mean J
   g_.backward(policy_gradient_dlogits(gen.probs, gen.designs, r.j_m, batch.terrain_of));
   opt_.step();

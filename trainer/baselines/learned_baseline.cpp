@@ -15,12 +15,13 @@
 
 namespace robogan::baselines {
 
-std::string baseline_metrics_csv_header() { return "iteration,evaluations,mean_j_m,best_j_m,loss,wall_s\n"; }
+// failures last: a resumed run from before the column keeps its rows (read_training_metrics).
+std::string baseline_metrics_csv_header() { return "iteration,evaluations,mean_j_m,best_j_m,loss,wall_s,failures\n"; }
 
 std::string baseline_metrics_csv_row(const BaselineMetrics& m) {
   char line[256];
-  std::snprintf(line, sizeof line, "%d,%lld,%.6f,%.6f,%.6f,%.2f\n", m.iteration, m.evaluations, m.mean_j_m, m.best_j_m,
-                m.loss, m.wall_s);
+  std::snprintf(line, sizeof line, "%d,%lld,%.6f,%.6f,%.6f,%.2f,%lld\n", m.iteration, m.evaluations, m.mean_j_m, m.best_j_m,
+                m.loss, m.wall_s, m.failures);
   return line;
 }
 
@@ -47,6 +48,7 @@ BaselineMetrics LearnedBaseline::step(sim::CachedEvaluator& evaluator) {
   m.evaluations = evaluations_;
   m.loss = r.loss;
   m.wall_s = wall_s_;
+  m.failures = r.failures;
   for (double j : r.j_m) {
     m.mean_j_m += j / static_cast<double>(r.j_m.size());
     m.best_j_m = std::max(m.best_j_m, j);
@@ -113,8 +115,11 @@ gan::Discriminator seeded_discriminator(const BaselineConfig& config, std::uint6
   return gan::Discriminator(config.net, rng);
 }
 
-std::vector<double> simulate_batch(sim::Evaluator& evaluator, std::span<const Design> designs, const gan::TerrainBatch& batch) {
-  return gan::score(evaluator, designs, batch.terrain_of, batch.terrains).j_m;
+std::vector<double> simulate_batch(sim::Evaluator& evaluator, std::span<const Design> designs, const gan::TerrainBatch& batch,
+                                   long long* failures) {
+  gan::Scored s = gan::score(evaluator, designs, batch.terrain_of, batch.terrains);
+  *failures = s.failures;
+  return std::move(s.j_m);
 }
 
 }  // namespace robogan::baselines

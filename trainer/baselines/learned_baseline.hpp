@@ -49,6 +49,7 @@ struct BaselineMetrics {
   double mean_j_m = 0, best_j_m = 0;  // of this iteration's proposals
   double loss = 0;
   double wall_s = 0;            // cumulative
+  long long failures = 0;       // this iteration's evaluations that failed (scored 0), as RoboGAN's metrics
 };
 std::string baseline_metrics_csv_header();
 std::string baseline_metrics_csv_row(const BaselineMetrics& m);
@@ -85,6 +86,7 @@ class LearnedBaseline {
  protected:
   struct StepResult {
     std::vector<double> j_m;  // the iteration's simulated proposals
+    long long failures = 0;   // of them, evaluations that failed (scored 0)
     double loss = 0;
   };
   virtual StepResult train_step(const gan::TerrainBatch& batch, sim::Evaluator& evaluator, Rng& rng) = 0;
@@ -108,7 +110,8 @@ std::unique_ptr<LearnedBaseline> make_baseline(std::string_view name, const Base
 gan::Generator seeded_generator(const BaselineConfig& config, std::uint64_t salt);
 gan::Discriminator seeded_discriminator(const BaselineConfig& config, std::uint64_t salt);
 
-// J of each design on its batch terrain (failures score 0).
-std::vector<double> simulate_batch(sim::Evaluator& evaluator, std::span<const Design> designs, const gan::TerrainBatch& batch);
+// J of each design on its batch terrain (failures score 0; *failures counts them).
+std::vector<double> simulate_batch(sim::Evaluator& evaluator, std::span<const Design> designs, const gan::TerrainBatch& batch,
+                                   long long* failures);
 
 }  // namespace robogan::baselines

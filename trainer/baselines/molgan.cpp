@@ -17,7 +17,7 @@ LearnedBaseline::StepResult MolGan::train_step(const gan::TerrainBatch& batch, s
   const auto n = static_cast<int>(batch.terrain_of.size());
   const gan::GeneratedBatch gen = gan::generate_batch(g_, batch.maps, batch.inventory, batch.terrain_of, rng);
   StepResult r;
-  r.j_m = simulate_batch(evaluator, gen.designs, batch);
+  r.j_m = simulate_batch(evaluator, gen.designs, batch, &r.failures);
   // Random designs are the real data; then BGAN against the updated discriminator, plus the reward term.
   gan::discriminator_step(d_, d_opt_, batch.maps, batch.inventory, batch.terrain_of, random_designs(n, rng), gen.designs);
   const gan::BganGeneratorLoss adversarial =

@@ -107,7 +107,7 @@ LearnedBaseline::StepResult QLearning::train_step(const gan::TerrainBatch& batch
   const double epsilon = 1.0 + (config_.q_epsilon_end - 1.0) * progress();
   const std::vector<Design> designs = rollout(batch.maps, batch.terrain_of, epsilon, ModuleLimits{}, rng);
   StepResult r;
-  r.j_m = simulate_batch(evaluator, designs, batch);
+  r.j_m = simulate_batch(evaluator, designs, batch, &r.failures);
   for (std::size_t i = 0; i < designs.size(); ++i)
     remember(batch.terrains[static_cast<std::size_t>(batch.terrain_of[i])].params.seed, designs[i], r.j_m[i]);
   for (int u = 0; u < config_.q_updates; ++u) r.loss += update(rng) / config_.q_updates;

@@ -417,13 +417,14 @@ std::string report_markdown(const ReportInputs& in) {
     md += "| " + m.info.label + " | " + std::to_string(m.max_j.seeds) + " | " + spread(m.max_j) + " | " + spread(m.distinct, "%.1f") +
           " | " + spread(m.emergency_filter) + " | " + spread(m.emergency_constrained) + " | " + spread(m.kit_constrained) + " |\n";
   md += "\n## Training budget (simulator evaluations) and the chosen checkpoints\n\n| Method | Training seed | Evaluations | "
-        "Iterations | Chosen checkpoint (iteration) | Its validation score | Wall time |\n|---|---|---|---|---|---|---|\n";
+        "Iterations | Chosen checkpoint (iteration) | Its validation score | Wall time | Failed evaluations |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : in.summary)
     for (std::size_t k = 0; k < m.info.trainings.size(); ++k) {
       const TrainingInfo& t = m.info.trainings[k];
       md += "| " + m.info.label + " | " + std::to_string(k) + " | " + std::to_string(t.evaluations) + " | " +
             std::to_string(t.iterations) + " | " + std::to_string(t.chosen_iteration) + " | " + fmt("%.3f", t.chosen_score) + " | " +
-            seconds(t.wall_s) + " |\n";
+            seconds(t.wall_s) + " | " + (t.failures < 0 ? std::string("not recorded") : std::to_string(t.failures)) + " |\n";
     }
   md += "\n## Ground truth: each test terrain's exhaustive optimum\n\n| Terrain seed | Max block height (m) | Optimum | J (m) | "
         "Designs within " + fmt("%g", kNearOptimal_m) + " m |";
@@ -466,7 +467,8 @@ json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
                    {"iterations", t.iterations},
                    {"wall_s", t.wall_s},
                    {"chosen_iteration", t.chosen_iteration},
-                   {"chosen_validation_score", num(t.chosen_score)}});
+                   {"chosen_validation_score", num(t.chosen_score)},
+                   {"failed_evaluations", t.failures < 0 ? json() : json(t.failures)}});
     return a;
   };
   auto stat = [](const Stat& s) {

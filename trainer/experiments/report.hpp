@@ -48,6 +48,7 @@ struct TrainingInfo {
   int iterations = 0;
   int chosen_iteration = -1;   // best on the validation terrains
   double chosen_score = kNaN;  // its validation score
+  long long failures = -1;     // failed evaluations (scored 0) in training; -1: not recorded
 };
 
 struct MethodInfo {

@@ -497,18 +497,31 @@ std::vector<TrainingMetricsRow> read_training_metrics(const std::string& csv) {
   const bool per_iteration = column.count("generated_mean_j_m") > 0;
   const std::size_t iteration = index("iteration"), evaluations = index("evaluations"),
                     mean_j = index(per_iteration ? "generated_mean_j_m" : "mean_j_m");
+  const std::size_t failures = column.count("failures") ? column["failures"] : SIZE_MAX;
+  // A row needs the columns read: a learned baseline's rows from before the failures column
+  // (kept by a resumed run) still count.
+  const std::size_t needed = std::max({iteration, evaluations, mean_j}) + 1;
   std::vector<TrainingMetricsRow> rows;
   long long cumulative = 0;
   while (std::getline(in, line)) {
     std::vector<double> f;
     std::stringstream ss(line);
     while (std::getline(ss, cell, ',')) f.push_back(std::atof(cell.c_str()));
-    if (f.size() < column.size()) continue;  // not a whole row
+    if (f.size() < needed) continue;  // not a whole row
     const auto e = static_cast<long long>(f[evaluations]);
     cumulative = per_iteration ? cumulative + e : e;
-    rows.push_back({static_cast<int>(f[iteration]), cumulative, f[mean_j]});
+    rows.push_back({static_cast<int>(f[iteration]), cumulative, f[mean_j], failures < f.size() ? static_cast<long long>(f[failures]) : -1});
   }
   return rows;
+}
+
+long long failed_evaluations(const std::vector<TrainingMetricsRow>& rows) {
+  long long n = 0;
+  for (const TrainingMetricsRow& r : rows) {
+    if (r.failures < 0) return -1;
+    n += r.failures;
+  }
+  return n;
 }
 
 }  // namespace robogan::experiments

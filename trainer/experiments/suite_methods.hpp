@@ -109,7 +109,10 @@ struct TrainingMetricsRow {
   int iteration = 0;
   long long evaluations = 0;  // cumulative simulator evaluations
   double mean_j_m = 0;        // mean J of the iteration's proposed designs
+  long long failures = -1;    // its evaluations that failed (scored 0); -1: not recorded (older runs)
 };
+// Failed evaluations over a training's rows; -1 when a row did not record them.
+long long failed_evaluations(const std::vector<TrainingMetricsRow>& rows);
 // Read by column name: RoboGAN's metrics.csv (evaluations per iteration, generated_mean_j_m) or a
 // learned baseline's (cumulative evaluations, mean_j_m). std::runtime_error naming a missing column.
 std::vector<TrainingMetricsRow> read_training_metrics(const std::string& csv);

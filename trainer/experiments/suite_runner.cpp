@@ -378,7 +378,8 @@ class SuiteRunner {
       MethodInfo m{std::string(kMethods[i].name), std::string(kMethods[i].label), kMethods[i].kind == MethodKind::kRealTime};
       for (const auto& method : methods_[i])
         if (const auto& t = method->training)
-          m.trainings.push_back({t->evaluations, t->wall_s, t->iterations, t->chosen_iteration, t->chosen_score});
+          m.trainings.push_back({t->evaluations, t->wall_s, t->iterations, t->chosen_iteration, t->chosen_score,
+                                 failed_evaluations(read_training_metrics(t->metrics_csv))});
       methods.push_back(m);
     }
     ReportInputs in;
