@@ -136,16 +136,20 @@ struct ControlTrainCmd {
         progress.update(static_cast<std::size_t>(state.iteration - first), static_cast<std::size_t>(total - first));
       }
     };
-#ifdef ROBOGAN_HAVE_MPI
+    // A lost rank or a failed episode: the iteration is not taken, the checkpoint is the one to continue from.
+    auto resumable = [&](const char* what) {
+      return std::string(what) + "; " + checkpoint.string() + " holds iteration " + std::to_string(saved) +
+             ": continue with --resume, with any number of ranks";
+    };
     try {
       run_iterations();
+#ifdef ROBOGAN_HAVE_MPI
     } catch (const sim::RankFailure& e) {
-      throw sim::RankFailure(std::string(e.what()) + "; " + checkpoint.string() + " holds iteration " + std::to_string(saved) +
-                             ": continue with --resume, with any number of ranks");
-    }
-#else
-    run_iterations();
+      throw sim::RankFailure(resumable(e.what()));
 #endif
+    } catch (const std::runtime_error& e) {
+      throw Failure(resumable(e.what()));
+    }
     const json summary = {{"run_dir", run_dir},
                           {"iterations", state.iteration},
                           {"episodes", state.episodes},
