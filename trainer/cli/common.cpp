@@ -124,6 +124,19 @@ std::string shipped_controller_path() {
   return (exe.parent_path() / ROBOGAN_DATA_FROM_BIN / "controller.rgc").lexically_normal().string();
 }
 
+namespace {
+
+// Loads the policy file and makes config drive with it (registered for the process and its
+// workers); Failure starting with `what` when it cannot be read.
+void use_policy_file(const std::string& path, const std::string& what, sim::SimConfig& config) {
+  std::string err;
+  auto policy = sim::load_policy_file(path, &err);
+  if (!policy) throw Failure(what + ": " + err);
+  sim::use_learned_policy(config, std::make_shared<const sim::ModularPolicy>(std::move(*policy)));
+}
+
+}  // namespace
+
 void apply_controller(const std::string& choice, sim::SimConfig& config) {
   const std::string name = choice.substr(0, choice.find('='));
   const auto kind = sim::parse_controller(name);
@@ -133,11 +146,7 @@ void apply_controller(const std::string& choice, sim::SimConfig& config) {
     config.controller = *kind;
     return;
   }
-  const std::string file = name == choice ? shipped_controller_path() : choice.substr(choice.find('=') + 1);
-  std::string err;
-  auto policy = sim::load_policy_file(file, &err);
-  if (!policy) throw Failure("--controller: " + err);
-  sim::use_learned_policy(config, std::make_shared<const sim::ModularPolicy>(std::move(*policy)));
+  use_policy_file(name == choice ? shipped_controller_path() : choice.substr(choice.find('=') + 1), "--controller", config);
 }
 
 void apply_controller(const std::string& choice, gan::TrainConfig& config) {
@@ -150,11 +159,8 @@ void apply_controller(const std::string& choice, gan::TrainConfig& config) {
 void load_controller_of(const gan::TrainConfig& config, const std::string& file, const std::string& what) {
   if (config.controller != sim::ControllerKind::kLearned) return;
   const std::string path = file.empty() ? shipped_controller_path() : file;
-  std::string err;
-  auto policy = sim::load_policy_file(path, &err);
-  if (!policy) throw Failure(what + ": " + err);
   sim::SimConfig s;
-  sim::use_learned_policy(s, std::make_shared<const sim::ModularPolicy>(std::move(*policy)));
+  use_policy_file(path, what, s);
   if (config.policy_hash != s.policy_hash.data())
     throw Failure(what + ": " + path + " is the learned policy " + s.policy_hash.data() + ", not " + config.policy_hash +
                   ", the one its J names");

@@ -10,7 +10,6 @@
 #include "robogan/model_format.hpp"
 #include "robogan/random.hpp"
 #include "robogan/terrain.hpp"
-#include "sim/learned_controller.hpp"
 
 namespace robogan::control {
 namespace {
