@@ -5,10 +5,17 @@
 # read from (or computed into) the two ground-truth directories by `robogan-train landscape`.
 #   tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-s 1001-1020] [-g gt] [-l gt-learned]
 set -eu
-T=build/release/trainer/robogan-train P=models/controller.rgc S=1001-1020 G=ground-truth L=ground-truth-learned
+usage="usage: tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-s 1001-1020] [-g gt] [-l gt-learned]"
+# Defaults from the checkout this script is in, so it runs from any directory.
+root=$(cd "$(dirname "$0")/.." && pwd)
+T=$root/build/release/trainer/robogan-train P=$root/models/controller.rgc S=1001-1020 G=ground-truth L=ground-truth-learned
+[ "${1-}" = --help ] || [ "${1-}" = -h ] && { echo "$usage"; exit 0; }
 while getopts t:p:s:g:l: o; do
-  case $o in t) T=$OPTARG ;; p) P=$OPTARG ;; s) S=$OPTARG ;; g) G=$OPTARG ;; l) L=$OPTARG ;; *) exit 2 ;; esac
+  case $o in t) T=$OPTARG ;; p) P=$OPTARG ;; s) S=$OPTARG ;; g) G=$OPTARG ;; l) L=$OPTARG ;; *) echo "$usage" >&2; exit 2 ;; esac
 done
+shift $((OPTIND - 1))
+[ $# -eq 0 ] || { echo "compare-controllers: unexpected argument \"$1\"" >&2; echo "$usage" >&2; exit 2; }
+[ -x "$T" ] || { echo "compare-controllers: $T: no robogan-train there (build it, or pass -t)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$T" landscape --terrain-seeds "$S" --ground-truth "$G" --json >"$tmp/tripod.json"

@@ -17,7 +17,7 @@ import os
 import subprocess
 import sys
 
-from robogan_tables import seeds_of, table
+from robogan_tables import executable, seeds_of, table
 
 LETTER = {"leg": "l", "wheel": "w", "legwheel": "b"}
 EMERGENCIES = [(t, c) for t in LETTER for c in range(4)]
@@ -43,6 +43,13 @@ def main():
         hedges = [int(h) for h in a.hedges.split(",")]
     except ValueError:
         print(f"--terrain-seeds {a.terrain_seeds} / --hedges {a.hedges}: not a list of numbers or ranges", file=sys.stderr)
+        return 2
+    if len(set(hedges)) != len(hedges):
+        print(f"--hedges {a.hedges}: a hedge count given twice", file=sys.stderr)
+        return 2
+    bad = executable(a.robogan, "--robogan")
+    if bad:
+        print(bad, file=sys.stderr)
         return 2
     if any(h < 0 or h > 3 or h >= a.count for h in hedges):
         print(f"--hedges {a.hedges}: each must be 0-3 and less than --count ({a.count})", file=sys.stderr)

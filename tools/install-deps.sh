@@ -2,6 +2,11 @@
 # Installs the Debian packages robogan builds and tests with. Idempotent: packages already
 # present are left alone and apt is not touched at all when nothing is missing.
 set -euo pipefail
+case "${1-}" in
+  "") ;;
+  -h|--help) echo "usage: tools/install-deps.sh   (installs the Debian packages robogan builds and tests with; no options)"; exit 0 ;;
+  *) echo "install-deps: unknown argument \"$1\" (see --help)" >&2; exit 2 ;;
+esac
 
 packages=(
   build-essential cmake ninja-build pkg-config

@@ -21,7 +21,7 @@ import os
 import subprocess
 import sys
 
-from robogan_tables import seeds_of, table
+from robogan_tables import executable, seeds_of, table
 
 
 def main():
@@ -38,6 +38,13 @@ def main():
         seeds = seeds_of(a.terrain_seeds)
     except ValueError:
         print(f"--terrain-seeds {a.terrain_seeds}: not a list of seeds or ranges", file=sys.stderr)
+        return 2
+    bad = executable(a.robogan_train, "--robogan-train")
+    if bad:
+        print(bad, file=sys.stderr)
+        return 2
+    if a.jobs < 1:
+        print(f"--jobs {a.jobs}: must be at least 1", file=sys.stderr)
         return 2
     if a.top < 10:
         print(f"--top {a.top}: must be at least 10", file=sys.stderr)

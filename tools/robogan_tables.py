@@ -1,12 +1,27 @@
 """Reading what the tools share: seed lists ("1001-1020,2001") and exhaustive tables (J by design)."""
+import os
+import shutil
 
 
 def seeds_of(text):
+    """Seeds of "1001-1020,7" as robogan-train reads them; ValueError on anything else."""
     out = []
     for part in text.split(","):
-        a, _, b = part.partition("-")
-        out.extend(range(int(a), int(b or a) + 1))
+        a, dash, b = part.partition("-")
+        if not a.isdigit() or (dash and not b.isdigit()):
+            raise ValueError(f'"{part}" is not a seed or a range A-B')
+        lo, hi = int(a), int(b) if dash else int(a)
+        if hi < lo:
+            raise ValueError(f'"{part}" runs backwards')
+        out.extend(range(lo, hi + 1))
     return out
+
+
+def executable(path, what):
+    """None when path is a program that can run, else the one-line complaint."""
+    if os.sep not in path and shutil.which(path):
+        return None
+    return None if os.path.isfile(path) and os.access(path, os.X_OK) else f"{what} {path}: not an executable program"
 
 
 def table(path, complete=False):

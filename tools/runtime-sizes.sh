@@ -26,15 +26,22 @@ if [ ${#dirs[@]} -eq 0 ]; then
   for d in release aarch64 armhf; do [ -d "$root/build/$d" ] && dirs+=("$root/build/$d"); done
   [ ${#dirs[@]} -gt 0 ] || { echo "runtime-sizes: no build directory under $root/build; build a preset first" >&2; exit 1; }
 fi
+# Every directory is checked before anything is printed: no table header above an error.
+for d in "${dirs[@]}"; do
+  [ -f "$d/CMakeCache.txt" ] || { echo "runtime-sizes: $d: not a CMake build directory (no CMakeCache.txt)" >&2; exit 1; }
+  for f in "$d/runtime/librobogan_runtime.a" "$d/runtime/robogan"; do
+    [ -f "$f" ] || { echo "runtime-sizes: $f: missing; build $d first" >&2; exit 1; }
+  done
+done
+# A JSON string of any directory name.
+json_string() { python3 -c 'import json, sys; print(json.dumps(sys.argv[1]))' "$1"; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 [ "$json" -eq 1 ] || printf '%-10s %16s %18s %14s\n' target "lib stripped B" "lib text+data+bss" "robogan B"
 for d in "${dirs[@]}"; do
   cache="$d/CMakeCache.txt"
-  [ -f "$cache" ] || { echo "runtime-sizes: $d: not a CMake build directory (no CMakeCache.txt)" >&2; exit 1; }
   lib="$d/runtime/librobogan_runtime.a" exe="$d/runtime/robogan"
-  for f in "$lib" "$exe"; do [ -f "$f" ] || { echo "runtime-sizes: $f: missing; build $d first" >&2; exit 1; }; done
   strip=$(sed -n 's/^CMAKE_STRIP:FILEPATH=//p' "$cache")
   [ -x "$strip" ] || { echo "runtime-sizes: $cache: no usable CMAKE_STRIP" >&2; exit 1; }
   sizecmd="${strip%strip}size"
@@ -49,8 +56,8 @@ for d in "${dirs[@]}"; do
   # text + data + bss of the archive's objects (what the runtime adds to a program)
   code_b=$("$sizecmd" -t "$lib" | awk '/\(TOTALS\)/ {print $1 + $2 + $3}')
   if [ "$json" -eq 1 ]; then
-    printf '{"target":"%s","build_dir":"%s","lib_stripped_bytes":%d,"lib_text_data_bss_bytes":%d,"robogan_stripped_bytes":%d}\n' \
-      "$arch" "$d" "$lib_b" "$code_b" "$exe_b"
+    printf '{"target":"%s","build_dir":%s,"lib_stripped_bytes":%d,"lib_text_data_bss_bytes":%d,"robogan_stripped_bytes":%d}\n' \
+      "$arch" "$(json_string "$d")" "$lib_b" "$code_b" "$exe_b"
   else
     printf '%-10s %16d %18d %14d\n' "$arch" "$lib_b" "$code_b" "$exe_b"
   fi

@@ -48,6 +48,8 @@ ModuleLimits parse_limits_or_throw(const std::string& text) {
       throw UsageError("--max \"" + std::string(where) + "\": count must be a whole number from 0 to 6");
     case LimitsParseError::kNoneNotLimitable:
       throw UsageError("--max \"" + std::string(where) + "\": empty ports (none) cannot be limited");
+    case LimitsParseError::kRepeated:
+      throw UsageError("--max \"" + std::string(where) + "\": this module type is limited twice");
   }
   throw UsageError("--max \"" + text + "\": cannot parse");
 }
@@ -83,8 +85,11 @@ std::string chassis_drawing(const Design& d, const char* indent) {
 constexpr Module kModuleTypes[] = {Module::kLeg, Module::kWheel, Module::kLegWheel};
 constexpr HebiActuator kActuators[] = {HebiActuator::kX8_9, HebiActuator::kX8_16, HebiActuator::kX5_9, HebiActuator::kX8_3};
 
+// Modules on hand per type, -1 where nothing says (no inventory heard, no --max for the type).
+using OnHand = std::array<int, kModuleTypeCount>;
+
 // What building a design takes (robogan/hardware.hpp) and what stays in the inventory.
-json assembly_json(const Design& d, const ModuleLimits& inventory) {
+json assembly_json(const Design& d, const OnHand& on_hand) {
   json ports = json::array();
   for (int p = 0; p < kPortCount; ++p) {
     const Module m = d.ports[static_cast<std::size_t>(p)];
@@ -102,8 +107,8 @@ json assembly_json(const Design& d, const ModuleLimits& inventory) {
   for (Module m : kModuleTypes) {
     const int used = counts[static_cast<std::size_t>(m)];
     modules[module_name(m)] = used;
-    const int have = inventory.limit(m);
-    left[module_name(m)] = have >= ModuleLimits::kUnlimited ? json(nullptr) : json(have - used);
+    const int have = on_hand[static_cast<std::size_t>(m)];
+    left[module_name(m)] = have < 0 ? json(nullptr) : json(have - used);
   }
   int total = 0;
   for (HebiActuator a : kActuators) {
@@ -192,6 +197,13 @@ struct DesignCmd {
       terrain = std::move(*t);
     }
     const HeightMap map = rasterize(terrain);
+    // The sheet's "left over": the modules heard on the bus, else the --max counts.
+    OnHand on_hand{-1, -1, -1, -1};
+    for (Module mm : kModuleTypes) {
+      const auto t = static_cast<std::size_t>(mm);
+      if (inventory) on_hand[t] = inventory->on_hand[t];
+      else if (limits.limit(mm) < ModuleLimits::kUnlimited) on_hand[t] = limits.limit(mm);
+    }
 
     // Start-up allocation: the arena, then a query that allocates nothing.
     const runtime::Model& m = lm->model;
@@ -237,7 +249,7 @@ struct DesignCmd {
                        {"chosen_by_samples", r.chosen_by_samples},
                        {"hedges", r.hedges == Module::kNone ? json(nullptr) : json(module_name(r.hedges))},
                        {"inventory", {{"leg", c[1]}, {"wheel", c[2]}, {"legwheel", c[3]}}},
-                       {"assembly", assembly_json(r.design, limits)}});
+                       {"assembly", assembly_json(r.design, on_hand)}});
       }
       json lim = json::object();
       for (Module mm : {Module::kLeg, Module::kWheel, Module::kLegWheel})
@@ -247,9 +259,9 @@ struct DesignCmd {
         json excluded = json::array();
         for (const InventoryModule& e : inventory->excluded())
           excluded.push_back({{"node", e.node}, {"type", module_name(e.type)}, {"reason", e.reason}});
-        const ModuleLimits& a = inventory->limits;
+        const OnHand& a = inventory->on_hand;
         inv = {{"source", inventory->source},
-               {"available", {{"leg", a.limit(Module::kLeg)}, {"wheel", a.limit(Module::kWheel)}, {"legwheel", a.limit(Module::kLegWheel)}}},
+               {"available", {{"leg", a[1]}, {"wheel", a[2]}, {"legwheel", a[3]}}},
                {"modules", inventory->modules.size()},
                {"excluded", excluded}};
       }
@@ -273,14 +285,20 @@ struct DesignCmd {
     }
     if (inventory) {
       const std::vector<InventoryModule> excluded = inventory->excluded();
-      std::printf("inventory from %s: %zu modules heard, available %s; excluded %zu%s\n", inventory->source.c_str(),
-                  inventory->modules.size(), format_limits(inventory->limits, LimitsStyle::kCounts).c_str(), excluded.size(), excluded.empty() ? "" : ":");
+      const OnHand& a = inventory->on_hand;
+      std::printf("inventory from %s: %zu modules heard, available leg=%d,wheel=%d,legwheel=%d; excluded %zu%s\n",
+                  inventory->source.c_str(), inventory->modules.size(), a[1], a[2], a[3], excluded.size(), excluded.empty() ? "" : ":");
       for (const InventoryModule& e : excluded) std::printf("  %s\n", module_line(e).c_str());
     }
     std::printf("%s, limits: %s; %d latent samples, seed %llu, %s mode; %.0f us\n", where.c_str(), format_limits(limits, LimitsStyle::kProse).c_str(),
                 samples, static_cast<unsigned long long>(seed), mode.c_str(), timing_us);
     std::printf("generator probability of a design within the limits: %.3f\n", stats.feasible_mass);
-    if (by_head) std::printf("ranked by the performance head's predicted J over all %d designs within the limits\n", stats.candidates);
+    if (by_head && m.head_prior_weight_m() > 0)
+      std::printf("ranked by the performance head's score over all %d designs within the limits: predicted J plus %.2g m per nat "
+                  "of the generator's log-probability of each port's module\n",
+                  stats.candidates, static_cast<double>(m.head_prior_weight_m()));
+    else if (by_head)
+      std::printf("ranked by the performance head's predicted J over all %d designs within the limits\n", stats.candidates);
     std::printf("\nrank  design  %sprobability  within limits  uses\n", by_head ? "predicted J  " : "");
     for (int i = 0; i < written; ++i) {
       const runtime::RankedDesign& r = designs[static_cast<std::size_t>(i)];
@@ -290,7 +308,7 @@ struct DesignCmd {
                   r.probability_given_limits, inventory_text(r.design).c_str(), r.hedges == Module::kNone ? "" : "; hedge: no ",
                   r.hedges == Module::kNone ? "" : module_name(r.hedges));
       std::printf("%s\n", chassis_drawing(r.design, "      ").c_str());
-      if (sheet) std::printf("%s\n", assembly_text(assembly_json(r.design, limits), "      ").c_str());
+      if (sheet) std::printf("%s\n", assembly_text(assembly_json(r.design, on_hand), "      ").c_str());
     }
   }
 };

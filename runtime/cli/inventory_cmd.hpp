@@ -4,6 +4,7 @@
 // excluded, with reasons.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ struct InventoryModule {
 
 struct LiveInventory {
   std::string source;                    // the interface or the log file
-  ModuleLimits limits;                   // available modules per type (0 for a type never heard)
+  ModuleLimits limits;                   // available modules per type (0 for a type never heard), at most 6
+  std::array<int, kModuleTypeCount> on_hand{};  // the same, not capped at a design's six ports
   std::vector<InventoryModule> modules;  // every module heard, by node id
   std::vector<InventoryModule> excluded() const;
 };

@@ -152,11 +152,9 @@ void register_model_commands(CLI::App& app) {
   install->add_flag("--json", s->install_json, "print JSON {installed, previous}");
   install->callback([s] {
     if (s->install_dir.empty()) s->install_dir = default_model_dir();
-    const std::string target = install_model(s->install_file, s->install_dir);
-    const auto all = installed_models(s->install_dir);
-    const std::string previous = all.size() > 1 ? all[1] : "";
-    if (s->install_json) std::cout << json{{"installed", target}, {"previous", previous}}.dump() << "\n";
-    else std::printf("installed %s%s%s\n", target.c_str(), previous.empty() ? "" : "; previous kept: ", previous.c_str());
+    const Installed done = install_model(s->install_file, s->install_dir);
+    if (s->install_json) std::cout << json{{"installed", done.path}, {"previous", done.previous}}.dump() << "\n";
+    else std::printf("installed %s%s%s\n", done.path.c_str(), done.previous.empty() ? "" : "; previous kept: ", done.previous.c_str());
   });
 }
 

@@ -29,8 +29,7 @@ namespace {
 constexpr std::string_view kPrefix = "model-";
 constexpr std::string_view kSuffix = ".rgm";
 constexpr int kDigits = 6;
-// Installed models kept: the new one and the previous one.
-constexpr std::size_t kKeep = 2;
+constexpr long kMaxSequence = 999999;
 
 // The NNNNNN of model-NNNNNN.rgm, or -1 for any other name (temporary files included).
 long sequence_of(const std::string& name) {
@@ -103,7 +102,7 @@ std::vector<std::string> installed_models(const std::string& dir) {
   return paths;
 }
 
-std::string install_model(const std::string& file, const std::string& dir) {
+Installed install_model(const std::string& file, const std::string& dir) {
   const auto m = read_model(file);
   if (m->status != runtime::Status::kOk) throw Failure(m->error + "; not installed");
   std::error_code ec;
@@ -111,15 +110,21 @@ std::string install_model(const std::string& file, const std::string& dir) {
   if (ec || !fs::is_directory(dir)) throw Failure(dir + ": cannot create model directory");
   const std::vector<std::string> before = installed_models(dir);
   const long next = before.empty() ? 1 : sequence_of(fs::path(before.front()).filename().string()) + 1;
+  if (next > kMaxSequence)
+    throw Failure(before.front() + ": the last model number; remove the installed models to install another; not installed");
   char name[32];
   std::snprintf(name, sizeof name, "model-%0*ld.rgm", kDigits, next);
   const std::string target = (fs::path(dir) / name).string();
   std::string err;
   if (!write_file_atomic(target, std::string_view(reinterpret_cast<const char*>(m->bytes), m->size), &err)) throw Failure(err);
-  // Keep the previous model as the fallback; older ones go.
-  const std::vector<std::string> after = installed_models(dir);
-  for (std::size_t i = kKeep; i < after.size(); ++i) fs::remove(after[i], ec);
-  return target;
+  // Keep the newest valid older model as the fallback; the rest go (a corrupt one too: it
+  // could never be a fallback).
+  Installed out{target, ""};
+  for (const std::string& path : before) {
+    if (out.previous.empty() && read_model(path)->status == runtime::Status::kOk) out.previous = path;
+    else fs::remove(path, ec);
+  }
+  return out;
 }
 
 void ModelChoice::add_to(CLI::App* cmd) {

@@ -39,8 +39,12 @@ std::unique_ptr<LoadedModel> read_model(const std::string& path);
 std::vector<std::string> installed_models(const std::string& dir);
 
 // Verifies `file`, writes it atomically as the next model-NNNNNN.rgm in dir (created when
-// missing), and removes all but it and the previous one. Returns the new path.
-std::string install_model(const std::string& file, const std::string& dir);
+// missing), and removes all but it and the newest valid one before it, the fallback.
+struct Installed {
+  std::string path;
+  std::string previous;  // the fallback kept, "" when dir held no valid model
+};
+Installed install_model(const std::string& file, const std::string& dir);
 
 // --model FILE | --model-dir DIR, else the newest valid model of default_model_dir(), else the
 // shipped model.

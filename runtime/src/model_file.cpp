@@ -26,17 +26,21 @@ Status regular_size(int fd, std::size_t* bytes) {
   *bytes = static_cast<std::size_t>(st.st_size);
   return Status::kOk;
 }
+
+// O_NONBLOCK: opening a FIFO (or a device) would otherwise wait for a writer before fstat can
+// refuse it; on a regular file the flag changes nothing.
+int open_for_reading(const char* path) { return ::open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK); }
 }  // namespace
 
 Status model_file_size(const char* path, std::size_t* bytes) {
-  const Fd f{::open(path, O_RDONLY | O_CLOEXEC)};
+  const Fd f{open_for_reading(path)};
   if (f.fd < 0) return Status::kFileOpenFailed;
   return regular_size(f.fd, bytes);
 }
 
 Status read_model_file(const char* path, std::uint8_t* buffer, std::size_t capacity, std::size_t* bytes) {
   *bytes = 0;
-  const Fd f{::open(path, O_RDONLY | O_CLOEXEC)};
+  const Fd f{open_for_reading(path)};
   if (f.fd < 0) return Status::kFileOpenFailed;
   std::size_t size = 0;
   const Status s = regular_size(f.fd, &size);

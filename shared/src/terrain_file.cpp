@@ -50,8 +50,8 @@ bool parse_grid(const json& g, std::vector<Block>* blocks, std::string* err) {
   double cx = 0, cy = 0;
   if (!get_number(g, "cells_x", &cx, err, "height_grid: ") || !get_number(g, "cells_y", &cy, err, "height_grid: ")) return false;
   if (cx != kMapCellsX || cy != kMapCellsY) {
-    *err = "height_grid: expected 50 x 20 cells over x [-1, 9] m, y [-2, 2] m, got " + std::to_string(static_cast<long>(cx)) +
-           " x " + std::to_string(static_cast<long>(cy));
+    *err = "height_grid: expected 50 x 20 cells over x [-1, 9] m, y [-2, 2] m, got " + g["cells_x"].dump() + " x " +
+           g["cells_y"].dump();
     return false;
   }
   const auto it = g.find("heights_m");
@@ -92,8 +92,9 @@ std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* 
     return std::nullopt;
   }
   if (!j.is_object()) err = "top level must be an object";
-  else if (j.value("format", "") != "robogan-terrain") err = "\"format\" must be \"robogan-terrain\"";
-  else if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
+  else if (!j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != "robogan-terrain")
+    err = "\"format\" must be \"robogan-terrain\"";
+  else if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<std::int64_t>() != 1)
     err = "unsupported \"version\" (this build reads version 1)";
   Terrain t;
   if (err.empty() && j.contains("params")) parse_params(j["params"], &t.params, &err);

@@ -23,7 +23,7 @@ check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
 out_has() {  # NAME FIXED_STRING
   grep -qF -- "$2" "$d/out" && ok || bad "$1" "output lacks '$2': $(head -c 600 "$d/out")"
 }
-for f in healthy faults recovered duplicate; do
+for f in healthy faults recovered duplicate eight-legs; do
   [ -s "$F/$f.log" ] || { echo "FAIL fixture $F/$f.log missing (regenerate with tests/can/capture_fixtures.sh)"; exit 1; }
 done
 
@@ -99,6 +99,19 @@ check replay-too-large 1 "huge.log: 300 MiB, more than the 256 MiB a candump log
 { head -3 "$F/healthy.log"; head -c 100000 /dev/zero | tr '\0' 'x'; echo; } >"$d/longline.log"
 check replay-long-line 1 "longline.log:4: line longer than 512 characters" -- "$R" inventory --replay "$d/longline.log"
 check design-log-long-line 1 "longline.log:4: line longer than 512 characters" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$d/longline.log"
+
+# More modules of a type than a design has ports: the limit is six, but the sheet and the
+# summaries count what is on hand.
+check eight-legs-sheet 0 "" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/eight-legs.log" --count 1 --sheet --max wheel=0 &&
+  out_has eight-legs-available "available leg=8,wheel=1,legwheel=0" &&
+  python3 - "$d/out" <<'PY' && ok || bad eight-legs-left-over "$(grep 'left over' "$d/out")"
+import re, sys
+text = open(sys.argv[1]).read()
+design = re.search(r"^ +1  ([nlwb]{6})  ", text, re.M).group(1)
+left = re.search(r"left over in the inventory: leg (\d+), wheel (\d+), legwheel (\d+)", text)
+assert left and int(left.group(1)) == 8 - design.count("l") and int(left.group(2)) == 1 - design.count("w"), (design, left)
+PY
+check eight-legs-replay 0 "" -- "$R" inventory --replay "$F/eight-legs.log" && out_has eight-legs-replay-available "available: leg 8, wheel 1, legwheel 0  (limits leg=6,wheel=1,legwheel=0)"
 
 echo "inventory_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

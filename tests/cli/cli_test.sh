@@ -111,6 +111,31 @@ assert 0 < out["best_fixed_mean_ratio"] <= 1 and 0 < out["random_best_of_10_mean
 assert open(sys.argv[3], "rb").read(8) == b"\x89PNG\r\n\x1a\n"
 PY
 
+# A damaged table is refused with the row named, never read as zeros; CRLF line ends are not damage.
+L=(landscape --terrain-seeds 2 --duration 1.5 --episodes 1 --threads 2)
+t2=$(ls "$dir"/lgt/exhaustive-seed2-e1-d1.5*.csv)
+mkdir -p "$dir/bad-abc" "$dir/bad-twice" "$dir/crlf"
+sed '5s/^\([0-9]*,[nlwb]*\),[^,]*,/\1,abc,/' "$t2" >"$dir/bad-abc/$(basename "$t2")"
+check table-not-a-number 1 'row 3: distance "abc" is not a J in metres' -- "$T" "${L[@]}" --ground-truth "$dir/bad-abc"
+awk -F, -v OFS=, 'NR == 4 { d = $2 } NR == 5 { $2 = d } { print }' "$t2" >"$dir/bad-twice/$(basename "$t2")"
+check table-design-twice 1 "appears twice" -- "$T" "${L[@]}" --ground-truth "$dir/bad-twice"
+sed 's/$/\r/' "$t2" >"$dir/crlf/$(basename "$t2")"
+check table-crlf 0 "" -- "$T" "${L[@]}" --ground-truth "$dir/crlf" --json
+[ ! -s "$dir/err" ] && cmp -s "$dir/crlf/$(basename "$t2")" <(sed 's/$/\r/' "$t2") && pass=$((pass+1)) ||
+  { echo "FAIL a CRLF table was recomputed: $(cat "$dir/err")"; fail=$((fail+1)); }
+touch "$dir/gt-file"
+check table-dir-not-writable 1 "ground truth $dir/gt-file: not a writable directory" -- "$T" "${L[@]}" --ground-truth "$dir/gt-file"
+# Seed lists and numbers: all of the text, in range, finite.
+check seeds-trailing 2 '--terrain-seeds "1001-1002-1003"' -- "$T" landscape --terrain-seeds 1001-1002-1003
+check seeds-junk 2 '--terrain-seeds "1001x"' -- "$T" landscape --terrain-seeds 1001x
+check seeds-dangling-comma 2 '--terrain-seeds "7,"' -- "$T" landscape --terrain-seeds 7,
+check seeds-too-many 2 "more than 100000 seeds" -- "$T" landscape --terrain-seeds 0-18446744073709551615
+check seed-negative 2 '--terrain-seed: "-3": expected a whole number' -- "$T" eval --design wwwwww --terrain-seed -3
+check nan-height 2 '--max-height: "nan": expected a finite number' -- "$T" terrain --seed 1 --max-height nan --out "$dir/nan.json"
+check nan-list 2 '--spacings: "nan": expected a finite number' -- "$T" sweep --designs llllll --max-heights 0.04 --spacings 0.5,nan
+check empty-out 2 "--out: must not be empty" -- "$T" terrain --seed 1 --out ""
+check unknown-command 2 'unknown command "bogus" (commands: train,' -- "$T" bogus
+
 # sweep: bad designs are usage errors; on flat ground (highest block 0) six wheels outrun six legs,
 # the cell's means are the J of each design, and 1 and 2 workers agree.
 check sweep-help 0 "" -- "$T" sweep --help

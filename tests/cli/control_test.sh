@@ -46,6 +46,11 @@ PY
 diff <(cut -d, -f1,2,4- "$dir/a/metrics.csv") <(cut -d, -f1,2,4- "$dir/b/metrics.csv") >/dev/null && ok || bad "resumed metrics.csv differs"
 grep -q '"iterations":6' "$dir/out" && ok || bad "resume summary: $(cat "$dir/out")"
 [ -z "$(ls "$dir/b" | grep '\.tmp')" ] && ok || bad "temporary files left in the run directory"
+# The checkpoint fixes the run's settings: --resume refuses new ones instead of ignoring them.
+check resume-with-settings 2 "--pairs: --resume continues with the run's own settings" -- "$T" control-train --run-dir "$dir/b" --resume --pairs 8
+# A metrics.csv lost from a run dir: the resume says which rows are gone.
+cp -r "$dir/b" "$dir/c" && rm "$dir/c/metrics.csv"
+check resume-lost-metrics 0 "holds 0 of the 7 rows of iterations 0-6" -- "$T" control-train --run-dir "$dir/c" --resume --threads 1
 
 # The run's policy drives every simulating command; a damaged one is refused by name.
 check eval-learned 0 "" -- "$T" eval --design bblwbb --terrain-seed 3 --duration 2 --controller "learned=$dir/a/policy.rgc" --json
@@ -100,6 +105,8 @@ check plot 0 "" -- "$T" control-plot --run-dir "$dir/a" --designs llllll --terra
 for f in learning-curve.png trajectories.png; do
   [ "$(head -c 4 "$dir/a/$f" | od -An -c | tr -d ' ')" = "211PNG" ] && ok || bad "$f is not a PNG"
 done
+check plot-new-out 0 "" -- "$T" control-plot --run-dir "$dir/a" --designs llllll --terrain-seed 3 --out "$dir/plots/new"
+[ -s "$dir/plots/new/learning-curve.png" ] && ok || bad "control-plot --out NEWDIR: $(ls "$dir/plots/new" 2>&1)"
 check plot-no-run 1 "metrics" -- "$T" control-plot --run-dir "$dir/none" --policy "$dir/a/policy.rgc" --terrain-seed 3
 
 echo "control_test: $pass passed, $fail failed"

@@ -44,6 +44,18 @@ cmp -s "$dir/h1.bin" "$dir/h2.bin" && ok || bad "head-train is not deterministic
 check no-data 1 "x-empty" -- "$T" head-train --data "$dir/x-empty" --out "$dir/h.bin"
 mkdir -p "$dir/empty"
 check empty-data 1 "no head-samples" -- "$T" head-train --data "$dir/empty" --out "$dir/h.bin"
+# A sample that is not a J, or a chunk copied under another number, is refused, not learned from.
+cp -r "$dir/a" "$dir/nan"
+awk -F, -v OFS=, 'NR == 5 { $3 = "nan" } { print }' "$dir/a/head-samples-00001.csv" >"$dir/nan/head-samples-00001.csv"
+check train-nan-sample 1 "head-samples-00001.csv:5: j_m is not a J in metres" -- "$T" head-train --data "$dir/nan" --out "$dir/h.bin" "${hs[@]}"
+check data-nan-sample 1 "head-samples-00001.csv:5: j_m is not a J in metres" -- "$T" head-data --out "$dir/nan" --terrains 6 "${small[@]}"
+cp -r "$dir/a" "$dir/copied"
+cp "$dir/a/head-samples-00000.csv" "$dir/copied/head-samples-00007.csv"
+check train-copied-chunk 1 "head-samples-00007.csv holds chunk 0" -- "$T" head-train --data "$dir/copied" --out "$dir/h.bin" "${hs[@]}"
+# Too few terrains to hold any out: no held-out figures, rather than zeros.
+check head-train-none-held-out 0 "" -- "$T" head-train --data "$dir/a" --out "$dir/h0.bin" --json "${hs[@]}" --validation-fraction 0.01
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["validation_terrains"] == 0 and d["validation_rmse_m"] is None and d["validation_spearman"] is None, d' "$dir/out" &&
+  ok || bad "no held-out terrains: $(cat "$dir/out")"
 
 # export --head: a tiny run of the same J (3-s episodes), then the model ranks by predicted J.
 cat >"$dir/tiny.json" <<'JSON'

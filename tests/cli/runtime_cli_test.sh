@@ -181,10 +181,16 @@ printf '\x55' | dd of="$D/model-000002.rgm" bs=1 seek=7000 conv=notrunc status=n
 want=$("$R" design --model "$dir/m1.rgm" --terrain-seed 4 --json | python3 -c 'import json,sys; print([d["design"] for d in json.load(sys.stdin)["designs"]])')
 got=$("$R" design --model-dir "$D" --terrain-seed 4 --json 2>"$dir/err" | python3 -c 'import json,sys; print([d["design"] for d in json.load(sys.stdin)["designs"]])')
 [ "$want" = "$got" ] && grep -q "warning: $D/model-000002.rgm: CRC32 mismatch" "$dir/err" && grep -q "using $D/model-000001.rgm" "$dir/err" && ok || { bad "fallback: $want / $got"; cat "$dir/err"; }
-check install-3 0 "" -- "$R" model install "$dir/m3.rgm" --dir "$D"
-[ "$(ls "$D")" = "$(printf 'model-000002.rgm\nmodel-000003.rgm')" ] && ok || bad "install prunes to two: $(ls "$D")"
+# The newest (000002) is corrupt: installing keeps the valid 000001 as the fallback, not it.
+check install-3 0 "previous kept: $D/model-000001.rgm" -- sh -c '"$0" model install "$1" --dir "$2" >&2' "$R" "$dir/m3.rgm" "$D"
+[ "$(ls "$D")" = "$(printf 'model-000001.rgm\nmodel-000003.rgm')" ] && ok || bad "install keeps the newest valid older model: $(ls "$D")"
 printf '\x55' | dd of="$D/model-000003.rgm" bs=1 seek=7000 conv=notrunc status=none
+printf '\x55' | dd of="$D/model-000001.rgm" bs=1 seek=7000 conv=notrunc status=none
 check all-corrupt 1 "$D: no valid model" -- "$R" design --model-dir "$D" --terrain-seed 1
+# The numbers end at 999999: an error, never a seventh digit that design would not read.
+mkdir "$dir/full" && cp "$dir/m1.rgm" "$dir/full/model-999999.rgm"
+check install-numbers-used-up 1 "model-999999.rgm: the last model number" -- "$R" model install "$dir/m2.rgm" --dir "$dir/full"
+[ "$(ls "$dir/full")" = model-999999.rgm ] && ok || bad "numbers used up: $(ls "$dir/full")"
 
 # A schema-version-1 model (before inventory conditioning) answers as it did then: the same
 # designs in the same order, the same figures to float precision (other CPUs round differently).
@@ -230,7 +236,9 @@ for model in "$dir/head.rgm" "$dir/m1.rgm"; do
       "$R" design --model "$model" --terrain-seed 1001 --count 8 --hedge $h ${lim:+--max $lim} --json >"$dir/hedge$h.json" 2>"$dir/err" || ok_all=0
     done
     for t in leg wheel legwheel; do
-      "$R" design --model "$model" --terrain-seed 1001 --count 1 --max "${lim:+$lim,}$t=0" --json >"$dir/without-$t.json" 2>"$dir/err" || ok_all=0
+      without="${lim:+$lim,}$t=0"
+      [ "${lim%%=*}" = "$t" ] && without="$t=0"  # a type is limited once
+      "$R" design --model "$model" --terrain-seed 1001 --count 1 --max "$without" --json >"$dir/without-$t.json" 2>"$dir/err" || ok_all=0
     done
     [ $ok_all = 1 ] && python3 - "$dir" <<'PY' && ok || bad "hedged answers of $model with limits '$lim'"
 import json, sys
@@ -267,5 +275,27 @@ for x in d["designs"]:
         assert x["inventory"][t] <= int(n), (x, t)
 PY
 done
+# Inputs no option takes: an empty value (an unset shell variable), a negative or overflowing
+# seed, a type limited twice or a dangling comma; a FIFO as the model does not hang.
+check empty-inventory-log 2 "--inventory-log: must not be empty" -- "$R" design "${M[@]}" --terrain-seed 1 --inventory-log ""
+check empty-model 2 "--model: must not be empty" -- "$R" design --model "" --terrain-seed 1
+check empty-install-dir 2 "--dir: must not be empty" -- "$R" model install "$dir/m1.rgm" --dir ""
+check negative-seed 2 '--seed: "-1": expected a whole number' -- "$R" design "${M[@]}" --terrain-seed 1 --seed -1
+check huge-terrain-seed 2 '--terrain-seed: "99999999999999999999": expected a whole number' -- "$R" design "${M[@]}" --terrain-seed 99999999999999999999
+check max-twice 2 '--max "leg=3": this module type is limited twice' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=2,leg=3
+check max-trailing-comma 2 '--max "": expected TYPE=COUNT' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=2,
+mkfifo "$dir/fifo.rgm"
+check fifo-model 1 "fifo.rgm: cannot open model file" -- timeout 10 "$R" model verify "$dir/fifo.rgm"
+check unknown-command 2 'unknown command "bogus" (commands: design, model, inventory)' -- "$R" bogus
+check unknown-model-command 2 'unknown command "bogus" (commands: info, verify, install)' -- "$R" model bogus
+# An answer that cannot be written is a failure, not a success with the answer lost.
+if [ -w /dev/full ]; then
+  check stdout-full 1 "cannot write standard output" -- sh -c '"$0" design --model "$1" --terrain-seed 1 --json >/dev/full' "$R" "$dir/m1.rgm"
+fi
+printf '{"format": 5, "version": 1, "blocks": []}' >"$dir/format5.json"
+check terrain-format-type 1 '"format" must be "robogan-terrain"' -- "$R" design "${M[@]}" --terrain "$dir/format5.json"
+printf '{"format": "robogan-terrain", "version": 4294967297, "blocks": []}' >"$dir/version-wraps.json"
+check terrain-version-wraps 1 'unsupported "version"' -- "$R" design "${M[@]}" --terrain "$dir/version-wraps.json"
+
 echo "runtime cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

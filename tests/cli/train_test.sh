@@ -52,6 +52,7 @@ check resume-c 0 "" -- "$T" train --run-dir "$dir/c" --resume --json
 
 # Misuse and damage.
 check rerun-without-resume 2 "already holds a run" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/a"
+check resume-with-preset 2 "--resume continues" -- "$T" train --preset paper --run-dir "$dir/a" --resume
 check resume-with-config 2 "--resume continues" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/a" --resume
 check resume-nothing 1 "no checkpoint.bin" -- "$T" train --run-dir "$dir/empty" --resume
 check missing-config 1 "$dir/none.json" -- "$T" train --config "$dir/none.json" --run-dir "$dir/d"

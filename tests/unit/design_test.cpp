@@ -54,6 +54,17 @@ TEST(Design, CornerRuleAdmitsTheAuthorsDesignCount) {
   EXPECT_TRUE(satisfies_corner_rule(*parse_design("lnllnl")));
 }
 
+TEST(ModuleLimits, ATypeNamedTwiceOrADanglingCommaIsAnError) {
+  ModuleLimits l;
+  std::string_view where;
+  EXPECT_EQ(parse_module_limits("leg=2,leg=3", &l, &where), LimitsParseError::kRepeated);
+  EXPECT_EQ(where, "leg=3");
+  EXPECT_EQ(parse_module_limits("leg=2,", &l, &where), LimitsParseError::kSyntax);
+  EXPECT_EQ(parse_module_limits(",leg=2", &l, &where), LimitsParseError::kSyntax);
+  EXPECT_EQ(parse_module_limits("", &l, &where), LimitsParseError::kOk);  // no limits
+  EXPECT_TRUE(l.unlimited());
+}
+
 TEST(ModuleLimits, FormatsInEachStyle) {
   const ModuleLimits none;
   EXPECT_EQ(format_limits(none, LimitsStyle::kArgument), "");

@@ -33,7 +33,9 @@ TEST(RankCorrelation, TopChoiceRatioScoresTheCheapFavouriteByTheReference) {
   // A high rank correlation can still pick badly at the top, which is why both are checked.
   EXPECT_DOUBLE_EQ(top_choice_ratio(std::vector<double>{5.0, 2.0, 1.0}, reference), 0.4);
   EXPECT_EQ(top_choice_ratio(std::vector<double>{}, std::vector<double>{}), 0.0);
-  EXPECT_EQ(top_choice_ratio(std::vector<double>{1.0, 2.0}, std::vector<double>{-1.0, 0.0}), 0.0);
+  // Where nothing moves forward, picking the reference's best is still the best choice.
+  EXPECT_EQ(top_choice_ratio(std::vector<double>{1.0, 2.0}, std::vector<double>{-1.0, 0.0}), 1.0);
+  EXPECT_EQ(top_choice_ratio(std::vector<double>{2.0, 1.0}, std::vector<double>{-1.0, 0.0}), 0.0);
 }
 
 }  // namespace

@@ -161,7 +161,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"{" HDR R"(,"blocks":[{"x_m":"a","y_m":0,"size_x_m":1,"size_y_m":1,"height_m":0.1}]})", "\"x_m\" must be a number"},
         BadCase{"{" HDR R"(,"blocks":{}})", "must be an array"},
         BadCase{"{" HDR R"(,"height_grid":{"cells_x":10,"cells_y":20,"heights_m":[]}})", "expected 50 x 20"},
-        BadCase{"{" HDR R"(,"height_grid":{"cells_x":50,"cells_y":20,"heights_m":[1,2]}})", "1000 numbers"}));
+        BadCase{"{" HDR R"(,"height_grid":{"cells_x":50,"cells_y":20,"heights_m":[1,2]}})", "1000 numbers"},
+        // Wrong types and sizes are named, not a library's error or a wrapped number.
+        BadCase{R"({"format":5,"version":1,"blocks":[]})", "\"format\" must be \"robogan-terrain\""},
+        BadCase{R"({"format":"robogan-terrain","version":4294967297,"blocks":[]})", "unsupported \"version\""},
+        BadCase{"{" HDR R"(,"height_grid":{"cells_x":50.5,"cells_y":20,"heights_m":[]}})", "got 50.5 x 20"},
+        BadCase{"{" HDR R"(,"height_grid":{"cells_x":1e300,"cells_y":20,"heights_m":[]}})", "got 1e+300 x 20"}));
 
 TEST(TerrainFile, MissingFileNamesThePath) {
   std::string err;

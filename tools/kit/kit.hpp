@@ -96,6 +96,8 @@ class Script {
   bool done() const { return pos_ >= commands_.size(); }
   // The earlier of wake_us and the next command's time.
   TimeUs wake(TimeUs wake_us) const { return !done() && due_us_ < wake_us ? due_us_ : wake_us; }
+  // When the next command is due, or the last sleep ends once every command ran.
+  TimeUs due_us() const { return due_us_; }
 
  private:
   std::vector<Command> commands_;

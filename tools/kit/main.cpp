@@ -25,6 +25,9 @@ void run(kit::Setup& s) {
   if (!s.script_path.empty()) s.script = kit::read_script(s);
   if (!s.log_path.empty() && s.script_path.empty()) throw UsageError("--log needs --script (the virtual clock runs the script)");
   if (s.iface.size() > 15) throw UsageError("--iface \"" + s.iface + "\": interface names have at most 15 characters");
+  for (const unsigned char c : s.iface)  // what a Linux interface name (and so a candump -L line) holds
+    if (c <= ' ' || c == '/' || c == ':' || c >= 0x7f)
+      throw UsageError("--iface \"" + s.iface + "\": not an interface name (no spaces, '/', ':' or control characters)");
   if (s.log_path.empty()) kit::run_live(s);
   else kit::run_log(s);
 }

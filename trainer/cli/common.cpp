@@ -1,5 +1,8 @@
 #include "common.hpp"
 
+#include <charconv>
+#include <string_view>
+
 #include "sim/modular_policy.hpp"
 
 #include "gan/trainer.hpp"
@@ -64,24 +67,34 @@ Design parse_design_or_throw(const std::string& text, const std::string& option)
   return *d;
 }
 
+namespace {
+// A whole decimal number and nothing else ("7", not "7x", " 7", "+7" or "-7").
+bool whole_number(std::string_view text, std::uint64_t* out) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), *out);
+  return !text.empty() && ec == std::errc() && end == text.data() + text.size();
+}
+}  // namespace
+
 std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option) {
+  constexpr std::uint64_t kMaxSeeds = 100000;
   std::vector<std::uint64_t> seeds;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto dash = item.find('-');
-    try {
-      std::size_t used = 0;
-      if (dash == std::string::npos) {
-        seeds.push_back(std::stoull(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
-      } else {
-        const std::uint64_t a = std::stoull(item.substr(0, dash)), b = std::stoull(item.substr(dash + 1));
-        if (b < a || b - a > 100000) throw std::invalid_argument(item);
-        for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
-      }
-    } catch (const std::exception&) {
-      throw UsageError(option + " \"" + text + "\": expected seeds and ranges such as 1001-1020,7");
+  const auto bad = [&] { return UsageError(option + " \"" + text + "\": expected seeds and ranges such as 1001-1020,7"); };
+  std::string_view rest = text;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string_view item = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    if (comma != std::string_view::npos && rest.empty()) throw bad();  // "1001,"
+    const std::size_t dash = item.find('-');
+    std::uint64_t a = 0, b = 0;
+    if (!whole_number(item.substr(0, dash), &a)) throw bad();
+    b = a;
+    if (dash != std::string_view::npos && (!whole_number(item.substr(dash + 1), &b) || b < a)) throw bad();
+    if (b - a >= kMaxSeeds || seeds.size() + (b - a) >= kMaxSeeds)
+      throw UsageError(option + " \"" + text + "\": more than " + std::to_string(kMaxSeeds) + " seeds");
+    for (std::uint64_t s = a;; ++s) {  // to b inclusive without wrapping at 2^64 - 1
+      seeds.push_back(s);
+      if (s == b) break;
     }
   }
   if (seeds.empty()) throw UsageError(option + ": no seeds given");
@@ -176,6 +189,15 @@ std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to
     const int it = std::atoi(line.c_str());
     if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) && it >= from && it <= up_to) rows.push_back(line + "\n");
   }
+  return rows;
+}
+
+std::vector<std::string> metrics_rows_for_resume(const std::string& path, int up_to, int from) {
+  std::vector<std::string> rows = iteration_rows_up_to(path, up_to, from);
+  const std::size_t expected = up_to >= from ? static_cast<std::size_t>(up_to - from + 1) : 0;
+  if (rows.size() != expected)
+    std::fprintf(stderr, "robogan-train: warning: %s holds %zu of the %zu rows of iterations %d-%d the checkpoint holds; "
+                 "the missing rows are lost from the record (the run continues unchanged)\n", path.c_str(), rows.size(), expected, from, up_to);
   return rows;
 }
 

@@ -115,6 +115,9 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std
 // iteration, the first column, is from..up_to: what a resumed run keeps; later rows are redone. A
 // missing file has none.
 std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to, int from = 1);
+// metrics.csv as a resume finds it: one row per iteration from..up_to, else a warning on stderr
+// that the rows missing from the record are lost (the run itself continues as it would have).
+std::vector<std::string> metrics_rows_for_resume(const std::string& path, int up_to, int from = 1);
 
 // A design of six letters; UsageError naming the text (after `option`, when given) otherwise.
 Design parse_design_or_throw(const std::string& text, const std::string& option = "");

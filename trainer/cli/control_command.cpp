@@ -33,6 +33,7 @@ constexpr const char* kMetricsHeader = "iteration,episodes,wall_s,train_mean_m,v
 struct ControlTrainCmd {
   std::string run_dir;
   bool resume = false;
+  std::vector<const CLI::Option*> run_settings;  // what the run's checkpoint fixes: refused with --resume
   int threads = 0;
   bool as_json = false;
   control::EsConfig config;
@@ -55,6 +56,9 @@ struct ControlTrainCmd {
     c->add_option("--validation-tasks", config.validation_tasks, "validation (design, terrain) tasks")->check(CLI::Range(1, 4096));
     c->add_option("--rough-fraction", config.rough_fraction, "share of training tasks on the distribution's rougher half")
         ->check(CLI::Range(0.0, 1.0));
+    for (const char* name : {"--seed", "--pairs", "--sigma", "--learning-rate", "--episode", "--validate-every",
+                             "--validation-tasks", "--rough-fraction"})
+      run_settings.push_back(c->get_option(name));
     c->add_flag("--json", as_json, "print the run's summary as JSON");
     c->callback([this] { run(); });
   }
@@ -90,13 +94,16 @@ struct ControlTrainCmd {
     };
     std::vector<std::string> rows;
     if (resume) {
+      for (const CLI::Option* o : run_settings)
+        if (o->count() > 0)
+          throw UsageError(o->get_name() + ": --resume continues with the run's own settings (only --iterations and --threads may change)");
       if (!fs::exists(checkpoint)) throw Failure(checkpoint.string() + ": no checkpoint to resume");
       remove_interrupted_writes(run_dir);
       std::string err;
       if (!control::parse_state(read_or_fail(checkpoint, "checkpoint"), &state, &err)) throw Failure(checkpoint.string() + ": " + err);
       if (iterations) state.config.iterations = *iterations;
       // Row 0 (the tripod's validation score) and the checkpointed iterations; later rows are redone.
-      rows = iteration_rows_up_to((dir / "metrics.csv").string(), state.iteration, 0);
+      rows = metrics_rows_for_resume((dir / "metrics.csv").string(), state.iteration, 0);
     } else {
       if (fs::exists(checkpoint)) throw UsageError(run_dir + ": already holds a run (checkpoint.bin); --resume continues it");
       std::error_code ec;
@@ -191,6 +198,11 @@ struct ControlPlotCmd {
   void run() {
     const fs::path dir(run_dir);
     const fs::path out = out_dir.empty() ? dir : fs::path(out_dir);
+    if (!out_dir.empty()) {  // before the simulations, so a bad --out costs nothing
+      std::error_code ec;
+      fs::create_directories(out, ec);
+      if (ec) throw Failure("--out " + out.string() + ": cannot create: " + ec.message());
+    }
     std::vector<Design> ds;
     for (const std::string& d : designs) ds.push_back(parse_design_or_throw(d, "--designs"));
     const Terrain t = terrain.load();

@@ -1,5 +1,9 @@
 #include "ground_truth.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -38,12 +42,14 @@ struct Table {
   std::string j_identity;
 };
 
-// nullopt when the file does not exist; throws Failure on a damaged table.
+// nullopt when the file does not exist; throws Failure on a damaged table. Lines may end in
+// CRLF (a table passed through another system's editor).
 std::optional<Table> read_table(const std::string& path) {
   std::string err;
   const auto text_read = read_file(path, &err);
   if (!text_read) return std::nullopt;
-  const std::string& text = *text_read;
+  std::string text = *text_read;
+  text.erase(std::remove(text.begin(), text.end(), '\r'), text.end());
   Table t{std::vector<double>(kDesignCount, std::nan("")), ""};
   std::istringstream in(text);
   std::string line;
@@ -53,6 +59,9 @@ std::optional<Table> read_table(const std::string& path) {
     std::getline(in, line);  // the column header
   }
   int rows = 0;
+  const auto damaged = [&](const std::string& what) {
+    return Failure("ground truth " + path + ": row " + std::to_string(rows + 1) + ": " + what + "; delete it to recompute");
+  };
   while (std::getline(in, line)) {
     std::stringstream ls(line);
     std::string rank, design, dist;
@@ -60,8 +69,14 @@ std::optional<Table> read_table(const std::string& path) {
     std::getline(ls, design, ',');
     std::getline(ls, dist, ',');
     const auto d = parse_design(design);
-    if (!d) throw Failure("ground truth " + path + ": bad design \"" + design + "\"");
-    t.j[static_cast<std::size_t>(design_index(*d))] = std::atof(dist.c_str());
+    if (!d) throw damaged("bad design \"" + design + "\"");
+    double j = 0;
+    const auto [end, ec] = std::from_chars(dist.data(), dist.data() + dist.size(), j);
+    if (dist.empty() || ec != std::errc() || end != dist.data() + dist.size() || !std::isfinite(j) || std::fabs(j) > sim::kMaxPlausibleJ_m)
+      throw damaged("distance \"" + dist + "\" is not a J in metres");
+    double& slot = t.j[static_cast<std::size_t>(design_index(*d))];
+    if (!std::isnan(slot)) throw damaged("design " + design + " appears twice");
+    slot = j;
     ++rows;
   }
   if (rows != kDesignCount) throw Failure("ground truth " + path + ": " + std::to_string(rows) + " rows, expected 4096");
@@ -88,6 +103,11 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
   const std::string path = (fs::path(dir) / table_name(seed, c)).string();
   const std::string identity = table_identity(c);
   if (auto t = current_table(path, identity)) return *t;
+  // Before minutes of simulation: a table that cannot be kept is an error now.
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir) || ::access(dir.c_str(), W_OK) != 0)
+    throw Failure("ground truth " + dir + ": not a writable directory (" + path + " is missing and would be computed there)");
   std::vector<sim::EvalJob> jobs;
   for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &terrain});
   std::vector<sim::EvalResult> res;
@@ -99,8 +119,6 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
   for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;
   const std::string csv = exhaustive_csv(res, gan::rank_order(j), identity);
 
-  std::error_code ec;
-  fs::create_directories(dir, ec);
   write_or_fail(path, csv);
   return j;
 }

@@ -163,17 +163,18 @@ struct HeadTrainCmd {
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_or_fail(out, gan::head_file_bytes(head, data.j_identity));
+    const bool held_out = fit.validation_terrains > 0;
     if (as_json) {
       std::cout << json{{"out", out}, {"j_identity", data.j_identity}, {"samples", data.samples()},
                         {"train_terrains", fit.train_terrains}, {"validation_terrains", fit.validation_terrains},
-                        {"train_rmse_m", fit.train_rmse_m}, {"validation_rmse_m", fit.validation_rmse_m},
-                        {"validation_spearman", fit.validation_spearman}, {"wall_s", wall_s}}.dump()
+                        {"train_rmse_m", fit.train_rmse_m}, {"validation_rmse_m", held_out ? json(fit.validation_rmse_m) : json(nullptr)},
+                        {"validation_spearman", held_out ? json(fit.validation_spearman) : json(nullptr)}, {"wall_s", wall_s}}.dump()
                 << "\n";
     } else {
-      std::printf("%zu samples on %d + %d held-out terrains: RMSE %.3f m train, %.3f m held out; held-out Spearman %.3f; "
-                  "%.0f s -> %s\n",
-                  data.samples(), fit.train_terrains, fit.validation_terrains, fit.train_rmse_m, fit.validation_rmse_m,
-                  fit.validation_spearman, wall_s, out.c_str());
+      char held[96] = "no terrain held out (too few for --validation-fraction)";
+      if (held_out) std::snprintf(held, sizeof held, "%.3f m held out; held-out Spearman %.3f", fit.validation_rmse_m, fit.validation_spearman);
+      std::printf("%zu samples on %d + %d held-out terrains: RMSE %.3f m train, %s; %.0f s -> %s\n", data.samples(),
+                  fit.train_terrains, fit.validation_terrains, fit.train_rmse_m, held, wall_s, out.c_str());
     }
   }
 };

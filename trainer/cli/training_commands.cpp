@@ -73,13 +73,14 @@ struct Validation {
 struct TrainCmd {
   std::string preset = "default", config_file, run_dir, validate_seeds, ground_truth, controller;
   bool crowding = false, resume = false, as_json = false;
+  CLI::Option* preset_option = nullptr;
   int threads = 0;
   std::optional<int> iterations;
   std::optional<std::uint64_t> seed;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("train", "Train a RoboGAN generator; checkpoints into --run-dir, resumable.");
-    c->add_option("--preset", preset, "named settings: default, quick, or paper (the paper's method as written)")->check(CLI::IsMember({"default", "quick", "paper"}));
+    preset_option = c->add_option("--preset", preset, "named settings: default, quick, or paper (the paper's method as written)")->check(CLI::IsMember({"default", "quick", "paper"}));
     c->add_option("--config", config_file, "JSON file of settings over the preset (see README)");
     c->add_flag("--crowding", crowding, "evolve with deterministic crowding instead of the classical GA");
     c->add_option("--controller", controller,
@@ -144,16 +145,16 @@ struct TrainCmd {
   }
 
   std::unique_ptr<gan::Trainer> resume_run(const fs::path& dir) {
-    if (!config_file.empty() || crowding || iterations || seed || !validate_seeds.empty() || !ground_truth.empty() ||
-        !controller.empty())
-      throw UsageError("--resume continues with the run's own settings: drop --config, --crowding, --iterations, --seed, "
-                       "--validate-seeds, --ground-truth and --controller");
+    if (preset_option->count() > 0 || !config_file.empty() || crowding || iterations || seed || !validate_seeds.empty() ||
+        !ground_truth.empty() || !controller.empty())
+      throw UsageError("--resume continues with the run's own settings: drop --preset, --config, --crowding, --iterations, "
+                       "--seed, --validate-seeds, --ground-truth and --controller");
     auto trainer = load_trainer(run_dir);
     remove_interrupted_writes(dir);
     // Keep the metrics of the iterations the checkpoint holds; later rows are redone.
     const std::string metrics_path = (dir / "metrics.csv").string();
     std::string kept = gan::metrics_csv_header();
-    for (const std::string& row : iteration_rows_up_to(metrics_path, trainer->iteration())) kept += row;
+    for (const std::string& row : metrics_rows_for_resume(metrics_path, trainer->iteration())) kept += row;
     write_or_fail(metrics_path, kept);
     if (fs::exists(dir / "validation.json")) {
       const std::string path = (dir / "validation.json").string();
@@ -335,10 +336,11 @@ struct ExportCmd {
     int iteration = 0;
     if (!model_file.empty()) {
       std::unique_ptr<experiments::GeneratorProposer> source;
+      const std::string bytes = read_or_fail(model_file, "model");
       try {
-        source = std::make_unique<experiments::GeneratorProposer>(read_or_fail(model_file, "export"), 1);
+        source = std::make_unique<experiments::GeneratorProposer>(bytes, 1);
       } catch (const std::exception& e) {
-        throw Failure("export: " + model_file + ": " + e.what());
+        throw Failure("export: model " + model_file + ": " + e.what());
       }
       weights = generator_of(source->model());
       iteration = weights.training.iterations;
@@ -350,8 +352,9 @@ struct ExportCmd {
     if (!head_file.empty()) {
       std::string head_identity;
       gan::PerformanceHead head;
+      const std::string head_bytes = read_or_fail(head_file, "head");
       try {
-        head = gan::parse_head_file(read_or_fail(head_file, "export"), head_file, &head_identity);
+        head = gan::parse_head_file(head_bytes, head_file, &head_identity);
       } catch (const std::runtime_error& e) {
         throw Failure(std::string("export: ") + e.what());
       }
@@ -483,7 +486,12 @@ struct QualityCmd {
     gan::TrainConfig config;  // its J is the tables' J: the model's training J, as --run-dir takes it
     std::unique_ptr<experiments::GeneratorProposer> model;
     if (!model_file.empty()) {
-      model = std::make_unique<experiments::GeneratorProposer>(read_or_fail(model_file, "model"), settings.samples);
+      const std::string bytes = read_or_fail(model_file, "model");
+      try {
+        model = std::make_unique<experiments::GeneratorProposer>(bytes, settings.samples);
+      } catch (const std::runtime_error& e) {
+        throw Failure("model " + model_file + ": " + e.what());
+      }
       const auto* t = model->model().flatbuffer()->training();
       if (t != nullptr && t->config_json() != nullptr) gan::apply_config_json(t->config_json()->str(), model_file, config);
       load_controller_of(config, policy_file, "model " + model_file);

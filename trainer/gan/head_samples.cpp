@@ -1,6 +1,10 @@
 #include "gan/head_samples.hpp"
 
+#include "sim/simulation.hpp"
+
+#include <cctype>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -82,9 +86,12 @@ HeadChunk parse_chunk_csv(const std::string& text, const std::string& source) {
     ++n;
     HeadSample r;
     char design[16] = {};
-    if (std::sscanf(line.c_str(), "%" SCNu64 ",%15[^,],%lf", &r.terrain_seed, design, &r.j_m) != 3) {
+    int used = 0;
+    if (std::sscanf(line.c_str(), "%" SCNu64 ",%15[^,],%lf%n", &r.terrain_seed, design, &r.j_m, &used) != 3 ||
+        static_cast<std::size_t>(used) != line.size() || !std::isdigit(static_cast<unsigned char>(line[0]))) {
       fail(n, "expected terrain_seed,design,j_m");
     }
+    if (!std::isfinite(r.j_m) || std::fabs(r.j_m) > sim::kMaxPlausibleJ_m) fail(n, "j_m is not a J in metres");
     std::string err;
     const auto d = parse_design(design, &err);
     if (!d) fail(n, err);

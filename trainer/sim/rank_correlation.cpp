@@ -41,6 +41,7 @@ double top_choice_ratio(std::span<const double> cheap, std::span<const double> r
   if (n == 0) return 0.0;
   const auto top = static_cast<std::size_t>(std::max_element(cheap.begin(), cheap.begin() + static_cast<std::ptrdiff_t>(n)) - cheap.begin());
   const double best = *std::max_element(reference.begin(), reference.begin() + static_cast<std::ptrdiff_t>(n));
+  if (reference[top] == best) return 1.0;  // also when no design moves forward
   return best > 0 ? reference[top] / best : 0.0;
 }
 

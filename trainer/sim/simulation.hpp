@@ -59,6 +59,10 @@ enum class StopReason : std::uint8_t {
 const char* stop_reason_name(StopReason r);
 inline bool is_failure(StopReason r) { return r == StopReason::kExploded || r == StopReason::kWorkerFailed; }
 
+// No episode gets this far in J's 20 s (an explosion stops at 30 m/s): a J read from a file
+// beyond it, or not finite, marks a damaged file.
+inline constexpr double kMaxPlausibleJ_m = 1000.0;
+
 struct EvalResult {
   double distance_m = 0;  // forward (x) displacement of the chassis; 0 on failure
   StopReason reason = StopReason::kTimeUp;

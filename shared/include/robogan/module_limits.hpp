@@ -35,16 +35,20 @@ inline bool satisfies(const Design& d, const ModuleLimits& limits) {
   return true;
 }
 
-enum class LimitsParseError : std::uint8_t { kOk, kSyntax, kUnknownModule, kBadCount, kNoneNotLimitable };
+enum class LimitsParseError : std::uint8_t { kOk, kSyntax, kUnknownModule, kBadCount, kNoneNotLimitable, kRepeated };
 
 // Parses "leg=2,wheel=4,legwheel=0" (types: leg, wheel, legwheel; counts 0..6; types not named
-// stay unlimited). On error, `where` is the offending item of the text.
+// stay unlimited; a type named twice is an error). On error, `where` is the offending item of
+// the text.
 inline LimitsParseError parse_module_limits(std::string_view text, ModuleLimits* out, std::string_view* where) {
   ModuleLimits limits;
-  while (!text.empty()) {
+  bool named[kModuleTypeCount] = {};
+  bool more = !text.empty();  // an item follows: at the start, and after every comma
+  while (more) {
     const std::size_t comma = text.find(',');
     const std::string_view item = text.substr(0, comma);
-    text = comma == std::string_view::npos ? std::string_view() : text.substr(comma + 1);
+    more = comma != std::string_view::npos;
+    text = more ? text.substr(comma + 1) : std::string_view();
     if (where) *where = item;
     const std::size_t eq = item.find('=');
     if (eq == std::string_view::npos || eq == 0 || eq + 1 == item.size()) return LimitsParseError::kSyntax;
@@ -62,6 +66,8 @@ inline LimitsParseError parse_module_limits(std::string_view text, ModuleLimits*
       value = value * 10 + (c - '0');
     }
     if (value > kPortCount) return LimitsParseError::kBadCount;
+    if (named[static_cast<int>(m)]) return LimitsParseError::kRepeated;
+    named[static_cast<int>(m)] = true;
     limits.set(m, value);
   }
   *out = limits;

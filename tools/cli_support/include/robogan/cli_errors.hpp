@@ -5,8 +5,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cmath>
+#include <charconv>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 namespace robogan::cli {
 
@@ -17,8 +25,72 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Checks every option of app and its subcommands gets on top of its own: no option takes an
+// empty value (`--model "$UNSET"` must not quietly mean the default model), an unsigned one
+// takes a whole number in range (CLI11 reads "-1" as 2^64 - 1 and saturates an overflow), and a
+// real one a finite number (NaN passes every CLI::Range).
+inline void add_value_checks(CLI::App& app) {
+  const CLI::Validator non_empty([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); }, "",
+                                 "non-empty");
+  const CLI::Validator whole_number(
+      [](std::string& v) {
+        std::uint64_t x = 0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+        return ec == std::errc() && end == v.data() + v.size() ? std::string()
+                                                               : "\"" + v + "\": expected a whole number from 0 to 18446744073709551615";
+      },
+      "", "whole-number");
+  const CLI::Validator finite(
+      [](std::string& v) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        return std::isfinite(x) ? std::string() : "\"" + v + "\": expected a finite number";
+      },
+      "", "finite");
+  for (CLI::Option* o : app.get_options()) {
+    if (o->get_type_size_max() == 0) continue;  // a flag
+    o->check(non_empty);
+    // get_type_name() is the type and then each check's description: "FLOAT:FLOAT in [0 - 2]".
+    const std::string type = o->get_type_name();
+    if (type.rfind("UINT", 0) == 0) o->check(whole_number);
+    if (type.rfind("FLOAT", 0) == 0) o->check(finite);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) add_value_checks(*sub);
+}
+
+// Standard output that could not be written (a full disk, a closed pipe end) is a failure, not
+// a success with the answer lost.
+inline bool flush_standard_output(const char* program) {
+  errno = 0;
+  std::cout.flush();
+  if (std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout)) return true;
+  std::cerr << program << ": cannot write standard output" << (errno ? std::string(": ") + std::strerror(errno) : std::string())
+            << "\n";
+  return false;
+}
+
+// "A subcommand is required" when the word given is not one: name it and the commands there are.
+inline std::string unknown_command_text(CLI::App& app, int argc, char** argv) {
+  CLI::App* at = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') return "";
+    CLI::App* next = nullptr;
+    for (CLI::App* sub : at->get_subcommands([](CLI::App*) { return true; }))
+      if (sub->check_name(word)) next = sub;
+    if (!next) {
+      std::string names;
+      for (CLI::App* sub : at->get_subcommands([](CLI::App*) { return true; })) names += (names.empty() ? "" : ", ") + sub->get_name();
+      return names.empty() ? "" : "unknown command \"" + word + "\" (commands: " + names + ")";
+    }
+    at = next;
+  }
+  return "";
+}
+
 // Parses and runs the subcommand's callback: 0, 1 (failure) or 2 (usage error).
 inline int parse_and_run(CLI::App& app, int argc, char** argv, const char* program) {
+  add_value_checks(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -26,7 +98,8 @@ inline int parse_and_run(CLI::App& app, int argc, char** argv, const char* progr
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": " << e.what() << "\n";
+    const std::string unknown = unknown_command_text(app, argc, argv);
+    std::cerr << program << ": " << (unknown.empty() ? e.what() : unknown) << "\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << program << ": " << e.what() << "\n";
@@ -35,7 +108,7 @@ inline int parse_and_run(CLI::App& app, int argc, char** argv, const char* progr
     std::cerr << program << ": " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return flush_standard_output(program) ? 0 : 1;
 }
 
 }  // namespace robogan::cli
