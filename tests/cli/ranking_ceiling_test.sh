@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# tools/ranking-ceiling.py on made-up tables: the oracle ranks the designs within each query's
+# limits by the second table and is scored by the first; bad input gets one line and exit 1 or 2.
+#   usage: ranking_ceiling_test.sh
+set -u
+R="$(dirname "$0")/../../tools/ranking-ceiling.py"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+. "$(dirname "$0")/check_lib.sh"
+mkdir "$dir/e2" "$dir/e4"
+# J by design: in the one J, wwwwww travels 10 m, wwwwwn 9 m, every other design 1 m; the second
+# measurement likes bbbbbb best (8 m), then wwwwwn (7 m), then wwwwww (6 m), the rest 0.
+python3 - "$dir" <<'PY'
+import itertools, json, sys
+d = sys.argv[1]
+designs = ["".join(p) for p in itertools.product("nlwb", repeat=6)]
+j2 = {x: 1.0 for x in designs} | {"wwwwww": 10.0, "wwwwwn": 9.0}
+j4 = {x: 0.0 for x in designs} | {"bbbbbb": 8.0, "wwwwwn": 7.0, "wwwwww": 6.0}
+for name, j in (("e2/exhaustive-seed7-e2.csv", j2), ("e4/exhaustive-seed7-e4.csv", j4)):
+    with open(f"{d}/{name}", "w") as f:
+        f.write("# j: made up for the test\nrank,design,distance_m,stop,sim_time_s\n")
+        for k, x in enumerate(sorted(designs, key=lambda x: -j[x])):
+            f.write(f"{k + 1},{x},{j[x]},time_up,20.000\n")
+queries = [{"terrain_seed": 7, "kind": "all", "limits": "", "model_ratio": 0.5},
+           {"terrain_seed": 7, "kind": "one-short", "limits": "legwheel=0", "model_ratio": 0.25},
+           {"terrain_seed": 8, "kind": "all", "limits": "", "model_ratio": 0.0}]  # no second table: left out
+json.dump({"queries": queries}, open(f"{d}/q.json", "w"))
+PY
+check help 0 "" -- python3 "$R" --help
+check top-1 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 1 --json
+# All available: the oracle's first pick is bbbbbb (1 m of 10); without leg-wheels, wwwwwn (9 of 10).
+python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["terrains"] == [7] and d["queries"] == 2, d
+got = [(r["limits"], r["oracle_ratio"], r["model_ratio"]) for r in d["rows"]]
+assert got == [("", 0.1, 0.5), ("legwheel=0", 0.9, 0.25)], got
+assert abs(d["oracle_mean"] - 0.5) < 1e-12 and abs(d["model_mean"] - 0.375) < 1e-12, d
+' "$dir/out" && ok || bad "top 1: $(cat "$dir/out")"
+check top-3 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3 --json
+python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert [r["oracle_ratio"] for r in d["rows"]] == [1.0, 1.0], d["rows"]
+' "$dir/out" && ok || bad "top 3: $(cat "$dir/out")"
+check bad-top 2 "--top 0" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 0
+check no-second-tables 1 "no exhaustive-seed<N>-e4.csv" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e2"
+echo '{"queries": 5}' >"$dir/bad.json"
+check bad-quality 1 "bad.json: not a quality --json file" -- python3 "$R" --quality "$dir/bad.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+head -100 "$dir/e4/exhaustive-seed7-e4.csv" >"$dir/short.csv" && mv "$dir/short.csv" "$dir/e4/exhaustive-seed7-e4.csv"
+check short-table 1 "terrain 7: 98 designs, not 4096" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+echo "ranking-ceiling: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

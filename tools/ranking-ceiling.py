@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+"""What ranking by a second, independent measurement of J reaches, beside the model's answers.
+
+Reads a `robogan-train quality --json` file (the model's queries: terrain, limits, the model's
+ratio), the exhaustive tables of the one J (2 episodes, `exhaustive-seed<N>-e2.csv`) and, for
+the same terrains, tables of the 4-episode J (`exhaustive --episodes 4 --out
+exhaustive-seed<N>-e4.csv`: the mirror pairs started 5 cm to either side, which share no episode
+with the one J). For every query it ranks all designs within the query's limits by the second
+measurement and scores the best of its top K against the one J's table, as `quality` scores the
+model: an oracle that knows the physics but not each start's luck, and so what any answer can
+reach against the table. Only terrains with both tables are counted.
+
+  tools/ranking-ceiling.py --quality q.json --ground-truth gt --independent gt4 [--top 5] [--json]
+"""
+import argparse
+import json
+import os
+import sys
+
+from robogan_tables import table
+
+TYPES = {"leg": "l", "wheel": "w", "legwheel": "b"}
+
+
+def limits_of(text):
+    out = {}
+    for item in filter(None, text.split(",")):
+        name, _, count = item.partition("=")
+        if name not in TYPES or not count.isdigit():
+            raise ValueError(f'limits "{text}": "{item}" is not TYPE=COUNT')
+        out[name] = int(count)
+    return out
+
+
+def feasible(design, limits):
+    return all(design.count(TYPES[t]) <= n for t, n in limits.items())
+
+
+def worst_tenth(values):
+    values = sorted(values)
+    n = max(1, len(values) // 10)
+    return sum(values[:n]) / n
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--quality", required=True, help="robogan-train quality --json output")
+    p.add_argument("--ground-truth", required=True, help="directory of exhaustive-seed<N>-e2.csv tables (the one J)")
+    p.add_argument("--independent", required=True, help="directory of exhaustive-seed<N>-e4.csv tables (starts 5 cm aside)")
+    p.add_argument("--top", type=int, default=5, help="designs the oracle proposes per query (quality's --top)")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    a = p.parse_args()
+    if a.top < 1:
+        print(f"--top {a.top}: must be at least 1", file=sys.stderr)
+        return 2
+    try:
+        with open(a.quality) as f:
+            queries = json.load(f)["queries"]
+        if not isinstance(queries, list) or not all(
+                isinstance(q, dict) and isinstance(q.get("terrain_seed"), int) and isinstance(q.get("limits"), str)
+                and isinstance(q.get("model_ratio"), (int, float)) and "kind" in q for q in queries):
+            raise ValueError('"queries" must be a list of {terrain_seed, kind, limits, model_ratio}')
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        print(f"--quality {a.quality}: not a quality --json file ({err})", file=sys.stderr)
+        return 1
+    tables, rows = {}, []
+    for q in queries:
+        s = q["terrain_seed"]
+        if s not in tables:
+            second = os.path.join(a.independent, f"exhaustive-seed{s}-e4.csv")
+            if not os.path.exists(second):
+                tables[s] = None
+                continue
+            try:
+                tables[s] = (table(os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv"), complete=True),
+                             table(second, complete=True))
+            except (OSError, ValueError) as err:
+                print(f"terrain {s}: {err}", file=sys.stderr)
+                return 1
+        if tables[s] is None:
+            continue
+        j, j_second = tables[s]
+        try:
+            limits = limits_of(q["limits"])
+        except ValueError as err:
+            print(f"--quality {a.quality}: {err}", file=sys.stderr)
+            return 1
+        within = [d for d in j if feasible(d, limits)]
+        optimum = max(j[d] for d in within)
+        picks = sorted(within, key=lambda d: -j_second[d])[: a.top]
+        oracle = max(j[d] for d in picks) / optimum if optimum > 0 else 1.0
+        rows.append({"terrain_seed": s, "kind": q["kind"], "limits": q["limits"], "model_ratio": q["model_ratio"],
+                     "oracle_ratio": oracle})
+    if not rows:
+        print(f"--independent {a.independent}: no exhaustive-seed<N>-e4.csv for the terrains of {a.quality}", file=sys.stderr)
+        return 1
+    seeds = sorted({r["terrain_seed"] for r in rows})
+    summary = {"terrains": seeds, "queries": len(rows), "top": a.top,
+               "model_mean": sum(r["model_ratio"] for r in rows) / len(rows),
+               "model_worst_tenth": worst_tenth([r["model_ratio"] for r in rows]),
+               "oracle_mean": sum(r["oracle_ratio"] for r in rows) / len(rows),
+               "oracle_worst_tenth": worst_tenth([r["oracle_ratio"] for r in rows])}
+    if a.json:
+        print(json.dumps({**summary, "rows": rows}))
+        return 0
+    print(f"terrain  queries  model   oracle   (best of the top {a.top} over the table's optimum within the limits)")
+    for s in seeds:
+        mine = [r for r in rows if r["terrain_seed"] == s]
+        print(f"{s:7d}  {len(mine):7d}  {sum(r['model_ratio'] for r in mine) / len(mine):.3f}   "
+              f"{sum(r['oracle_ratio'] for r in mine) / len(mine):.3f}")
+    print(f"all      {len(rows):7d}  {summary['model_mean']:.3f}   {summary['oracle_mean']:.3f}   "
+          f"(worst tenth: model {summary['model_worst_tenth']:.3f}, oracle {summary['oracle_worst_tenth']:.3f})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
