@@ -17,6 +17,13 @@ constexpr std::string_view kTempSuffix = ".tmp.XXXXXX";  // mkstemp fills in the
 }  // namespace
 
 std::optional<std::string> read_file(const std::string& path, std::string* error) {
+  // A directory opens as an empty stream: say what it is instead of "0 bytes" somewhere later.
+  // (Pipes stay readable: `--limits <(...)` composes in a shell.)
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    if (error) *error = path + ": is a directory";
+    return std::nullopt;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     if (error) *error = path + ": cannot open: " + std::strerror(errno);
