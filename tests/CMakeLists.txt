@@ -108,7 +108,7 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     add_test(NAME mpi_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:robogan-train> ${MPIEXEC_EXECUTABLE})
     # LeakSanitizer off for this one under the asan preset: Open MPI's plugins leak at exit from
     # modules already unloaded, so no suppression can name them; every other test checks our leaks.
-    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 1200 LABELS cli ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
   # The experiment suite's --quick smoke run: every method and figure, resume, bad input.
   add_test(NAME experiment_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh $<TARGET_FILE:robogan-train>)

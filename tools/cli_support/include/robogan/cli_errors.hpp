@@ -25,7 +25,7 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Checks every option of app and its subcommands gets on top of its own: no option takes an
+// Adds to every option of app and its subcommands, beside its own checks: no option takes an
 // empty value (`--model "$UNSET"` must not quietly mean the default model), an unsigned one
 // takes a whole number in range (CLI11 reads "-1" as 2^64 - 1 and saturates an overflow), and a
 // real one a finite number (NaN passes every CLI::Range).
