@@ -17,9 +17,7 @@ import os
 import subprocess
 import sys
 
-from robogan_tables import executable, seeds_of, table
-
-LETTER = {"leg": "l", "wheel": "w", "legwheel": "b"}
+from robogan_tables import LETTER, executable, seeds_of, table
 EMERGENCIES = [(t, c) for t in LETTER for c in range(4)]
 
 

@@ -17,23 +17,21 @@ import json
 import os
 import sys
 
-from robogan_tables import table
-
-TYPES = {"leg": "l", "wheel": "w", "legwheel": "b"}
+from robogan_tables import LETTER, table
 
 
 def limits_of(text):
     out = {}
     for item in filter(None, text.split(",")):
         name, _, count = item.partition("=")
-        if name not in TYPES or not count.isdigit():
+        if name not in LETTER or not count.isdigit():
             raise ValueError(f'limits "{text}": "{item}" is not TYPE=COUNT')
         out[name] = int(count)
     return out
 
 
 def feasible(design, limits):
-    return all(design.count(TYPES[t]) <= n for t, n in limits.items())
+    return all(design.count(LETTER[t]) <= n for t, n in limits.items())
 
 
 def worst_tenth(values):

@@ -2,6 +2,9 @@
 import os
 import shutil
 
+# Module types as robogan's --max names them, and their letters in a design.
+LETTER = {"leg": "l", "wheel": "w", "legwheel": "b"}
+
 
 def seeds_of(text):
     """Seeds of "1001-1020,7" as robogan-train reads them; ValueError on anything else."""

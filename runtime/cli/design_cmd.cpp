@@ -183,7 +183,7 @@ struct DesignCmd {
       const bool ok = iface.empty() ? read_inventory_log(inventory_log, inventory_options, &inv, &err)
                                     : read_live_inventory(iface, inventory_options, &inv, &err);
       if (!ok) throw Failure(err);
-      limits = tighter(limits, inv.limits);
+      limits = tighter(limits, inv.limits());
       inventory = std::move(inv);
     }
     const auto lm = model.load();
@@ -201,7 +201,7 @@ struct DesignCmd {
     OnHand on_hand{-1, -1, -1, -1};
     for (Module mm : kModuleTypes) {
       const auto t = static_cast<std::size_t>(mm);
-      if (inventory) on_hand[t] = inventory->on_hand[t];
+      if (inventory) on_hand[t] = inventory->available[t];
       else if (limits.limit(mm) < ModuleLimits::kUnlimited) on_hand[t] = limits.limit(mm);
     }
 
@@ -259,7 +259,7 @@ struct DesignCmd {
         json excluded = json::array();
         for (const InventoryModule& e : inventory->excluded())
           excluded.push_back({{"node", e.node}, {"type", module_name(e.type)}, {"reason", e.reason}});
-        const OnHand& a = inventory->on_hand;
+        const can::TypeCounts& a = inventory->available;
         inv = {{"source", inventory->source},
                {"available", {{"leg", a[1]}, {"wheel", a[2]}, {"legwheel", a[3]}}},
                {"modules", inventory->modules.size()},
@@ -285,7 +285,7 @@ struct DesignCmd {
     }
     if (inventory) {
       const std::vector<InventoryModule> excluded = inventory->excluded();
-      const OnHand& a = inventory->on_hand;
+      const can::TypeCounts& a = inventory->available;
       std::printf("inventory from %s: %zu modules heard, available leg=%d,wheel=%d,legwheel=%d; excluded %zu%s\n",
                   inventory->source.c_str(), inventory->modules.size(), a[1], a[2], a[3], excluded.size(), excluded.empty() ? "" : ":");
       for (const InventoryModule& e : excluded) std::printf("  %s\n", module_line(e).c_str());

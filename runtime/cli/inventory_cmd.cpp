@@ -81,9 +81,7 @@ LiveInventory snapshot(const can::Tracker& tracker, can::TimeUs now_us, const st
     m.age_ms = r.heartbeat_seen ? (now_us - r.last_seen_us) / 1000 : -1;
     inv.modules.push_back(m);
   }
-  const can::TypeCounts available = tracker.summary(now_us).available;
-  inv.limits = can::to_module_limits(available);
-  for (int t = 1; t < kModuleTypeCount; ++t) inv.on_hand[static_cast<std::size_t>(t)] = available[static_cast<std::size_t>(t)];
+  inv.available = tracker.summary(now_us).available;
   return inv;
 }
 
@@ -161,10 +159,10 @@ json to_json(const LiveInventory& inv, const can::Tracker& tracker, const LinkIn
   const can::BusState& bus = tracker.bus();
   return {{"source", inv.source},
           {"time_us", now_us},
-          {"limits", {{"leg", inv.limits.limit(Module::kLeg)}, {"wheel", inv.limits.limit(Module::kWheel)},
-                      {"legwheel", inv.limits.limit(Module::kLegWheel)}}},
-          {"limits_text", format_limits(inv.limits, LimitsStyle::kCounts)},
-          {"available", {{"leg", inv.on_hand[1]}, {"wheel", inv.on_hand[2]}, {"legwheel", inv.on_hand[3]}}},
+          {"limits", {{"leg", inv.limits().limit(Module::kLeg)}, {"wheel", inv.limits().limit(Module::kWheel)},
+                      {"legwheel", inv.limits().limit(Module::kLegWheel)}}},
+          {"limits_text", format_limits(inv.limits(), LimitsStyle::kCounts)},
+          {"available", {{"leg", inv.available[1]}, {"wheel", inv.available[2]}, {"legwheel", inv.available[3]}}},
           {"modules", modules},
           {"bus", {{"link", link.state}, {"bus_off", bus.bus_off}, {"error_passive", bus.error_passive},
                    {"error_warning", bus.error_warning}, {"bus_off_events", bus.bus_off_events},
@@ -195,7 +193,8 @@ std::string to_table(const LiveInventory& inv, const can::Tracker& tracker, cons
   }
   const can::TrackerStats& st = tracker.stats();
   const can::BusState& bus = tracker.bus();
-  s << "available: leg " << inv.on_hand[1] << ", wheel " << inv.on_hand[2] << ", legwheel " << inv.on_hand[3] << "  (limits " << format_limits(inv.limits, LimitsStyle::kCounts) << ")\n";
+  s << "available: leg " << int{inv.available[1]} << ", wheel " << int{inv.available[2]} << ", legwheel "
+    << int{inv.available[3]} << "  (limits " << format_limits(inv.limits(), LimitsStyle::kCounts) << ")\n";
   s << inv.source << ": link " << link.state << (bus.bus_off ? ", BUS-OFF" : "")
     << (bus.error_passive ? ", error-passive" : bus.error_warning ? ", error-warning" : "") << "; frames "
     << st.frames << ", error frames " << st.error_frames << ", rx drops " << link.rx_overflow_drops << ", malformed "
@@ -221,7 +220,7 @@ struct Display {
   void print(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us,
              bool redraw) const {
     std::string out;
-    if (limits_only) out = format_limits(inv.limits, LimitsStyle::kCounts) + "\n";
+    if (limits_only) out = format_limits(inv.limits(), LimitsStyle::kCounts) + "\n";
     else if (json_out) out = to_json(inv, tracker, link, now_us).dump() + "\n";
     else out = to_table(inv, tracker, link);
     if (redraw) out = "\x1b[H\x1b[J" + out;

@@ -4,10 +4,10 @@
 // excluded, with reasons.
 #pragma once
 
-#include <array>
 #include <string>
 #include <vector>
 
+#include "robogan/can/limits.hpp"
 #include "robogan/can/tracker.hpp"
 #include "robogan/design.hpp"
 #include "robogan/module_limits.hpp"
@@ -25,8 +25,9 @@ struct InventoryModule {
 
 struct LiveInventory {
   std::string source;                    // the interface or the log file
-  ModuleLimits limits;                   // available modules per type (0 for a type never heard), at most 6
-  std::array<int, kModuleTypeCount> on_hand{};  // the same, not capped at a design's six ports
+  can::TypeCounts available{};           // available modules per type (0 for a type never heard)
+  // The design limits they make: at most six of a type, as a design has six ports.
+  ModuleLimits limits() const { return can::to_module_limits(available); }
   std::vector<InventoryModule> modules;  // every module heard, by node id
   std::vector<InventoryModule> excluded() const;
 };
