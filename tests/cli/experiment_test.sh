@@ -13,6 +13,7 @@ check bad-seeds 2 "--terrain-seeds" -- "$T" experiment --quick --out "$dir/x" --
 check bad-controller 2 "--controller" -- "$T" experiment --quick --out "$dir/x" --controller neural
 check no-out 2 "--out" -- "$T" experiment --quick
 check bad-train-seeds 2 "--train-seeds" -- "$T" experiment --quick --out "$dir/x" --train-seeds 0
+check zero-iterations 2 "--iterations" -- "$T" experiment --quick --out "$dir/x" --iterations 0
 check validation-is-test 2 "also a test terrain" -- "$T" experiment --quick --out "$dir/x" --validation-seeds 1002
 
 check run-a 0 "" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2 --json
@@ -92,6 +93,8 @@ cp "$dir/a/runs.json" "$dir/a-runs.json"
 check rerun 0 "" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2
 cmp -s "$dir/a/runs.json" "$dir/a-runs.json" && ok || bad "rerun changed runs.json"
 check other-settings 2 "other settings" -- "$T" experiment --quick --out "$dir/a" --runs 3
+# --iterations sizes every learned method's budget: a suite of another budget is another suite.
+check other-iterations 2 "other settings" -- "$T" experiment --quick --out "$dir/a" --iterations 4
 
 # Stopped with SIGINT during training, then continued: the same results as the straight run.
 "$T" experiment --suite paper --quick --out "$dir/b" --threads 2 >"$dir/b.out" 2>"$dir/b.err" &

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 struct ExperimentCmd {
   std::string suite = "paper", out, ground_truth, controller = "tripod", terrain_seeds, validation_seeds;
   bool quick = false, as_json = false, robogan_head = true;
-  int runs = 0, threads = 0, train_seeds = 0, hedge = 0;
+  int runs = 0, threads = 0, train_seeds = 0, hedge = 0, iterations = 0;
   std::uint64_t seed = 1;
 
   void add(CLI::App& app) {
@@ -42,6 +42,10 @@ struct ExperimentCmd {
                   "each real-time method's last N proposals (0-3) do without the module type its proposals above rely on most, "
                   "its own best answer without it (default 0, the paper's protocol; README, Experiments)")
         ->check(CLI::Range(0, kMaxHedge));
+    c->add_option("--iterations", iterations,
+                  "RoboGAN's training iterations; its simulator evaluations are every learned method's budget (default " +
+                      std::to_string(experiments::kSuiteIterations) + "; --quick: 6)")
+        ->check(CLI::Range(1, 100000));
     c->add_option("--runs", runs, "independent runs per method and terrain (default 20; --quick: 2)")->check(CLI::Range(1, 1000));
     c->add_option("--seed", seed, "seed of every random choice of the suite");
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
@@ -63,6 +67,7 @@ struct ExperimentCmd {
     s.robogan_head = robogan_head;
     s.hedge = hedge;
     if (runs > 0) s.runs = runs;
+    if (iterations > 0) s.robogan.iterations = iterations;
     const fs::path dir(out);
     const experiments::SuiteResult r = experiments::run_suite(s, dir, ground_truth.empty() ? dir / "ground-truth" : fs::path(ground_truth));
     if (as_json) {

@@ -51,8 +51,6 @@ SuiteSettings paper_suite(bool quick, std::uint64_t seed) {
   for (int k = 0; k < terrains; ++k) s.terrains.push_back(kFirstTestTerrain + static_cast<std::uint64_t>(k));
   const int validation = quick ? 1 : 15;
   for (int k = 0; k < validation; ++k) s.validation_terrains.push_back(kFirstValidationTerrain + static_cast<std::uint64_t>(k));
-  // Half the shipped model's 300 iterations: five learned methods on two training seeds then fit
-  // the suite in 150 minutes on 2 cores (README, Experiments).
   s.robogan.iterations = kSuiteIterations;
   if (quick) {
     s.robogan.iterations = 6;

@@ -25,8 +25,10 @@ inline constexpr std::uint64_t kFirstTestTerrain = 1001;
 // Validation terrains: the learned methods' checkpoints are chosen on these, never on test terrains.
 inline constexpr std::uint64_t kFirstValidationTerrain = 2001;
 
-// RoboGAN's iterations in the full suite; its evaluations are every learned method's budget.
-inline constexpr int kSuiteIterations = 150;
+// RoboGAN's iterations in the full suite (`experiment --iterations`); its evaluations are every
+// learned method's budget. 80: five learned methods on two training seeds fit 150 minutes on this
+// 2-core machine at its slower speed (150 iterations took about 220 minutes there; README).
+inline constexpr int kSuiteIterations = 80;
 
 struct SuiteSettings {
   bool quick = false;
