@@ -11,6 +11,7 @@
 #include "baselines/q_learning.hpp"
 #include "baselines/random_search.hpp"
 #include "nn/port_softmax.hpp"
+#include "nn/serialize.hpp"
 #include "toy_evaluator.hpp"
 
 namespace robogan::baselines {
@@ -200,8 +201,32 @@ TEST_P(EachBaseline, RefusesDamagedOrForeignCheckpoints) {
   EXPECT_THROW(m->load(bytes.substr(0, 10)), std::runtime_error);
   auto other_budget = make_baseline(GetParam(), tiny(2000));
   EXPECT_THROW(other_budget->load(m->save()), std::runtime_error);
+  // A setting other than seed and budget: refused, naming it, rather than resumed under it.
+  BaselineConfig more_updates = tiny(1000);
+  more_updates.q_updates += 1;
+  try {
+    make_baseline(GetParam(), more_updates)->load(m->save());
+    ADD_FAILURE() << "a checkpoint of other settings was loaded";
+  } catch (const std::runtime_error& e) {
+    const std::string named = "q_updates " + std::to_string(tiny(1000).q_updates) + ", not " + std::to_string(more_updates.q_updates);
+    EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+  }
   const char* other = std::string_view(GetParam()) == "molgan" ? "fit2form" : "molgan";
   EXPECT_THROW(make_baseline(other, tiny(1000))->load(m->save()), std::runtime_error);
+}
+
+// A format-1 checkpoint recorded no settings, so nothing says it was made under these: refused.
+TEST(Baselines, RefusesACheckpointFromBeforeTheSettingsWereRecorded) {
+  auto m = make_baseline("q-learning", tiny(1000));
+  const std::string saved = m->save();
+  const std::string payload(nn::unwrap_container(saved, "RGBL", 2, nullptr));
+  try {
+    m->load(nn::wrap_container("RGBL", 1, payload));
+    ADD_FAILURE() << "a format-1 checkpoint was loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("format 1"), std::string::npos) << e.what();
+  }
+  m->load(saved);
 }
 
 INSTANTIATE_TEST_SUITE_P(Baselines, EachBaseline, ::testing::Values("fit2form", "molgan", "q-learning"));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "baselines/fit2form.hpp"
@@ -58,7 +59,34 @@ BaselineMetrics LearnedBaseline::step(sim::CachedEvaluator& evaluator) {
 
 namespace {
 constexpr char kMagic[] = "RGBL";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the settings are recorded
+
+// Every setting besides seed and budget, as "key=value" lines: a checkpoint resumes only under
+// the settings it was made with, as RoboGAN's config.json check does for its runs.
+std::string settings_text(const BaselineConfig& c) {
+  char text[1024];
+  std::snprintf(text, sizeof text,
+                "terrains_per_iteration=%d\ndesigns_per_terrain=%d\nfeature_dim=%d\nconv_channels=%d\nconv_layers=%d\n"
+                "conv_stride=%d\nhidden=%d\nhidden_layers=%d\ninput_scale_per_m=%.17g\ninventory_inputs=%d\nlr=%.17g\n"
+                "beta1=%.17g\nbeta2=%.17g\neps=%.17g\nmolgan_lambda=%.17g\nbgan_samples=%d\nq_minibatch=%d\n"
+                "q_updates=%d\nq_replay=%d\nq_epsilon_end=%.17g\nq_query_epsilon=%.17g\n",
+                c.terrains_per_iteration, c.designs_per_terrain, c.net.feature_dim, c.net.conv_channels, c.net.conv_layers,
+                c.net.conv_stride, c.net.hidden, c.net.hidden_layers, c.net.input_scale_per_m, c.net.inventory_inputs,
+                c.adam.lr, c.adam.beta1, c.adam.beta2, c.adam.eps, c.molgan_lambda, c.bgan_samples, c.q_minibatch,
+                c.q_updates, c.q_replay, c.q_epsilon_end, c.q_query_epsilon);
+  return text;
+}
+
+// "key: theirs, not ours" for the first line that differs.
+std::string first_difference(const std::string& theirs, const std::string& ours) {
+  std::istringstream a(theirs), b(ours);
+  std::string x, y;
+  while (true) {
+    const bool more_a = static_cast<bool>(std::getline(a, x)), more_b = static_cast<bool>(std::getline(b, y));
+    if (!more_a || !more_b) return more_a ? x + " unknown here" : y.substr(0, y.find('=')) + " not recorded";
+    if (x != y) return y.substr(0, y.find('=')) + " " + x.substr(x.find('=') + 1) + ", not " + y.substr(y.find('=') + 1);
+  }
+}
 }  // namespace
 
 std::string LearnedBaseline::save() const {
@@ -66,6 +94,7 @@ std::string LearnedBaseline::save() const {
   w.str(name());
   w.u64(config_.seed);
   w.i64(config_.budget_evaluations);
+  w.str(settings_text(config_));
   w.i64(iteration_);
   w.i64(evaluations_);
   w.f64(wall_s_);
@@ -74,7 +103,9 @@ std::string LearnedBaseline::save() const {
 }
 
 void LearnedBaseline::load(std::string_view bytes) {
-  nn::ByteReader r(nn::unwrap_container(bytes, kMagic, kVersion, nullptr));
+  std::uint32_t version = 0;
+  nn::ByteReader r(nn::unwrap_container(bytes, kMagic, kVersion, &version));
+  if (version < kVersion) throw std::runtime_error("a checkpoint of format " + std::to_string(version) + ", from before the settings were recorded");
   const std::string method = r.str();
   if (method != name()) throw std::runtime_error("a checkpoint of " + method + ", not of " + std::string(name()));
   const std::uint64_t seed = r.u64();
@@ -83,6 +114,8 @@ void LearnedBaseline::load(std::string_view bytes) {
     throw std::runtime_error("a checkpoint of seed " + std::to_string(seed) + " and budget " + std::to_string(budget) +
                              ", not of seed " + std::to_string(config_.seed) + " and budget " +
                              std::to_string(config_.budget_evaluations));
+  const std::string theirs = r.str(), ours = settings_text(config_);
+  if (theirs != ours) throw std::runtime_error("a checkpoint of other settings (" + first_difference(theirs, ours) + ")");
   iteration_ = static_cast<int>(r.i64());
   evaluations_ = r.i64();
   wall_s_ = r.f64();
