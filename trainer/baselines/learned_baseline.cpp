@@ -77,7 +77,7 @@ std::string settings_text(const BaselineConfig& c) {
   return text;
 }
 
-// "key: theirs, not ours" for the first line that differs.
+// "key theirs, not ours" for the first line that differs.
 std::string first_difference(const std::string& theirs, const std::string& ours) {
   std::istringstream a(theirs), b(ours);
   std::string x, y;

@@ -37,7 +37,7 @@ struct BaselineConfig {
   double molgan_lambda = 0.5;  // MolGAN: weight of the adversarial loss; 1 - lambda on the reward term
   int bgan_samples = 20;       // MolGAN's adversarial term is RoboGAN's BGAN loss
   int q_minibatch = 64;        // Q-learning: finished designs per value update, from the replay buffer
-  int q_updates = 16;          // value updates per iteration
+  int q_updates = 16;          // value updates per iteration (4 before: README, Tuning, method by method)
   int q_replay = 2048;         // finished designs kept for replay
   double q_epsilon_end = 0.05;  // exploration decays linearly from 1 to this over the budget
   double q_query_epsilon = 0.2;  // exploration of the 2nd..kth proposal of a query
@@ -76,7 +76,7 @@ class LearnedBaseline {
   long long evaluations() const { return evaluations_; }
   double wall_s() const { return wall_s_; }
 
-  // Checkpoint: method name, seed, budget, counters and the learnable state. load throws
+  // Checkpoint: method name, seed, budget, the other settings, counters and the learnable state. load throws
   // std::runtime_error when the bytes are damaged or belong to another method or setting.
   std::string save() const;
   void load(std::string_view bytes);
