@@ -425,8 +425,9 @@ void register_inventory_command(CLI::App& app) {
   sub->add_option("--iface", cmd->iface, "SocketCAN interface to listen on, e.g. can0");
   sub->add_option("--replay", cmd->replay, "candump -L log to replay instead of a live bus");
   sub->add_flag("--watch", cmd->watch, "keep listening: redraw in place on a terminal, reprint on changes when piped");
-  sub->add_flag("--json", cmd->display.json_out, "JSON (one object per line with --watch)");
-  sub->add_flag("--limits", cmd->display.limits_only, "print only the design limits, e.g. leg=4,wheel=2,legwheel=2");
+  auto* json_flag = sub->add_flag("--json", cmd->display.json_out, "JSON (one object per line with --watch)");
+  sub->add_flag("--limits", cmd->display.limits_only, "print only the design limits, e.g. leg=4,wheel=2,legwheel=2 (the JSON holds them too)")
+      ->excludes(json_flag);
   sub->add_flag("--report", cmd->report, "publish the inventory report (0x6A0) periodically and on change");
   sub->add_option("--report-period-ms", cmd->report_period_ms, "period of the inventory report")
       ->check(CLI::Range(50, 10000));

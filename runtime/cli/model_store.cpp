@@ -160,7 +160,9 @@ std::unique_ptr<LoadedModel> ModelChoice::load() const {
   }
   std::vector<std::string> skipped;
   if (!dir.empty()) {
-    if (!fs::is_directory(dir)) throw Failure(dir + ": model directory does not exist");
+    if (!fs::is_directory(dir))
+      throw Failure(dir + (fs::exists(dir) ? ": not a directory (--model-dir takes the directory models are installed in; --model a file)"
+                                           : ": model directory does not exist"));
     const std::vector<std::string> paths = installed_models(dir);
     if (paths.empty()) throw Failure(dir + ": no installed model (robogan model install FILE --dir " + dir + ")");
     if (auto m = newest_valid(paths, &skipped)) return m;

@@ -54,8 +54,8 @@ Status Model::load(const std::uint8_t* file, std::size_t size) {
   // FlatBuffers' Verifier checks alignment relative to the buffer start only: check the base.
   if (!aligned16(file)) return fail(Status::kMisalignedBuffer, "buffer address mod 16 = %u",
                                     static_cast<unsigned>(reinterpret_cast<std::uintptr_t>(file) % kModelAlignment));
-  if (size < kModelHeaderBytes) return fail(Status::kTruncated, "%zu bytes, the header alone is 16", size);
-  if (!has_model_magic(file)) return fail(Status::kBadMagic, "first bytes are not RGAN");
+  if (size < kModelHeaderBytes) return fail(Status::kTruncated, "%zu bytes, shorter than the 16-byte header", size);
+  if (!has_model_magic(file)) return fail(Status::kBadMagic, "its first bytes are not RGAN");
   const ModelHeader header = read_model_header(file);
   if (header.format_version != kModelFormatVersion)
     return fail(Status::kUnsupportedFormatVersion, "container format %u, this runtime reads %u", header.format_version,
@@ -70,7 +70,7 @@ Status Model::load(const std::uint8_t* file, std::size_t size) {
   const std::uint32_t crc = robogan::crc32(payload, have);
   if (crc != header.crc32) return fail(Status::kCrcMismatch, "header says %08x, payload has %08x", header.crc32, crc);
   if (have < 8 || !fm::ModelBufferHasIdentifier(payload))
-    return fail(Status::kWrongFileIdentifier, "expected identifier %s", kModelFileIdentifier);
+    return fail(Status::kWrongFileIdentifier, "its identifier is not %s", kModelFileIdentifier);
   flatbuffers::Verifier verifier(payload, have, kVerifierMaxDepth, kVerifierMaxTables);
   if (!fm::VerifyModelBuffer(verifier)) return fail(Status::kVerifierFailed, "structural check failed");
   root_ = fm::GetModel(payload);

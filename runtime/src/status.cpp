@@ -13,13 +13,13 @@ StatusText text(Status s) {
     case Status::kOk: return {"ok", "ok"};
     case Status::kNullBuffer: return {"null_buffer", "no model bytes given"};
     case Status::kMisalignedBuffer: return {"misaligned_buffer", "model buffer is not 16-byte aligned"};
-    case Status::kTruncated: return {"truncated", "model file is truncated (shorter than its header says)"};
-    case Status::kBadMagic: return {"bad_magic", "not a robogan model file (magic is not RGAN)"};
+    case Status::kTruncated: return {"truncated", "model file is truncated"};
+    case Status::kBadMagic: return {"bad_magic", "not a robogan model file"};
     case Status::kUnsupportedFormatVersion: return {"unsupported_format_version", "model container format version is not supported by this runtime"};
     case Status::kLengthMismatch: return {"length_mismatch", "model file is longer than its header says"};
     case Status::kModelTooLarge: return {"model_too_large", "model is larger than this runtime accepts"};
     case Status::kCrcMismatch: return {"crc_mismatch", "CRC32 mismatch: the model file is corrupt or was only partly written"};
-    case Status::kWrongFileIdentifier: return {"wrong_file_identifier", "payload is not a robogan model FlatBuffer (identifier is not RGM1)"};
+    case Status::kWrongFileIdentifier: return {"wrong_file_identifier", "payload is not a robogan model FlatBuffer"};
     case Status::kVerifierFailed: return {"verifier_failed", "model FlatBuffer failed structural verification"};
     case Status::kNewerSchemaVersion: return {"newer_schema_version", "model was written for a newer schema version than this runtime reads"};
     case Status::kMissingField: return {"missing_field", "model lacks a required field"};

@@ -31,6 +31,7 @@ check help 0 "" -- "$R" inventory --help && out_has help-replay "--replay"
 check no-source 2 "inventory: give one of --iface IFACE or --replay FILE" -- "$R" inventory
 check both-sources 2 "inventory: give one of --iface IFACE or --replay FILE" -- "$R" inventory --iface can0 --replay "$F/healthy.log"
 check replay-watch 2 "inventory: --watch and --report need --iface" -- "$R" inventory --replay "$F/healthy.log" --watch
+check json-and-limits 2 "--json excludes --limits" -- "$R" inventory --replay "$F/healthy.log" --json --limits
 check bad-timeout 2 "--timeout-periods" -- "$R" inventory --replay "$F/healthy.log" --timeout-periods 0
 check missing-log 1 "$d/none.log: cannot open" -- "$R" inventory --replay "$d/none.log"
 { head -3 "$F/healthy.log"; echo "(1700000000.5) can0 7O1#00"; } >"$d/garbage.log"

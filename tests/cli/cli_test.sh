@@ -123,6 +123,14 @@ sed 's/$/\r/' "$t2" >"$dir/crlf/$(basename "$t2")"
 check table-crlf 0 "" -- "$T" "${L[@]}" --ground-truth "$dir/crlf" --json
 [ ! -s "$dir/err" ] && cmp -s "$dir/crlf/$(basename "$t2")" <(sed 's/$/\r/' "$t2") && pass=$((pass+1)) ||
   { echo "FAIL a CRLF table was recomputed: $(cat "$dir/err")"; fail=$((fail+1)); }
+# A directory where a table belongs is refused at once, not simulated over; a blank last line is no damage.
+mkdir -p "$dir/gt-dir/$(basename "$t2")"
+check table-is-a-directory 1 "$(basename "$t2"): is a directory" -- "$T" "${L[@]}" --ground-truth "$dir/gt-dir"
+mkdir -p "$dir/blank-end" && { cat "$t2"; echo; } >"$dir/blank-end/$(basename "$t2")"
+check table-blank-last-line 0 "" -- "$T" "${L[@]}" --ground-truth "$dir/blank-end" --json
+check min-rho-range 2 "--min-rho" -- "$T" fidelity --min-rho 2
+check near-negative 2 "--near" -- "$T" quality --run-dir "$dir/none" --near -3
+check min-ratio-range 2 "--min-ratio" -- "$T" quality --run-dir "$dir/none" --min-ratio 5
 touch "$dir/gt-file"
 check table-dir-not-writable 1 "ground truth $dir/gt-file: not a writable directory" -- "$T" "${L[@]}" --ground-truth "$dir/gt-file"
 # Seed lists and numbers: all of the text, in range, finite.

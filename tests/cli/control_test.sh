@@ -36,11 +36,11 @@ kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 check resume 0 "" -- "$T" control-train --run-dir "$dir/b" --resume --threads 1 --json
 cmp -s "$dir/a/policy.rgc" "$dir/b/policy.rgc" && ok || bad "resumed policy.rgc differs from the uninterrupted run's"
 # The checkpoint: byte for byte but for the wall time it records (8 bytes after the 16-byte
-# header, 64 bytes of settings, the iteration and the episode count: offset 92).
+# header, 76 bytes of settings, the iteration and the episode count: offset 104).
 python3 - "$dir/a/checkpoint.bin" "$dir/b/checkpoint.bin" <<'PY' && ok || bad "resumed checkpoint.bin differs from the uninterrupted run's"
 import sys
 a, b = (open(p, "rb").read() for p in sys.argv[1:3])
-assert len(a) == len(b) and a[16:92] == b[16:92] and a[100:] == b[100:]
+assert len(a) == len(b) and a[16:104] == b[16:104] and a[112:] == b[112:]
 PY
 # metrics.csv: the same rows but for wall time.
 diff <(cut -d, -f1,2,4- "$dir/a/metrics.csv") <(cut -d, -f1,2,4- "$dir/b/metrics.csv") >/dev/null && ok || bad "resumed metrics.csv differs"
@@ -51,6 +51,16 @@ check resume-with-settings 2 "--pairs: --resume continues with the run's own set
 # A metrics.csv lost from a run dir: the resume says which rows are gone.
 cp -r "$dir/b" "$dir/c" && rm "$dir/c/metrics.csv"
 check resume-lost-metrics 0 "holds 0 of the 7 rows of iterations 0-6" -- "$T" control-train --run-dir "$dir/c" --resume --threads 1
+
+# Fine-tuning: --init-policy starts from a policy file (its score is row 0's), with two-type
+# mixes among the designs; a file that is not a policy is refused before anything is written.
+check init-policy 0 "" -- "$T" control-train --run-dir "$dir/f" --iterations 2 --threads 2 "${small[@]}" --init-policy "$dir/a/policy.rgc" --mix-fraction 0.5 --json
+[ "$(sed -n 2p "$dir/f/metrics.csv" | cut -d, -f5)" = "$(grep '^6,' "$dir/a/metrics.csv" | cut -d, -f6)" ] && ok ||
+  bad "row 0 of a run from a's policy is not a's best validation: $(sed -n 2p "$dir/f/metrics.csv") / $(grep '^6,' "$dir/a/metrics.csv")"
+check init-policy-resume-refused 2 "--mix-fraction: --resume continues" -- "$T" control-train --run-dir "$dir/f" --resume --mix-fraction 0.2
+check init-policy-bad 1 "--init-policy: $dir/a/metrics.csv: not a robogan policy file" -- "$T" control-train --run-dir "$dir/g" --init-policy "$dir/a/metrics.csv"
+[ ! -e "$dir/g" ] && ok || bad "a refused --init-policy left $dir/g behind"
+check empty-policy-name 2 "the policy file name is empty" -- "$T" eval --design llllll --terrain-seed 3 --controller learned=
 
 # The run's policy drives every simulating command; a damaged one is refused by name.
 check eval-learned 0 "" -- "$T" eval --design bblwbb --terrain-seed 3 --duration 2 --controller "learned=$dir/a/policy.rgc" --json
@@ -87,9 +97,11 @@ check train-learned-resume 0 "" -- "$T" train --run-dir "$dir/rb" --resume --thr
 check quality-learned 0 "" -- "$T" quality --run-dir "$dir/ra" --terrain-seeds 3 --ground-truth "$dir/gt" --top 3 --samples 20 --sampled 8 --json
 head -1 "$dir/gt/exhaustive-seed3-e1-d1.5-dt0.02-learned-$hash.csv" | grep -q "learned 1 policy $hash" && ok || bad "quality's table is not the learned policy's: $(ls "$dir/gt")"
 check export-learned 0 "" -- "$T" export --run-dir "$dir/ra" --out "$dir/ra.rgm"
+check export-tripod 0 "" -- "$T" export --run-dir "$dir/rt" --out "$dir/rt.rgm"
 echo wheel=6 >"$dir/all.txt"
 check quality-model-policy 0 "" -- "$T" quality --model "$dir/ra.rgm" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
 check quality-model-other 1 "not $hash, the one its J names" -- "$T" quality --model "$dir/ra.rgm" --policy "$dir/o/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
+check quality-tripod-model-policy 2 "was trained with the tripod controller, which takes no policy file" -- "$T" quality --model "$dir/rt.rgm" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
 check quality-run-policy 2 "--policy goes with --model" -- "$T" quality --run-dir "$dir/ra" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
 check resume-controller 2 "--controller" -- "$T" train --run-dir "$dir/ra" --resume --controller tripod
 cp "$dir/o/policy.rgc" "$dir/rb/controller.rgc"

@@ -48,6 +48,8 @@ check model-and-dir 2 "excludes" -- "$R" design --model a.rgm --model-dir d --te
 # Missing or bad models and terrains: failures (1) naming the file.
 check missing-model 1 "$dir/none.rgm: cannot open model file" -- "$R" design --model "$dir/none.rgm" --terrain-seed 1
 check missing-model-dir 1 "$dir/nodir: model directory does not exist" -- "$R" design --model-dir "$dir/nodir" --terrain-seed 1
+touch "$dir/a-file.rgm"
+check model-dir-is-a-file 1 "a-file.rgm: not a directory" -- "$R" design --model-dir "$dir/a-file.rgm" --terrain-seed 1
 mkdir "$dir/empty"
 check empty-model-dir 1 "$dir/empty: no installed model" -- "$R" design --model-dir "$dir/empty" --terrain-seed 1
 # The shipped model lies beside the program (../share/robogan from its directory), never in

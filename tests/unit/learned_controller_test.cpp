@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include "control/policy_es.hpp"
+#include "robogan/model_format.hpp"
 #include "robogan/random.hpp"
 #include "sim/evaluator.hpp"
 #include "sim/j_identity.hpp"
@@ -297,6 +299,62 @@ TEST(PolicyEs, TasksCoverEveryModuleTypeAndEmptyPorts) {
   // rough_fraction 0.5 on top of the distribution's own half: about 3/4.
   EXPECT_GT(rough, 130);
   EXPECT_LT(rough, 170);
+}
+
+TEST(PolicyEs, MixFractionDrawsTwoTypeMixesAndLeavesValidationAlone) {
+  EsConfig c;
+  c.mix_fraction = 0.5;
+  const EsConfig plain;
+  int mixes = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Task t = training_task(c, 1 + i / 40, i % 40);
+    int types[kModuleTypeCount] = {};
+    for (Module m : t.design.ports) ++types[static_cast<int>(m)];
+    // Exactly two limb types, at least two of each: what a uniform or one-type draw rarely gives.
+    int present = 0, twice = 0;
+    for (int m = 1; m < kModuleTypeCount; ++m) {
+      present += types[m] > 0;
+      twice += types[m] >= 2;
+    }
+    mixes += present == 2 && twice == 2;
+    EXPECT_TRUE(t.terrain_seed >> 63) << i;
+  }
+  EXPECT_GT(mixes, 120);  // of the ~200 mixed draws, those with two of each type
+  // Validation tasks do not depend on the mix, so runs with different mixes compare.
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(validation_task(c.seed, i).design, validation_task(plain.seed, i).design);
+}
+
+TEST(PolicyEs, StartsFromAGivenPolicyAndTheCheckpointRecordsItAndTheMix) {
+  EsConfig c = small_config();
+  c.mix_fraction = 0.25;
+  sim::ModularPolicy start = sim::ModularPolicy::initial(99);
+  start.parameters()[start.parameters().size() - 1] = 0.5;  // an output weight: not the tripod
+  c.init_policy_crc = static_cast<std::uint32_t>(std::stoul(sim::policy_hash(start), nullptr, 16));
+  const EsState s = initial_state(c, &start);
+  EXPECT_EQ(s.theta, start.parameters());
+  EXPECT_NE(s.theta, initial_state(small_config()).theta);
+  EsState back;
+  std::string err;
+  ASSERT_TRUE(parse_state(serialize_state(s), &back, &err)) << err;
+  EXPECT_EQ(back.config, c);
+  EXPECT_EQ(back.theta, s.theta);
+
+  // A version-1 checkpoint (runs from before the mix, e.g. the shipped policy's) still resumes:
+  // the same bytes without the two new fields read as mix 0 from the tripod.
+  EsState old_state = initial_state(small_config());
+  std::string v2 = serialize_state(old_state);
+  constexpr std::size_t kHeader = 16, kFieldsBefore = 64, kNewFields = 12;
+  std::string payload = v2.substr(kHeader);
+  payload.erase(kFieldsBefore, kNewFields);
+  std::string v1(kHeader, '\0');
+  auto* h = reinterpret_cast<std::uint8_t*>(v1.data());
+  std::memcpy(h, v2.data(), 4);
+  write_le32(h + 4, 1);
+  write_le32(h + 8, static_cast<std::uint32_t>(payload.size()));
+  write_le32(h + 12, crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()));
+  ASSERT_TRUE(parse_state(v1 + payload, &back, &err)) << err;
+  EXPECT_EQ(back.config, small_config());
+  EXPECT_EQ(back.theta, old_state.theta);
 }
 
 }  // namespace

@@ -159,7 +159,9 @@ void apply_controller(const std::string& choice, sim::SimConfig& config) {
     config.controller = *kind;
     return;
   }
-  use_policy_file(name == choice ? shipped_controller_path() : choice.substr(choice.find('=') + 1), "--controller", config);
+  const std::string file = name == choice ? shipped_controller_path() : choice.substr(choice.find('=') + 1);
+  if (file.empty()) throw UsageError("--controller " + choice + ": the policy file name is empty");
+  use_policy_file(file, "--controller", config);
 }
 
 void apply_controller(const std::string& choice, gan::TrainConfig& config) {
@@ -170,7 +172,7 @@ void apply_controller(const std::string& choice, gan::TrainConfig& config) {
 }
 
 void load_controller_of(const gan::TrainConfig& config, const std::string& file, const std::string& what) {
-  if (config.controller != sim::ControllerKind::kLearned) return;
+  if (config.controller != sim::ControllerKind::kLearned) return;  // a tripod J needs no policy file
   const std::string path = file.empty() ? shipped_controller_path() : file;
   sim::SimConfig s;
   use_policy_file(path, what, s);

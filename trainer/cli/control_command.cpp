@@ -38,6 +38,7 @@ struct ControlTrainCmd {
   bool as_json = false;
   control::EsConfig config;
   std::optional<int> iterations;
+  std::string init_policy;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("control-train", "Train the learned modular controller by evolution strategies on J's objective "
@@ -56,8 +57,11 @@ struct ControlTrainCmd {
     c->add_option("--validation-tasks", config.validation_tasks, "validation (design, terrain) tasks")->check(CLI::Range(1, 4096));
     c->add_option("--rough-fraction", config.rough_fraction, "share of training tasks on the distribution's rougher half")
         ->check(CLI::Range(0.0, 1.0));
+    c->add_option("--mix-fraction", config.mix_fraction, "share of training designs mixing two limb types port by port (default 0)")
+        ->check(CLI::Range(0.0, 1.0));
+    c->add_option("--init-policy", init_policy, "start from this policy file (.rgc) instead of the tripod, e.g. to fine-tune the shipped one");
     for (const char* name : {"--seed", "--pairs", "--sigma", "--learning-rate", "--episode", "--validate-every",
-                             "--validation-tasks", "--rough-fraction"})
+                             "--validation-tasks", "--rough-fraction", "--mix-fraction", "--init-policy"})
       run_settings.push_back(c->get_option(name));
     c->add_flag("--json", as_json, "print the run's summary as JSON");
     c->callback([this] { run(); });
@@ -106,12 +110,19 @@ struct ControlTrainCmd {
       rows = metrics_rows_for_resume((dir / "metrics.csv").string(), state.iteration, 0);
     } else {
       if (fs::exists(checkpoint)) throw UsageError(run_dir + ": already holds a run (checkpoint.bin); --resume continues it");
+      std::optional<sim::ModularPolicy> start;  // read before the run directory is made: a bad file leaves nothing behind
+      if (!init_policy.empty()) {
+        std::string err;
+        start = sim::load_policy_file(init_policy, &err);
+        if (!start) throw Failure("--init-policy: " + err);
+        config.init_policy_crc = static_cast<std::uint32_t>(std::stoul(sim::policy_hash(*start), nullptr, 16));
+      }
       std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec) throw Failure(run_dir + ": cannot create: " + ec.message());
       if (iterations) config.iterations = *iterations;
-      state = control::initial_state(config);
-      // Iteration 0: the initial network adds nothing to the tripod, so this is the tripod's score.
+      state = control::initial_state(config, start ? &*start : nullptr);
+      // Iteration 0: the starting policy's score (from the tripod: the network adds nothing, so the tripod's).
       sim::ModularPolicy p;
       p.parameters() = state.theta;
       state.best_validation_m = control::validation_score(state.config, p, evaluators().validation, &state.episodes);

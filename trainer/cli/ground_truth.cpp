@@ -47,7 +47,11 @@ struct Table {
 std::optional<Table> read_table(const std::string& path) {
   std::string err;
   const auto text_read = read_file(path, &err);
-  if (!text_read) return std::nullopt;
+  if (!text_read) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return std::nullopt;
+    throw Failure("ground truth " + err);  // there but unreadable (a directory, no permission): never recompute over it
+  }
   std::string text = *text_read;
   text.erase(std::remove(text.begin(), text.end(), '\r'), text.end());
   Table t{std::vector<double>(kDesignCount, std::nan("")), ""};
@@ -63,6 +67,7 @@ std::optional<Table> read_table(const std::string& path) {
     return Failure("ground truth " + path + ": row " + std::to_string(rows + 1) + ": " + what + "; delete it to recompute");
   };
   while (std::getline(in, line)) {
+    if (line.empty()) continue;  // a blank line an editor left at the end
     std::stringstream ls(line);
     std::string rank, design, dist;
     std::getline(ls, rank, ',');

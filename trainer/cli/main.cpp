@@ -194,7 +194,7 @@ struct FidelityCmd {
     c->add_option("--reference-episodes", reference_episodes,
                   "episodes averaged per reference J (default: as --episodes); more asks whether a cheap J ranks like an accurate one")
         ->check(CLI::IsMember({1, 2, 4, 8}));
-    c->add_option("--min-rho", min_rho, "lowest acceptable rank correlation");
+    c->add_option("--min-rho", min_rho, "lowest acceptable rank correlation")->check(CLI::Range(-1.0, 1.0));
     c->add_option("--min-top-ratio", min_top_ratio,
                   "lowest acceptable reference J of the shipped step's first choice over the reference's best")
         ->check(CLI::Range(0.0, 1.0));

@@ -426,9 +426,10 @@ struct QualityCmd {
     c->add_option("--seed", settings.seed, "seed of the latent samples and random designs");
     c->add_option("--threads", threads, "simulation worker processes")->check(CLI::Range(1, 256));
     add_mpi_options(c);
-    c->add_option("--min-ratio", min_ratio, "fail unless the mean of best-of-top / optimum reaches this");
+    c->add_option("--min-ratio", min_ratio, "fail unless the mean of best-of-top / optimum reaches this")->check(CLI::Range(0.0, 1.0));
     c->add_option("--near", settings.near_m,
-                  "distinct near-optimal designs: within this many metres of the optimum (the CEC 2013 niching benchmark's accuracy)");
+                  "distinct near-optimal designs: within this many metres of the optimum (the CEC 2013 niching benchmark's accuracy)")
+        ->check(CLI::NonNegativeNumber);
     c->add_flag("--best", best, kBestHelp);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
@@ -494,6 +495,9 @@ struct QualityCmd {
       }
       const auto* t = model->model().flatbuffer()->training();
       if (t != nullptr && t->config_json() != nullptr) gan::apply_config_json(t->config_json()->str(), model_file, config);
+      if (!policy_file.empty() && config.controller != sim::ControllerKind::kLearned)
+        throw UsageError("--policy " + policy_file + ": model " + model_file + " was trained with the " +
+                         sim::controller_name(config.controller) + " controller, which takes no policy file");
       load_controller_of(config, policy_file, "model " + model_file);
     } else {
       auto trainer = load_trainer(run_dir, checkpoint_file(best));

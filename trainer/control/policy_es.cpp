@@ -17,9 +17,13 @@ namespace {
 constexpr std::uint64_t kBit63 = 1ull << 63;
 enum Stream : std::uint64_t { kTrainTask = 1, kValidationTask = 2, kNoise = 3, kInit = 4 };
 
-Task draw_task(Rng& rng, double rough_fraction) {
+Task draw_task(Rng& rng, double rough_fraction, double mix_fraction) {
   Task t;
-  if (rng.bernoulli(0.5)) {
+  if (mix_fraction > 0 && rng.bernoulli(mix_fraction)) {
+    const std::size_t first = rng.below(3), second = (first + 1 + rng.below(2)) % 3;
+    for (Module& m : t.design.ports)
+      m = rng.below(8) == 0 ? Module::kNone : sim::kLimbTypes[rng.bernoulli(0.5) ? first : second];
+  } else if (rng.bernoulli(0.5)) {
     t.design = design_from_index(static_cast<int>(rng.below(kDesignCount)));
   } else {
     const Module main = sim::kLimbTypes[rng.below(3)];
@@ -58,18 +62,18 @@ std::vector<double> distances(sim::Evaluator& evaluator, std::span<const sim::Ev
 Task training_task(const EsConfig& c, int iteration, int index) {
   const std::uint64_t seed = c.seed;
   Rng rng(mix_seed(mix_seed(seed, kTrainTask), static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(index)));
-  return draw_task(rng, c.rough_fraction);
+  return draw_task(rng, c.rough_fraction, c.mix_fraction);
 }
 
 Task validation_task(std::uint64_t seed, int index) {
   Rng rng(mix_seed(mix_seed(seed, kValidationTask), static_cast<std::uint64_t>(index)));
-  return draw_task(rng, 0.0);
+  return draw_task(rng, 0.0, 0.0);
 }
 
-EsState initial_state(const EsConfig& config) {
+EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start) {
   EsState s;
   s.config = config;
-  s.theta = sim::ModularPolicy::initial(mix_seed(config.seed, kInit)).parameters();
+  s.theta = start ? start->parameters() : sim::ModularPolicy::initial(mix_seed(config.seed, kInit)).parameters();
   s.adam_m.assign(s.theta.size(), 0.0);
   s.adam_v.assign(s.theta.size(), 0.0);
   return s;
@@ -171,7 +175,8 @@ IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
 namespace {
 
 constexpr char kMagic[4] = {'R', 'G', 'E', 'S'};
-constexpr std::uint32_t kStateVersion = 1;
+// Version 2 added mix_fraction and init_policy_crc; a version-1 checkpoint reads with both 0.
+constexpr std::uint32_t kStateVersion = 2;
 
 struct Writer {
   std::string bytes;
@@ -220,6 +225,7 @@ std::string serialize_state(const EsState& s) {
   const EsConfig& c = s.config;  // field by field: no padding bytes in the file
   w.put(c.seed); w.put(c.iterations); w.put(c.pairs); w.put(c.sigma); w.put(c.learning_rate);
   w.put(c.weight_decay); w.put(c.episode_s); w.put(c.validate_every); w.put(c.validation_tasks); w.put(c.rough_fraction);
+  w.put(c.mix_fraction); w.put(c.init_policy_crc);
   w.put(s.iteration);
   w.put(s.episodes);
   w.put(s.wall_s);
@@ -245,7 +251,9 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
   };
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 4) != 0) return fail("not a policy-training checkpoint (no RGES header)");
   const auto* h = reinterpret_cast<const std::uint8_t*>(bytes.data());
-  if (read_le32(h + 4) != kStateVersion) return fail("checkpoint version " + std::to_string(read_le32(h + 4)) + ", this build reads 1");
+  const std::uint32_t version = read_le32(h + 4);
+  if (version < 1 || version > kStateVersion)
+    return fail("checkpoint version " + std::to_string(version) + ", this build reads 1-" + std::to_string(kStateVersion));
   if (read_le32(h + 8) != bytes.size() - 16) return fail("truncated checkpoint");
   const std::string_view payload = bytes.substr(16);
   if (crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()) != read_le32(h + 12))
@@ -257,6 +265,10 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
   c.seed = r.get<std::uint64_t>(); c.iterations = r.get<int>(); c.pairs = r.get<int>(); c.sigma = r.get<double>();
   c.learning_rate = r.get<double>(); c.weight_decay = r.get<double>(); c.episode_s = r.get<double>();
   c.validate_every = r.get<int>(); c.validation_tasks = r.get<int>(); c.rough_fraction = r.get<double>();
+  if (version >= 2) {
+    c.mix_fraction = r.get<double>();
+    c.init_policy_crc = r.get<std::uint32_t>();
+  }
   out.iteration = r.get<int>();
   out.episodes = r.get<std::uint64_t>();
   out.wall_s = r.get<double>();

@@ -34,12 +34,21 @@ struct EsConfig {
   // Share of training tasks on the rougher half of the distribution (highest block at least
   // half the ceiling), where a controller can gain most; validation keeps the distribution.
   double rough_fraction = 0.5;
+  // Share of training designs that mix two limb types port by port (wwwbbw, lblblb): the optima
+  // of rough terrains are such mixes, which the other two kinds of draw rarely give. 0 keeps the
+  // draw of the runs made before it existed.
+  double mix_fraction = 0.0;
+  // CRC32 of the policy the run started from (--init-policy); 0: from the tripod (zero outputs).
+  std::uint32_t init_policy_crc = 0;
   friend bool operator==(const EsConfig&, const EsConfig&) = default;
 };
 
 // A (design, terrain) task: designs half uniform over all 4096 (empty ports included), half
-// mostly of one limb type (each port that type with probability 0.8); terrains from the training
-// distribution, seeds with bit 63 set (training: rough_fraction of them on its rougher half).
+// mostly of one limb type (each port that type with probability 0.8), and in training
+// mix_fraction of them, drawn first, two limb types mixed (each port either, one in eight empty);
+// terrains from the training distribution, seeds with bit 63 set (training: rough_fraction of
+// them on its rougher half). Validation tasks keep the first two kinds, so validation scores of
+// runs with different mixes compare.
 struct Task {
   Design design;
   std::uint64_t terrain_seed = 0;
@@ -58,7 +67,9 @@ struct EsState {
   std::vector<double> best_theta;
 };
 
-EsState initial_state(const EsConfig& config);
+// From the tripod (a network whose output layers are zero), or, with `start`, from its
+// parameters (config.init_policy_crc should then name it).
+EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start = nullptr);
 
 // What one iteration measured (a row of metrics.csv).
 struct IterationReport {

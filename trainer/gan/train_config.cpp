@@ -99,6 +99,8 @@ void apply_config_json(const std::string& text, const std::string& source, Train
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw std::runtime_error(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  } catch (const json::exception&) {  // e.g. a number beyond a double (1e400)
+    throw std::runtime_error(source + ": a number in it is out of range");
   }
   if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object of training settings");
   // The settings are the keys config_to_json writes, so every config.json a run wrote reads back.
