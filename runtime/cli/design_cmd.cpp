@@ -38,20 +38,9 @@ constexpr int kMaxSamples = 1024;
 ModuleLimits parse_limits_or_throw(const std::string& text) {
   ModuleLimits limits;
   std::string_view where;
-  switch (parse_module_limits(text, &limits, &where)) {
-    case LimitsParseError::kOk: return limits;
-    case LimitsParseError::kSyntax:
-      throw UsageError("--max \"" + std::string(where) + "\": expected TYPE=COUNT items separated by commas, e.g. leg=2,wheel=4,legwheel=0");
-    case LimitsParseError::kUnknownModule:
-      throw UsageError("--max \"" + std::string(where) + "\": unknown module type (types: leg, wheel, legwheel)");
-    case LimitsParseError::kBadCount:
-      throw UsageError("--max \"" + std::string(where) + "\": count must be a whole number from 0 to 6");
-    case LimitsParseError::kNoneNotLimitable:
-      throw UsageError("--max \"" + std::string(where) + "\": empty ports (none) cannot be limited");
-    case LimitsParseError::kRepeated:
-      throw UsageError("--max \"" + std::string(where) + "\": this module type is limited twice");
-  }
-  throw UsageError("--max \"" + text + "\": cannot parse");
+  const LimitsParseError e = parse_module_limits(text, &limits, &where);
+  if (e == LimitsParseError::kOk) return limits;
+  throw UsageError("--max \"" + std::string(where) + "\": " + limits_error_reason(e));
 }
 
 std::string inventory_text(const Design& d) {

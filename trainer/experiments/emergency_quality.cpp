@@ -46,9 +46,14 @@ std::vector<ModuleLimits> parse_limits_list(const std::string& text, const std::
     if (line.empty()) continue;
     ModuleLimits l;
     std::string_view where;
-    if (line != "all" && parse_module_limits(line, &l, &where) != LimitsParseError::kOk)
-      throw std::invalid_argument(source + ":" + std::to_string(n) + ": \"" + std::string(where) +
-                                  "\" is not a limit such as leg=2,wheel=4,legwheel=0 (or \"all\")");
+    const LimitsParseError e = line == "all" ? LimitsParseError::kOk : parse_module_limits(line, &l, &where);
+    if (e != LimitsParseError::kOk) {
+      std::string item(where);  // quoted as printable text: a binary file's bytes stay off the terminal
+      for (char& ch : item)
+        if (!std::isprint(static_cast<unsigned char>(ch))) ch = '?';
+      throw std::invalid_argument(source + ":" + std::to_string(n) + ": \"" + item + "\": " + limits_error_reason(e) +
+                                  " (or \"all\")");
+    }
     out.push_back(l);
   }
   if (out.empty()) throw std::invalid_argument(source + ": no limits in it");

@@ -37,6 +37,19 @@ inline bool satisfies(const Design& d, const ModuleLimits& limits) {
 
 enum class LimitsParseError : std::uint8_t { kOk, kSyntax, kUnknownModule, kBadCount, kNoneNotLimitable, kRepeated };
 
+// What is wrong, for an error message that also quotes the offending item.
+inline const char* limits_error_reason(LimitsParseError e) {
+  switch (e) {
+    case LimitsParseError::kOk: return "no error";
+    case LimitsParseError::kSyntax: return "expected TYPE=COUNT items separated by commas, e.g. leg=2,wheel=4,legwheel=0";
+    case LimitsParseError::kUnknownModule: return "unknown module type (types: leg, wheel, legwheel)";
+    case LimitsParseError::kBadCount: return "count must be a whole number from 0 to 6";
+    case LimitsParseError::kNoneNotLimitable: return "empty ports (none) cannot be limited";
+    case LimitsParseError::kRepeated: return "this module type is limited twice";
+  }
+  return "cannot parse";
+}
+
 // Parses "leg=2,wheel=4,legwheel=0" (types: leg, wheel, legwheel; counts 0..6; types not named
 // stay unlimited; a type named twice is an error). On error, `where` is the offending item of
 // the text.
