@@ -120,6 +120,8 @@ done
 check plot-new-out 0 "" -- "$T" control-plot --run-dir "$dir/a" --designs llllll --terrain-seed 3 --out "$dir/plots/new"
 [ -s "$dir/plots/new/learning-curve.png" ] && ok || bad "control-plot --out NEWDIR: $(ls "$dir/plots/new" 2>&1)"
 check plot-no-run 1 "metrics" -- "$T" control-plot --run-dir "$dir/none" --policy "$dir/a/policy.rgc" --terrain-seed 3
+mkdir -p "$dir/nan-run" && { head -2 "$dir/a/metrics.csv"; echo "3,500,1.0,nan,,4.0"; } >"$dir/nan-run/metrics.csv"
+check plot-nan-metrics 1 'metrics.csv:3: train_mean_m "nan" is not a finite number' -- "$T" control-plot --run-dir "$dir/nan-run" --policy "$dir/a/policy.rgc" --terrain-seed 3 --out "$dir/nan-plots"
 
 echo "control_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

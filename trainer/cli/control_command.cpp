@@ -4,7 +4,9 @@
 // validated policy so far (what --controller learned=FILE takes; models/controller.rgc ships one).
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -228,20 +230,28 @@ struct ControlPlotCmd {
     experiments::LineSeries val{"validation J", {}, {}, 0x4477aa}, train{"training", {}, {}, 0xcc6677};
     std::istringstream csv(read_or_fail(dir / "metrics.csv", "metrics"));
     std::string line;
-    std::getline(csv, line);
-    while (std::getline(csv, line)) {
+    std::getline(csv, line);  // the header
+    for (int row = 2; std::getline(csv, line); ++row) {
       std::vector<std::string> f;
       std::stringstream ls(line);
       for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
       if (f.size() < 5) continue;
-      const double episodes = std::atof(f[1].c_str());
+      // A number that is not one, or not finite, is damage to report, not a point to drop.
+      const auto number = [&](const std::string& cell, const char* column) {
+        double v = 0;
+        const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+        if (ec != std::errc() || end != cell.data() + cell.size() || !std::isfinite(v) || std::fabs(v) > 1e15)
+          throw Failure((dir / "metrics.csv").string() + ":" + std::to_string(row) + ": " + column + " \"" + cell + "\" is not a finite number");
+        return v;
+      };
+      const double episodes = number(f[1], "episodes");
       if (!f[3].empty()) {
         train.x.push_back(episodes);
-        train.y.push_back(std::atof(f[3].c_str()));
+        train.y.push_back(number(f[3], "train_mean_m"));
       }
       if (!f[4].empty()) {
         val.x.push_back(episodes);
-        val.y.push_back(std::atof(f[4].c_str()));
+        val.y.push_back(number(f[4], "validation_m"));
       }
     }
     if (val.x.empty()) throw Failure((dir / "metrics.csv").string() + ": no validation rows to draw");
