@@ -136,6 +136,8 @@ check table-dir-not-writable 1 "ground truth $dir/gt-file: not a writable direct
 # Seed lists and numbers: all of the text, in range, finite.
 check seeds-trailing 2 '--terrain-seeds "1001-1002-1003"' -- "$T" landscape --terrain-seeds 1001-1002-1003
 check seeds-junk 2 '--terrain-seeds "1001x"' -- "$T" landscape --terrain-seeds 1001x
+check seeds-twice 2 'seed 1001 is given twice' -- "$T" landscape --terrain-seeds 1001-1003,1001
+check fidelity-seed-range 2 '--terrain-seeds "3-1"' -- "$T" fidelity --terrain-seeds 3-1
 check seeds-dangling-comma 2 '--terrain-seeds "7,"' -- "$T" landscape --terrain-seeds 7,
 check seeds-too-many 2 "more than 100000 seeds" -- "$T" landscape --terrain-seeds 0-18446744073709551615
 check seed-negative 2 '--terrain-seed: "-3": expected a whole number' -- "$T" eval --design wwwwww --terrain-seed -3

@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <string_view>
 
@@ -98,6 +99,11 @@ std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::
     }
   }
   if (seeds.empty()) throw UsageError(option + ": no seeds given");
+  // A seed given twice would count its terrain twice in every mean.
+  std::vector<std::uint64_t> sorted = seeds;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+    throw UsageError(option + " \"" + text + "\": seed " + std::to_string(*twice) + " is given twice");
   return seeds;
 }
 

@@ -172,7 +172,7 @@ struct ExhaustiveCmd {
 // ---- fidelity ---------------------------------------------------------------------------
 struct FidelityCmd {
   int designs = 200;
-  std::vector<std::uint64_t> terrain_seeds{1, 2, 3};
+  std::vector<std::string> terrain_seed_items{"1-3"};  // "1 2 3" (as before) or "1-3", "1,5"
   std::uint64_t seed = 1;
   int threads = 0;
   int refine = 4;
@@ -186,7 +186,7 @@ struct FidelityCmd {
     auto* c = app.add_subcommand("fidelity", "Rank random designs at the shipped step and against a finer "
                                              "dWorldStep reference; fails when Spearman's rho < --min-rho.");
     c->add_option("--designs", designs, "designs per terrain, sampled without repetition")->check(CLI::Range(2, kDesignCount));
-    c->add_option("--terrain-seeds", terrain_seeds, "terrains (training distribution seeds)");
+    c->add_option("--terrain-seeds", terrain_seed_items, "terrains, e.g. 1-3, 1,5 or 1 2 3 (default 1-3)");
     c->add_option("--seed", seed, "seed for the design sample");
     c->add_option("--threads", threads, "worker processes (default: one per core)")->check(CLI::Range(1, 256));
     add_mpi_options(c);
@@ -217,6 +217,9 @@ struct FidelityCmd {
     for (int i = 0; i < designs; ++i) {
       std::swap(pool_idx[static_cast<std::size_t>(i)], pool_idx[static_cast<std::size_t>(i) + rng.below(static_cast<std::uint32_t>(kDesignCount - i))]);
     }
+    std::string seeds_text;
+    for (const std::string& item : terrain_seed_items) seeds_text += (seeds_text.empty() ? "" : ",") + item;
+    const std::vector<std::uint64_t> terrain_seeds = parse_seed_range(seeds_text, "--terrain-seeds");
     std::vector<Terrain> terrains;
     for (auto s : terrain_seeds) terrains.push_back(terrain_from_seed(s));
     std::vector<sim::EvalJob> jobs;
