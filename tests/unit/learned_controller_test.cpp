@@ -329,8 +329,9 @@ TEST(PolicyEs, StartsFromAGivenPolicyAndTheCheckpointRecordsItAndTheMix) {
   c.mix_fraction = 0.25;
   sim::ModularPolicy start = sim::ModularPolicy::initial(99);
   start.parameters()[start.parameters().size() - 1] = 0.5;  // an output weight: not the tripod
-  c.init_policy_crc = static_cast<std::uint32_t>(std::stoul(sim::policy_hash(start), nullptr, 16));
   const EsState s = initial_state(c, &start);
+  EXPECT_EQ(s.config.init_policy_crc, sim::policy_crc(start));
+  c.init_policy_crc = sim::policy_crc(start);
   EXPECT_EQ(s.theta, start.parameters());
   EXPECT_NE(s.theta, initial_state(small_config()).theta);
   EsState back;

@@ -117,7 +117,6 @@ struct ControlTrainCmd {
         std::string err;
         start = sim::load_policy_file(init_policy, &err);
         if (!start) throw Failure("--init-policy: " + err);
-        config.init_policy_crc = static_cast<std::uint32_t>(std::stoul(sim::policy_hash(*start), nullptr, 16));
       }
       std::error_code ec;
       fs::create_directories(dir, ec);

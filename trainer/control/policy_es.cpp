@@ -73,6 +73,7 @@ Task validation_task(std::uint64_t seed, int index) {
 EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start) {
   EsState s;
   s.config = config;
+  s.config.init_policy_crc = start ? sim::policy_crc(*start) : 0;
   s.theta = start ? start->parameters() : sim::ModularPolicy::initial(mix_seed(config.seed, kInit)).parameters();
   s.adam_m.assign(s.theta.size(), 0.0);
   s.adam_v.assign(s.theta.size(), 0.0);

@@ -68,7 +68,7 @@ struct EsState {
 };
 
 // From the tripod (a network whose output layers are zero), or, with `start`, from its
-// parameters (config.init_policy_crc should then name it).
+// parameters; the state's config.init_policy_crc names the start (0: the tripod).
 EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start = nullptr);
 
 // What one iteration measured (a row of metrics.csv).

@@ -262,9 +262,11 @@ bool save_policy_file(const std::string& path, const ModularPolicy& policy, std:
   return write_file_atomic(path, serialize_policy(policy), error);
 }
 
+std::uint32_t policy_crc(const ModularPolicy& policy) { return crc_of(payload_of(policy)); }
+
 std::string policy_hash(const ModularPolicy& policy) {
   char hex[9];
-  std::snprintf(hex, sizeof hex, "%08x", crc_of(payload_of(policy)));
+  std::snprintf(hex, sizeof hex, "%08x", policy_crc(policy));
   return hex;
 }
 

@@ -79,7 +79,8 @@ std::string serialize_policy(const ModularPolicy& policy);
 std::optional<ModularPolicy> parse_policy(std::string_view bytes, std::string* error);
 std::optional<ModularPolicy> load_policy_file(const std::string& path, std::string* error);
 bool save_policy_file(const std::string& path, const ModularPolicy& policy, std::string* error);
-// The payload's CRC32 as 8 hex digits: what the J identity names a policy by.
+// The payload's CRC32, and as 8 hex digits: what the J identity names a policy by.
+std::uint32_t policy_crc(const ModularPolicy& policy);
 std::string policy_hash(const ModularPolicy& policy);
 
 }  // namespace robogan::sim
