@@ -36,11 +36,11 @@ kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 check resume 0 "" -- "$T" control-train --run-dir "$dir/b" --resume --threads 1 --json
 cmp -s "$dir/a/policy.rgc" "$dir/b/policy.rgc" && ok || bad "resumed policy.rgc differs from the uninterrupted run's"
 # The checkpoint: byte for byte but for the wall time it records (8 bytes after the 16-byte
-# header, 76 bytes of settings, the iteration and the episode count: offset 104).
+# header, 84 bytes of settings, the iteration and the episode count: offset 112).
 python3 - "$dir/a/checkpoint.bin" "$dir/b/checkpoint.bin" <<'PY' && ok || bad "resumed checkpoint.bin differs from the uninterrupted run's"
 import sys
 a, b = (open(p, "rb").read() for p in sys.argv[1:3])
-assert len(a) == len(b) and a[16:104] == b[16:104] and a[112:] == b[112:]
+assert len(a) == len(b) and a[16:112] == b[16:112] and a[120:] == b[120:]
 PY
 # metrics.csv: the same rows but for wall time.
 diff <(cut -d, -f1,2,4- "$dir/a/metrics.csv") <(cut -d, -f1,2,4- "$dir/b/metrics.csv") >/dev/null && ok || bad "resumed metrics.csv differs"
@@ -60,6 +60,16 @@ check init-policy 0 "" -- "$T" control-train --run-dir "$dir/f" --iterations 2 -
 check init-policy-resume-refused 2 "--mix-fraction: --resume continues" -- "$T" control-train --run-dir "$dir/f" --resume --mix-fraction 0.2
 check init-policy-bad 1 "--init-policy: $dir/a/metrics.csv: not a robogan policy file" -- "$T" control-train --run-dir "$dir/g" --init-policy "$dir/a/metrics.csv"
 [ ! -e "$dir/g" ] && ok || bad "a refused --init-policy left $dir/g behind"
+# Elites: each head-data terrain's best designs; a resume keeps them without the directory.
+mkdir -p "$dir/hd"
+"$T" head-data --out "$dir/hd" --terrains 8 --chunk-terrains 8 --designs-per-terrain 4 --duration 1 --threads 2 >/dev/null 2>&1
+check elites 0 "" -- "$T" control-train --run-dir "$dir/e" --iterations 2 --threads 2 "${small[@]}" --elite-data "$dir/hd" --elite-fraction 0.5 --json
+mv "$dir/hd" "$dir/hd-gone"
+check elites-resume 0 "" -- "$T" control-train --run-dir "$dir/e" --resume --iterations 3 --threads 2
+check elites-need-fraction 2 "--elite-data requires --elite-fraction" -- "$T" control-train --run-dir "$dir/h" --elite-data "$dir/hd-gone"
+check elites-need-data 2 "--elite-fraction requires --elite-data" -- "$T" control-train --run-dir "$dir/h" --elite-fraction 0.5
+check elites-not-head-data 1 "--elite-data: $dir/a: no head-samples-*.csv files" -- "$T" control-train --run-dir "$dir/h" --elite-data "$dir/a" --elite-fraction 0.5
+[ ! -e "$dir/h" ] && ok || bad "a refused --elite-data left $dir/h behind"
 check empty-policy-name 2 "the policy file name is empty" -- "$T" eval --design llllll --terrain-seed 3 --controller learned=
 
 # The run's policy drives every simulating command; a damaged one is refused by name.

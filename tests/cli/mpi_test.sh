@@ -69,7 +69,7 @@ for n in 2 3; do
     python3 - "$dir/c1/checkpoint.bin" "$dir/c$n/checkpoint.bin" <<'PY' && ok || bad "control-train on $n ranks: checkpoint differs"
 import sys
 a, b = (open(p, "rb").read() for p in sys.argv[1:3])
-assert len(a) == len(b) and a[16:104] == b[16:104] and a[112:] == b[112:]  # wall time at 104 (checkpoint version 2)
+assert len(a) == len(b) and a[16:112] == b[16:112] and a[120:] == b[120:]  # wall time at 112 (checkpoint version 3)
 PY
     cmp -s "$dir/c1/policy.rgc" "$dir/c$n/policy.rgc" && ok || bad "control-train on $n ranks: policy.rgc differs"
     diff <(cut -d, -f1,2,4- "$dir/c1/metrics.csv") <(cut -d, -f1,2,4- "$dir/c$n/metrics.csv") >/dev/null && ok ||
@@ -139,7 +139,7 @@ if mpi 2 control-train --run-dir "$dir/k3" --resume >/dev/null 2>"$dir/err"; the
   python3 - "$dir/k1/checkpoint.bin" "$dir/k3/checkpoint.bin" <<'PY' && ok || bad "control-train resumed on 2 ranks: checkpoint differs"
 import sys
 a, b = (open(p, "rb").read() for p in sys.argv[1:3])
-assert len(a) == len(b) and a[16:104] == b[16:104] and a[112:] == b[112:]  # wall time at 104 (checkpoint version 2)
+assert len(a) == len(b) and a[16:112] == b[16:112] and a[120:] == b[120:]  # wall time at 112 (checkpoint version 3)
 PY
   cmp -s "$dir/k1/policy.rgc" "$dir/k3/policy.rgc" && ok || bad "control-train resumed on 2 ranks: policy.rgc differs"
 else

@@ -2,6 +2,7 @@
 // limits, and the training loop's determinism and resume.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -340,22 +341,90 @@ TEST(PolicyEs, StartsFromAGivenPolicyAndTheCheckpointRecordsItAndTheMix) {
   EXPECT_EQ(back.config, c);
   EXPECT_EQ(back.theta, s.theta);
 
-  // A version-1 checkpoint (runs from before the mix, e.g. the shipped policy's) still resumes:
-  // the same bytes without the two new fields read as mix 0 from the tripod.
-  EsState old_state = initial_state(small_config());
-  std::string v2 = serialize_state(old_state);
-  constexpr std::size_t kHeader = 16, kFieldsBefore = 64, kNewFields = 12;
-  std::string payload = v2.substr(kHeader);
-  payload.erase(kFieldsBefore, kNewFields);
-  std::string v1(kHeader, '\0');
-  auto* h = reinterpret_cast<std::uint8_t*>(v1.data());
-  std::memcpy(h, v2.data(), 4);
-  write_le32(h + 4, 1);
-  write_le32(h + 8, static_cast<std::uint32_t>(payload.size()));
-  write_le32(h + 12, crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()));
-  ASSERT_TRUE(parse_state(v1 + payload, &back, &err)) << err;
-  EXPECT_EQ(back.config, small_config());
-  EXPECT_EQ(back.theta, old_state.theta);
+  // Checkpoints of versions 1 and 2 (runs from before the mix and before the elites, e.g. the
+  // shipped policy's stages) still resume: the same bytes without the newer fields read as mix 0
+  // from the tripod, without elites.
+  const EsState old_state = initial_state(small_config());
+  const std::string v3 = serialize_state(old_state);
+  constexpr std::size_t kHeader = 16, kFieldsBefore = 64, kMixFields = 12, kEliteFraction = 8, kEmptyEliteLists = 16;
+  for (std::uint32_t version : {1u, 2u}) {
+    std::string payload = v3.substr(kHeader, v3.size() - kHeader - kEmptyEliteLists);
+    payload.erase(kFieldsBefore + (version == 2 ? kMixFields : 0), (version == 2 ? 0 : kMixFields) + kEliteFraction);
+    std::string old(kHeader, '\0');
+    auto* h = reinterpret_cast<std::uint8_t*>(old.data());
+    std::memcpy(h, v3.data(), 4);
+    write_le32(h + 4, version);
+    write_le32(h + 8, static_cast<std::uint32_t>(payload.size()));
+    write_le32(h + 12, crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()));
+    ASSERT_TRUE(parse_state(old + payload, &back, &err)) << version << ": " << err;
+    EXPECT_EQ(back.config, small_config()) << version;
+    EXPECT_EQ(back.theta, old_state.theta) << version;
+    EXPECT_TRUE(back.elites.training.empty() && back.elites.validation.empty()) << version;
+  }
+}
+
+// 16 terrains of 5 sampled designs each, J known: terrain k's design i travels k + i m, but for
+// design 2, which travels the most.
+struct Samples {
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::vector<Design>> designs;
+  std::vector<std::vector<double>> j_m;
+  Samples() {
+    for (int k = 0; k < 16; ++k) {
+      seeds.push_back((1ull << 63) | static_cast<std::uint64_t>(1000 + k));
+      designs.emplace_back();
+      j_m.emplace_back();
+      for (int i = 0; i < 5; ++i) {
+        designs.back().push_back(design_from_index(100 * k + i));
+        j_m.back().push_back(i == 2 ? 50.0 : k + i);
+      }
+    }
+  }
+};
+
+TEST(PolicyEs, ElitesAreEachTerrainsBestDesignsWithOneTerrainInEightHeldOutForValidation) {
+  const Samples d;
+  const Elites e = elites_from_samples(d.seeds, d.designs, d.j_m, 3);
+  ASSERT_EQ(e.training.size(), 14u * 3);
+  ASSERT_EQ(e.validation.size(), 2u * 3);
+  // Best first: design 2, then 4 and 3.
+  EXPECT_EQ(e.training[0], (Task{design_from_index(2), d.seeds[0]}));
+  EXPECT_EQ(e.training[1], (Task{design_from_index(4), d.seeds[0]}));
+  EXPECT_EQ(e.training[2], (Task{design_from_index(3), d.seeds[0]}));
+  for (const Task& t : e.validation) EXPECT_TRUE(t.terrain_seed == d.seeds[7] || t.terrain_seed == d.seeds[15]);
+  for (const Task& t : e.training) EXPECT_TRUE(t.terrain_seed != d.seeds[7] && t.terrain_seed != d.seeds[15]);
+}
+
+TEST(PolicyEs, EliteFractionDrawsTrainingAndValidationTasksFromTheirElitesAndTheCheckpointKeepsThem) {
+  const Samples d;
+  const Elites e = elites_from_samples(d.seeds, d.designs, d.j_m, 3);
+  EsConfig c = small_config();
+  c.elite_fraction = 0.5;
+  c.rough_fraction = 0.0;
+  auto in = [](const std::vector<Task>& list, const Task& t) { return std::find(list.begin(), list.end(), t) != list.end(); };
+  int from_elites = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Task t = training_task(c, 1 + i / 40, i % 40, e.training);
+    from_elites += in(e.training, t);
+    EXPECT_FALSE(in(e.validation, t)) << i;
+  }
+  EXPECT_GT(from_elites, 160);
+  EXPECT_LT(from_elites, 240);
+  int validation_elites = 0;
+  for (int i = 0; i < 200; ++i) validation_elites += in(e.validation, validation_task(c.seed, i, c.elite_fraction, e.validation));
+  EXPECT_GT(validation_elites, 70);
+  EXPECT_LT(validation_elites, 130);
+  // Without a share the draws are the runs' of before, elites or none.
+  const EsConfig plain = small_config();
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(training_task(plain, 1, i, e.training), training_task(plain, 1, i));
+
+  const EsState s = initial_state(c, nullptr, e);
+  EsState back;
+  std::string err;
+  ASSERT_TRUE(parse_state(serialize_state(s), &back, &err)) << err;
+  EXPECT_EQ(back.config, c);
+  EXPECT_EQ(back.elites.training, e.training);
+  EXPECT_EQ(back.elites.validation, e.validation);
 }
 
 }  // namespace

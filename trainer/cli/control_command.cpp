@@ -15,6 +15,7 @@
 
 #include "common.hpp"
 #include "control/policy_es.hpp"
+#include "gan/performance_head.hpp"
 #include "experiments/plots.hpp"
 #include "sim/learned_controller.hpp"
 #include "progress.hpp"
@@ -41,6 +42,8 @@ struct ControlTrainCmd {
   control::EsConfig config;
   std::optional<int> iterations;
   std::string init_policy;
+  std::string elite_data;
+  static constexpr int kElitesPerTerrain = 3;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("control-train", "Train the learned modular controller by evolution strategies on J's objective "
@@ -62,8 +65,16 @@ struct ControlTrainCmd {
     c->add_option("--mix-fraction", config.mix_fraction, "share of training designs mixing two limb types port by port (default 0)")
         ->check(CLI::Range(0.0, 1.0));
     c->add_option("--init-policy", init_policy, "start from this policy file (.rgc) instead of the tripod, e.g. to fine-tune the shipped one");
+    auto* fraction = c->add_option("--elite-fraction", config.elite_fraction,
+                                   "share of training and validation tasks that are elites from --elite-data")
+                         ->check(CLI::Range(0.0, 1.0));
+    c->add_option("--elite-data", elite_data,
+                  "head-data directory: each training terrain's 3 best sampled designs are the elites (1 terrain in 8 for validation)")
+        ->needs(fraction);
+    fraction->needs(c->get_option("--elite-data"));
     for (const char* name : {"--seed", "--pairs", "--sigma", "--learning-rate", "--episode", "--validate-every",
-                             "--validation-tasks", "--rough-fraction", "--mix-fraction", "--init-policy"})
+                             "--validation-tasks", "--rough-fraction", "--mix-fraction", "--init-policy", "--elite-fraction",
+                             "--elite-data"})
       run_settings.push_back(c->get_option(name));
     c->add_flag("--json", as_json, "print the run's summary as JSON");
     c->callback([this] { run(); });
@@ -118,15 +129,28 @@ struct ControlTrainCmd {
         start = sim::load_policy_file(init_policy, &err);
         if (!start) throw Failure("--init-policy: " + err);
       }
+      control::Elites elites;
+      if (!elite_data.empty()) {
+        gan::HeadData data;
+        try {
+          data = gan::load_head_data(elite_data);
+        } catch (const std::runtime_error& e) {
+          throw Failure(std::string("--elite-data: ") + e.what());
+        }
+        elites = control::elites_from_samples(data.terrain_seeds, data.designs, data.j_m, kElitesPerTerrain);
+        if (elites.training.empty() || elites.validation.empty())
+          throw Failure("--elite-data " + elite_data + ": " + std::to_string(data.terrain_seeds.size()) +
+                        " terrains, too few to hold some out for validation (at least 8)");
+      }
       std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec) throw Failure(run_dir + ": cannot create: " + ec.message());
       if (iterations) config.iterations = *iterations;
-      state = control::initial_state(config, start ? &*start : nullptr);
+      state = control::initial_state(config, start ? &*start : nullptr, std::move(elites));
       // Iteration 0: the starting policy's score (from the tripod: the network adds nothing, so the tripod's).
       sim::ModularPolicy p;
       p.parameters() = state.theta;
-      state.best_validation_m = control::validation_score(state.config, p, evaluators().validation, &state.episodes);
+      state.best_validation_m = control::validation_score(state, p, evaluators().validation, &state.episodes);
       state.best_iteration = 0;
       state.best_theta = state.theta;
       char row[200];

@@ -17,7 +17,18 @@ namespace {
 constexpr std::uint64_t kBit63 = 1ull << 63;
 enum Stream : std::uint64_t { kTrainTask = 1, kValidationTask = 2, kNoise = 3, kInit = 4 };
 
-Task draw_task(Rng& rng, double rough_fraction, double mix_fraction) {
+bool is_rough(std::uint64_t terrain_seed) {
+  return draw_terrain_params(terrain_seed).max_height_m >= TerrainDistribution::kMaxHeightCeiling_m / 2;
+}
+
+Task draw_task(Rng& rng, double rough_fraction, double mix_fraction, double elite_fraction, std::span<const Task> elites) {
+  if (elite_fraction > 0 && !elites.empty() && rng.bernoulli(elite_fraction)) {
+    Task t = elites[rng.below(static_cast<std::uint32_t>(elites.size()))];
+    // Bounded: a small elite list may hold no rough terrain.
+    if (rng.bernoulli(rough_fraction))
+      for (int tries = 0; tries < 64 && !is_rough(t.terrain_seed); ++tries) t = elites[rng.below(static_cast<std::uint32_t>(elites.size()))];
+    return t;
+  }
   Task t;
   if (mix_fraction > 0 && rng.bernoulli(mix_fraction)) {
     const std::size_t first = rng.below(3), second = (first + 1 + rng.below(2)) % 3;
@@ -31,8 +42,7 @@ Task draw_task(Rng& rng, double rough_fraction, double mix_fraction) {
   }
   t.terrain_seed = rng.next_u64() | kBit63;
   if (rng.bernoulli(rough_fraction)) {
-    while (draw_terrain_params(t.terrain_seed).max_height_m < TerrainDistribution::kMaxHeightCeiling_m / 2)
-      t.terrain_seed = rng.next_u64() | kBit63;
+    while (!is_rough(t.terrain_seed)) t.terrain_seed = rng.next_u64() | kBit63;
   }
   return t;
 }
@@ -59,20 +69,36 @@ std::vector<double> distances(sim::Evaluator& evaluator, std::span<const sim::Ev
 
 }  // namespace
 
-Task training_task(const EsConfig& c, int iteration, int index) {
+Task training_task(const EsConfig& c, int iteration, int index, std::span<const Task> elites) {
   const std::uint64_t seed = c.seed;
   Rng rng(mix_seed(mix_seed(seed, kTrainTask), static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(index)));
-  return draw_task(rng, c.rough_fraction, c.mix_fraction);
+  return draw_task(rng, c.rough_fraction, c.mix_fraction, c.elite_fraction, elites);
 }
 
-Task validation_task(std::uint64_t seed, int index) {
+Task validation_task(std::uint64_t seed, int index, double elite_fraction, std::span<const Task> elites) {
   Rng rng(mix_seed(mix_seed(seed, kValidationTask), static_cast<std::uint64_t>(index)));
-  return draw_task(rng, 0.0, 0.0);
+  return draw_task(rng, 0.0, 0.0, elite_fraction, elites);
 }
 
-EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start) {
+Elites elites_from_samples(std::span<const std::uint64_t> terrain_seeds, std::span<const std::vector<Design>> designs,
+                           std::span<const std::vector<double>> j_m, int per_terrain) {
+  Elites e;
+  for (std::size_t k = 0; k < terrain_seeds.size(); ++k) {
+    std::vector<std::size_t> order(designs[k].size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    // Best first; equal J in sample order, so the list is a function of the samples alone.
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return j_m[k][a] > j_m[k][b]; });
+    std::vector<Task>& to = k % 8 == 7 ? e.validation : e.training;
+    for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(per_terrain); ++r)
+      to.push_back({designs[k][order[r]], terrain_seeds[k]});
+  }
+  return e;
+}
+
+EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start, Elites elites) {
   EsState s;
   s.config = config;
+  s.elites = std::move(elites);
   s.config.init_policy_crc = start ? sim::policy_crc(*start) : 0;
   s.theta = start ? start->parameters() : sim::ModularPolicy::initial(mix_seed(config.seed, kInit)).parameters();
   s.adam_m.assign(s.theta.size(), 0.0);
@@ -87,13 +113,14 @@ sim::SimConfig training_sim_config(const EsConfig& config) {
   return cfg;
 }
 
-double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, sim::Evaluator& validation, std::uint64_t* episodes) {
+double validation_score(const EsState& state, const sim::ModularPolicy& policy, sim::Evaluator& validation, std::uint64_t* episodes) {
+  const EsConfig& config = state.config;
   const int n = config.validation_tasks;
   std::vector<Terrain> terrains;
   std::vector<sim::EvalJob> jobs;
   terrains.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const Task task = validation_task(config.seed, i);
+    const Task task = validation_task(config.seed, i, config.elite_fraction, state.elites.validation);
     terrains.push_back(terrain_from_seed(task.terrain_seed));
     jobs.push_back({task.design, &terrains.back(), &policy});
   }
@@ -113,7 +140,7 @@ IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
   std::vector<sim::EvalJob> jobs;
   terrains.reserve(static_cast<std::size_t>(c.pairs));
   for (int k = 0; k < c.pairs; ++k) {
-    const Task task = training_task(c, it, k);
+    const Task task = training_task(c, it, k, s.elites.training);
     terrains.push_back(terrain_from_seed(task.terrain_seed));
     const std::vector<double> eps = noise(c.seed, it, k, dim);
     for (int sign = 1; sign >= -1; sign -= 2) {
@@ -162,7 +189,7 @@ IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
   if (c.validate_every > 0 && it % c.validate_every == 0) {
     sim::ModularPolicy p;
     p.parameters() = s.theta;
-    rep.validation_m = validation_score(c, p, evaluators.validation, &s.episodes);
+    rep.validation_m = validation_score(s, p, evaluators.validation, &s.episodes);
     rep.validated = true;
     if (rep.validation_m > s.best_validation_m) {
       s.best_validation_m = rep.validation_m;
@@ -176,8 +203,9 @@ IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
 namespace {
 
 constexpr char kMagic[4] = {'R', 'G', 'E', 'S'};
-// Version 2 added mix_fraction and init_policy_crc; a version-1 checkpoint reads with both 0.
-constexpr std::uint32_t kStateVersion = 2;
+// Version 2 added mix_fraction and init_policy_crc, version 3 elite_fraction and the elites; an
+// older checkpoint reads with them 0 and empty.
+constexpr std::uint32_t kStateVersion = 3;
 
 struct Writer {
   std::string bytes;
@@ -189,6 +217,13 @@ struct Writer {
   void put_vector(const std::vector<double>& v) {
     put(static_cast<std::uint64_t>(v.size()));
     bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+  }
+  void put_tasks(const std::vector<Task>& tasks) {
+    put(static_cast<std::uint64_t>(tasks.size()));
+    for (const Task& t : tasks) {
+      put(static_cast<std::uint16_t>(design_index(t.design)));
+      put(t.terrain_seed);
+    }
   }
 };
 struct Reader {
@@ -217,6 +252,22 @@ struct Reader {
     at += n * sizeof(double);
     return v;
   }
+  std::vector<Task> get_tasks() {
+    const auto n = get<std::uint64_t>();
+    std::vector<Task> v;
+    if (!ok || n > (bytes.size() - at) / 10) {
+      ok = false;
+      return v;
+    }
+    v.resize(n);
+    for (Task& t : v) {
+      const auto index = get<std::uint16_t>();
+      if (index >= kDesignCount) ok = false;
+      t.design = design_from_index(ok ? index : 0);
+      t.terrain_seed = get<std::uint64_t>();
+    }
+    return v;
+  }
 };
 
 }  // namespace
@@ -226,7 +277,7 @@ std::string serialize_state(const EsState& s) {
   const EsConfig& c = s.config;  // field by field: no padding bytes in the file
   w.put(c.seed); w.put(c.iterations); w.put(c.pairs); w.put(c.sigma); w.put(c.learning_rate);
   w.put(c.weight_decay); w.put(c.episode_s); w.put(c.validate_every); w.put(c.validation_tasks); w.put(c.rough_fraction);
-  w.put(c.mix_fraction); w.put(c.init_policy_crc);
+  w.put(c.mix_fraction); w.put(c.init_policy_crc); w.put(c.elite_fraction);
   w.put(s.iteration);
   w.put(s.episodes);
   w.put(s.wall_s);
@@ -236,6 +287,8 @@ std::string serialize_state(const EsState& s) {
   w.put(s.best_validation_m);
   w.put(s.best_iteration);
   w.put_vector(s.best_theta);
+  w.put_tasks(s.elites.training);
+  w.put_tasks(s.elites.validation);
   std::string out(16, '\0');
   auto* h = reinterpret_cast<std::uint8_t*>(out.data());
   std::memcpy(h, kMagic, 4);
@@ -270,6 +323,7 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
     c.mix_fraction = r.get<double>();
     c.init_policy_crc = r.get<std::uint32_t>();
   }
+  if (version >= 3) c.elite_fraction = r.get<double>();
   out.iteration = r.get<int>();
   out.episodes = r.get<std::uint64_t>();
   out.wall_s = r.get<double>();
@@ -279,6 +333,10 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
   out.best_validation_m = r.get<double>();
   out.best_iteration = r.get<int>();
   out.best_theta = r.get_vector(out.best_iteration >= 0 ? dim : 0);
+  if (version >= 3) {
+    out.elites.training = r.get_tasks();
+    out.elites.validation = r.get_tasks();
+  }
   if (!r.ok || r.at != payload.size()) return fail("checkpoint does not match this build's network (" + std::to_string(dim) + " parameters)");
   *s = std::move(out);
   return true;

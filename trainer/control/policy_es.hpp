@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct EsConfig {
   double mix_fraction = 0.0;
   // CRC32 of the policy the run started from (--init-policy); 0: from the tripod (zero outputs).
   std::uint32_t init_policy_crc = 0;
+  // Share of training and validation tasks taken from the elites (EsState::elites): designs that
+  // did well on their own training terrain, where the optimum a design answer gets is decided.
+  // 0 keeps the draws of the runs made before it existed.
+  double elite_fraction = 0.0;
   friend bool operator==(const EsConfig&, const EsConfig&) = default;
 };
 
@@ -52,9 +57,21 @@ struct EsConfig {
 struct Task {
   Design design;
   std::uint64_t terrain_seed = 0;
+  friend bool operator==(const Task&, const Task&) = default;
 };
-Task training_task(const EsConfig& config, int iteration, int index);
-Task validation_task(std::uint64_t seed, int index);
+// With elites and config.elite_fraction > 0, that share of the tasks is drawn first, uniformly
+// from the elites (training: rough_fraction of them on the rougher half, as the others).
+Task training_task(const EsConfig& config, int iteration, int index, std::span<const Task> elites = {});
+Task validation_task(std::uint64_t seed, int index, double elite_fraction = 0.0, std::span<const Task> elites = {});
+
+// Elites from J samples grouped by terrain (head-data's chunks): each terrain's `per_terrain`
+// best designs, as tasks on that terrain. Terrain k goes to validation when k % 8 == 7, else to
+// training, so validation scores a policy on terrains its training never saw.
+struct Elites {
+  std::vector<Task> training, validation;
+};
+Elites elites_from_samples(std::span<const std::uint64_t> terrain_seeds, std::span<const std::vector<Design>> designs,
+                           std::span<const std::vector<double>> j_m, int per_terrain);
 
 struct EsState {
   EsConfig config;
@@ -65,11 +82,12 @@ struct EsState {
   double best_validation_m = -1e300;
   int best_iteration = -1;          // -1: not validated yet
   std::vector<double> best_theta;
+  Elites elites;                    // what config.elite_fraction draws from; empty without
 };
 
 // From the tripod (a network whose output layers are zero), or, with `start`, from its
 // parameters; the state's config.init_policy_crc names the start (0: the tripod).
-EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start = nullptr);
+EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start = nullptr, Elites elites = {});
 
 // What one iteration measured (a row of metrics.csv).
 struct IterationReport {
@@ -95,7 +113,7 @@ IterationReport es_iteration(EsState& state, const EsEvaluators& evaluators);
 
 // Mean J of a policy over the validation tasks; also what the tripod scores there when policy
 // has zero output layers.
-double validation_score(const EsConfig& config, const sim::ModularPolicy& policy, sim::Evaluator& validation,
+double validation_score(const EsState& state, const sim::ModularPolicy& policy, sim::Evaluator& validation,
                         std::uint64_t* episodes = nullptr);
 
 // The checkpoint file: "RGES", version, payload bytes, CRC32, then the state.
