@@ -42,6 +42,14 @@ bool parse_params(const json& j, TerrainParams* p, std::string* err) {
     if (!j["flat"].is_boolean()) { *err = w + "\"flat\" must be true or false"; return false; }
     p->flat = j["flat"].get<bool>();
   }
+  // They only record how the blocks were made, but tools read them (the highest block): keep them sane.
+  if (p->max_height_m < 0 || p->max_height_m > 2.0) { *err = w + "\"max_height_m\" must be in [0, 2] m"; return false; }
+  if (p->min_height_fraction < 0 || p->min_height_fraction > 1) { *err = w + "\"min_height_fraction\" must be in [0, 1]"; return false; }
+  if (p->min_spacing_m < 0) { *err = w + "\"min_spacing_m\" must not be negative"; return false; }
+  if (p->block_side_min_m < 0 || p->block_side_max_m < p->block_side_min_m) {
+    *err = w + "block sides must satisfy 0 <= \"block_side_min_m\" <= \"block_side_max_m\"";
+    return false;
+  }
   return true;
 }
 
@@ -96,6 +104,11 @@ std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* 
     err = "\"format\" must be \"robogan-terrain\"";
   else if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<std::int64_t>() != 1)
     err = "unsupported \"version\" (this build reads version 1)";
+  else if (j.contains("terrain_version") &&
+           (!j["terrain_version"].is_number_integer() || j["terrain_version"].get<std::int64_t>() < 1 ||
+            j["terrain_version"].get<std::int64_t>() > kTerrainVersion))
+    err = "\"terrain_version\" " + j["terrain_version"].dump() + " is not a terrain version this build knows (1-" +
+          std::to_string(kTerrainVersion) + ")";
   Terrain t;
   if (err.empty() && j.contains("params")) parse_params(j["params"], &t.params, &err);
   if (err.empty() && !j.contains("blocks") && !j.contains("height_grid")) err = "needs \"blocks\" or \"height_grid\"";

@@ -145,6 +145,10 @@ check nan-height 2 '--max-height: "nan": expected a finite number' -- "$T" terra
 check nan-list 2 '--spacings: "nan": expected a finite number' -- "$T" sweep --designs llllll --max-heights 0.04 --spacings 0.5,nan
 check empty-out 2 "--out: must not be empty" -- "$T" terrain --seed 1 --out ""
 check unknown-command 2 'unknown command "bogus" (commands: train,' -- "$T" bogus
+check unknown-option 2 'unknown option "--bogus" (see --help)' -- "$T" --bogus
+check unknown-sub-option 2 'unknown option "--bogus" for eval' -- "$T" eval --bogus=3 --design wwwwww
+check not-a-number 2 '--pairs: "abc" is not a number' -- "$T" control-train --run-dir "$dir/nan-run" --pairs abc
+check number-out-of-range 2 '--pairs: Value 0 not in range' -- "$T" control-train --run-dir "$dir/nan-run" --pairs 0
 
 # sweep: bad designs are usage errors; on flat ground (highest block 0) six wheels outrun six legs,
 # the cell's means are the J of each design, and 1 and 2 workers agree.

@@ -166,7 +166,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"format":5,"version":1,"blocks":[]})", "\"format\" must be \"robogan-terrain\""},
         BadCase{R"({"format":"robogan-terrain","version":4294967297,"blocks":[]})", "unsupported \"version\""},
         BadCase{"{" HDR R"(,"height_grid":{"cells_x":50.5,"cells_y":20,"heights_m":[]}})", "got 50.5 x 20"},
-        BadCase{"{" HDR R"(,"height_grid":{"cells_x":1e300,"cells_y":20,"heights_m":[]}})", "got 1e+300 x 20"}));
+        BadCase{"{" HDR R"(,"height_grid":{"cells_x":1e300,"cells_y":20,"heights_m":[]}})", "got 1e+300 x 20"},
+        // The distribution version and the recorded parameters: a version no build made, nonsense draws.
+        BadCase{"{" HDR R"(,"terrain_version":7,"blocks":[]})", "\"terrain_version\" 7 is not a terrain version this build knows"},
+        BadCase{"{" HDR R"(,"terrain_version":"2","blocks":[]})", "\"terrain_version\" \"2\" is not"},
+        BadCase{"{" HDR R"(,"params":{"max_height_m":-1},"blocks":[]})", "\"max_height_m\" must be in [0, 2] m"},
+        BadCase{"{" HDR R"(,"params":{"min_height_fraction":3},"blocks":[]})", "\"min_height_fraction\" must be in [0, 1]"},
+        BadCase{"{" HDR R"(,"params":{"block_side_min_m":0.5,"block_side_max_m":0.1},"blocks":[]})", "block sides must satisfy"}));
 
 TEST(TerrainFile, MissingFileNamesThePath) {
   std::string err;

@@ -74,7 +74,12 @@ inline std::string unknown_command_text(CLI::App& app, int argc, char** argv) {
   CLI::App* at = &app;
   for (int i = 1; i < argc; ++i) {
     const std::string word = argv[i];
-    if (word.empty() || word[0] == '-') return "";
+    if (word.empty()) return "";
+    if (word[0] == '-') {  // "--bogus" before any command: CLI11 says only that a command is required
+      const std::string name = word.substr(0, word.find('='));
+      if (name == "-" || name == "--" || at->get_option_no_throw(name)) return "";
+      return "unknown option \"" + name + "\"" + (at == &app ? "" : " for " + at->get_name()) + " (see --help)";
+    }
     CLI::App* next = nullptr;
     for (CLI::App* sub : at->get_subcommands([](CLI::App*) { return true; }))
       if (sub->check_name(word)) next = sub;
@@ -88,6 +93,18 @@ inline std::string unknown_command_text(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
+// CLI::Range says "--pairs: Value abc not in range [1 - 4096]" of a value that is no number at
+// all: say that instead.
+inline std::string not_a_number_text(const std::string& what) {
+  const std::size_t colon = what.find(": Value "), end = what.find(" not in range");
+  if (colon == std::string::npos || end == std::string::npos || end < colon + 8) return "";
+  const std::string value = what.substr(colon + 8, end - colon - 8);
+  char* stop = nullptr;
+  std::strtod(value.c_str(), &stop);
+  if (!value.empty() && stop == value.c_str() + value.size()) return "";
+  return what.substr(0, colon) + ": \"" + value + "\" is not a number";
+}
+
 // Parses and runs the subcommand's callback: 0, 1 (failure) or 2 (usage error).
 inline int parse_and_run(CLI::App& app, int argc, char** argv, const char* program) {
   add_value_checks(app);
@@ -98,8 +115,9 @@ inline int parse_and_run(CLI::App& app, int argc, char** argv, const char* progr
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const std::string unknown = unknown_command_text(app, argc, argv);
-    std::cerr << program << ": " << (unknown.empty() ? e.what() : unknown) << "\n";
+    std::string text = not_a_number_text(e.what());
+    if (text.empty()) text = unknown_command_text(app, argc, argv);
+    std::cerr << program << ": " << (text.empty() ? e.what() : text) << "\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << program << ": " << e.what() << "\n";
