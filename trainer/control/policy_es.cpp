@@ -255,7 +255,8 @@ struct Reader {
   std::vector<Task> get_tasks() {
     const auto n = get<std::uint64_t>();
     std::vector<Task> v;
-    if (!ok || n > (bytes.size() - at) / 10) {
+    constexpr std::size_t kTaskBytes = sizeof(std::uint16_t) + sizeof(std::uint64_t);  // as put_tasks writes one
+    if (!ok || n > (bytes.size() - at) / kTaskBytes) {
       ok = false;
       return v;
     }
