@@ -395,6 +395,66 @@ TEST(PolicyEs, ElitesAreEachTerrainsBestDesignsWithOneTerrainInEightHeldOutForVa
   for (const Task& t : e.training) EXPECT_TRUE(t.terrain_seed != d.seeds[7] && t.terrain_seed != d.seeds[15]);
 }
 
+// J under a policy that prefers designs of low index; records what it was asked to run (the
+// terrain by its seed: the jobs' terrains live only as long as the call).
+class LowIndexFirst final : public sim::Evaluator {
+ public:
+  struct Seen {
+    Design design;
+    std::uint64_t terrain_seed;
+    const sim::ModularPolicy* policy;
+  };
+  std::vector<Seen> seen;
+  std::vector<sim::EvalResult> evaluate(std::span<const sim::EvalJob> jobs, const sim::ProgressFn& progress) override {
+    std::vector<sim::EvalResult> out;
+    for (const sim::EvalJob& j : jobs) {
+      seen.push_back({j.design, j.terrain->params.seed, j.policy});
+      out.push_back({1000.0 - design_index(j.design), sim::StopReason::kTimeUp, 20.0f});
+    }
+    if (progress) progress(jobs.size(), jobs.size());
+    return out;
+  }
+  int workers() const override { return 1; }
+};
+
+TEST(PolicyEs, RescoredElitesAreTheBestUnderThePolicyAmongEachTerrainsBestSamples) {
+  const Samples d;
+  const sim::ModularPolicy policy = sim::ModularPolicy::initial(3);
+  LowIndexFirst full_j;
+  std::uint64_t episodes = 0;
+  const Elites e = rescored_elites(d.seeds, d.designs, d.j_m, 4, 3, policy, full_j, &episodes);
+  // Each terrain's 4 best samples (designs 2, 4, 3, 1), each run once under the policy, on its own terrain.
+  ASSERT_EQ(full_j.seen.size(), 16u * 4);
+  EXPECT_EQ(episodes, 2u * 16 * 4);
+  for (const LowIndexFirst::Seen& j : full_j.seen) {
+    EXPECT_EQ(j.policy, &policy);
+    const int k = design_index(j.design) / 100;
+    EXPECT_EQ(j.terrain_seed, d.seeds[static_cast<std::size_t>(k)]);
+    EXPECT_NE(design_index(j.design) % 100, 0) << "design 0 is not among the 4 best samples";
+  }
+  ASSERT_EQ(e.training.size(), 14u * 3);
+  ASSERT_EQ(e.validation.size(), 2u * 3);
+  // Under the policy, low index first: 1, 2, 3; design 0, which it would rank first, was never a candidate.
+  EXPECT_EQ(e.training[0], (Task{design_from_index(1), d.seeds[0]}));
+  EXPECT_EQ(e.training[1], (Task{design_from_index(2), d.seeds[0]}));
+  EXPECT_EQ(e.training[2], (Task{design_from_index(3), d.seeds[0]}));
+  for (const Task& t : e.validation) EXPECT_TRUE(t.terrain_seed == d.seeds[7] || t.terrain_seed == d.seeds[15]);
+  // With as many candidates as elites the rescoring changes only their order, not who they are.
+  LowIndexFirst again;
+  const Elites same = rescored_elites(d.seeds, d.designs, d.j_m, 3, 3, policy, again);
+  const Elites plain = elites_from_samples(d.seeds, d.designs, d.j_m, 3);
+  for (std::size_t k = 0; k < same.training.size(); k += 3) {
+    std::vector<int> a, b;
+    for (std::size_t r = k; r < k + 3; ++r) {
+      a.push_back(design_index(same.training[r].design));
+      b.push_back(design_index(plain.training[r].design));
+    }
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b) << k;
+  }
+}
+
 TEST(PolicyEs, EliteFractionDrawsTrainingAndValidationTasksFromTheirElitesAndTheCheckpointKeepsThem) {
   const Samples d;
   const Elites e = elites_from_samples(d.seeds, d.designs, d.j_m, 3);

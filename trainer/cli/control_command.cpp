@@ -43,6 +43,7 @@ struct ControlTrainCmd {
   std::optional<int> iterations;
   std::string init_policy;
   std::string elite_data;
+  int elite_rescore = 0;  // 0: elites by the samples' own J
   static constexpr int kElitesPerTerrain = 3;
 
   void add(CLI::App& app) {
@@ -72,9 +73,14 @@ struct ControlTrainCmd {
                   "head-data directory: each training terrain's 3 best sampled designs are the elites (1 terrain in 8 for validation)")
         ->needs(fraction);
     fraction->needs(c->get_option("--elite-data"));
+    c->add_option("--elite-rescore", elite_rescore,
+                  "pick the elites under the starting policy: each terrain's K best sampled designs run again with the J, "
+                  "and its 3 best of them by that J are the elites")
+        ->check(CLI::Range(kElitesPerTerrain, 4096))
+        ->needs(fraction);
     for (const char* name : {"--seed", "--pairs", "--sigma", "--learning-rate", "--episode", "--validate-every",
                              "--validation-tasks", "--rough-fraction", "--mix-fraction", "--init-policy", "--elite-fraction",
-                             "--elite-data"})
+                             "--elite-data", "--elite-rescore"})
       run_settings.push_back(c->get_option(name));
     c->add_flag("--json", as_json, "print the run's summary as JSON");
     c->callback([this] { run(); });
@@ -130,8 +136,8 @@ struct ControlTrainCmd {
         if (!start) throw Failure("--init-policy: " + err);
       }
       control::Elites elites;
+      gan::HeadData data;
       if (!elite_data.empty()) {
-        gan::HeadData data;
         try {
           data = gan::load_head_data(elite_data);
         } catch (const std::runtime_error& e) {
@@ -147,6 +153,14 @@ struct ControlTrainCmd {
       if (ec) throw Failure(run_dir + ": cannot create: " + ec.message());
       if (iterations) config.iterations = *iterations;
       state = control::initial_state(config, start ? &*start : nullptr, std::move(elites));
+      if (elite_rescore > 0) {
+        sim::ModularPolicy p;
+        p.parameters() = state.theta;
+        Progress rescoring("elite rescoring");
+        state.elites = control::rescored_elites(data.terrain_seeds, data.designs, data.j_m, elite_rescore, kElitesPerTerrain, p,
+                                                evaluators().validation, &state.episodes,
+                                                [&](std::size_t done, std::size_t all) { rescoring.update(done, all); });
+      }
       // Iteration 0: the starting policy's score (from the tripod: the network adds nothing, so the tripod's).
       sim::ModularPolicy p;
       p.parameters() = state.theta;
@@ -199,6 +213,7 @@ struct ControlTrainCmd {
                           {"wall_s", state.wall_s},
                           {"best_iteration", state.best_iteration},
                           {"best_validation_m", state.best_validation_m},
+                          {"elites", {{"training", state.elites.training.size()}, {"validation", state.elites.validation.size()}}},
                           {"policy", (dir / "policy.rgc").string()},
                           {"stopped", stop.load()}};
     if (as_json) std::cout << summary.dump() << "\n";

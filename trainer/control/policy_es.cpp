@@ -55,8 +55,8 @@ std::vector<double> noise(std::uint64_t seed, int iteration, int pair, std::size
 }
 
 // The distances of `jobs`; std::runtime_error naming the first failed one.
-std::vector<double> distances(sim::Evaluator& evaluator, std::span<const sim::EvalJob> jobs) {
-  const std::vector<sim::EvalResult> res = evaluator.evaluate(jobs);
+std::vector<double> distances(sim::Evaluator& evaluator, std::span<const sim::EvalJob> jobs, const sim::ProgressFn& progress = {}) {
+  const std::vector<sim::EvalResult> res = evaluator.evaluate(jobs, progress);
   std::vector<double> d(res.size());
   for (std::size_t i = 0; i < res.size(); ++i) {
     if (sim::is_failure(res[i].reason))
@@ -80,19 +80,45 @@ Task validation_task(std::uint64_t seed, int index, double elite_fraction, std::
   return draw_task(rng, 0.0, 0.0, elite_fraction, elites);
 }
 
-Elites elites_from_samples(std::span<const std::uint64_t> terrain_seeds, std::span<const std::vector<Design>> designs,
-                           std::span<const std::vector<double>> j_m, int per_terrain) {
-  Elites e;
-  for (std::size_t k = 0; k < terrain_seeds.size(); ++k) {
+std::vector<std::vector<Design>> best_samples(std::span<const std::vector<Design>> designs, std::span<const std::vector<double>> j_m,
+                                              int per_terrain) {
+  std::vector<std::vector<Design>> best(designs.size());
+  for (std::size_t k = 0; k < designs.size(); ++k) {
     std::vector<std::size_t> order(designs[k].size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     // Best first; equal J in sample order, so the list is a function of the samples alone.
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return j_m[k][a] > j_m[k][b]; });
-    std::vector<Task>& to = k % 8 == 7 ? e.validation : e.training;
-    for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(per_terrain); ++r)
-      to.push_back({designs[k][order[r]], terrain_seeds[k]});
+    for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(per_terrain); ++r) best[k].push_back(designs[k][order[r]]);
   }
+  return best;
+}
+
+Elites elites_from_samples(std::span<const std::uint64_t> terrain_seeds, std::span<const std::vector<Design>> designs,
+                           std::span<const std::vector<double>> j_m, int per_terrain) {
+  Elites e;
+  const std::vector<std::vector<Design>> best = best_samples(designs, j_m, per_terrain);
+  for (std::size_t k = 0; k < terrain_seeds.size(); ++k)
+    for (const Design& d : best[k]) (k % 8 == 7 ? e.validation : e.training).push_back({d, terrain_seeds[k]});
   return e;
+}
+
+Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<const std::vector<Design>> designs,
+                       std::span<const std::vector<double>> j_m, int candidates, int per_terrain, const sim::ModularPolicy& policy,
+                       sim::Evaluator& full_j, std::uint64_t* episodes, const sim::ProgressFn& progress) {
+  const std::vector<std::vector<Design>> best = best_samples(designs, j_m, candidates);
+  std::vector<Terrain> terrains;
+  terrains.reserve(terrain_seeds.size());
+  std::vector<sim::EvalJob> jobs;
+  for (std::size_t k = 0; k < terrain_seeds.size(); ++k) {
+    terrains.push_back(terrain_from_seed(terrain_seeds[k]));
+    for (const Design& d : best[k]) jobs.push_back({d, &terrains.back(), &policy});
+  }
+  const std::vector<double> j = distances(full_j, jobs, progress);
+  if (episodes) *episodes += 2 * static_cast<std::uint64_t>(jobs.size());
+  std::vector<std::vector<double>> rescored(best.size());
+  for (std::size_t k = 0, at = 0; k < best.size(); at += best[k].size(), ++k)
+    rescored[k].assign(j.begin() + static_cast<std::ptrdiff_t>(at), j.begin() + static_cast<std::ptrdiff_t>(at + best[k].size()));
+  return elites_from_samples(terrain_seeds, best, rescored, per_terrain);
 }
 
 EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start, Elites elites) {
