@@ -156,10 +156,12 @@ struct ControlTrainCmd {
       if (elite_rescore > 0) {
         sim::ModularPolicy p;
         p.parameters() = state.theta;
+        const auto t0 = std::chrono::steady_clock::now();
         Progress rescoring("elite rescoring");
         state.elites = control::rescored_elites(data.terrain_seeds, data.designs, data.j_m, elite_rescore, kElitesPerTerrain, p,
                                                 evaluators().validation, &state.episodes,
                                                 [&](std::size_t done, std::size_t all) { rescoring.update(done, all); });
+        state.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // part of the run's time
       }
       // Iteration 0: the starting policy's score (from the tripod: the network adds nothing, so the tripod's).
       sim::ModularPolicy p;
@@ -168,7 +170,7 @@ struct ControlTrainCmd {
       state.best_iteration = 0;
       state.best_theta = state.theta;
       char row[200];
-      std::snprintf(row, sizeof row, "0,%llu,%.1f,,%.6f,%.6f\n", static_cast<unsigned long long>(state.episodes), 0.0,
+      std::snprintf(row, sizeof row, "0,%llu,%.1f,,%.6f,%.6f\n", static_cast<unsigned long long>(state.episodes), state.wall_s,
                     state.best_validation_m, state.best_validation_m);
       rows.push_back(row);
       save(state, rows);
