@@ -66,12 +66,12 @@ mkdir -p "$dir/hd"
 check elites 0 "" -- "$T" control-train --run-dir "$dir/e" --iterations 2 --threads 2 "${small[@]}" --elite-data "$dir/hd" --elite-fraction 0.5 --json
 grep -q '"elites":{"training":21,"validation":3}' "$dir/out" && ok || bad "elite run summary: $(cat "$dir/out")"
 plain_episodes=$(grep -o '"episodes":[0-9]*' "$dir/out" | cut -d: -f2)
-# Elites picked under the starting policy: each terrain's 4 best samples run again with the J (2
-# episodes each), so the run has 2 x 8 x 4 episodes more than the same run without.
+# Elites picked under the starting policy: each training terrain's 4 best samples run again with
+# the J (2 episodes each), so the run has 2 x 7 x 4 episodes more than the same run without.
 check elites-rescored 0 "" -- "$T" control-train --run-dir "$dir/er" --iterations 2 --threads 2 "${small[@]}" --elite-data "$dir/hd" --elite-fraction 0.5 --elite-rescore 4 --json
 grep -q '"elites":{"training":21,"validation":3}' "$dir/out" && ok || bad "rescored elite run summary: $(cat "$dir/out")"
-[ "$(grep -o '"episodes":[0-9]*' "$dir/out" | cut -d: -f2)" = "$((plain_episodes + 64))" ] && ok ||
-  bad "rescoring ran $(grep -o '"episodes":[0-9]*' "$dir/out") episodes, want $plain_episodes + 64"
+[ "$(grep -o '"episodes":[0-9]*' "$dir/out" | cut -d: -f2)" = "$((plain_episodes + 56))" ] && ok ||
+  bad "rescoring ran $(grep -o '"episodes":[0-9]*' "$dir/out") episodes, want $plain_episodes + 56"
 check elites-rescore-too-few 2 "--elite-rescore" -- "$T" control-train --run-dir "$dir/h" --elite-data "$dir/hd" --elite-fraction 0.5 --elite-rescore 2
 check elites-rescore-needs-fraction 2 "--elite-rescore requires --elite-fraction" -- "$T" control-train --run-dir "$dir/h" --elite-rescore 4
 mv "$dir/hd" "$dir/hd-gone"

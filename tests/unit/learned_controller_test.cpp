@@ -423,14 +423,16 @@ TEST(PolicyEs, RescoredElitesAreTheBestUnderThePolicyAmongEachTerrainsBestSample
   LowIndexFirst full_j;
   std::uint64_t episodes = 0;
   const Elites e = rescored_elites(d.seeds, d.designs, d.j_m, 4, 3, policy, full_j, &episodes);
-  // Each terrain's 4 best samples (designs 2, 4, 3, 1), each run once under the policy, on its own terrain.
-  ASSERT_EQ(full_j.seen.size(), 16u * 4);
-  EXPECT_EQ(episodes, 2u * 16 * 4);
+  // Each training terrain's 4 best samples (designs 2, 4, 3, 1), each run once under the policy,
+  // on its own terrain; the two validation terrains not at all.
+  ASSERT_EQ(full_j.seen.size(), 14u * 4);
+  EXPECT_EQ(episodes, 2u * 14 * 4);
   for (const LowIndexFirst::Seen& j : full_j.seen) {
     EXPECT_EQ(j.policy, &policy);
     const int k = design_index(j.design) / 100;
     EXPECT_EQ(j.terrain_seed, d.seeds[static_cast<std::size_t>(k)]);
     EXPECT_NE(design_index(j.design) % 100, 0) << "design 0 is not among the 4 best samples";
+    EXPECT_TRUE(k != 7 && k != 15) << "validation terrain " << k << " rescored";
   }
   ASSERT_EQ(e.training.size(), 14u * 3);
   ASSERT_EQ(e.validation.size(), 2u * 3);
@@ -438,7 +440,8 @@ TEST(PolicyEs, RescoredElitesAreTheBestUnderThePolicyAmongEachTerrainsBestSample
   EXPECT_EQ(e.training[0], (Task{design_from_index(1), d.seeds[0]}));
   EXPECT_EQ(e.training[1], (Task{design_from_index(2), d.seeds[0]}));
   EXPECT_EQ(e.training[2], (Task{design_from_index(3), d.seeds[0]}));
-  for (const Task& t : e.validation) EXPECT_TRUE(t.terrain_seed == d.seeds[7] || t.terrain_seed == d.seeds[15]);
+  // Validation elites are the samples' own best, unbiased towards the policy that picked the others.
+  EXPECT_EQ(e.validation, elites_from_samples(d.seeds, d.designs, d.j_m, 3).validation);
   // With as many candidates as elites the rescoring changes only their order, not who they are.
   LowIndexFirst again;
   const Elites same = rescored_elites(d.seeds, d.designs, d.j_m, 3, 3, policy, again);

@@ -105,7 +105,8 @@ Elites elites_from_samples(std::span<const std::uint64_t> terrain_seeds, std::sp
 Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<const std::vector<Design>> designs,
                        std::span<const std::vector<double>> j_m, int candidates, int per_terrain, const sim::ModularPolicy& policy,
                        sim::Evaluator& full_j, std::uint64_t* episodes, const sim::ProgressFn& progress) {
-  const std::vector<std::vector<Design>> best = best_samples(designs, j_m, candidates);
+  std::vector<std::vector<Design>> best = best_samples(designs, j_m, candidates);
+  for (std::size_t k = 7; k < best.size(); k += 8) best[k].clear();  // validation keeps the samples' own choice
   std::vector<Terrain> terrains;
   terrains.reserve(terrain_seeds.size());
   std::vector<sim::EvalJob> jobs;
@@ -118,7 +119,9 @@ Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<c
   std::vector<std::vector<double>> rescored(best.size());
   for (std::size_t k = 0, at = 0; k < best.size(); at += best[k].size(), ++k)
     rescored[k].assign(j.begin() + static_cast<std::ptrdiff_t>(at), j.begin() + static_cast<std::ptrdiff_t>(at + best[k].size()));
-  return elites_from_samples(terrain_seeds, best, rescored, per_terrain);
+  Elites e = elites_from_samples(terrain_seeds, best, rescored, per_terrain);
+  e.validation = elites_from_samples(terrain_seeds, designs, j_m, per_terrain).validation;
+  return e;
 }
 
 EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start, Elites elites) {

@@ -75,11 +75,14 @@ Elites elites_from_samples(std::span<const std::uint64_t> terrain_seeds, std::sp
 // Each terrain's `per_terrain` best sampled designs, best first (equal J in sample order).
 std::vector<std::vector<Design>> best_samples(std::span<const std::vector<Design>> designs, std::span<const std::vector<double>> j_m,
                                               int per_terrain);
-// Elites picked under `policy` rather than under the controller that made the samples: each
-// terrain's `candidates` best sampled designs run again with `full_j` (the J) driven by the
-// policy, and the `per_terrain` best of them by that J are its elites (held out as above). What
-// is best under the tripod is not what is best under the policy being fine-tuned, and the
-// optimum a design answer gets is the latter. Adds the episodes run to *episodes.
+// Training elites picked under `policy` rather than under the controller that made the samples:
+// each training terrain's `candidates` best sampled designs run again with `full_j` (the J)
+// driven by the policy, and the `per_terrain` best of them by that J are its elites. What is best
+// under the tripod is not what is best under the policy being fine-tuned, and the optimum a
+// design answer gets is the latter. The validation elites stay the samples' own best: picked by
+// the starting policy's own J, they would score that policy highest by construction (J is
+// chaotic, so any other policy's J of them regresses to the mean). Adds the episodes run to
+// *episodes.
 Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<const std::vector<Design>> designs,
                        std::span<const std::vector<double>> j_m, int candidates, int per_terrain, const sim::ModularPolicy& policy,
                        sim::Evaluator& full_j, std::uint64_t* episodes = nullptr, const sim::ProgressFn& progress = {});
