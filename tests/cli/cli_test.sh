@@ -147,6 +147,7 @@ check empty-out 2 "--out: must not be empty" -- "$T" terrain --seed 1 --out ""
 check unknown-command 2 'unknown command "bogus" (commands: train,' -- "$T" bogus
 check unknown-option 2 'unknown option "--bogus" (see --help)' -- "$T" --bogus
 check unknown-sub-option 2 'unknown option "--bogus" for eval' -- "$T" eval --bogus=3 --design wwwwww
+check unknown-option-after-known 2 'unknown option "--terrain-file" for eval' -- "$T" eval --design llllll --terrain-file x.json
 check not-a-number 2 '--pairs: "abc" is not a number' -- "$T" control-train --run-dir "$dir/nan-run" --pairs abc
 check number-out-of-range 2 '--pairs: Value 0 not in range' -- "$T" control-train --run-dir "$dir/nan-run" --pairs 0
 

@@ -291,6 +291,8 @@ check fifo-model 1 "fifo.rgm: cannot open model file" -- timeout 10 "$R" model v
 check unknown-command 2 'unknown command "bogus" (commands: design, model, inventory)' -- "$R" bogus
 check unknown-model-command 2 'unknown command "bogus" (commands: info, verify, install)' -- "$R" model bogus
 check unknown-option 2 'unknown option "--bogus" (see --help)' -- "$R" --bogus
+check unknown-option-after-known 2 'unknown option "--limits" for design' -- "$R" design --terrain-seed 1 --limits lim.txt
+check unknown-option-after-positional 2 'unknown option "--bogus" for verify' -- "$R" model verify x.rgm --bogus
 # An answer that cannot be written is a failure, not a success with the answer lost.
 if [ -w /dev/full ]; then
   check stdout-full 1 "cannot write standard output" -- sh -c '"$0" design --model "$1" --terrain-seed 1 --json >/dev/full' "$R" "$dir/m1.rgm"

@@ -70,20 +70,26 @@ inline bool flush_standard_output(const char* program) {
 }
 
 // "A subcommand is required" when the word given is not one: name it and the commands there are.
+// An option the command does not have, anywhere on the line: named (CLI11 says "A subcommand is
+// required" before a command and "The following arguments were not expected: VALUE --name" after).
 inline std::string unknown_command_text(CLI::App& app, int argc, char** argv) {
   CLI::App* at = &app;
   for (int i = 1; i < argc; ++i) {
     const std::string word = argv[i];
     if (word.empty()) return "";
-    if (word[0] == '-') {  // "--bogus" before any command: CLI11 says only that a command is required
+    if (word[0] == '-') {
       const std::string name = word.substr(0, word.find('='));
-      if (name == "-" || name == "--" || at->get_option_no_throw(name)) return "";
-      return "unknown option \"" + name + "\"" + (at == &app ? "" : " for " + at->get_name()) + " (see --help)";
+      if (name == "-" || name == "--") return "";
+      const CLI::Option* known = at->get_option_no_throw(name);
+      if (!known) return "unknown option \"" + name + "\"" + (at == &app ? "" : " for " + at->get_name()) + " (see --help)";
+      if (known->get_type_size_max() > 0 && name.size() == word.size()) ++i;  // its value is the next word
+      continue;
     }
     CLI::App* next = nullptr;
     for (CLI::App* sub : at->get_subcommands([](CLI::App*) { return true; }))
       if (sub->check_name(word)) next = sub;
     if (!next) {
+      if (at->get_subcommands([](CLI::App*) { return true; }).empty()) continue;  // a positional value
       std::string names;
       for (CLI::App* sub : at->get_subcommands([](CLI::App*) { return true; })) names += (names.empty() ? "" : ", ") + sub->get_name();
       return names.empty() ? "" : "unknown command \"" + word + "\" (commands: " + names + ")";
