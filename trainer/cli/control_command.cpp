@@ -74,8 +74,8 @@ struct ControlTrainCmd {
         ->needs(fraction);
     fraction->needs(c->get_option("--elite-data"));
     c->add_option("--elite-rescore", elite_rescore,
-                  "pick the elites under the starting policy: each terrain's K best sampled designs run again with the J, "
-                  "and its 3 best of them by that J are the elites")
+                  "pick the training elites under the starting policy: each training terrain's K best sampled designs run "
+                  "again with the J, and its 3 best of them by that J are its elites (validation keeps the samples' own)")
         ->check(CLI::Range(kElitesPerTerrain, 4096))
         ->needs(fraction);
     for (const char* name : {"--seed", "--pairs", "--sigma", "--learning-rate", "--episode", "--validate-every",
