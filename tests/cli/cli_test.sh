@@ -42,6 +42,12 @@ a=$("$T" eval --design bwlbwl --terrain "$dir/t5.json" --json)
 b=$("$T" eval --design bwlbwl --terrain-seed 5 --json)
 if [ "$a" = "$b" ] && echo "$a" | grep -q '"distance_m"'; then pass=$((pass+1)); else echo "FAIL file vs seed: $a / $b"; fail=$((fail+1)); fi
 
+# An output that could not be written is refused before the simulations, not after them.
+check exhaustive-out-nowhere 1 "--out $dir/none/r.csv: cannot write there" -- "$T" exhaustive --terrain-seed 3 --out "$dir/none/r.csv"
+check exhaustive-out-directory 1 "--out $dir: is a directory" -- "$T" exhaustive --terrain-seed 3 --out "$dir"
+check fidelity-out-nowhere 1 "--out $dir/none/f.csv: cannot write there" -- "$T" fidelity --terrain-seeds 1 --out "$dir/none/f.csv"
+[ -z "$(ls -A "$dir" | grep robogan-probe)" ] && ok || bad "the writability probe was left in $dir"
+
 # exhaustive: identical ranking with 1 and 2 workers (short episodes keep this quick), all finite.
 "$T" exhaustive --terrain-seed 3 --duration 1.5 --threads 1 --top 0 --json >"$dir/r1.json" 2>/dev/null
 "$T" exhaustive --terrain-seed 3 --duration 1.5 --threads 2 --top 0 --json --out "$dir/r2.csv" >"$dir/r2.json" 2>/dev/null
@@ -85,6 +91,7 @@ PY
 check landscape-help 0 "" -- "$T" landscape --help
 check landscape-seeds 2 "--terrain-seeds" -- "$T" landscape --terrain-seeds 3-x
 check landscape-episodes 2 "--episodes" -- "$T" landscape --episodes 3
+check landscape-picture-nowhere 1 "--picture $dir/none/land.png: cannot write there" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --ground-truth "$dir/lgt" --picture "$dir/none/land.png"
 check landscape-run 0 "" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --threads 2 --ground-truth "$dir/lgt" --json --picture "$dir/land.png"
 python3 - "$dir/out" "$dir/lgt" "$dir/land.png" "$T" <<'PY' && pass=$((pass+1)) || { echo "FAIL landscape figures do not follow from its tables"; fail=$((fail+1)); }
 import json, subprocess, sys, glob

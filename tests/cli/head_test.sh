@@ -34,6 +34,7 @@ cp -r "$dir/a" "$dir/damaged"
 head -c 200 "$dir/a/head-samples-00001.csv" >"$dir/damaged/head-samples-00001.csv"
 check damaged-chunk 1 "head-samples-00001.csv" -- "$T" head-data --out "$dir/damaged" --terrains 6 "${small[@]}"
 check train-damaged 1 "head-samples-00001.csv" -- "$T" head-train --data "$dir/damaged" --out "$dir/h.bin"
+check train-out-nowhere 1 "--out $dir/none/h.bin: cannot write there" -- "$T" head-train --data "$dir/a" --out "$dir/none/h.bin"
 
 # head-train: deterministic, figures in --json.
 hs=(--steps 30 --hidden 16 --feature-dim 4 --channels 2 --terrains-per-batch 2)

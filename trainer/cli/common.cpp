@@ -10,10 +10,13 @@
 #include "robogan/atomic_file.hpp"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -135,6 +138,19 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std
 void write_or_fail(const std::filesystem::path& path, std::string_view bytes) {
   std::string err;
   if (!write_file_atomic(path.string(), bytes, &err)) throw Failure(err);
+}
+
+void check_output_path(const std::string& path, const std::string& option) {
+  if (path.empty()) return;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Failure(option + " " + path + ": is a directory");
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  // A file made and removed there: what the atomic write will need (access(2) says yes to root on read-only mounts).
+  std::string probe = ((parent.empty() ? std::filesystem::path(".") : parent) / ".robogan-probe-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) throw Failure(option + " " + path + ": cannot write there: " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 std::string shipped_controller_path() {

@@ -104,6 +104,9 @@ std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const s
 // Whole-file reads and atomic writes that throw Failure with the file named (`what` prefixes it).
 std::string read_or_fail(const std::filesystem::path& path, const std::string& what);
 void write_or_fail(const std::filesystem::path& path, std::string_view bytes);
+// Before minutes of work whose result goes to `path` (given as `option`): Failure now if it could
+// not be written then (its directory missing or not writable, or the path a directory).
+void check_output_path(const std::string& path, const std::string& option);
 
 // The training run in run_dir (its checkpoint.bin, or another checkpoint file there such as
 // best.bin); Failure naming the file when it is missing or damaged. A run trained with a learned

@@ -150,6 +150,7 @@ struct HeadTrainCmd {
     } catch (const std::runtime_error& e) {
       throw Failure(std::string("head-train: ") + e.what());
     }
+    check_output_path(out, "--out");
     gan::PerformanceHead head(config);
     const auto start = std::chrono::steady_clock::now();
     gan::HeadFit fit;

@@ -46,6 +46,7 @@ struct LandscapeCmd {
 
   void run() {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
+    check_output_path(picture, "--picture");
     apply_controller(controller, config);
     const sim::SimConfig sim_config = config.sim_config();
     std::unique_ptr<sim::Evaluator> pool;  // only when a table must be computed

@@ -126,6 +126,7 @@ struct ExhaustiveCmd {
   }
   void run() {
     const Terrain t = terrain.load();
+    check_output_path(csv, "--out");
     std::vector<sim::EvalJob> jobs;
     for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &t});
     const auto pool = make_batch_evaluator(sim.config(), threads);
@@ -204,6 +205,7 @@ struct FidelityCmd {
     c->callback([this] { run(); });
   }
   void run() {
+    check_output_path(csv, "--out");
     const sim::SimConfig shipped = sim.config();
     sim::SimConfig reference = shipped;
     reference.dt_s = shipped.dt_s / refine;
