@@ -145,7 +145,7 @@ void check_output_path(const std::string& path, const std::string& option) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Failure(option + " " + path + ": is a directory");
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  // A file made and removed there: what the atomic write will need (access(2) says yes to root on read-only mounts).
+  // A file made and removed there: what the atomic write will need (access(2) says yes to root where no file can be made, e.g. /proc).
   std::string probe = ((parent.empty() ? std::filesystem::path(".") : parent) / ".robogan-probe-XXXXXX").string();
   const int fd = ::mkstemp(probe.data());
   if (fd < 0) throw Failure(option + " " + path + ": cannot write there: " + std::strerror(errno));
