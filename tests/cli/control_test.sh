@@ -27,6 +27,11 @@ check resume-nothing 1 "no checkpoint to resume" -- "$T" control-train --run-dir
 check bad-pairs 2 "--pairs" -- "$T" control-train --run-dir "$dir/x" --pairs 0
 
 check straight 0 "" -- "$T" control-train --run-dir "$dir/a" --iterations 6 --threads 2 "${small[@]}"
+# --keep-policies keeps each validated policy and changes nothing else: the run's best is one of them.
+check keep-policies 0 "" -- "$T" control-train --run-dir "$dir/k" --iterations 6 --threads 2 "${small[@]}" --keep-policies
+[ "$(ls "$dir/k/policies" | tr '\n' ' ')" = "policy-000002.rgc policy-000004.rgc policy-000006.rgc " ] && ok || bad "kept policies: $(ls "$dir/k/policies")"
+cmp -s "$dir/k/policy.rgc" "$dir/a/policy.rgc" && ok || bad "--keep-policies changed the run's policy"
+for f in "$dir"/k/policies/*.rgc; do cmp -s "$f" "$dir/k/policy.rgc" && break; done && cmp -s "$f" "$dir/k/policy.rgc" && ok || bad "the best policy is none of the kept ones"
 check again-refused 2 "already holds a run" -- "$T" control-train --run-dir "$dir/a" --iterations 6 "${small[@]}"
 # Interrupted: kill -9 once a few iterations are checkpointed, then resume with one worker.
 "$T" control-train --run-dir "$dir/b" --iterations 6 --threads 2 "${small[@]}" >/dev/null 2>&1 &

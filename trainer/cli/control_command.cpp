@@ -44,6 +44,7 @@ struct ControlTrainCmd {
   std::string init_policy;
   std::string elite_data;
   int elite_rescore = 0;  // 0: elites by the samples' own J
+  bool keep_policies = false;
   static constexpr int kElitesPerTerrain = 3;
 
   void add(CLI::App& app) {
@@ -82,6 +83,8 @@ struct ControlTrainCmd {
                              "--validation-tasks", "--rough-fraction", "--mix-fraction", "--init-policy", "--elite-fraction",
                              "--elite-data", "--elite-rescore"})
       run_settings.push_back(c->get_option(name));
+    c->add_flag("--keep-policies", keep_policies,
+                "also keep every validated policy as policies/policy-ITERATION.rgc, to compare them by other checks than validation");
     c->add_flag("--json", as_json, "print the run's summary as JSON");
     c->callback([this] { run(); });
   }
@@ -190,6 +193,18 @@ struct ControlTrainCmd {
                       state.wall_s, rep.train_mean_m, rep.validated ? std::to_string(rep.validation_m).c_str() : "",
                       state.best_validation_m);
         rows.push_back(row);
+        if (keep_policies && rep.validated) {  // before the checkpoint: a run killed between them writes the same file again
+          char name[40];
+          std::snprintf(name, sizeof name, "policy-%06d.rgc", rep.iteration);
+          const fs::path kept = dir / "policies";
+          std::error_code ec;
+          fs::create_directories(kept, ec);
+          sim::ModularPolicy p;
+          p.parameters() = state.theta;
+          std::string err;
+          if (ec || !sim::save_policy_file((kept / name).string(), p, &err))
+            throw Failure(ec ? kept.string() + ": cannot create: " + ec.message() : err);
+        }
         save(state, rows);
         saved = state.iteration;
         progress.update(static_cast<std::size_t>(state.iteration - first), static_cast<std::size_t>(total - first));
