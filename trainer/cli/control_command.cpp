@@ -89,6 +89,16 @@ struct ControlTrainCmd {
     c->callback([this] { run(); });
   }
 
+  static sim::ModularPolicy policy_of(const std::vector<double>& theta) {
+    sim::ModularPolicy p;
+    p.parameters() = theta;
+    return p;
+  }
+  static void save_policy(const fs::path& path, const std::vector<double>& theta) {
+    std::string err;
+    if (!sim::save_policy_file(path.string(), policy_of(theta), &err)) throw Failure(err);
+  }
+
   // The checkpoint last: a run killed between these writes resumes from the previous checkpoint,
   // drops the metrics rows after it and writes the same rows and policy again.
   void save(const control::EsState& s, const std::vector<std::string>& rows) {
@@ -96,11 +106,7 @@ struct ControlTrainCmd {
     std::string csv = kMetricsHeader;
     for (const std::string& r : rows) csv += r;
     write_or_fail(fs::path(run_dir) / "metrics.csv", csv);
-    if (s.best_iteration >= 0) {
-      sim::ModularPolicy p;
-      p.parameters() = s.best_theta;
-      if (!sim::save_policy_file((fs::path(run_dir) / "policy.rgc").string(), p, &err)) throw Failure(err);
-    }
+    if (s.best_iteration >= 0) save_policy(fs::path(run_dir) / "policy.rgc", s.best_theta);
     if (!write_file_atomic((fs::path(run_dir) / "checkpoint.bin").string(), control::serialize_state(s), &err)) throw Failure(err);
   }
 
@@ -157,19 +163,16 @@ struct ControlTrainCmd {
       if (iterations) config.iterations = *iterations;
       state = control::initial_state(config, start ? &*start : nullptr, std::move(elites));
       if (elite_rescore > 0) {
-        sim::ModularPolicy p;
-        p.parameters() = state.theta;
         const auto t0 = std::chrono::steady_clock::now();
         Progress rescoring("elite rescoring");
-        state.elites = control::rescored_elites(data.terrain_seeds, data.designs, data.j_m, elite_rescore, kElitesPerTerrain, p,
+        state.elites = control::rescored_elites(data.terrain_seeds, data.designs, data.j_m, elite_rescore, kElitesPerTerrain,
+                                                policy_of(state.theta),
                                                 evaluators().validation, &state.episodes,
                                                 [&](std::size_t done, std::size_t all) { rescoring.update(done, all); });
         state.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // part of the run's time
       }
       // Iteration 0: the starting policy's score (from the tripod: the network adds nothing, so the tripod's).
-      sim::ModularPolicy p;
-      p.parameters() = state.theta;
-      state.best_validation_m = control::validation_score(state, p, evaluators().validation, &state.episodes);
+      state.best_validation_m = control::validation_score(state, policy_of(state.theta), evaluators().validation, &state.episodes);
       state.best_iteration = 0;
       state.best_theta = state.theta;
       char row[200];
@@ -199,11 +202,8 @@ struct ControlTrainCmd {
           const fs::path kept = dir / "policies";
           std::error_code ec;
           fs::create_directories(kept, ec);
-          sim::ModularPolicy p;
-          p.parameters() = state.theta;
-          std::string err;
-          if (ec || !sim::save_policy_file((kept / name).string(), p, &err))
-            throw Failure(ec ? kept.string() + ": cannot create: " + ec.message() : err);
+          if (ec) throw Failure(kept.string() + ": cannot create: " + ec.message());
+          save_policy(kept / name, state.theta);
         }
         save(state, rows);
         saved = state.iteration;

@@ -111,6 +111,7 @@ Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<c
   terrains.reserve(terrain_seeds.size());
   std::vector<sim::EvalJob> jobs;
   for (std::size_t k = 0; k < terrain_seeds.size(); ++k) {
+    if (best[k].empty()) continue;
     terrains.push_back(terrain_from_seed(terrain_seeds[k]));
     for (const Design& d : best[k]) jobs.push_back({d, &terrains.back(), &policy});
   }
