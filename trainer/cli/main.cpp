@@ -325,7 +325,7 @@ int main(int argc, char** argv) {
     try {
       rc = sim::mpi_init(&argc, &argv) == 0 ? run_command(argc, argv) : sim::mpi_worker_loop();
     } catch (const std::exception& e) {
-      std::cerr << "robogan-train: " << e.what() << "\n";
+      print_error("robogan-train", e.what());
       rc = 1;
     }
     std::fflush(stdout);

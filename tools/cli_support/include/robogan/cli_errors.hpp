@@ -58,14 +58,21 @@ inline void add_value_checks(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) add_value_checks(*sub);
 }
 
+// An error line goes out in one write: under mpirun, Open MPI's own banner (MPI_ABORT) lands on
+// the same terminal, and a line written piece by piece gets that banner inside it.
+inline void print_error(const char* program, const std::string& text) {
+  const std::string line = std::string(program) + ": " + text + "\n";
+  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::fflush(stderr);
+}
+
 // Standard output that could not be written (a full disk, a closed pipe end) is a failure, not
 // a success with the answer lost.
 inline bool flush_standard_output(const char* program) {
   errno = 0;
   std::cout.flush();
   if (std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout)) return true;
-  std::cerr << program << ": cannot write standard output" << (errno ? std::string(": ") + std::strerror(errno) : std::string())
-            << "\n";
+  print_error(program, std::string("cannot write standard output") + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
   return false;
 }
 
@@ -123,13 +130,13 @@ inline int parse_and_run(CLI::App& app, int argc, char** argv, const char* progr
   } catch (const CLI::ParseError& e) {
     std::string text = not_a_number_text(e.what());
     if (text.empty()) text = unknown_command_text(app, argc, argv);
-    std::cerr << program << ": " << (text.empty() ? e.what() : text) << "\n";
+    print_error(program, text.empty() ? e.what() : text);
     return 2;
   } catch (const UsageError& e) {
-    std::cerr << program << ": " << e.what() << "\n";
+    print_error(program, e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
+    print_error(program, e.what());
     return 1;
   }
   return flush_standard_output(program) ? 0 : 1;
