@@ -148,13 +148,15 @@ fi
 
 # The whole job paused (kill -STOP of mpirun and every process under it, as Ctrl-Z does) for longer
 # than --rank-timeout, then continued: no rank counts as hung, and the run ends as the straight one.
+# The timeout leaves a rank 3 s after the pause to speak again (rank 0 forgives the pause but for
+# one loop turn's 2-s slack); at 3 s it had 1 s, which a loaded machine sometimes missed.
 tree() { local p; for p in $(pgrep -P "$1"); do echo "$p"; tree "$p"; done; }
-mpi 3 train --config "$dir/tiny.json" --run-dir "$dir/paused" --rank-timeout 3 --json >"$dir/paused.json" 2>"$dir/paused.err" &
+mpi 3 train --config "$dir/tiny.json" --run-dir "$dir/paused" --rank-timeout 5 --json >"$dir/paused.json" 2>"$dir/paused.err" &
 launcher=$!
 for _ in $(seq 1200); do [ "$(rows "$dir/paused/metrics.csv")" -ge 2 ] && break; sleep 0.05; done
 job="$launcher $(tree "$launcher")"
 # shellcheck disable=SC2086
-kill -STOP $job 2>/dev/null; sleep 5; kill -CONT $job 2>/dev/null  # (evaluators come and go)
+kill -STOP $job 2>/dev/null; sleep 7; kill -CONT $job 2>/dev/null  # (evaluators come and go)
 wait "$launcher" && ok || { bad "paused: the continued job failed:"; cat "$dir/paused.err"; }
 [ "$(digest "$dir/paused.json")" = "$(digest "$dir/t1.json")" ] && ok || bad "paused: digest $(digest "$dir/paused.json") != $(digest "$dir/t1.json")"
 
