@@ -8,9 +8,12 @@ exhaustive-seed<N>-e4.csv`: the mirror pairs started 5 cm to either side, which 
 with the one J). For every query it ranks all designs within the query's limits by the second
 measurement and scores the best of its top K against the one J's table, as `quality` scores the
 model: an oracle that knows the physics but not each start's luck, and so what any answer can
-reach against the table. Only terrains with both tables are counted.
+reach against the table. Only terrains with both tables are counted. With --near M it also counts
+the designs within M metres of the table's optimum within the limits: among the oracle's top K,
+among the model's (the designs in the quality file) and among all, and how many queries hold at
+least half of min(K, all) of them (the near-optimal goal of issue 18).
 
-  tools/ranking-ceiling.py --quality q.json --ground-truth gt --independent gt4 [--top 5] [--json]
+  tools/ranking-ceiling.py --quality q.json --ground-truth gt --independent gt4 [--top 5] [--near 0.5] [--json]
 """
 import argparse
 import json
@@ -46,10 +49,14 @@ def main():
     p.add_argument("--ground-truth", required=True, help="directory of exhaustive-seed<N>-e2.csv tables (the one J)")
     p.add_argument("--independent", required=True, help="directory of exhaustive-seed<N>-e4.csv tables (starts 5 cm aside)")
     p.add_argument("--top", type=int, default=5, help="designs the oracle proposes per query (quality's --top)")
+    p.add_argument("--near", type=float, help="also count designs within this many metres of the optimum")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     a = p.parse_args()
     if a.top < 1:
         print(f"--top {a.top}: must be at least 1", file=sys.stderr)
+        return 2
+    if a.near is not None and not a.near >= 0:
+        print(f"--near {a.near}: must be a distance of at least 0 m", file=sys.stderr)
         return 2
     try:
         with open(a.quality) as f:
@@ -87,8 +94,17 @@ def main():
         optimum = max(j[d] for d in within)
         picks = sorted(within, key=lambda d: -j_second[d])[: a.top]
         oracle = max(j[d] for d in picks) / optimum if optimum > 0 else 1.0
-        rows.append({"terrain_seed": s, "kind": q["kind"], "limits": q["limits"], "model_ratio": q["model_ratio"],
-                     "oracle_ratio": oracle})
+        row = {"terrain_seed": s, "kind": q["kind"], "limits": q["limits"], "model_ratio": q["model_ratio"],
+               "oracle_ratio": oracle}
+        if a.near is not None:
+            def near(designs):
+                return sum(1 for d in designs if j[d] >= optimum - a.near)
+            mine = [x.get("design") for x in q.get("designs", []) if isinstance(x, dict)]
+            if any(d not in j for d in mine):
+                print(f"--quality {a.quality}: terrain {s}: a design of the model is not a design name", file=sys.stderr)
+                return 1
+            row.update(oracle_near=near(picks), model_near=near(mine), all_near=near(within))
+        rows.append(row)
     if not rows:
         print(f"--independent {a.independent}: no exhaustive-seed<N>-e4.csv for the terrains of {a.quality}", file=sys.stderr)
         return 1
@@ -98,6 +114,13 @@ def main():
                "model_worst_tenth": worst_tenth([r["model_ratio"] for r in rows]),
                "oracle_mean": sum(r["oracle_ratio"] for r in rows) / len(rows),
                "oracle_worst_tenth": worst_tenth([r["oracle_ratio"] for r in rows])}
+    if a.near is not None:
+        def half_held(key):
+            return sum(1 for r in rows if r[key] >= min(a.top, r["all_near"]) / 2) / len(rows)
+        summary.update(near_m=a.near, oracle_near_mean=sum(r["oracle_near"] for r in rows) / len(rows),
+                       model_near_mean=sum(r["model_near"] for r in rows) / len(rows),
+                       all_near_mean=sum(r["all_near"] for r in rows) / len(rows),
+                       oracle_half_held=half_held("oracle_near"), model_half_held=half_held("model_near"))
     if a.json:
         print(json.dumps({**summary, "rows": rows}))
         return 0
@@ -108,6 +131,10 @@ def main():
               f"{sum(r['oracle_ratio'] for r in mine) / len(mine):.3f}")
     print(f"all      {len(rows):7d}  {summary['model_mean']:.3f}   {summary['oracle_mean']:.3f}   "
           f"(worst tenth: model {summary['model_worst_tenth']:.3f}, oracle {summary['oracle_worst_tenth']:.3f})")
+    if a.near is not None:
+        print(f"within {a.near:g} m of the optimum, per query: model {summary['model_near_mean']:.2f}, oracle "
+              f"{summary['oracle_near_mean']:.2f} of its top {a.top}, all {summary['all_near_mean']:.2f}; queries with at "
+              f"least half of min({a.top}, all): model {summary['model_half_held']:.2f}, oracle {summary['oracle_half_held']:.2f}")
     return 0
 
 

@@ -21,7 +21,8 @@ for name, j in (("e2/exhaustive-seed7-e2.csv", j2), ("e4/exhaustive-seed7-e4.csv
         f.write("# j: made up for the test\nrank,design,distance_m,stop,sim_time_s\n")
         for k, x in enumerate(sorted(designs, key=lambda x: -j[x])):
             f.write(f"{k + 1},{x},{j[x]},time_up,20.000\n")
-queries = [{"terrain_seed": 7, "kind": "all", "limits": "", "model_ratio": 0.5},
+queries = [{"terrain_seed": 7, "kind": "all", "limits": "", "model_ratio": 0.5,
+            "designs": [{"design": "wwwwww", "j_m": 10.0}, {"design": "bbbbbb", "j_m": 1.0}]},
            {"terrain_seed": 7, "kind": "one-short", "limits": "legwheel=0", "model_ratio": 0.25},
            {"terrain_seed": 8, "kind": "all", "limits": "", "model_ratio": 0.0}]  # no second table: left out
 json.dump({"queries": queries}, open(f"{d}/q.json", "w"))
@@ -43,6 +44,20 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 assert [r["oracle_ratio"] for r in d["rows"]] == [1.0, 1.0], d["rows"]
 ' "$dir/out" && ok || bad "top 3: $(cat "$dir/out")"
+# Within 1 m of the optimum (10 m) lie wwwwww and wwwwwn, with or without leg-wheels. The oracle's
+# top 3 hold both in either query; the model's two designs of the first query hold one, and it has
+# none in the second: half of min(3, 2) is held by the oracle in both queries, by the model in one.
+check near 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3 --near 1 --json
+python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+got = [(r["oracle_near"], r["model_near"], r["all_near"]) for r in d["rows"]]
+assert got == [(2, 1, 2), (2, 0, 2)], got
+assert d["oracle_half_held"] == 1.0 and d["model_half_held"] == 0.5 and d["model_near_mean"] == 0.5, d
+' "$dir/out" && ok || bad "near: $(cat "$dir/out")"
+check near-text 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3 --near 1
+grep -qF "queries with at least half of min(3, all): model 0.50, oracle 1.00" "$dir/out" && ok || bad "near text: $(cat "$dir/out")"
+check bad-near 2 "--near -1.0: must be a distance" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --near -1
 check bad-top 2 "--top 0" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 0
 check no-second-tables 1 "no exhaustive-seed<N>-e4.csv" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e2"
 echo '{"queries": 5}' >"$dir/bad.json"
