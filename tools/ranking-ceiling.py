@@ -10,7 +10,7 @@ measurement and scores the best of its top K against the one J's table, as `qual
 model: an oracle that knows the physics but not each start's luck, and so what any answer can
 reach against the table. Only terrains with both tables are counted. With --near M it also counts
 the designs within M metres of the table's optimum within the limits: among the oracle's top K,
-among the model's (the designs in the quality file) and among all, and how many queries hold at
+among the model's first K (the designs in the quality file) and among all, and how many queries hold at
 least half of min(K, all) of them (the near-optimal goal of issue 18).
 
   tools/ranking-ceiling.py --quality q.json --ground-truth gt --independent gt4 [--top 5] [--near 0.5] [--json]
@@ -99,7 +99,7 @@ def main():
         if a.near is not None:
             def near(designs):
                 return sum(1 for d in designs if j[d] >= optimum - a.near)
-            mine = [x.get("design") for x in q.get("designs", []) if isinstance(x, dict)]
+            mine = [x.get("design") for x in q.get("designs", []) if isinstance(x, dict)][: a.top]
             if any(d not in j for d in mine):
                 print(f"--quality {a.quality}: terrain {s}: a design of the model is not a design name", file=sys.stderr)
                 return 1
