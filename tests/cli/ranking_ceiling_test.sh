@@ -22,7 +22,7 @@ for name, j in (("e2/exhaustive-seed7-e2.csv", j2), ("e4/exhaustive-seed7-e4.csv
         for k, x in enumerate(sorted(designs, key=lambda x: -j[x])):
             f.write(f"{k + 1},{x},{j[x]},time_up,20.000\n")
 queries = [{"terrain_seed": 7, "kind": "all", "limits": "", "model_ratio": 0.5,
-            "designs": [{"design": "wwwwww", "j_m": 10.0}, {"design": "bbbbbb", "j_m": 1.0}]},
+            "designs": [{"design": "bbbbbb", "j_m": 1.0}, {"design": "wwwwww", "j_m": 10.0}]},
            {"terrain_seed": 7, "kind": "one-short", "limits": "legwheel=0", "model_ratio": 0.25},
            {"terrain_seed": 8, "kind": "all", "limits": "", "model_ratio": 0.0}]  # no second table: left out
 json.dump({"queries": queries}, open(f"{d}/q.json", "w"))
@@ -55,6 +55,13 @@ got = [(r["oracle_near"], r["model_near"], r["all_near"]) for r in d["rows"]]
 assert got == [(2, 1, 2), (2, 0, 2)], got
 assert d["oracle_half_held"] == 1.0 and d["model_half_held"] == 0.5 and d["model_near_mean"] == 0.5, d
 ' "$dir/out" && ok || bad "near: $(cat "$dir/out")"
+# Only the model's first K designs count, as the oracle's: with K = 1 its first is bbbbbb (1 m).
+check near-top-1 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 1 --near 1 --json
+python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert [r["model_near"] for r in d["rows"]] == [0, 0], d["rows"]
+' "$dir/out" && ok || bad "near, top 1: $(cat "$dir/out")"
 check near-text 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3 --near 1
 grep -qF "queries with at least half of min(3, all): model 0.50, oracle 1.00" "$dir/out" && ok || bad "near text: $(cat "$dir/out")"
 check bad-near 2 "--near -1.0: must be a distance" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --near -1
