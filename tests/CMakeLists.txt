@@ -209,6 +209,8 @@ endif()
 # A missing prerequisite (qemu, busybox, can-utils, python3-can, the kernel package) fails, naming
 # what to install; nothing is skipped. The guest runs the host's binaries: not in cross builds.
 if(TARGET robogan-kit AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME can_kit_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/kit_cli_test.sh $<TARGET_FILE:robogan-kit>)
+  set_tests_properties(can_kit_cli PROPERTIES TIMEOUT 60 LABELS "cli;fast")
   set(ROBOGAN_QEMU_CACHE ${CMAKE_BINARY_DIR}/qemu-cache)
   add_test(NAME can_vcan_integration COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can/real_socketcan.sh ${ROBOGAN_QEMU_CACHE}
            ${CMAKE_CURRENT_SOURCE_DIR}/can/vcan_scenarios.sh $<TARGET_FILE:robogan> $<TARGET_FILE:robogan-kit>

@@ -332,7 +332,8 @@ void register_design_commands(CLI::App& app) {
   auto* log = c->add_option("--inventory-log", cmd->inventory_log, "take the limits from the inventory at the end of a candump -L log");
   iface->excludes(log);
   c->add_option("--listen-ms", cmd->inventory_options.listen_ms, "with --iface: listen this long before designing")
-      ->check(CLI::Range(1, 600000));
+      ->check(CLI::Range(1, 600000))
+      ->needs(iface);
   c->add_option("--timeout-periods", cmd->inventory_options.tracker.timeout_periods,
                 "a module unseen for this many heartbeat periods is unavailable")
       ->check(CLI::Range(1, 100));

@@ -70,6 +70,8 @@ PY
 # fidelity: --out has every design's J at both steps; the shipped column is eval's J, and
 # --reference-episodes sets the reference's ensemble alone.
 check fidelity-bad-ref-episodes 2 "--reference-episodes" -- "$T" fidelity --designs 4 --reference-episodes 3
+check fidelity-ref-episodes-fraction 2 '--reference-episodes: "2.0" is not a whole number' -- "$T" fidelity --designs 4 --reference-episodes 2.0
+check eval-episodes-word 2 '--episodes: "abc" is not a number' -- "$T" eval --design llllll --terrain-seed 1 --episodes abc
 "$T" fidelity --designs 6 --terrain-seeds 2 5 --duration 1.5 --episodes 1 --reference-episodes 2 --min-rho -1 --json \
   --out "$dir/fid.csv" >"$dir/fid.json" 2>/dev/null
 first=$(sed -n 2p "$dir/fid.csv" | cut -d, -f2)
@@ -91,6 +93,7 @@ PY
 check landscape-help 0 "" -- "$T" landscape --help
 check landscape-seeds 2 "--terrain-seeds" -- "$T" landscape --terrain-seeds 3-x
 check landscape-episodes 2 "--episodes" -- "$T" landscape --episodes 3
+check landscape-picture-terrains-alone 2 "--picture-terrains requires --picture" -- "$T" landscape --terrain-seeds 2 --picture-terrains 2
 check landscape-picture-nowhere 1 "--picture $dir/none/land.png: cannot write there" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --ground-truth "$dir/lgt" --picture "$dir/none/land.png"
 check landscape-run 0 "" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --threads 2 --ground-truth "$dir/lgt" --json --picture "$dir/land.png"
 python3 - "$dir/out" "$dir/lgt" "$dir/land.png" "$T" <<'PY' && pass=$((pass+1)) || { echo "FAIL landscape figures do not follow from its tables"; fail=$((fail+1)); }
@@ -124,6 +127,11 @@ t2=$(ls "$dir"/lgt/exhaustive-seed2-e1-d1.5*.csv)
 mkdir -p "$dir/bad-abc" "$dir/bad-twice" "$dir/crlf"
 sed '5s/^\([0-9]*,[nlwb]*\),[^,]*,/\1,abc,/' "$t2" >"$dir/bad-abc/$(basename "$t2")"
 check table-not-a-number 1 'row 3: distance "abc" is not a J in metres' -- "$T" "${L[@]}" --ground-truth "$dir/bad-abc"
+# An input's escape sequences are quoted as '?', never sent to the terminal.
+mkdir -p "$dir/bad-esc"
+awk -F, -v OFS=, 'NR == 5 { $2 = "\033[2J\033[31mEVIL" } { print }' "$t2" >"$dir/bad-esc/$(basename "$t2")"
+check table-escape-quoted 1 'bad design "?[2J?[31mEVIL"' -- "$T" "${L[@]}" --ground-truth "$dir/bad-esc"
+! grep -q $'\033' "$dir/err" && pass=$((pass+1)) || { echo "FAIL an escape byte reached stderr"; fail=$((fail+1)); }
 awk -F, -v OFS=, 'NR == 4 { d = $2 } NR == 5 { $2 = d } { print }' "$t2" >"$dir/bad-twice/$(basename "$t2")"
 check table-design-twice 1 "appears twice" -- "$T" "${L[@]}" --ground-truth "$dir/bad-twice"
 sed 's/$/\r/' "$t2" >"$dir/crlf/$(basename "$t2")"
@@ -163,6 +171,8 @@ check number-out-of-range 2 '--pairs: Value 0 not in range' -- "$T" control-trai
 check sweep-help 0 "" -- "$T" sweep --help
 check sweep-bad-design 2 'design "lwq"' -- "$T" sweep --designs llllll,lwq
 check sweep-bad-height 2 "--max-heights" -- "$T" sweep --max-heights 0.1,-3
+check sweep-design-twice 2 "--designs: llllll is given twice" -- "$T" sweep --designs llllll,wwwwww,llllll
+check sweep-height-twice 2 "--max-heights: 0.1 is given twice" -- "$T" sweep --designs llllll --max-heights 0.1,0.1
 check sweep-run 0 "" -- "$T" sweep --designs llllll,wwwwww --max-heights 0,0.2 --spacings 0.4 --terrains 2 --duration 3 --threads 2 --json
 cp "$dir/out" "$dir/sweep2.json"
 "$T" sweep --designs llllll,wwwwww --max-heights 0,0.2 --spacings 0.4 --terrains 2 --duration 3 --threads 1 --json >"$dir/sweep1.json" 2>/dev/null

@@ -145,6 +145,9 @@ done
 check plot-new-out 0 "" -- "$T" control-plot --run-dir "$dir/a" --designs llllll --terrain-seed 3 --out "$dir/plots/new"
 [ -s "$dir/plots/new/learning-curve.png" ] && ok || bad "control-plot --out NEWDIR: $(ls "$dir/plots/new" 2>&1)"
 check plot-no-run 1 "metrics" -- "$T" control-plot --run-dir "$dir/none" --policy "$dir/a/policy.rgc" --terrain-seed 3
+# A failed command leaves no --out directory behind.
+check plot-no-policy 1 "policy.rgc" -- "$T" control-plot --run-dir "$dir/none" --terrain-seed 3 --out "$dir/plots/never/sub"
+[ ! -e "$dir/plots/never" ] && ok || bad "control-plot made --out although it failed"
 mkdir -p "$dir/nan-run" && { head -2 "$dir/a/metrics.csv"; echo "3,500,1.0,nan,,4.0"; } >"$dir/nan-run/metrics.csv"
 check plot-nan-metrics 1 'metrics.csv:3: train_mean_m "nan" is not a finite number' -- "$T" control-plot --run-dir "$dir/nan-run" --policy "$dir/a/policy.rgc" --terrain-seed 3 --out "$dir/nan-plots"
 

@@ -70,6 +70,8 @@ check run 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/run" --th
 check export-head 0 "" -- "$T" export --run-dir "$dir/run" --head "$dir/h1.bin" --out "$dir/m.rgm" --json
 check export-bad-prior 2 "--head-prior-weight" -- "$T" export --run-dir "$dir/run" --head "$dir/h1.bin" --head-prior-weight -1 --out "$dir/p.rgm"
 check export-plain 0 "" -- "$T" export --run-dir "$dir/run" --out "$dir/plain.rgm"
+check export-prior-without-head 2 "--head-prior-weight requires --head" -- "$T" export --run-dir "$dir/run" --head-prior-weight 0.1 --out "$dir/p.rgm"
+check export-model-best 2 "excludes" -- "$T" export --model "$dir/m.rgm" --best --out "$dir/p.rgm"
 check info 0 "" -- "$R" model info --json "$dir/m.rgm"
 grep -q '"schema_version":3' "$dir/out" && grep -q '"performance_head":{' "$dir/out" && grep -q '"prior_weight_m":0.3' "$dir/out" && ok || bad "info: $(cat "$dir/out")"
 check design-head 0 "" -- "$R" design --model "$dir/m.rgm" --terrain-seed 1001 --max wheel=0 --count 4 --json

@@ -38,6 +38,7 @@ check max-syntax 2 '--max "leg"' -- "$R" design "${M[@]}" --terrain-seed 1 --max
 check max-none 2 'none' -- "$R" design "${M[@]}" --terrain-seed 1 --max none=1
 check no-terrain 2 "--terrain" -- "$R" design "${M[@]}"
 check both-terrains 2 "excludes" -- "$R" design "${M[@]}" --terrain x.json --terrain-seed 1
+check listen-without-iface 2 "--listen-ms requires --iface" -- "$R" design "${M[@]}" --terrain-seed 1 --listen-ms 100
 check count-zero 2 "--count" -- "$R" design "${M[@]}" --terrain-seed 1 --count 0
 check samples-zero 2 "--samples" -- "$R" design "${M[@]}" --terrain-seed 1 --samples 0
 check bad-mode 2 "--mode" -- "$R" design "${M[@]}" --terrain-seed 1 --mode greedy

@@ -143,6 +143,10 @@ for q in a["queries"]:
     assert 0 <= q["model_ratio"] <= 1 + 1e-12 and len(q["designs"]) <= 5, q
 assert a["limited"]["model"]["queries"] == 4
 PY
+# Options that only mean something beside another are refused without it, not ignored.
+echo "wheel=2" >"$dir/one-limit.txt"
+check limits-file-inventories 2 "--inventories goes with --limits random" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/one-limit.txt" --inventories 4
+check limits-model-best 2 "excludes" -- "$T" quality --model "$dir/cv.rgm" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random
 printf '# kits\nwheel=0\n\nall\nleg=1,legwheel=0\n' >"$dir/kits.txt"
 check limits-file 0 "" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/kits.txt" --json
 python3 -c "import json,sys; q=json.load(open('$dir/out'))['queries']; assert [x['limits'] for x in q]==['wheel=0','','leg=1,legwheel=0'], q" && ok || bad "limits file: $(head -c 300 "$dir/out")"

@@ -53,6 +53,15 @@ TEST(LearnedController, PolicyFileRoundTripsAndRefusesDamage) {
   EXPECT_NE(err.find("CRC"), std::string::npos) << err;
   EXPECT_FALSE(parse_policy(bytes.substr(0, bytes.size() - 8), &err));
   EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+  // Padded with the header's size and CRC made to match: the payload's size is what is wrong.
+  std::string padded = bytes + std::string(8, '\0');
+  const std::string_view payload = std::string_view(padded).substr(16);
+  for (int k = 0; k < 4; ++k) {
+    padded[8 + k] = static_cast<char>((payload.size() >> (8 * k)) & 0xFF);
+    padded[12 + k] = static_cast<char>((crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()) >> (8 * k)) & 0xFF);
+  }
+  EXPECT_FALSE(parse_policy(padded, &err));
+  EXPECT_NE(err.find("payload of " + std::to_string(payload.size()) + " bytes"), std::string::npos) << err;
   EXPECT_FALSE(parse_policy("RGAN" + bytes.substr(4), &err));
   EXPECT_NE(err.find("not a robogan policy"), std::string::npos) << err;
   std::string version = bytes;
@@ -284,6 +293,14 @@ TEST(PolicyEs, ResumingFromACheckpointContinuesExactly) {
   bytes[bytes.size() / 2] ^= 4;
   EXPECT_FALSE(parse_state(bytes, &resumed, &err));
   EXPECT_NE(err.find("CRC"), std::string::npos) << err;
+
+  // A checkpoint cut short, or with bytes after it, is refused and says which.
+  const std::string whole = serialize_state(first);
+  EsState refused;
+  EXPECT_FALSE(parse_state(whole.substr(0, whole.size() - 2), &refused, &err));
+  EXPECT_NE(err.find("truncated checkpoint"), std::string::npos) << err;
+  EXPECT_FALSE(parse_state(whole + "xx", &refused, &err));
+  EXPECT_NE(err.find("longer than its header says"), std::string::npos) << err;
 }
 
 TEST(PolicyEs, TasksCoverEveryModuleTypeAndEmptyPorts) {

@@ -105,7 +105,8 @@ std::vector<Command> read_script(const Setup& setup) {
   std::ifstream in(setup.script_path);
   if (!in) throw cli::Failure(setup.script_path + ": cannot open: " + std::strerror(errno));
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  int number = 1;
+  for (; std::getline(in, line); ++number) {
     try {
       std::optional<Command> c = parse_command(line);
       if (!c) continue;
@@ -116,6 +117,9 @@ std::vector<Command> read_script(const Setup& setup) {
       throw cli::Failure(setup.script_path + ":" + std::to_string(number) + ": " + e.what());
     }
   }
+  // A directory opens, and its first read fails: that is no empty script.
+  if (in.bad() || (in.fail() && !in.eof()) || (number == 1 && !in.eof()))
+    throw cli::Failure(setup.script_path + ": read error" + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
   return script;
 }
 

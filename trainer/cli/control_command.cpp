@@ -266,11 +266,6 @@ struct ControlPlotCmd {
   void run() {
     const fs::path dir(run_dir);
     const fs::path out = out_dir.empty() ? dir : fs::path(out_dir);
-    if (!out_dir.empty()) {  // before the simulations, so a bad --out costs nothing
-      std::error_code ec;
-      fs::create_directories(out, ec);
-      if (ec) throw Failure("--out " + out.string() + ": cannot create: " + ec.message());
-    }
     std::vector<Design> ds;
     for (const std::string& d : designs) ds.push_back(parse_design_or_throw(d, "--designs"));
     const Terrain t = terrain.load();
@@ -311,6 +306,13 @@ struct ControlPlotCmd {
     }
     if (val.x.empty()) throw Failure((dir / "metrics.csv").string() + ": no validation rows to draw");
     curve.series = {train, val};
+    // After every input is read (a failed command leaves nothing behind) and before the
+    // simulations (a bad --out costs none of them).
+    if (!out_dir.empty()) {
+      std::error_code ec;
+      fs::create_directories(out, ec);
+      if (ec) throw Failure("--out " + out.string() + ": cannot create: " + ec.message());
+    }
     write_or_fail(out / "learning-curve.png", experiments::line_chart_png(curve));
 
     experiments::LineChart paths{"tripod and learned on " + terrain.describe(), "time, s", "forward distance, m", {}};

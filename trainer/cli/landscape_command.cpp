@@ -37,8 +37,8 @@ struct LandscapeCmd {
     c->add_option("--controller", controller, "tripod, or learned[=FILE] (default: the shipped controller.rgc); tables are "
                                               "named by the controller (and the policy's hash)");
     c->add_option("--threads", threads, "simulation worker processes, when a table is missing")->check(CLI::Range(1, 256));
-    c->add_option("--picture", picture, "also draw the first terrains with their optimum and the best fixed design (PNG)");
-    c->add_option("--picture-terrains", picture_terrains, "terrains in the picture")->check(CLI::Range(1, 20));
+    auto* picture_opt = c->add_option("--picture", picture, "also draw the first terrains with their optimum and the best fixed design (PNG)");
+    c->add_option("--picture-terrains", picture_terrains, "terrains in the picture")->check(CLI::Range(1, 20))->needs(picture_opt);
     add_mpi_options(c);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });

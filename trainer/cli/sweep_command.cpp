@@ -4,6 +4,7 @@
 // parameters (README, Terrains): where each module family wins, and where none does.
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
@@ -49,6 +50,19 @@ struct SweepCmd {
     std::vector<Design> ds;
     for (const std::string& s : designs) ds.push_back(parse_design_or_throw(s, "--designs"));
     if (ds.empty()) throw UsageError("--designs: give at least one design");
+    // A repeat would be a second column of the text table under the same key of the JSON.
+    const auto refuse_repeats = [](const auto& values, const char* option) {
+      for (std::size_t i = 0; i < values.size(); ++i)
+        for (std::size_t k = 0; k < i; ++k)
+          if (values[i] == values[k]) {
+            std::ostringstream v;
+            v << values[i];
+            throw UsageError(std::string(option) + ": " + v.str() + " is given twice");
+          }
+    };
+    refuse_repeats(designs, "--designs");
+    refuse_repeats(max_heights_m, "--max-heights");
+    refuse_repeats(spacings_m, "--spacings");
     using D = TerrainDistribution;
     std::vector<Terrain> fields;
     for (double h : max_heights_m) {

@@ -312,18 +312,19 @@ struct ExportCmd {
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("export", "Freeze the run's generator (batch norm folded) into a model file for the field runtime.");
     auto* run_opt = c->add_option("--run-dir", run_dir, "training run (its checkpoint)");
-    c->add_option("--model", model_file, "instead of a run: a model file whose generator is kept and whose performance head "
-                                         "--head replaces (or adds)")
-        ->excludes(run_opt);
+    auto* model_opt = c->add_option("--model", model_file, "instead of a run: a model file whose generator is kept and whose "
+                                                           "performance head --head replaces (or adds)")
+                          ->excludes(run_opt);
     c->add_option("--out", out, "model file to write (.rgm); replaced atomically")->required();
-    c->add_flag("--best", best, kBestHelp);
-    c->add_option("--head", head_file, "also ship this performance head (from head-train; the same J as the run's) to rank the "
-                                       "designs of a query");
+    c->add_flag("--best", best, kBestHelp)->excludes(model_opt);
+    auto* head_opt = c->add_option("--head", head_file, "also ship this performance head (from head-train; the same J as the "
+                                                        "run's) to rank the designs of a query");
     c->add_option("--head-prior-weight", prior_weight_m,
                   "with --head: rank by predicted J + this x log of the generator's per-port probability (m per nat; 0: "
                   "predicted J alone)")
         ->check(CLI::Range(0.0, 100.0))
-        ->capture_default_str();
+        ->capture_default_str()
+        ->needs(head_opt);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
   }
@@ -400,12 +401,13 @@ struct QualityCmd {
   double min_ratio = 0;
   bool as_json = false, best = false;
   CLI::Option* top_option = nullptr;
+  CLI::Option* inventories_option = nullptr;
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("quality", "A trained generator on unseen terrains: its top designs against random designs and, "
                                             "with --ground-truth, against each terrain's exhaustive optimum.");
     auto* run_opt = c->add_option("--run-dir", run_dir, "training run (its checkpoint)");
-    c->add_option("--model", model_file, "with --limits: a model file (.rgm) instead of a run")->excludes(run_opt);
+    auto* model_opt = c->add_option("--model", model_file, "with --limits: a model file (.rgm) instead of a run")->excludes(run_opt);
     c->add_option("--policy", policy_file,
                   "with --model of a generator trained with a learned controller: its policy file, for the tables' J "
                   "(default: the shipped controller.rgc; a run dir keeps its own)");
@@ -416,7 +418,8 @@ struct QualityCmd {
                   "with --limits: the last N (0-3) of the proposed designs do without the module type the ones above rely on "
                   "most (README, Hedged answers)")
         ->check(CLI::Range(0, kMaxHedge));
-    c->add_option("--inventories", inventories, "with --limits random: limited inventories per terrain")->check(CLI::Range(1, 1000));
+    inventories_option = c->add_option("--inventories", inventories, "with --limits random: limited inventories per terrain")
+                             ->check(CLI::Range(1, 1000));
     c->add_option("--terrain-seeds", terrain_seeds, "evaluation terrains, e.g. 1001-1020 (training never uses seeds below 2^63)");
     c->add_option("--ground-truth", ground_truth, "directory of exhaustive tables; missing ones are computed and written there");
     top_option = c->add_option("--top", settings.top, "distinct designs proposed per terrain, by probability mass (with --limits: "
@@ -429,8 +432,8 @@ struct QualityCmd {
     c->add_option("--min-ratio", min_ratio, "fail unless the mean of best-of-top / optimum reaches this")->check(CLI::Range(0.0, 1.0));
     c->add_option("--near", settings.near_m,
                   "distinct near-optimal designs: within this many metres of the optimum (the CEC 2013 niching benchmark's accuracy)")
-        ->check(CLI::NonNegativeNumber);
-    c->add_flag("--best", best, kBestHelp);
+        ->check(CLI::Range(0.0, 1000.0));
+    c->add_flag("--best", best, kBestHelp)->excludes(model_opt);
     c->add_flag("--json", as_json, "machine-readable output");
     c->callback([this] { run(); });
   }
@@ -439,6 +442,7 @@ struct QualityCmd {
     const std::vector<std::uint64_t> seeds = parse_seed_range(terrain_seeds, "--terrain-seeds");
     if (run_dir.empty() && model_file.empty()) throw UsageError("quality: --run-dir (or, with --limits, --model) is required");
     if (hedge > 0 && limits.empty()) throw UsageError("--hedge needs --limits (the answers through the runtime)");
+    if (inventories_option->count() > 0 && limits != "random") throw UsageError("--inventories goes with --limits random");
     if (!policy_file.empty() && model_file.empty()) throw UsageError("--policy goes with --model (a run dir keeps its own policy)");
     if (!limits.empty()) return run_limits(seeds);
     if (!model_file.empty()) throw UsageError("--model needs --limits");

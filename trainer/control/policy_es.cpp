@@ -339,7 +339,10 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
   const std::uint32_t version = read_le32(h + 4);
   if (version < 1 || version > kStateVersion)
     return fail("checkpoint version " + std::to_string(version) + ", this build reads 1-" + std::to_string(kStateVersion));
-  if (read_le32(h + 8) != bytes.size() - 16) return fail("truncated checkpoint");
+  const std::uint32_t declared = read_le32(h + 8);
+  if (declared != bytes.size() - 16)
+    return fail(std::string(declared > bytes.size() - 16 ? "truncated checkpoint" : "checkpoint longer than its header says") + " (" +
+                std::to_string(bytes.size() - 16) + " payload bytes, the header says " + std::to_string(declared) + ")");
   const std::string_view payload = bytes.substr(16);
   if (crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()) != read_le32(h + 12))
     return fail("CRC mismatch: the checkpoint is damaged");

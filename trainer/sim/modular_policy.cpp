@@ -231,9 +231,11 @@ std::optional<ModularPolicy> parse_policy(std::string_view bytes, std::string* e
     if (read_le32(p + 4 * i) != shape[i]) return fail("network shape differs from this build's (field " + std::to_string(i) + ")");
   const std::uint32_t n = read_le32(p + 4 * shape.size());
   ModularPolicy policy;
-  if (n != policy.parameters().size() || payload.size() != 4 * (shape.size() + 1) + 8ull * n)
-    return fail("parameter count " + std::to_string(n) + ", this build's network has " +
-                std::to_string(policy.parameters().size()));
+  if (n != policy.parameters().size())
+    return fail("parameter count " + std::to_string(n) + ", this build's network has " + std::to_string(policy.parameters().size()));
+  if (payload.size() != 4 * (shape.size() + 1) + 8ull * n)
+    return fail("payload of " + std::to_string(payload.size()) + " bytes, " + std::to_string(n) + " parameters need " +
+                std::to_string(4 * (shape.size() + 1) + 8ull * n));
   const std::uint8_t* q = p + 4 * (shape.size() + 1);
   for (std::uint32_t i = 0; i < n; ++i) {
     std::uint64_t bits = 0;

@@ -59,9 +59,14 @@ inline void add_value_checks(CLI::App& app) {
 }
 
 // An error line goes out in one write: under mpirun, Open MPI's own banner (MPI_ABORT) lands on
-// the same terminal, and a line written piece by piece gets that banner inside it.
+// the same terminal, and a line written piece by piece gets that banner inside it. Control
+// bytes become '?': an error quotes its input, and a file's escape sequences must not reach the
+// terminal (or break the one line).
 inline void print_error(const char* program, const std::string& text) {
-  const std::string line = std::string(program) + ": " + text + "\n";
+  std::string line = std::string(program) + ": " + text;
+  for (char& c : line)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+  line += "\n";
   std::fwrite(line.data(), 1, line.size(), stderr);
   std::fflush(stderr);
 }
@@ -107,14 +112,22 @@ inline std::string unknown_command_text(CLI::App& app, int argc, char** argv) {
 }
 
 // CLI::Range says "--pairs: Value abc not in range [1 - 4096]" of a value that is no number at
-// all: say that instead.
+// all, and CLI::IsMember of a number set only "--episodes: abc": say that instead.
 inline std::string not_a_number_text(const std::string& what) {
+  const auto is_number = [](const std::string& v) {
+    char* stop = nullptr;
+    std::strtod(v.c_str(), &stop);
+    return !v.empty() && stop == v.c_str() + v.size();
+  };
+  const std::size_t sep = what.find(": ");
+  if (what.rfind("--", 0) == 0 && sep != std::string::npos && what.find(' ', sep + 2) == std::string::npos) {  // "--name: VALUE"
+    const std::string value = what.substr(sep + 2);
+    if (!value.empty()) return what.substr(0, sep) + ": \"" + value + "\" is not a " + (is_number(value) ? "whole number" : "number");
+  }
   const std::size_t colon = what.find(": Value "), end = what.find(" not in range");
   if (colon == std::string::npos || end == std::string::npos || end < colon + 8) return "";
   const std::string value = what.substr(colon + 8, end - colon - 8);
-  char* stop = nullptr;
-  std::strtod(value.c_str(), &stop);
-  if (!value.empty() && stop == value.c_str() + value.size()) return "";
+  if (is_number(value)) return "";
   return what.substr(0, colon) + ": \"" + value + "\" is not a number";
 }
 

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# robogan-kit without a bus: --log runs a --script on a virtual clock and writes candump -L
+# frames; a script that is no file of commands is refused in one line, quoting it safely.
+#   usage: kit_cli_test.sh ROBOGAN_KIT
+set -u
+K=${1:?usage: kit_cli_test.sh ROBOGAN_KIT}
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+source "$(dirname "$0")/../cli/check_lib.sh"
+
+check help 0 "" -- "$K" --help
+printf 'sleep 300\nfail 1\nsleep 300\n' >"$dir/script"
+check log-run 0 "" -- "$K" --iface vcan0 --kit leg:2,wheel:1 --script "$dir/script" --log "$dir/kit.log"
+grep -qE '^\(1700000000\.[0-9]{6}\) vcan0 [0-9A-F]{3}#[0-9A-F]*$' "$dir/kit.log" && ok || bad "kit.log holds no candump -L frames: $(head -3 "$dir/kit.log")"
+check script-is-a-directory 1 "$dir: read error" -- "$K" --iface vcan0 --kit leg:2 --script "$dir" --log "$dir/dir.log"
+printf 'fa\033[2Jil 1\n' >"$dir/escape"
+check script-escape-quoted 1 'unknown command "fa?[2Jil"' -- "$K" --iface vcan0 --kit leg:2 --script "$dir/escape" --log "$dir/esc.log"
+! grep -q $'\033' "$dir/err" && ok || bad "an escape byte of the script reached stderr"
+check script-missing 1 "$dir/none: cannot open" -- "$K" --iface vcan0 --kit leg:2 --script "$dir/none" --log "$dir/none.log"
+
+echo "kit_cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
