@@ -3,18 +3,26 @@
 # exhaustive optimum over all terrains and over their roughest third (by highest block), J of
 # six legs and six leg-wheels on that third, six wheels on flat ground. Exhaustive tables are
 # read from (or computed into) the two ground-truth directories by `robogan-train landscape`.
-#   tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-s 1001-1020] [-g gt] [-l gt-learned]
+# The figures as text on stdout, or with --json (-j) as one JSON object.
+#   tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-s 1001-1020] [-g gt] [-l gt-learned] [--json]
 set -eu
-usage="usage: tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-s 1001-1020] [-g gt] [-l gt-learned]"
+usage="usage: tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-s 1001-1020] [-g gt] [-l gt-learned] [--json]"
 # Defaults from the checkout this script is in, so it runs from any directory.
 root=$(cd "$(dirname "$0")/.." && pwd)
 T=$root/build/release/trainer/robogan-train P=$root/models/controller.rgc S=1001-1020 G=ground-truth L=ground-truth-learned
 [ "${1-}" = --help ] || [ "${1-}" = -h ] && { echo "$usage"; exit 0; }
-while getopts t:p:s:g:l: o; do
-  case $o in t) T=$OPTARG ;; p) P=$OPTARG ;; s) S=$OPTARG ;; g) G=$OPTARG ;; l) L=$OPTARG ;; *) echo "$usage" >&2; exit 2 ;; esac
+json=0 args=()
+for a in "$@"; do [ "$a" = --json ] && args+=(-j) || args+=("$a"); done
+set -- ${args[@]+"${args[@]}"}
+while getopts :t:p:s:g:l:j o; do
+  case $o in
+    t) T=$OPTARG ;; p) P=$OPTARG ;; s) S=$OPTARG ;; g) G=$OPTARG ;; l) L=$OPTARG ;; j) json=1 ;;
+    :) echo "compare-controllers: -$OPTARG needs a value (see --help)" >&2; exit 2 ;;
+    *) echo "compare-controllers: unknown option -$OPTARG (see --help)" >&2; exit 2 ;;
+  esac
 done
 shift $((OPTIND - 1))
-[ $# -eq 0 ] || { echo "compare-controllers: unexpected argument \"$1\"" >&2; echo "$usage" >&2; exit 2; }
+[ $# -eq 0 ] || { echo "compare-controllers: unexpected argument \"$1\" (see --help)" >&2; exit 2; }
 [ -x "$T" ] || { echo "compare-controllers: $T: no robogan-train there (build it, or pass -t)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -27,9 +35,10 @@ done
 for s in $(python3 -c "import json,sys; print(' '.join(str(t['terrain_seed']) for t in json.load(open(sys.argv[1]))['terrains']))" "$tmp/tripod.json"); do
   "$T" terrain --seed "$s" --out "$tmp/t.json" --json | python3 -c "import json,sys; print($s, json.load(sys.stdin)['max_height_m'])"
 done >"$tmp/heights.txt"
-python3 - "$tmp" "$G" "$L" <<'PY'
+python3 - "$tmp" "$G" "$L" "$json" <<'PY'
 import csv, glob, json, os, sys
 tmp, gdir, ldir = sys.argv[1:4]
+as_json = sys.argv[4] == "1"
 tri, lrn = (json.load(open(os.path.join(tmp, f))) for f in ("tripod.json", "learned.json"))
 heights = dict((int(a), float(b)) for a, b in (l.split() for l in open(os.path.join(tmp, "heights.txt"))))
 seeds = [t["terrain_seed"] for t in tri["terrains"]]
@@ -53,13 +62,15 @@ out["families"] = [tri["families"], lrn["families"]]
 out["per_terrain"] = [{"seed": s, "max_height_m": heights[s], "tripod_opt": opt[s][0], "learned_opt": opt[s][1],
                        "tripod_best": max(tables[s][0], key=tables[s][0].get), "learned_best": max(tables[s][1], key=tables[s][1].get)}
                       for s in seeds]
-print(json.dumps(out))
+if as_json:
+    print(json.dumps(out))
+    sys.exit(0)
 print(f"mean optimum, all {len(seeds)}: tripod {out['optimum_all'][0]:.2f} m, learned {out['optimum_all'][1]:.2f} m, "
-      f"x{out['optimum_all'][1] / out['optimum_all'][0]:.3f} (goal 1.10)", file=sys.stderr)
+      f"x{out['optimum_all'][1] / out['optimum_all'][0]:.3f} (goal 1.10)")
 print(f"mean optimum, roughest third {rough}: tripod {out['optimum_rough'][0]:.2f}, learned {out['optimum_rough'][1]:.2f}, "
-      f"x{out['optimum_rough'][1] / out['optimum_rough'][0]:.3f} (goal 1.3)", file=sys.stderr)
+      f"x{out['optimum_rough'][1] / out['optimum_rough'][0]:.3f} (goal 1.3)")
 for d in ("llllll", "bbbbbb", "wwwwww"):
     a, b = out[d + "_rough"]
-    print(f"{d} on the roughest third: tripod {a:.2f}, learned {b:.2f}, x{b / a:.3f}" + (" (goal 1.5)" if d != "wwwwww" else ""), file=sys.stderr)
-print(f"wwwwww on flat ground: tripod {flat[0]:.2f}, learned {flat[1]:.2f} (goal: not slower)", file=sys.stderr)
+    print(f"{d} on the roughest third: tripod {a:.2f}, learned {b:.2f}, x{b / a:.3f}" + (" (goal 1.5)" if d != "wwwwww" else ""))
+print(f"wwwwww on flat ground: tripod {flat[0]:.2f}, learned {flat[1]:.2f} (goal: not slower)")
 PY

@@ -4,7 +4,7 @@
 # then prints the stripped sizes per target. CI runs it after the README's test command.
 set -euo pipefail
 usage() { echo "usage: tools/cross-test.sh [PRESET...]   (default: aarch64 armhf)"; }
-case "${1:-}" in -h|--help) usage; exit 0 ;; -*) echo "cross-test: unknown option $1" >&2; usage >&2; exit 2 ;; esac
+case "${1:-}" in -h|--help) usage; exit 0 ;; -*) echo "cross-test: unknown option $1 (see --help)" >&2; exit 2 ;; esac
 cd "$(dirname "$0")/.."
 presets=("$@")
 [ ${#presets[@]} -gt 0 ] || presets=(aarch64 armhf)

@@ -11,13 +11,11 @@ module available, and the mean J after a shortage. Usage:
   tools/hedge-figures.py --robogan build/release/runtime/robogan --model models/default.rgm \\
       --ground-truth gt --terrain-seeds 1001-1020 [--count 10] [--hedges 0,1,2] [--json]
 """
-import argparse
 import json
 import os
-import subprocess
 import sys
 
-from robogan_tables import LETTER, executable, seeds_of, table
+from robogan_tables import LETTER, Parser, Progress, executable, ratio, run_json, seeds_of, table
 EMERGENCIES = [(t, c) for t in LETTER for c in range(4)]
 
 
@@ -27,7 +25,7 @@ def fits(design, emergency):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p = Parser(description=__doc__.split("\n\n")[0])
     p.add_argument("--robogan", required=True, help="the field terminal, robogan")
     p.add_argument("--model", required=True, help="model file (.rgm)")
     p.add_argument("--ground-truth", required=True, help="directory of exhaustive-seed<N>-e2.csv tables")
@@ -49,29 +47,40 @@ def main():
     if bad:
         print(bad, file=sys.stderr)
         return 2
+    if not 1 <= a.count <= 100:
+        print(f"--count {a.count}: must be 1-100 (robogan design's range)", file=sys.stderr)
+        return 2
     if any(h < 0 or h > 3 or h >= a.count for h in hedges):
         print(f"--hedges {a.hedges}: each must be 0-3 and less than --count ({a.count})", file=sys.stderr)
         return 2
     rows = []
+    progress = Progress("hedge-figures", len(seeds) * len(hedges))
     for s in seeds:
         path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
         try:
             j = table(path, complete=True)
         except (OSError, ValueError) as err:
+            progress.end()
             print(f"table {path}: {err}", file=sys.stderr)
             return 1
         optimum = max(j.values())
         fallback = {e: sum(v for d, v in j.items() if fits(d, e)) / sum(1 for d in j if fits(d, e)) for e in EMERGENCIES}
         for h in hedges:
-            r = subprocess.run([a.robogan, "design", "--model", a.model, "--terrain-seed", str(s), "--count", str(a.count),
-                                "--hedge", str(h), "--json"], capture_output=True, text=True)
-            if r.returncode != 0:
-                print(f"design on terrain {s}: {r.stderr.strip()}", file=sys.stderr)
+            try:
+                answer = run_json([a.robogan, "design", "--model", a.model, "--terrain-seed", str(s), "--count", str(a.count),
+                                   "--hedge", str(h), "--json"], f"design on terrain {s}")
+                proposed = [x["design"] for x in answer["designs"]]
+                if any(d not in j for d in proposed):
+                    raise RuntimeError(f"design on terrain {s}: an answer is not a design of the table")
+            except (RuntimeError, KeyError, TypeError) as err:
+                progress.end()
+                print(err if isinstance(err, RuntimeError) else f"design on terrain {s}: not robogan design's --json", file=sys.stderr)
                 return 1
-            proposed = [x["design"] for x in json.loads(r.stdout)["designs"]]
             after = [max([j[d] for d in proposed if fits(d, e)], default=fallback[e]) for e in EMERGENCIES]
-            rows.append({"terrain_seed": s, "hedge": h, "designs": proposed, "best_ratio": max(j[d] for d in proposed) / optimum,
+            rows.append({"terrain_seed": s, "hedge": h, "designs": proposed, "best_ratio": ratio(max(j[d] for d in proposed), optimum),
                          "after_shortage_m": sum(after) / len(after)})
+            progress.update(len(rows))
+    progress.end()
     summary = {"count": a.count, "terrains": len(seeds), "per_hedge": [], "per_terrain": rows}
     for h in hedges:
         mine = [r for r in rows if r["hedge"] == h]

@@ -14,18 +14,16 @@ they are optimistic. Usage:
   tools/j-repeatability.py --robogan-train build/release/trainer/robogan-train \\
       --ground-truth gt --terrain-seeds 1001-1020 [--episodes 2|4] [--top 200] [--jobs 2] [--json]
 """
-import argparse
 import concurrent.futures
 import json
 import os
-import subprocess
 import sys
 
-from robogan_tables import executable, seeds_of, table
+from robogan_tables import Parser, Progress, executable, ratio, run_json, seeds_of, table
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p = Parser(description=__doc__.split("\n\n")[0])
     p.add_argument("--robogan-train", required=True, help="the robogan-train binary")
     p.add_argument("--ground-truth", required=True, help="directory of exhaustive-seed<N>-e2.csv tables")
     p.add_argument("--terrain-seeds", required=True, help="e.g. 1001-1020")
@@ -54,29 +52,35 @@ def main():
         path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
         try:
             tables[s] = table(path)
+            if len(tables[s]) < a.top:
+                raise ValueError(f"{len(tables[s])} designs, fewer than --top {a.top}")
         except (OSError, ValueError) as err:
             print(f"table {path}: {err}", file=sys.stderr)
             return 1
 
     def measure(job):
         s, design, episodes = job
-        r = subprocess.run([a.robogan_train, "eval", "--design", design, "--terrain-seed", str(s), "--episodes", str(episodes), "--json"],
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            raise RuntimeError(f"eval {design} on {s}: {r.stderr.strip()}")
-        return s, design, episodes, json.loads(r.stdout)["distance_m"]
+        what = f"eval {design} on {s}"
+        out = run_json([a.robogan_train, "eval", "--design", design, "--terrain-seed", str(s), "--episodes", str(episodes), "--json"], what)
+        if not isinstance(out, dict) or not isinstance(out.get("distance_m"), (int, float)):
+            raise RuntimeError(f"{what}: not robogan-train eval's --json")
+        return s, design, episodes, out["distance_m"]
 
     e = a.episodes
     candidates = {s: sorted(tables[s], key=lambda d: -tables[s][d])[: a.top] for s in seeds}
     jobs = [(s, d, n) for s in seeds for d in candidates[s] for n in ((4,) if e == 2 else (4, 8))]
     measured = {}
+    progress = Progress("j-repeatability", len(jobs))
     try:
         with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
             for s, design, n, value in pool.map(measure, jobs):
                 measured[(s, design, n)] = value
+                progress.update(len(measured))
     except RuntimeError as err:
+        progress.end()
         print(err, file=sys.stderr)
         return 1
+    progress.end()
     rows = []
     for s in seeds:
         j = {d: tables[s][d] if e == 2 else measured[(s, d, e)] for d in candidates[s]}
@@ -84,10 +88,10 @@ def main():
         best = max(j, key=j.get)
         picked = sorted(other, key=lambda d: -other[d])[:10]
         rows.append({"terrain_seed": s, "optimum_design": best, "optimum_m": j[best],
-                     "optimum_shifted_m": other[best], "oracle_best_of_10_ratio": max(j[d] for d in picked) / j[best]})
+                     "optimum_shifted_m": other[best], "oracle_best_of_10_ratio": ratio(max(j[d] for d in picked), j[best])})
     summary = {"terrains": len(rows), "top": a.top, "episodes": e,
                "mean_oracle_best_of_10_ratio": sum(r["oracle_best_of_10_ratio"] for r in rows) / len(rows),
-               "mean_optimum_shifted_ratio": sum(r["optimum_shifted_m"] / r["optimum_m"] for r in rows) / len(rows),
+               "mean_optimum_shifted_ratio": sum(ratio(r["optimum_shifted_m"], r["optimum_m"]) for r in rows) / len(rows),
                "per_terrain": rows}
     if a.json:
         print(json.dumps(summary))

@@ -24,7 +24,7 @@ dirs=()
 for a in "$@"; do
   case "$a" in
     -h|--help) usage; exit 0 ;;
-    -*) echo "package-test: unknown option $a" >&2; usage >&2; exit 2 ;;
+    -*) echo "package-test: unknown option $a (see --help)" >&2; exit 2 ;;
     *) dirs+=("$a") ;;
   esac
 done

@@ -15,12 +15,12 @@ least half of min(K, all) of them (the near-optimal goal of issue 18).
 
   tools/ranking-ceiling.py --quality q.json --ground-truth gt --independent gt4 [--top 5] [--near 0.5] [--json]
 """
-import argparse
 import json
+import math
 import os
 import sys
 
-from robogan_tables import LETTER, table
+from robogan_tables import LETTER, Parser, ratio, table
 
 
 def limits_of(text):
@@ -44,7 +44,7 @@ def worst_tenth(values):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p = Parser(description=__doc__.split("\n\n")[0])
     p.add_argument("--quality", required=True, help="robogan-train quality --json output")
     p.add_argument("--ground-truth", required=True, help="directory of exhaustive-seed<N>-e2.csv tables (the one J)")
     p.add_argument("--independent", required=True, help="directory of exhaustive-seed<N>-e4.csv tables (starts 5 cm aside)")
@@ -63,8 +63,9 @@ def main():
             queries = json.load(f)["queries"]
         if not isinstance(queries, list) or not all(
                 isinstance(q, dict) and isinstance(q.get("terrain_seed"), int) and isinstance(q.get("limits"), str)
-                and isinstance(q.get("model_ratio"), (int, float)) and "kind" in q for q in queries):
-            raise ValueError('"queries" must be a list of {terrain_seed, kind, limits, model_ratio}')
+                and isinstance(q.get("model_ratio"), (int, float)) and math.isfinite(q["model_ratio"]) and "kind" in q
+                for q in queries):
+            raise ValueError('"queries" must be a list of {terrain_seed, kind, limits, model_ratio (a finite number)}')
     except (OSError, ValueError, KeyError, TypeError) as err:
         print(f"--quality {a.quality}: not a quality --json file ({err})", file=sys.stderr)
         return 1
@@ -93,7 +94,7 @@ def main():
         within = [d for d in j if feasible(d, limits)]
         optimum = max(j[d] for d in within)
         picks = sorted(within, key=lambda d: -j_second[d])[: a.top]
-        oracle = max(j[d] for d in picks) / optimum if optimum > 0 else 1.0
+        oracle = ratio(max(j[d] for d in picks), optimum)
         row = {"terrain_seed": s, "kind": q["kind"], "limits": q["limits"], "model_ratio": q["model_ratio"],
                "oracle_ratio": oracle}
         if a.near is not None:

@@ -1,9 +1,24 @@
-"""Reading what the tools share: seed lists ("1001-1020,2001") and exhaustive tables (J by design)."""
+"""What the tools share: seed lists ("1001-1020,2001"), exhaustive tables (J by design), the
+one-line usage errors and the progress line of robogan's own commands."""
+import argparse
+import json
+import math
 import os
 import shutil
+import sys
+import time
 
 # Module types as robogan's --max names them, and their letters in a design.
 LETTER = {"leg": "l", "wheel": "w", "legwheel": "b"}
+DESIGN_LETTERS = set("nlwb")
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with robogan's usage errors: one line naming the problem, exit 2."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: {message} (see --help)\n")
+        sys.exit(2)
 
 
 def seeds_of(text):
@@ -28,14 +43,70 @@ def executable(path, what):
 
 
 def table(path, complete=False):
-    """J (m) by design of an exhaustive table `robogan-train exhaustive` wrote; complete: all 4096 or ValueError."""
+    """J (m) by design of an exhaustive table `robogan-train exhaustive` wrote; ValueError naming
+    the row on a damaged one (as robogan-train refuses it); complete: all 4096 designs."""
     j = {}
     with open(path) as f:
-        for line in f:
-            if line.startswith("#") or line.startswith("rank"):
+        for number, line in enumerate(f, 1):
+            line = line.rstrip("\r\n")
+            if not line or line.startswith("#") or line.startswith("rank"):
                 continue
-            _, design, value = line.split(",")[:3]
-            j[design] = float(value)
+            fields = line.split(",")
+            if len(fields) < 3:
+                raise ValueError(f"line {number}: not rank,design,J")
+            design, value = fields[1], fields[2]
+            if len(design) != 6 or not set(design) <= DESIGN_LETTERS:
+                raise ValueError(f"line {number}: {design[:20]!r} is not a design")
+            try:
+                x = float(value)
+            except ValueError:
+                x = math.nan
+            if not math.isfinite(x):
+                raise ValueError(f"line {number}: {value[:20]!r} is not a J in metres")
+            if design in j:
+                raise ValueError(f"line {number}: {design} appears twice")
+            j[design] = x
+    if not j:
+        raise ValueError("no designs in it")
     if complete and len(j) != 4096:
         raise ValueError(f"{len(j)} designs, not 4096")
     return j
+
+
+def ratio(value, optimum):
+    """value over the optimum, as robogan-train's quality scores it (1 where nothing moves)."""
+    return value / optimum if optimum > 0 else 1.0
+
+
+def run_json(argv, what):
+    """stdout of a robogan command as JSON; RuntimeError with one line on failure."""
+    import subprocess
+    r = subprocess.run(argv, capture_output=True, text=True)
+    if r.returncode != 0:
+        err = r.stderr.strip().splitlines()
+        raise RuntimeError(f"{what}: {err[-1] if err else f'exit {r.returncode}'}")
+    try:
+        return json.loads(r.stdout)
+    except ValueError:
+        raise RuntimeError(f"{what}: {os.path.basename(argv[0])} printed no JSON (is it the right program?)") from None
+
+
+class Progress:
+    """done/total with an ETA on stderr while it is a terminal; nothing when piped."""
+
+    def __init__(self, what, total):
+        self.what, self.total, self.start = what, total, time.monotonic()
+        self.on = sys.stderr.isatty() and total > 0
+
+    def update(self, done):
+        if not self.on:
+            return
+        spent = time.monotonic() - self.start
+        eta = spent / done * (self.total - done) if done else 0
+        sys.stderr.write(f"\r{self.what}: {done}/{self.total} ({100 * done // self.total}%), ETA {eta:.0f} s ")
+        sys.stderr.flush()
+
+    def end(self):
+        if self.on:
+            sys.stderr.write("\r\033[K")
+            sys.stderr.flush()

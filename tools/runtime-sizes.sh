@@ -17,7 +17,7 @@ for a in "$@"; do
   case "$a" in
     -h|--help) usage; exit 0 ;;
     --json) json=1 ;;
-    -*) echo "runtime-sizes: unknown option $a" >&2; usage >&2; exit 2 ;;
+    -*) echo "runtime-sizes: unknown option $a (see --help)" >&2; exit 2 ;;
     *) dirs+=("$a") ;;
   esac
 done

@@ -19,6 +19,8 @@ check bad-seeds 2 "--terrain-seeds abc" -- python3 "$H" "${A[@]}" --terrain-seed
 check hedge-too-many 2 "--hedges 0,4" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --hedges 0,4
 check hedge-not-below-count 2 "less than --count (2)" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --count 2 --hedges 2
 check no-table 1 "exhaustive-seed1001-e2.csv" -- python3 "$H" "${A[@]}" --terrain-seeds 1001
+check count-too-many 2 "--count 200: must be 1-100" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --count 200
+check unknown-option 2 "unrecognized arguments: --bogus" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --bogus
 
 # Made-up J: wheels far, leg-wheels less, legs little, from a hash so that no two designs tie.
 python3 - "$dir/exhaustive-seed1001-e2.csv" <<'PY'
@@ -35,6 +37,14 @@ with open(sys.argv[1], "w") as f:
 PY
 mkdir "$dir/short" && head -100 "$dir/exhaustive-seed1001-e2.csv" >"$dir/short/exhaustive-seed1001-e2.csv"
 check short-table 1 "not 4096" -- python3 "$H" --robogan "$R" --model "$dir/head.rgm" --ground-truth "$dir/short" --terrain-seeds 1001
+
+# A table is refused with its line named when a J is no finite number; a blank last line is no damage.
+mkdir "$dir/nan" "$dir/blank"
+sed '3s/,[^,]*,time_up/,nan,time_up/' "$dir/exhaustive-seed1001-e2.csv" >"$dir/nan/exhaustive-seed1001-e2.csv"
+check nan-table 1 "line 3: 'nan' is not a J in metres" -- python3 "$H" --robogan "$R" --model "$dir/head.rgm" --ground-truth "$dir/nan" --terrain-seeds 1001
+{ cat "$dir/exhaustive-seed1001-e2.csv"; echo; } >"$dir/blank/exhaustive-seed1001-e2.csv"
+check blank-last-line 0 "" -- python3 "$H" --robogan "$R" --model "$dir/head.rgm" --ground-truth "$dir/blank" --terrain-seeds 1001 --hedges 0
+check not-robogan 1 "printed no JSON" -- python3 "$H" --robogan /bin/true --model "$dir/head.rgm" --ground-truth "$dir" --terrain-seeds 1001 --hedges 0
 
 check figures 0 "" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --count 8 --hedges 0,2 --json
 for h in 0 2; do "$R" design --model "$dir/head.rgm" --terrain-seed 1001 --count 8 --hedge $h --json >"$dir/design$h.json"; done

@@ -15,11 +15,16 @@ check help 0 "" -- python3 "$R" --help
 check bad-seeds 2 "--terrain-seeds abc" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds abc
 check small-top 2 "--top 5" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 5
 check no-table 1 "exhaustive-seed1001-e2.csv" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001
+check no-arguments 2 "the following arguments are required" -- python3 "$R"
+mkdir "$dir/empty" && printf '# j: made up\nrank,design,distance_m,stop,sim_time_s\n' >"$dir/empty/exhaustive-seed1001-e2.csv"
+check header-only-table 1 "no designs in it" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir/empty" --terrain-seeds 1001 --top 10
 
 # A table of 10 designs with made-up J (the tool trusts the table for E = 2 and re-measures the rest).
 designs="wwwwww bbbbbb llllll wnwnwn bwbwbw lwlwlw wwbbww nwwwww bbwwbb lblblb"
 { echo "# j: made up for the test"; echo "rank,design,distance_m,stop,sim_time_s"
   k=1; for d in $designs; do echo "$k,$d,$((11 - k)).0,time_up,20.000"; k=$((k + 1)); done; } >"$dir/exhaustive-seed1001-e2.csv"
+check short-table 1 "fewer than --top 20" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 20
+check not-robogan-train 1 "printed no JSON" -- python3 "$R" --robogan-train /bin/true --ground-truth "$dir" --terrain-seeds 1001 --top 10
 for e in 2 4; do
   check run-e$e 0 "" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 10 --episodes $e --json
   cp "$dir/out" "$dir/e$e.json"

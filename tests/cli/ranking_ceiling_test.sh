@@ -67,6 +67,9 @@ grep -qF "queries with at least half of min(3, all): model 0.50, oracle 1.00" "$
 check bad-near 2 "--near -1.0: must be a distance" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --near -1
 check bad-top 2 "--top 0" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 0
 check no-second-tables 1 "no exhaustive-seed<N>-e4.csv" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e2"
+check no-arguments 2 "the following arguments are required" -- python3 "$R"
+python3 -c 'import json, sys; q = json.load(open(sys.argv[1])); q["queries"][0]["model_ratio"] = float("nan"); json.dump(q, open(sys.argv[2], "w"))' "$dir/q.json" "$dir/nan.json"
+check nan-quality 1 "model_ratio (a finite number)" -- python3 "$R" --quality "$dir/nan.json" --ground-truth "$dir/e2" --independent "$dir/e4"
 echo '{"queries": 5}' >"$dir/bad.json"
 check bad-quality 1 "bad.json: not a quality --json file" -- python3 "$R" --quality "$dir/bad.json" --ground-truth "$dir/e2" --independent "$dir/e4"
 head -100 "$dir/e4/exhaustive-seed7-e4.csv" >"$dir/short.csv" && mv "$dir/short.csv" "$dir/e4/exhaustive-seed7-e4.csv"

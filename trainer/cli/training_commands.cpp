@@ -448,18 +448,29 @@ struct QualityCmd {
     if (!model_file.empty()) throw UsageError("--model needs --limits");
     auto trainer = load_trainer(run_dir, checkpoint_file(best));
     auto evaluator = make_evaluator(trainer->config().sim_config(), threads);
-    json summary = experiments::quality(*trainer, seeds, ground_truth, *evaluator, settings);
+    json summary;
+    {
+      Progress progress("quality");
+      summary = experiments::quality(*trainer, seeds, ground_truth, *evaluator, settings,
+                                     [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+    }
     summary["run_dir"] = run_dir;
     const double mean_ratio = summary.value("mean_ratio", 0.0);
     if (as_json) {
       std::cout << summary.dump() << "\n";
     } else {
       std::printf("%-8s %9s %9s %7s %9s %6s %6s  %s\n", "terrain", "optimum", "model", "ratio", "random10", "near", "true", "best proposal");
+      // Without --ground-truth there is no optimum: its columns show "-".
+      const auto cell = [](const json& r, const char* key, const char* format) {
+        char text[32] = "-";
+        if (r.contains(key)) std::snprintf(text, sizeof text, format, r[key].get<double>());
+        return std::string(text);
+      };
       for (const auto& r : summary["per_terrain"]) {
-        std::printf("%-8llu %9.3f %9.3f %7.3f %9.3f %6d %6d  %s\n", static_cast<unsigned long long>(r["terrain_seed"].get<std::uint64_t>()),
-                    r.value("optimum_m", std::nan("")), r["model_best_of_top_m"].get<double>(), r.value("ratio", std::nan("")),
-                    r["random_best_of_10_m"].get<double>(), r.value("model_near_optimal", -1), r.value("true_near_optimal", -1),
-                    r["top_designs"][0]["design"].get<std::string>().c_str());
+        std::printf("%-8llu %9s %9.3f %7s %9.3f %6s %6s  %s\n", static_cast<unsigned long long>(r["terrain_seed"].get<std::uint64_t>()),
+                    cell(r, "optimum_m", "%.3f").c_str(), r["model_best_of_top_m"].get<double>(), cell(r, "ratio", "%.3f").c_str(),
+                    r["random_best_of_10_m"].get<double>(), cell(r, "model_near_optimal", "%.0f").c_str(),
+                    cell(r, "true_near_optimal", "%.0f").c_str(), r["top_designs"][0]["design"].get<std::string>().c_str());
       }
       std::printf("mean: model best of top %d %.3f m, random best of 10 %.3f m", settings.top,
                   summary["mean_model_best_of_top_m"].get<double>(), summary["mean_random_best_of_10_m"].get<double>());

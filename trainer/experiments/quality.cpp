@@ -65,7 +65,8 @@ double validation_score(gan::Generator& g, std::span<const Terrain> terrains, st
 }
 
 json quality(gan::Trainer& trainer, std::span<const std::uint64_t> terrain_seeds, const std::string& ground_truth,
-             sim::CachedEvaluator& evaluator, const QualitySettings& s) {
+             sim::CachedEvaluator& evaluator, const QualitySettings& s,
+             const std::function<void(std::size_t, std::size_t)>& progress) {
   gan::Trainer untrained(trainer.config());  // the same initialisation, before any step
   json rows = json::array();
   double sum_ratio = 0, sum_model = 0, sum_random = 0, sum_opt = 0, sum_mean_trained = 0, sum_mean_untrained = 0, sum_mean_random = 0;
@@ -121,6 +122,7 @@ json quality(gan::Trainer& trainer, std::span<const std::uint64_t> terrain_seeds
       sum_opt += *best;
     }
     rows.push_back(row);
+    if (progress) progress(rows.size(), terrain_seeds.size());
   }
   const double n = static_cast<double>(terrain_seeds.size());
   json summary = {{"terrains", terrain_seeds.size()}, {"top", s.top},

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -41,8 +42,10 @@ double validation_score(gan::Generator& g, std::span<const Terrain> terrains, st
 
 // Per terrain and mean figures as JSON (the command's --json output, less run_dir). With a
 // ground_truth directory each terrain's table is read (or computed with `evaluator` and written
-// there) and put in front of the simulator, so no design is simulated twice.
+// there) and put in front of the simulator, so no design is simulated twice. progress(done,
+// total) after each terrain.
 nlohmann::json quality(gan::Trainer& trainer, std::span<const std::uint64_t> terrain_seeds, const std::string& ground_truth,
-                       sim::CachedEvaluator& evaluator, const QualitySettings& s);
+                       sim::CachedEvaluator& evaluator, const QualitySettings& s,
+                       const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace robogan::experiments
