@@ -201,7 +201,7 @@ struct FidelityCmd {
         ->check(CLI::Range(0.0, 1.0));
     sim.add_to(c);
     c->add_flag("--json", as_json, "machine-readable output");
-    c->add_option("--out", csv, "write every design's J at both steps as CSV");
+    c->add_option("--out", csv, "write every design's J at both steps as CSV (also when the rule fails: the measurement is the result)");
     c->callback([this] { run(); });
   }
   void run() {
