@@ -424,17 +424,20 @@ void register_inventory_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("inventory", "modules heard on the CAN bus (or in a candump -L log)");
   sub->add_option("--iface", cmd->iface, "SocketCAN interface to listen on, e.g. can0");
   sub->add_option("--replay", cmd->replay, "candump -L log to replay instead of a live bus");
-  sub->add_flag("--watch", cmd->watch, "keep listening: redraw in place on a terminal, reprint on changes when piped");
+  auto* watch_flag = sub->add_flag("--watch", cmd->watch, "keep listening: redraw in place on a terminal, reprint on changes when piped");
   auto* json_flag = sub->add_flag("--json", cmd->display.json_out, "JSON (one object per line with --watch)");
   sub->add_flag("--limits", cmd->display.limits_only, "print only the design limits, e.g. leg=4,wheel=2,legwheel=2 (the JSON holds them too)")
       ->excludes(json_flag);
-  sub->add_flag("--report", cmd->report, "publish the inventory report (0x6A0) periodically and on change");
-  sub->add_option("--report-period-ms", cmd->report_period_ms, "period of the inventory report")
-      ->check(CLI::Range(50, 10000));
+  auto* report_flag = sub->add_flag("--report", cmd->report, "publish the inventory report (0x6A0) periodically and on change");
+  sub->add_option("--report-period-ms", cmd->report_period_ms, "with --report: period of the inventory report")
+      ->check(CLI::Range(50, 10000))
+      ->needs(report_flag);
   sub->add_option("--listen-ms", cmd->options.listen_ms, "without --watch: listen this long, then print")
-      ->check(CLI::Range(1, 600000));
+      ->check(CLI::Range(1, 600000))
+      ->excludes(watch_flag);
   sub->add_option("--duration-ms", cmd->duration_ms, "with --watch: stop after this long (0 = until interrupted)")
-      ->check(CLI::Range(0, 86400000));
+      ->check(CLI::Range(0, 86400000))
+      ->needs(watch_flag);
   sub->add_option("--timeout-periods", cmd->options.tracker.timeout_periods,
                   "a module unseen for this many heartbeat periods is unavailable")
       ->check(CLI::Range(1, 100));

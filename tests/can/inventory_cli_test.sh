@@ -32,6 +32,10 @@ check no-source 2 "inventory: give one of --iface IFACE or --replay FILE" -- "$R
 check both-sources 2 "inventory: give one of --iface IFACE or --replay FILE" -- "$R" inventory --iface can0 --replay "$F/healthy.log"
 check replay-watch 2 "inventory: --watch and --report need --iface" -- "$R" inventory --replay "$F/healthy.log" --watch
 check json-and-limits 2 "--json excludes --limits" -- "$R" inventory --replay "$F/healthy.log" --json --limits
+# Options that belong to another are refused without it, not ignored.
+check duration-without-watch 2 "--duration-ms requires --watch" -- "$R" inventory --iface can0 --duration-ms 500
+check listen-with-watch 2 "excludes" -- "$R" inventory --iface can0 --watch --listen-ms 500
+check period-without-report 2 "--report-period-ms requires --report" -- "$R" inventory --iface can0 --report-period-ms 500
 check bad-timeout 2 "--timeout-periods" -- "$R" inventory --replay "$F/healthy.log" --timeout-periods 0
 check missing-log 1 "$d/none.log: cannot open" -- "$R" inventory --replay "$d/none.log"
 { head -3 "$F/healthy.log"; echo "(1700000000.5) can0 7O1#00"; } >"$d/garbage.log"
