@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robogan/atomic_file.hpp"
+#include "robogan/json_parse.hpp"
 
 namespace robogan {
 
@@ -89,7 +90,9 @@ std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* 
   std::string err;
   json j;
   try {
-    j = json::parse(text);
+    j = parse_json_unique_keys(text);
+  } catch (const RepeatedJsonKey& e) {
+    err = e.what();
   } catch (const json::parse_error& e) {
     err = "not valid JSON (at byte " + std::to_string(e.byte) + ")";
   } catch (const json::exception&) {

@@ -152,6 +152,7 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, TerrainFileRejects,
     ::testing::Values(
         BadCase{"{not json", "not valid JSON"}, BadCase{"[]", "top level"}, BadCase{R"({"version":1})", "format"},
+        BadCase{"{" HDR R"(,"blocks":[{"x_m":1,"x_m":2,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":0.1}]})", "key \"x_m\" appears twice"},
         BadCase{R"({"format":"robogan-terrain","version":9,"blocks":[]})", "version"},
         BadCase{"{" HDR "}", "needs \"blocks\""},
         BadCase{"{" HDR R"(,"blocks":[{"x_m":1,"y_m":0,"size_x_m":1,"size_y_m":1,"height_m":-0.1}]})", "negative height"},

@@ -146,6 +146,7 @@ TEST(TrainConfig, PresetsAndConfigErrorsNameTheSourceAndKey) {
   EXPECT_EQ(config_error(R"({"iteratons": 7})"), "my.json: unknown setting \"iteratons\"");
   EXPECT_EQ(config_error(R"({"episodes": 3})"), "my.json: \"episodes\" must be 1, 2, 4 or 8");
   EXPECT_EQ(config_error("{\"iterations\": "), "my.json: not valid JSON (byte 16)");
+  EXPECT_EQ(config_error(R"({"iterations": 7, "iterations": 70})"), "my.json: key \"iterations\" appears twice in one object");
   EXPECT_EQ(config_error(R"({"g_lr": "fast"})"), "my.json: \"g_lr\" must be a number");
   EXPECT_EQ(config_error(R"({"designs_per_terrain": 8, "immigrants_per_terrain": 8})"),
             "my.json: \"immigrants_per_terrain\" must be below \"designs_per_terrain\" (8)");

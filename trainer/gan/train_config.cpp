@@ -1,5 +1,6 @@
 #include "gan/train_config.hpp"
 
+#include "robogan/json_parse.hpp"
 #include "robogan/module_limits.hpp"
 
 #include <algorithm>
@@ -96,7 +97,9 @@ void take(const json& j, const char* key, T& into, const std::string& source, do
 void apply_config_json(const std::string& text, const std::string& source, TrainConfig& c) {
   json j;
   try {
-    j = json::parse(text);
+    j = parse_json_unique_keys(text);
+  } catch (const RepeatedJsonKey& e) {
+    throw std::runtime_error(source + ": " + e.what());
   } catch (const json::parse_error& e) {
     throw std::runtime_error(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
   } catch (const json::exception&) {  // e.g. a number beyond a double (1e400)
