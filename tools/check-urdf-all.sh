@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # check_urdf (Debian liburdfdom-tools) on the URDF of all 4096 designs, written by
 # robogan-train urdf; tests/cli/robot_cli_test.sh checks a sample, tests/unit/urdf_test.cpp
-# compares every design's masses and limits with the simulator's. About four minutes on 2 busy cores.
+# compares every design's masses and limits with the simulator's. About a minute on 2 idle cores.
 set -euo pipefail
 usage() { echo "usage: tools/check-urdf-all.sh [path/to/robogan-train]   (default: build/release/trainer/robogan-train)"; }
 case "${1:-}" in -h|--help) usage; exit 0 ;; -*) echo "check-urdf-all: unknown option $1 (see --help)" >&2; exit 2 ;; esac
