@@ -106,6 +106,7 @@ std::vector<Command> read_script(const Setup& setup) {
   if (!in) throw cli::Failure(setup.script_path + ": cannot open: " + std::strerror(errno));
   std::string line;
   int number = 1;
+  errno = 0;  // what a failed read leaves there is that read's reason
   for (; std::getline(in, line); ++number) {
     try {
       std::optional<Command> c = parse_command(line);
