@@ -54,33 +54,35 @@ def main():
         print(f"--hedges {a.hedges}: each must be 0-3 and less than --count ({a.count})", file=sys.stderr)
         return 2
     rows = []
-    progress = Progress("hedge-figures", len(seeds) * len(hedges))
-    for s in seeds:
-        path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
-        try:
-            j = table(path, complete=True)
-        except (OSError, ValueError) as err:
-            progress.end()
-            print(f"table {path}: {err}", file=sys.stderr)
-            return 1
-        optimum = max(j.values())
-        fallback = {e: sum(v for d, v in j.items() if fits(d, e)) / sum(1 for d in j if fits(d, e)) for e in EMERGENCIES}
-        for h in hedges:
+    with Progress("hedge-figures", len(seeds) * len(hedges)) as progress:
+        for s in seeds:
+            path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
             try:
-                answer = run_json([a.robogan, "design", "--model", a.model, "--terrain-seed", str(s), "--count", str(a.count),
-                                   "--hedge", str(h), "--json"], f"design on terrain {s}")
-                proposed = [x["design"] for x in answer["designs"]]
-                if any(d not in j for d in proposed):
-                    raise RuntimeError(f"design on terrain {s}: an answer is not a design of the table")
-            except (RuntimeError, KeyError, TypeError) as err:
-                progress.end()
-                print(err if isinstance(err, RuntimeError) else f"design on terrain {s}: not robogan design's --json", file=sys.stderr)
+                j = table(path, complete=True)
+            except (OSError, ValueError) as err:
+                print(f"table {path}: {err}", file=sys.stderr)
                 return 1
-            after = [max([j[d] for d in proposed if fits(d, e)], default=fallback[e]) for e in EMERGENCIES]
-            rows.append({"terrain_seed": s, "hedge": h, "designs": proposed, "best_ratio": ratio(max(j[d] for d in proposed), optimum),
-                         "after_shortage_m": sum(after) / len(after)})
-            progress.update(len(rows))
-    progress.end()
+            optimum = max(j.values())
+            fallback = {e: sum(v for d, v in j.items() if fits(d, e)) / sum(1 for d in j if fits(d, e)) for e in EMERGENCIES}
+            for h in hedges:
+                what = f"design on terrain {s}"
+                try:
+                    answer = run_json([a.robogan, "design", "--model", a.model, "--terrain-seed", str(s), "--count", str(a.count),
+                                       "--hedge", str(h), "--json"], what)
+                    proposed = [x["design"] for x in answer["designs"]]
+                except RuntimeError as err:
+                    print(err, file=sys.stderr)
+                    return 1
+                except (KeyError, TypeError):
+                    print(f"{what}: not robogan design's --json", file=sys.stderr)
+                    return 1
+                if any(d not in j for d in proposed):
+                    print(f"{what}: an answer is not a design of the table", file=sys.stderr)
+                    return 1
+                after = [max([j[d] for d in proposed if fits(d, e)], default=fallback[e]) for e in EMERGENCIES]
+                rows.append({"terrain_seed": s, "hedge": h, "designs": proposed,
+                             "best_ratio": ratio(max(j[d] for d in proposed), optimum), "after_shortage_m": sum(after) / len(after)})
+                progress.update(len(rows))
     summary = {"count": a.count, "terrains": len(seeds), "per_hedge": [], "per_terrain": rows}
     for h in hedges:
         mine = [r for r in rows if r["hedge"] == h]

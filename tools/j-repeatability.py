@@ -70,17 +70,14 @@ def main():
     candidates = {s: sorted(tables[s], key=lambda d: -tables[s][d])[: a.top] for s in seeds}
     jobs = [(s, d, n) for s in seeds for d in candidates[s] for n in ((4,) if e == 2 else (4, 8))]
     measured = {}
-    progress = Progress("j-repeatability", len(jobs))
     try:
-        with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        with Progress("j-repeatability", len(jobs)) as progress, concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
             for s, design, n, value in pool.map(measure, jobs):
                 measured[(s, design, n)] = value
                 progress.update(len(measured))
     except RuntimeError as err:
-        progress.end()
         print(err, file=sys.stderr)
         return 1
-    progress.end()
     rows = []
     for s in seeds:
         j = {d: tables[s][d] if e == 2 else measured[(s, d, e)] for d in candidates[s]}

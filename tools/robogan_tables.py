@@ -5,6 +5,7 @@ import json
 import math
 import os
 import shutil
+import subprocess
 import sys
 import time
 
@@ -80,7 +81,6 @@ def ratio(value, optimum):
 
 def run_json(argv, what):
     """stdout of a robogan command as JSON; RuntimeError with one line on failure."""
-    import subprocess
     r = subprocess.run(argv, capture_output=True, text=True)
     if r.returncode != 0:
         err = r.stderr.strip().splitlines()
@@ -92,11 +92,18 @@ def run_json(argv, what):
 
 
 class Progress:
-    """done/total with an ETA on stderr while it is a terminal; nothing when piped."""
+    """done/total with an ETA on stderr while it is a terminal; nothing when piped. A context
+    manager: the line is cleared however the block is left."""
 
     def __init__(self, what, total):
         self.what, self.total, self.start = what, total, time.monotonic()
         self.on = sys.stderr.isatty() and total > 0
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *_):
+        self.end()
 
     def update(self, done):
         if not self.on:

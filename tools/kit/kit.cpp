@@ -118,8 +118,9 @@ std::vector<Command> read_script(const Setup& setup) {
       throw cli::Failure(setup.script_path + ":" + std::to_string(number) + ": " + e.what());
     }
   }
-  // A directory opens, and its first read fails: that is no empty script.
-  if (in.bad() || (in.fail() && !in.eof()) || (number == 1 && !in.eof()))
+  // The loop ends on a failed read; only at the end of the file is that the script's end (a
+  // directory opens, and its first read fails).
+  if (!in.eof())
     throw cli::Failure(setup.script_path + ": read error" + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
   return script;
 }
