@@ -16,11 +16,10 @@ least half of min(K, all) of them (the near-optimal goal of issue 18).
   tools/ranking-ceiling.py --quality q.json --ground-truth gt --independent gt4 [--top 5] [--near 0.5] [--json]
 """
 import json
-import math
 import os
 import sys
 
-from robogan_tables import LETTER, Parser, ratio, table
+from robogan_tables import LETTER, Parser, quality_queries, ratio, table, worst_tenth
 
 
 def limits_of(text):
@@ -35,12 +34,6 @@ def limits_of(text):
 
 def feasible(design, limits):
     return all(design.count(LETTER[t]) <= n for t, n in limits.items())
-
-
-def worst_tenth(values):
-    values = sorted(values)
-    n = max(1, len(values) // 10)
-    return sum(values[:n]) / n
 
 
 def main():
@@ -59,15 +52,9 @@ def main():
         print(f"--near {a.near}: must be a distance of at least 0 m", file=sys.stderr)
         return 2
     try:
-        with open(a.quality) as f:
-            queries = json.load(f)["queries"]
-        if not isinstance(queries, list) or not all(
-                isinstance(q, dict) and isinstance(q.get("terrain_seed"), int) and isinstance(q.get("limits"), str)
-                and isinstance(q.get("model_ratio"), (int, float)) and math.isfinite(q["model_ratio"]) and "kind" in q
-                for q in queries):
-            raise ValueError('"queries" must be a list of {terrain_seed, kind, limits, model_ratio (a finite number)}')
-    except (OSError, ValueError, KeyError, TypeError) as err:
-        print(f"--quality {a.quality}: not a quality --json file ({err})", file=sys.stderr)
+        queries = quality_queries(a.quality)
+    except (OSError, ValueError) as err:
+        print(f"--quality {a.quality}: {err}", file=sys.stderr)
         return 1
     tables, rows = {}, []
     for q in queries:

@@ -79,6 +79,32 @@ def ratio(value, optimum):
     return value / optimum if optimum > 0 else 1.0
 
 
+def worst_tenth(values):
+    """Mean of the worst 10 % of values (at least one), as quality's worst_tenth_mean."""
+    values = sorted(values)
+    n = max(1, len(values) // 10)
+    return sum(values[:n]) / n
+
+
+def quality_queries(path):
+    """The queries of a `robogan-train quality --limits ... --json` file: a list of dicts with
+    terrain_seed, kind, limits and a finite model_ratio; ValueError saying what is wrong."""
+    try:
+        with open(path) as f:
+            queries = json.load(f)["queries"]
+    except (KeyError, TypeError) as err:
+        raise ValueError(f"not a quality --json file (no {err})") from None
+    except json.JSONDecodeError as err:
+        raise ValueError(f"not a quality --json file ({err})") from None
+    if not isinstance(queries, list) or not all(
+            isinstance(q, dict) and isinstance(q.get("terrain_seed"), int) and isinstance(q.get("limits"), str)
+            and isinstance(q.get("model_ratio"), (int, float)) and math.isfinite(q["model_ratio"]) and "kind" in q
+            for q in queries):
+        raise ValueError('not a quality --json file ("queries" must be a list of {terrain_seed, kind, limits, '
+                         'model_ratio (a finite number)})')
+    return queries
+
+
 def run_json(argv, what):
     """stdout of a robogan command as JSON; RuntimeError with one line on failure."""
     r = subprocess.run(argv, capture_output=True, text=True)

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# tools/compare-quality.py on made-up quality files: B - A and its interval over resampled
+# terrains (not queries), the verdict, determinism from --seed; bad input gets one line.
+#   usage: compare_quality_test.sh
+set -u
+R="$(dirname "$0")/../../tools/compare-quality.py"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+. "$(dirname "$0")/check_lib.sh"
+python3 - "$dir" <<'PY'
+import json, sys
+d = sys.argv[1]
+def write(name, ratio):  # ratio(terrain, k) of 10 terrains: one query with all available, 10 limited
+    qs = []
+    for t in range(1, 11):
+        qs.append({"terrain_seed": t, "kind": "all", "limits": "", "model_ratio": ratio(t, -1)})
+        qs += [{"terrain_seed": t, "kind": "one-short", "limits": "wheel=2", "model_ratio": ratio(t, k)} for k in range(10)]
+    json.dump({"queries": qs}, open(f"{d}/{name}", "w"))
+write("a.json", lambda t, k: 0.5 + 0.04 * t)
+write("b-better.json", lambda t, k: 0.6 + 0.04 * t)                         # +0.1 everywhere
+write("b-one.json", lambda t, k: 0.5 + 0.04 * t + (0.5 if t == 1 else 0))   # +0.5 on terrain 1 only
+json.dump({"queries": json.load(open(f"{d}/a.json"))["queries"][:-1]}, open(f"{d}/short.json", "w"))
+PY
+check help 0 "" -- python3 "$R" --help
+check same 0 "" -- python3 "$R" "$dir/a.json" "$dir/a.json" --json
+python3 -c '
+import json, sys
+g = json.load(open(sys.argv[1]))["groups"]
+assert list(g) == ["all", "limited", "one-short"], list(g)
+for r in g.values():
+    assert r["diff"] == 0 and r["interval"] == [0, 0] and r["verdict"] == "within noise", r
+assert g["limited"]["queries"] == 100 and g["limited"]["terrains"] == 10, g["limited"]
+' "$dir/out" && ok || bad "same: $(cat "$dir/out")"
+check better 0 "" -- python3 "$R" "$dir/a.json" "$dir/b-better.json" --json
+python3 -c '
+import json, sys
+g = json.load(open(sys.argv[1]))["groups"]
+for name, r in g.items():
+    assert abs(r["diff"] - 0.1) < 1e-12 and r["verdict"] == "B better", r
+    # 10 queries with every module available: too few for a worst tenth worth an interval
+    assert r["worst_tenth_verdict"] == ("too few queries" if name == "all" else "B better"), r
+' "$dir/out" && ok || bad "better: $(cat "$dir/out")"
+check worse 0 "" -- python3 "$R" "$dir/b-better.json" "$dir/a.json"
+grep -q "^limited (100) .* A better$" "$dir/out" && ok || bad "worse: $(cat "$dir/out")"
+# One terrain of ten carries the whole gain: 100 queries look convincing, 10 terrains do not
+# (a resample leaves terrain 1 out about a third of the time).
+check one-terrain 0 "" -- python3 "$R" "$dir/a.json" "$dir/b-one.json" --json
+python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1]))["groups"]["limited"]
+assert abs(r["diff"] - 0.05) < 1e-12 and r["interval"][0] == 0 and r["verdict"] == "within noise", r
+' "$dir/out" && ok || bad "one terrain: $(cat "$dir/out")"
+python3 "$R" "$dir/a.json" "$dir/b-one.json" --seed 7 >"$dir/s1" && python3 "$R" "$dir/a.json" "$dir/b-one.json" --seed 7 >"$dir/s2" &&
+  cmp -s "$dir/s1" "$dir/s2" && ok || bad "the same seed gave another result"
+check not-same-queries 1 "short.json: has no query terrain 10, one-short (wheel=2) (1 missing)" -- python3 "$R" "$dir/a.json" "$dir/short.json"
+echo '{"queries": [{"terrain_seed": 1}]}' >"$dir/bad.json"
+check bad-file 1 "bad.json: not a quality --json file" -- python3 "$R" "$dir/a.json" "$dir/bad.json"
+echo 'garbage' >"$dir/garbage.json"
+check garbage 1 "garbage.json: not a quality --json file" -- python3 "$R" "$dir/garbage.json" "$dir/a.json"
+check missing-file 1 "nothing.json" -- python3 "$R" "$dir/a.json" "$dir/nothing.json"
+check bad-resamples 2 "--resamples 5: must be at least 100" -- python3 "$R" "$dir/a.json" "$dir/a.json" --resamples 5
+check bad-level 2 "--level 1.0: must be in [0.5, 1)" -- python3 "$R" "$dir/a.json" "$dir/a.json" --level 1
+check one-file 2 "the following arguments are required" -- python3 "$R" "$dir/a.json"
+echo "compare-quality: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
