@@ -107,8 +107,8 @@ if [ "$rc" -eq 1 ]; then
   [ -f "$dir/b/report.md" ] && bad "SIGINT: the stopped suite wrote a report" || ok
   # Its wall time is kept, and the continued suite adds to it.
   stopped_wall=$(cat "$dir/b/wall_s" 2>/dev/null) && ok || bad "SIGINT: the stopped suite kept no wall time"
-elif [ "$rc" -ne 0 ]; then
-  bad "SIGINT: exit $rc: $(cat "$dir/b.err")"
+else  # a quick suite takes minutes: exit 0 would mean the signal was ignored
+  bad "SIGINT: exit $rc, want 1: $(cat "$dir/b.err")"
 fi
 # What a kill -9 inside an atomic write leaves behind; the continued suite removes it.
 mkdir -p "$dir/b/train/robogan/seed-1" "$dir/b/ground-truth"
@@ -161,8 +161,10 @@ PY
 done
 row=$(sed -n 2p "$dir/a/train/robogan/seed-0/evaluations.csv")
 IFS=, read -r _ seed design j <<<"$row"
-got=$("$T" eval --design "$design" --terrain-seed "$seed" --episodes 1 --duration 3 --json | python3 -c 'import json,sys; print("%.9g" % json.load(sys.stdin)["distance_m"])')
-[ "$got" = "$j" ] && ok || bad "evaluations.csv J $j of $design on $seed, the simulator's $got"
+# To the last bit: a resumed run's head trains on these rows, a straight run's on the values themselves.
+got=$("$T" eval --design "$design" --terrain-seed "$seed" --episodes 1 --duration 3 --json | python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["distance_m"]))')
+python3 -c 'import sys; sys.exit(0 if float(sys.argv[1]) == float(sys.argv[2]) else 1)' "$got" "$j" && ok ||
+  bad "evaluations.csv J $j of $design on $seed, the simulator's $got"
 python3 - "$dir/c/suite.json" "$dir/a/suite.json" <<'PY' && ok || bad "suite.json: robogan_head not recorded (or recorded when unset)"
 import json, sys
 c, a = (json.load(open(p)) for p in sys.argv[1:3])

@@ -107,12 +107,26 @@ PY
 pid=$!
 for _ in $(seq 600); do [ "$(rows "$dir/w/metrics.csv")" -ge 7 ] && break; sleep 0.05; done
 kill -9 $pid; wait $pid 2>/dev/null
+killed_at=$(rows "$dir/w/metrics.csv")
+[ "$killed_at" -ge 7 ] && [ "$killed_at" -lt 14 ] && ok || bad "kill -9 of the validating run did not land mid-run (rows $killed_at of 14)"
 check resume-w 0 "" -- "$T" train --run-dir "$dir/w" --resume --threads 1 --json
 # (best.bin's bytes also hold wall time and cache counts; what it proposes must be the same.)
 "$T" quality --run-dir "$dir/v" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --sampled 2 --json >"$dir/qv.json" 2>&1
 "$T" quality --run-dir "$dir/w" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --sampled 2 --json >"$dir/qw.json" 2>&1
 cmp -s "$dir/v/validation.csv" "$dir/w/validation.csv" && diff <(sed 's/"run_dir":"[^"]*"//' "$dir/qv.json") <(sed 's/"run_dir":"[^"]*"//' "$dir/qw.json") >/dev/null && ok ||
   bad "validating run resumed after kill -9 differs: $(diff "$dir/v/validation.csv" "$dir/w/validation.csv"; diff "$dir/qv.json" "$dir/qw.json" | head -c 300)"
+# Stopped with SIGINT between two validations (every 7th of 14 iterations here): the checkpoint
+# the stop writes is not scored, so the resumed run validates where a straight one does.
+sed 's/"checkpoint_every": 2/"checkpoint_every": 7/' "$dir/tiny-paper.json" >"$dir/tiny-7.json"
+"$T" train --config "$dir/tiny-7.json" --run-dir "$dir/s" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 600); do [ "$(rows "$dir/s/metrics.csv")" -ge 2 ] && break; sleep 0.05; done
+kill -INT $pid; wait $pid
+stopped_at=$(rows "$dir/s/metrics.csv")
+validated() { tail -n +2 "$1" | cut -d, -f1 | tr '\n' ' '; }
+check resume-s 0 "" -- "$T" train --run-dir "$dir/s" --resume --threads 2 --json
+[ "$(validated "$dir/s/validation.csv")" = "7 14 " ] && ok ||
+  bad "stopped at iteration $stopped_at and resumed: validated at $(validated "$dir/s/validation.csv"), want 7 14"
 check export-best 0 "" -- "$T" export --run-dir "$dir/v" --best --out "$dir/v.rgm" --json
 grep -q "\"iteration\":$(python3 -c "import json; print(json.load(open('$dir/v.json'))['best_iteration'])")," "$dir/out" && ok || bad "export --best: $(cat "$dir/out")"
 check export-best-none 1 "no best.bin" -- "$T" export --run-dir "$dir/a" --best --out "$dir/x.rgm"

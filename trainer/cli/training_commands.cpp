@@ -207,7 +207,10 @@ struct TrainCmd {
     auto checkpoint = [&] {
       const std::string bytes = trainer->save_checkpoint();
       const int it = trainer->iteration();
-      if (validation && it > validation->last_iteration) {
+      // Validation only where an uninterrupted run validates: a checkpoint made on SIGINT between
+      // two of them must not add a score (and maybe a best.bin) the straight run never has.
+      const bool on_grid = it % config.checkpoint_every == 0 || trainer->finished();
+      if (validation && on_grid && it > validation->last_iteration) {
         // best.bin before checkpoint.bin: a run killed between the two redoes this iteration
         // and writes the same best.bin again.
         const double r = validation->score(trainer->generator());

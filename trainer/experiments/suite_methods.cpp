@@ -100,7 +100,10 @@ Trained train(const MethodContext& c, const fs::path& dir, const Learner& l) {
   auto save = [&] {
     last = l.save();
     const int it = l.iteration();
-    if (!c.validation.empty() && it > last_validated) {
+    // Scored only where an uninterrupted run scores: the checkpoint of a stop between two of
+    // those points must not choose a checkpoint the straight run never saw.
+    const bool on_grid = it % l.checkpoint_every == 0 || l.done();
+    if (!c.validation.empty() && on_grid && it > last_validated) {
       const double score = validation_score(*l.method_from(last), c.validation, c.suite.seed);
       char row[64];
       std::snprintf(row, sizeof row, "%d,%.6f\n", it, score);
@@ -287,7 +290,9 @@ struct OwnEvaluations {
     std::string out = "iteration,terrain_seed,design,j_m\n";
     char row[96];
     for (std::size_t i = 0; i < samples.size(); ++i) {
-      std::snprintf(row, sizeof row, "%d,%llu,%s,%.9g\n", iterations[i], static_cast<unsigned long long>(samples[i].terrain_seed),
+      // J to the last bit (%.17g): a resumed run trains its head on these rows, the straight run
+      // on the values in memory, and both must train the same head.
+      std::snprintf(row, sizeof row, "%d,%llu,%s,%.17g\n", iterations[i], static_cast<unsigned long long>(samples[i].terrain_seed),
                     to_string(samples[i].design).c_str(), samples[i].j_m);
       out += row;
     }
