@@ -24,7 +24,7 @@ trap cleanup EXIT
 # deadline); the shell polls with deadlines for those files and for the kernel's receive lists.
 
 # One python-can process does every part (python's start costs tens of seconds on an emulated
-# machine): the protocol as a third party reads it (the DBC's message ids, the prose's CRC-8),
+# machine): the protocol as a third party reads it (the DBC's messages and signals, the prose's CRC-8),
 # then one phase after another, each gated by files: PHASE.ready once it listens, PHASE.go /
 # PHASE.done from the shell, PHASE.result ("ok ..." or "bad ...") at its end.
 cat >"$d/client.py" <<'PY'
@@ -42,12 +42,20 @@ def crc8(can_id, data7):
         for _ in range(8):
             crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
     return crc ^ 0xFF
-def dbc_ids(path):
-    ids = {}
+def dbc_messages(path):  # {name: {id, dlc, signals: {name: (start bit, length)}}}, little-endian unsigned
+    msgs, cur = {}, None
     for line in open(path):
         m = re.match(r'BO_ (\d+) (\w+):\s*(\d+)', line)
-        if m: ids[m.group(2)] = (int(m.group(1)) & 0x1FFFFFFF, int(m.group(3)))
-    return ids
+        if m:
+            cur = msgs[m.group(2)] = {"id": int(m.group(1)) & 0x1FFFFFFF, "dlc": int(m.group(3)), "signals": {}}
+            continue
+        m = re.match(r'\s+SG_ (\w+)\s*:\s*(\d+)\|(\d+)@1\+', line)
+        if m and cur is not None: cur["signals"][m.group(1)] = (int(m.group(2)), int(m.group(3)))
+    return msgs
+def decode(msg, data):  # every signal of the DBC's message from the frame's bytes
+    v = int.from_bytes(bytes(data), "little")
+    return {name: (v >> start) & ((1 << n) - 1) for name, (start, n) in msg["signals"].items()}
+MSGS = dbc_messages(dbc)
 def heartbeat(node, state, mtype, health, counter, period_ms):
     can_id = 0x700 + node
     b = [state, mtype, health, counter & 0xFF, period_ms & 0xFF, period_ms >> 8, 1]
@@ -57,21 +65,21 @@ def until(name, limit_s=90):  # an iterator: runs while the shell has not writte
     end = time.time() + limit_s
     while not os.path.exists(os.path.join(d, name)) and time.time() < end: yield
 
-def recv():  # the kit's heartbeats, field by field against robogan.dbc
-    ids = dbc_ids(dbc)
+def recv():  # the kit's heartbeats, field by field as robogan.dbc lays them out
+    hb = MSGS["Heartbeat"]  # the DBC's message is node 1's: node N sends on its id - 1 + N
+    base = hb["id"] - 1
     bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
     mark("recv.ready")
     seen, bad = {}, []
     for _ in until("recv.done"):
         m = bus.recv(0.2)
-        if m is None or m.is_error_frame or not (0x701 <= m.arbitration_id <= 0x77F): continue
-        b = m.data
-        if m.dlc != 8: bad.append("dlc %d" % m.dlc); continue
-        if crc8(m.arbitration_id, b[:7]) != b[7]: bad.append("crc %s" % b.hex()); continue
-        seen.setdefault(m.arbitration_id - 0x700, []).append((b[0], b[1], b[3], b[4] | b[5] << 8))
+        if m is None or m.is_error_frame or not (base + 1 <= m.arbitration_id <= base + 127): continue
+        if m.dlc != hb["dlc"]: bad.append("dlc %d" % m.dlc); continue
+        f = decode(hb, m.data)
+        if crc8(m.arbitration_id, m.data[:7]) != f["Crc8"]: bad.append("crc %s" % m.data.hex()); continue
+        if f["ProtocolVersion"] != 1: bad.append("protocol version %d" % f["ProtocolVersion"]); continue
+        seen.setdefault(m.arbitration_id - base, []).append((f["NmtState"], f["ModuleType"], f["AliveCounter"], f["PeriodMs"]))
     bus.shutdown()
-    hb = [k for k in ids if k.lower().startswith("heartbeat")]
-    assert hb, "robogan.dbc has no heartbeat message"
     assert not bad, bad
     assert sorted(seen) == [1, 2, 3], sorted(seen)
     types = {n: v[-1][1] for n, v in seen.items()}
@@ -100,17 +108,18 @@ def send():  # heartbeats built here and an emergency, for robogan inventory
     bus.shutdown()
     return "%d rounds sent" % i
 
-def report():  # robogan inventory's report 0x6A0
+def report():  # robogan inventory's report (0x6A0), decoded as robogan.dbc lays it out
+    rp = MSGS["InventoryReport"]
     bus = can.Bus(interface="socketcan", channel=iface,
-                  can_filters=[{"can_id": 0x6A0, "can_mask": 0x7FF, "extended": False}])
+                  can_filters=[{"can_id": rp["id"], "can_mask": 0x7FF, "extended": False}])
     mark("report.ready")
     reports = []
     for _ in until("report.done"):
         m = bus.recv(0.2)
         if m is None: continue
-        b = m.data
-        assert m.dlc == 8 and crc8(0x6A0, b[:7]) == b[7], b.hex()
-        reports.append((b[0], b[2], b[3], b[4], b[5]))
+        f = decode(rp, m.data)
+        assert m.dlc == rp["dlc"] and crc8(rp["id"], m.data[:7]) == f["Crc8"], m.data.hex()
+        reports.append((f["Sequence"], f["AvailableLeg"], f["AvailableWheel"], f["AvailableLegWheel"], f["Excluded"]))
     bus.shutdown()
     assert len(reports) >= 3, reports
     seqs = [r[0] for r in reports]

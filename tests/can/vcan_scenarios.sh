@@ -201,7 +201,9 @@ listening "$IF" "$b" "robogan inventory"
 timeout 2 cangen "$IF" -g 0.2 -I r -L r -D r -n 5000 -i 2>/dev/null
 wait "$fi_"; frc=$?; kill "$fk"; wait "$fk"
 frames=$(grep -o '"frames":[0-9]*' "$d/flood.json" | cut -d: -f2)
-[ "$frc" -eq 0 ] && grep -q '"limits_text":"leg=2,wheel=0,legwheel=1"' "$d/flood.json" && ok "random-frames-state-exact ($frames frames)" ||
+# The kit alone sends about 75 frames in 2.5 s (cangen adds about 700 under qemu): 200 or more say
+# there were random frames to ignore.
+[ "$frc" -eq 0 ] && [ "${frames:-0}" -ge 200 ] && grep -q '"limits_text":"leg=2,wheel=0,legwheel=1"' "$d/flood.json" && ok "random-frames-state-exact ($frames frames)" ||
   bad random-frames-state-exact "exit $frc: $(head -c 400 "$d/flood.json")"
 
 echo "vcan: $pass passed, $fail failed"

@@ -46,7 +46,7 @@ if [ "$a" = "$b" ] && echo "$a" | grep -q '"distance_m"'; then pass=$((pass+1));
 check exhaustive-out-nowhere 1 "--out $dir/none/r.csv: cannot write there" -- "$T" exhaustive --terrain-seed 3 --out "$dir/none/r.csv"
 check exhaustive-out-directory 1 "--out $dir: is a directory" -- "$T" exhaustive --terrain-seed 3 --out "$dir"
 check fidelity-out-nowhere 1 "--out $dir/none/f.csv: cannot write there" -- "$T" fidelity --terrain-seeds 1 --out "$dir/none/f.csv"
-[ -z "$(ls -A "$dir" | grep robogan-probe)" ] && ok || bad "the writability probe was left in $dir"
+[ -z "$(ls -A "$dir" | grep robogan-probe)" ] && pass=$((pass+1)) || { echo "FAIL the writability probe was left in $dir"; fail=$((fail+1)); }
 
 # exhaustive: identical ranking with 1 and 2 workers (short episodes keep this quick), all finite.
 "$T" exhaustive --terrain-seed 3 --duration 1.5 --threads 1 --top 0 --json >"$dir/r1.json" 2>/dev/null

@@ -38,6 +38,8 @@ check again-refused 2 "already holds a run" -- "$T" control-train --run-dir "$di
 pid=$!
 for _ in $(seq 400); do [ -f "$dir/b/metrics.csv" ] && [ "$(wc -l <"$dir/b/metrics.csv")" -ge 4 ] && break; sleep 0.05; done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+killed_at=$(( $(wc -l <"$dir/b/metrics.csv") - 1 ))  # rows of iterations 0-6 when it ends
+[ "$killed_at" -ge 3 ] && [ "$killed_at" -lt 7 ] && ok || bad "kill -9 did not land mid-run (rows $killed_at of 7)"
 check resume 0 "" -- "$T" control-train --run-dir "$dir/b" --resume --threads 1 --json
 cmp -s "$dir/a/policy.rgc" "$dir/b/policy.rgc" && ok || bad "resumed policy.rgc differs from the uninterrupted run's"
 # The checkpoint: byte for byte but for the wall time it records (8 bytes after the 16-byte
@@ -117,6 +119,8 @@ check train-tripod 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/
 pid=$!
 for _ in $(seq 600); do [ -f "$dir/rb/metrics.csv" ] && [ "$(wc -l <"$dir/rb/metrics.csv")" -ge 4 ] && break; sleep 0.02; done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+killed_at=$(( $(wc -l <"$dir/rb/metrics.csv") - 1 ))  # 8 rows when it ends
+[ "$killed_at" -ge 3 ] && [ "$killed_at" -lt 8 ] && ok || bad "kill -9 of the learned run did not land mid-run (rows $killed_at of 8)"
 check train-learned-resume 0 "" -- "$T" train --run-dir "$dir/rb" --resume --threads 1 --json
 [ -n "$(digest "$dir/out")" ] && [ "$(digest "$dir/out")" = "$(digest "$dir/ra.json")" ] && ok || bad "learned run resumed after kill -9: digest $(digest "$dir/out") != $(digest "$dir/ra.json")"
 check quality-learned 0 "" -- "$T" quality --run-dir "$dir/ra" --terrain-seeds 3 --ground-truth "$dir/gt" --top 3 --samples 20 --sampled 8 --json

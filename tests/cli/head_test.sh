@@ -24,6 +24,8 @@ pid=$!
 for _ in $(seq 400); do [ -f "$dir/b/head-samples-00000.csv" ] && break; sleep 0.05; done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 ls "$dir/b" | grep -vq '^head-samples-0000[0-2].csv$' && bad "kill -9 left a partial file: $(ls "$dir/b")" || ok
+killed_at=$(ls "$dir/b" | grep -c '^head-samples-0000[0-2].csv$')
+[ "$killed_at" -ge 1 ] && [ "$killed_at" -lt 3 ] && ok || bad "kill -9 did not land mid-run ($killed_at of 3 chunks)"
 check data-b 0 "" -- "$T" head-data --out "$dir/b" --terrains 6 --threads 1 "${small[@]}"
 diff -r "$dir/a" "$dir/b" >/dev/null && ok || bad "resumed head-data differs from the uninterrupted run"
 check extend 0 "" -- "$T" head-data --out "$dir/b" --terrains 8 --json "${small[@]}"

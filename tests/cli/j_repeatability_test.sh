@@ -19,14 +19,16 @@ check no-arguments 2 "the following arguments are required" -- python3 "$R"
 mkdir "$dir/empty" && printf '# j: made up\nrank,design,distance_m,stop,sim_time_s\n' >"$dir/empty/exhaustive-seed1001-e2.csv"
 check header-only-table 1 "no designs in it" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir/empty" --terrain-seeds 1001 --top 10
 
-# A table of 10 designs with made-up J (the tool trusts the table for E = 2 and re-measures the rest).
-designs="wwwwww bbbbbb llllll wnwnwn bwbwbw lwlwlw wwbbww nwwwww bbwwbb lblblb"
+# A table of 20 designs with made-up J, 20 m down to 1 m (the tool trusts the table for E = 2 and
+# re-measures the rest). The oracle's 10 of the 20 are the best by the other starts' J: whether
+# they hold the table's best decides its ratio, so picking the wrong half shows.
+designs="wwwwww bbbbbb llllll wnwnwn bwbwbw lwlwlw wwbbww nwwwww bbwwbb lblblb nnwwww llwwll bwwwwb wlwlwl nbnbnb lnlnln wwnnww bnwwnb wbwbwb lwwwwl"
 { echo "# j: made up for the test"; echo "rank,design,distance_m,stop,sim_time_s"
-  k=1; for d in $designs; do echo "$k,$d,$((11 - k)).0,time_up,20.000"; k=$((k + 1)); done; } >"$dir/exhaustive-seed1001-e2.csv"
-check short-table 1 "fewer than --top 20" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 20
-check not-robogan-train 1 "printed no JSON" -- python3 "$R" --robogan-train /bin/true --ground-truth "$dir" --terrain-seeds 1001 --top 10
+  k=1; for d in $designs; do echo "$k,$d,$((21 - k)).0,time_up,20.000"; k=$((k + 1)); done; } >"$dir/exhaustive-seed1001-e2.csv"
+check short-table 1 "fewer than --top 30" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 30
+check not-robogan-train 1 "printed no JSON" -- python3 "$R" --robogan-train /bin/true --ground-truth "$dir" --terrain-seeds 1001 --top 20
 for e in 2 4; do
-  check run-e$e 0 "" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 10 --episodes $e --json
+  check run-e$e 0 "" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 20 --episodes $e --json
   cp "$dir/out" "$dir/e$e.json"
 done
 for d in $designs; do
@@ -48,7 +50,9 @@ for e, j in ((2, table), (4, {k: ev[(k, 4)] for k in table})):
     other = {k: ev[(k, 4)] if e == 2 else 2 * ev[(k, 8)] - j[k] for k in j}
     if row["optimum_design"] != best or abs(row["optimum_m"] - j[best]) > 1e-9: problems.append(f"E={e}: optimum {row}")
     if abs(row["optimum_shifted_m"] - other[best]) > 1e-9: problems.append(f"E={e}: shifted {row['optimum_shifted_m']} != {other[best]}")
-    if abs(row["oracle_best_of_10_ratio"] - 1.0) > 1e-12: problems.append(f"E={e}: 10 of 10 picked, ratio {row['oracle_best_of_10_ratio']}")
+    picked = sorted(other, key=lambda k: -other[k])[:10]
+    want = max(j[k] for k in picked) / j[best]
+    if abs(row["oracle_best_of_10_ratio"] - want) > 1e-9: problems.append(f"E={e}: oracle ratio {row['oracle_best_of_10_ratio']} != {want}")
     if r["episodes"] != e or r["terrains"] != 1: problems.append(f"E={e}: header {r}")
 print("\n".join(problems))
 sys.exit(1 if problems else 0)

@@ -31,7 +31,7 @@ TEST(Design, MalformedTextGivesOneLineNamingTheInput) {
   for (const char* bad : {"", "lllllll", "LLLLLL", "lllll ", "lllllx"}) {
     err.clear();
     EXPECT_FALSE(parse_design(bad, &err)) << bad;
-    EXPECT_NE(err.find(bad), std::string::npos);
+    EXPECT_NE(err.find("design \"" + std::string(bad) + "\""), std::string::npos) << err;
     EXPECT_EQ(err.find('\n'), std::string::npos);
   }
 }

@@ -332,9 +332,15 @@ TEST(Plots, ChartsAreWrittenAsPngEvenWithMissingBars) {
   bars.series = {{"s", {1.0, kNaN}, {0.1, kNaN}, 0x336699}};
   bars.reference = 2;
   EXPECT_TRUE(is_png(bar_chart_png(bars)));
+  BarChart taller = bars;  // the picture draws the data: another value, another image
+  taller.series[0].value[0] = 1.5;
+  EXPECT_NE(bar_chart_png(taller), bar_chart_png(bars));
   LineChart lines;
   lines.series = {{"x", {0, 1, 2}, {0, 1, 0.5}, 0x336699}, {"empty", {}, {}, 0}};
   EXPECT_TRUE(is_png(line_chart_png(lines)));
+  LineChart bent = lines;
+  bent.series[0].y[2] = 0.9;
+  EXPECT_NE(line_chart_png(bent), line_chart_png(lines));
   EXPECT_TRUE(is_png(designs_png({{terrain_from_seed(1001), "c", {{d("wwwwww"), 3.0}, {d("lnlnln"), 1.0}}}})));
   EXPECT_TRUE(is_png(designs_png({})));
 }

@@ -107,6 +107,7 @@ TEST(Simulation, SameInputsGiveBitIdenticalResults) {
 // robogan-train render records an episode: recording changes nothing the episode does, and
 // what it records is the episode (the path ends where the chassis ends, snapshots every 2.5 s).
 TEST(Simulation, RecordingAnEpisodeChangesNothing) {
+  const EvalResult before = simulate(D("lwblwb"), terrain_from_seed(3));
   for (const char* design : {"lwblwb", "wwwbbw", "llllll"}) {
     for (std::uint64_t seed : {3, 7}) {
       const Terrain t = terrain_from_seed(seed);
@@ -133,8 +134,8 @@ TEST(Simulation, RecordingAnEpisodeChangesNothing) {
       for (const TraceSnapshot& s : trace.snapshots) EXPECT_EQ(s.points_m.size(), points);
     }
   }
-  // And the J of the configuration is unchanged by an episode recorded before it.
-  EXPECT_EQ(simulate(D("lwblwb"), terrain_from_seed(3)), simulate(D("lwblwb"), terrain_from_seed(3)));
+  // And the J of the configuration is unchanged by the episodes recorded since.
+  EXPECT_EQ(simulate(D("lwblwb"), terrain_from_seed(3)), before);
 }
 
 TEST(Simulation, MirroredDesignOnMirroredTerrainTravelsTheSame) {

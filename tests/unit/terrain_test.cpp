@@ -136,7 +136,11 @@ struct BadCase {
   const char* message_part;
 };
 
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.message_part; }
+// The case's name in ctest: the reason, and where two reasons are alike the input's end tells them apart.
+void PrintTo(const BadCase& c, std::ostream* os) {
+  const std::string json = c.json;
+  *os << c.message_part << " / ..." << json.substr(json.size() > 24 ? json.size() - 24 : 0);
+}
 
 class TerrainFileRejects : public ::testing::TestWithParam<BadCase> {};
 
