@@ -148,8 +148,8 @@ fi
 
 # The whole job paused (kill -STOP of mpirun and every process under it, as Ctrl-Z does) for longer
 # than --rank-timeout, then continued: no rank counts as hung, and the run ends as the straight one.
-# The timeout leaves a rank 3 s after the pause to speak again (rank 0 forgives the pause but for
-# one loop turn's 2-s slack); at 3 s it had 1 s, which a loaded machine sometimes missed.
+# Rank 0 forgives all of the pause, so a rank has its whole --rank-timeout after it to speak again.
+# (Forgiving only what exceeded its loop's 2-s slack left a rank 3 s, which a loaded CI machine missed.)
 tree() { local p; for p in $(pgrep -P "$1"); do echo "$p"; tree "$p"; done; }
 mpi 3 train --config "$dir/tiny.json" --run-dir "$dir/paused" --rank-timeout 5 --json >"$dir/paused.json" 2>"$dir/paused.err" &
 launcher=$!

@@ -75,11 +75,12 @@ TEST(ProcessPool, AStalledWorkerIsReplacedAndItsJobReported) {
   }
 }
 
-TEST(StoppedBetween, IsTheGapBeyondOneTurnAndNeverNegative) {
+TEST(StoppedBetween, IsTheWholeGapWhenLongerThanOneTurnElseZero) {
   using namespace std::chrono;
   const steady_clock::time_point t0{};
-  EXPECT_EQ(stopped_between(t0, t0 + seconds(5), seconds(1)), seconds(4));
+  EXPECT_EQ(stopped_between(t0, t0 + seconds(5), seconds(1)), seconds(5));
   EXPECT_EQ(stopped_between(t0, t0 + milliseconds(300), seconds(1)), steady_clock::duration::zero());
+  EXPECT_EQ(stopped_between(t0, t0 + seconds(1), seconds(1)), steady_clock::duration::zero());
 }
 
 TEST(ProcessPool, APausedRunComesBackWithTheSameResults) {

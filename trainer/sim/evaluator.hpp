@@ -90,13 +90,15 @@ class CachedEvaluator final : public Evaluator {
 
 int online_cores();
 
-// Of the time between two turns of a polling loop, what lies beyond `turn`, the longest a turn may
-// take: time the whole job was stopped (Ctrl-Z, kill -STOP), which no episode or rank spent, so
-// the pool's episode limit and rank 0's hang check leave it out.
+// The time between two turns of a polling loop when it exceeds `turn`, the longest a turn may
+// take, else zero: then the whole job was stopped (Ctrl-Z, kill -STOP), and the pool's episode
+// limit and rank 0's hang check leave out all of it, since nobody was watching during it. (Leaving
+// out only the excess gave a rank just its limit less `turn` to speak again after the job went
+// on, which a loaded machine sometimes missed.)
 inline std::chrono::steady_clock::duration stopped_between(std::chrono::steady_clock::time_point before,
                                                            std::chrono::steady_clock::time_point now,
                                                            std::chrono::steady_clock::duration turn) {
-  return std::max(now - before - turn, std::chrono::steady_clock::duration::zero());
+  return now - before > turn ? now - before : std::chrono::steady_clock::duration::zero();
 }
 
 }  // namespace robogan::sim
