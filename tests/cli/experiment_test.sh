@@ -90,8 +90,20 @@ PY
 
 # A rerun finds everything done: same records, nothing redone.
 cp "$dir/a/runs.json" "$dir/a-runs.json"
+cp "$dir/a/summary.json" "$dir/a-summary.json"
 check rerun 0 "" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2
 cmp -s "$dir/a/runs.json" "$dir/a-runs.json" && ok || bad "rerun changed runs.json"
+# The reloaded runs' validation scores are the trained ones to the last bit (a resumed run compares
+# new scores with them: rounded, a tie or a near-tie would choose another checkpoint).
+python3 - "$dir/a-summary.json" "$dir/a/summary.json" <<'PY' && ok || bad "rerun changed the chosen checkpoints' validation scores"
+import json, sys
+def chosen(p):
+    return {(m["method"], k): (t["chosen_iteration"], t["chosen_validation_score"])
+            for m in json.load(open(p))["methods"] for k, t in enumerate(m.get("trainings", []))}
+a, b = chosen(sys.argv[1]), chosen(sys.argv[2])
+print([k for k in a if a[k] != b.get(k)][:3])
+sys.exit(0 if a == b and a else 1)
+PY
 check other-settings 2 "other settings" -- "$T" experiment --quick --out "$dir/a" --runs 3
 # --iterations sizes every learned method's budget: a suite of another budget is another suite.
 check other-iterations 2 "other settings" -- "$T" experiment --quick --out "$dir/a" --iterations 4
@@ -181,6 +193,17 @@ PY
 grep -q "every real-time method hedges: the last 2 of its proposals" "$dir/c/report.md" && ok || bad "report.md of c does not say its proposals are hedged"
 grep -q "hedges" "$dir/a/report.md" && bad "report.md of a names hedging it did not do" || ok
 check hedge-too-many 2 "--hedge" -- "$T" experiment --quick --out "$dir/d" --hedge 4
+
+# A suite of the learned policy: its RoboGAN runs keep the policy as train's run dirs do, so the
+# command run again reloads them and answers as before; a run dir of an earlier build, without the
+# copy, gets it (running it again once failed: "controller.rgc: cannot open").
+exl=(experiment --quick --train-seeds 1 --runs 1 --terrain-seeds 1001 --iterations 4 --controller learned --threads 2)
+check learned-suite 0 "" -- "$T" "${exl[@]}" --out "$dir/l"
+cp "$dir/l/runs.json" "$dir/l-runs.json"
+[ -s "$dir/l/train/robogan/seed-0/controller.rgc" ] && ok || bad "the learned suite's RoboGAN run keeps no controller.rgc"
+rm -f "$dir/l/train/robogan/seed-0/controller.rgc"
+check learned-suite-again 0 "" -- "$T" "${exl[@]}" --out "$dir/l"
+cmp -s "$dir/l/runs.json" "$dir/l-runs.json" && ok || bad "the learned suite run again changed runs.json"
 
 echo "experiment_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -20,7 +20,9 @@
 #include "gan/performance_head.hpp"
 #include "gan/trainer.hpp"
 #include "robogan/hedge.hpp"
+#include "sim/controller.hpp"
 #include "sim/j_identity.hpp"
+#include "sim/modular_policy.hpp"
 
 namespace robogan::experiments {
 
@@ -105,8 +107,8 @@ Trained train(const MethodContext& c, const fs::path& dir, const Learner& l) {
     const bool on_grid = it % l.checkpoint_every == 0 || l.done();
     if (!c.validation.empty() && on_grid && it > last_validated) {
       const double score = validation_score(*l.method_from(last), c.validation, c.suite.seed);
-      char row[64];
-      std::snprintf(row, sizeof row, "%d,%.6f\n", it, score);
+      char row[64];  // the score to the last bit: a resumed run compares new scores with it
+      std::snprintf(row, sizeof row, "%d,%.17g\n", it, score);
       validated.push_back(row);
       cli::write_or_fail(dir / "validation.csv", joined(kValidationHeader, validated));
       last_validated = it;
@@ -344,6 +346,13 @@ std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
   config.evolution.crowding = crowding;
   config.seed += static_cast<std::uint64_t>(c.train_seed);
   const fs::path dir = training_dir(c);
+  // A run of a learned policy keeps its copy, as train's run dirs do (load_trainer simulates with
+  // it). Runs of earlier builds lack it; theirs is the suite's policy, and loading checks its hash.
+  if (config.controller == sim::ControllerKind::kLearned && !fs::exists(dir / cli::kRunControllerFile)) {
+    fs::create_directories(dir);
+    std::string err;
+    if (!sim::save_policy_file((dir / cli::kRunControllerFile).string(), *sim::learned_policy(), &err)) throw Failure(err);
+  }
   std::unique_ptr<gan::Trainer> trainer;
   if (fs::exists(dir / "checkpoint.bin")) {
     trainer = cli::load_trainer(dir.string());
