@@ -7,8 +7,8 @@ inventory kind, for all limited queries together and for every module available,
 of each model, B - A, and a bootstrap interval of B - A that resamples terrains, not queries: a
 terrain's queries share its blocks and rise or fall together, so the terrain is what was drawn.
 The same for the worst tenth of queries (from 40 queries up). A difference whose interval holds 0
-is "within noise": on 20 terrains two heads trained alike with other seeds differ by up to 0.02
-(models/default.md).
+is "within noise": on 20 terrains five heads trained alike with other seeds span 0.018 in the
+best of the top 10 and 0.026 in the limited mean (models/default.md).
 
   tools/compare-quality.py A.json B.json [--resamples 10000] [--level 0.95] [--seed 1] [--json]
 """
@@ -18,7 +18,7 @@ import sys
 
 from robogan_tables import Parser, quality_queries, worst_tenth
 
-kMinQueriesForWorstTenth = 40
+MIN_QUERIES_FOR_WORST_TENTH = 40
 
 
 def keyed(queries):
@@ -63,7 +63,7 @@ def compare(pairs, resamples, level, rng):
     queries = sum(len(v) for v in pairs.values())
     low, high = interval(diffs)
     # The worst tenth of a few queries is one or two of them: no interval is worth printing.
-    worst = list(interval(worst_diffs)) if queries >= kMinQueriesForWorstTenth else None
+    worst = list(interval(worst_diffs)) if queries >= MIN_QUERIES_FOR_WORST_TENTH else None
     return {"terrains": len(terrains), "queries": queries,
             "a_mean": mean_a, "b_mean": mean_b, "diff": mean_b - mean_a, "interval": [low, high], "verdict": verdict(low, high),
             "a_worst_tenth": worst_a, "b_worst_tenth": worst_b, "worst_tenth_diff": worst_b - worst_a,

@@ -135,6 +135,11 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std
   return trainer;
 }
 
+void save_run_policy(const std::filesystem::path& run_dir) {
+  std::string err;
+  if (!sim::save_policy_file((run_dir / kRunControllerFile).string(), *sim::learned_policy(), &err)) throw Failure(err);
+}
+
 void write_or_fail(const std::filesystem::path& path, std::string_view bytes) {
   std::string err;
   if (!write_file_atomic(path.string(), bytes, &err)) throw Failure(err);

@@ -112,6 +112,8 @@ void check_output_path(const std::string& path, const std::string& option);
 // best.bin); Failure naming the file when it is missing or damaged. A run trained with a learned
 // policy has it registered from the run dir's copy (kRunControllerFile).
 inline constexpr const char* kRunControllerFile = "controller.rgc";
+// Writes the registered learned policy as run_dir's copy (kRunControllerFile); Failure on error.
+void save_run_policy(const std::filesystem::path& run_dir);
 std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std::string& file = "checkpoint.bin");
 
 // The rows of a per-iteration CSV such as metrics.csv or validation.csv (header dropped) whose

@@ -126,8 +126,7 @@ struct TrainCmd {
     fs::create_directories(dir, ec);
     if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
     if (config.controller == sim::ControllerKind::kLearned) {
-      std::string err;
-      if (!sim::save_policy_file((dir / kRunControllerFile).string(), *sim::learned_policy(), &err)) throw Failure(err);
+      save_run_policy(dir);
     } else {
       fs::remove(dir / kRunControllerFile);
     }

@@ -22,7 +22,6 @@
 #include "robogan/hedge.hpp"
 #include "sim/controller.hpp"
 #include "sim/j_identity.hpp"
-#include "sim/modular_policy.hpp"
 
 namespace robogan::experiments {
 
@@ -350,8 +349,7 @@ std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
   // it). Runs of earlier builds lack it; theirs is the suite's policy, and loading checks its hash.
   if (config.controller == sim::ControllerKind::kLearned && !fs::exists(dir / cli::kRunControllerFile)) {
     fs::create_directories(dir);
-    std::string err;
-    if (!sim::save_policy_file((dir / cli::kRunControllerFile).string(), *sim::learned_policy(), &err)) throw Failure(err);
+    cli::save_run_policy(dir);
   }
   std::unique_ptr<gan::Trainer> trainer;
   if (fs::exists(dir / "checkpoint.bin")) {
