@@ -21,6 +21,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# The same answers on every target: no fused multiply-add where the source multiplies and then
+# adds (GCC fuses them by default on aarch64, not on x86-64 or armhf), so a field computer ranks
+# a query's designs, with the same probabilities and predicted J, as the workstation does.
+add_compile_options(-ffp-contract=off)
+
 set(ROBOGAN_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
 if(ROBOGAN_SANITIZE)
   add_compile_options(-fsanitize=${ROBOGAN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -22,6 +22,7 @@ endfunction()
 # The trainer's tests (not in runtime-only cross builds).
 if(NOT ROBOGAN_RUNTIME_ONLY)
   add_executable(unit_tests
+    unit/atomic_file_test.cpp
     unit/design_test.cpp
     unit/terrain_test.cpp
     unit/controller_test.cpp

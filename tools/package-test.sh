@@ -174,6 +174,24 @@ for entry in "${cross_roots[@]}"; do
   else
     bad "tests/consumer cross-built against the $arch package"; cat "$tmp/consumer-$arch.log"
   fi
+  # The packaged robogan under qemu-user answers as amd64's does to the last bit, probabilities
+  # and predicted J included (CMakeLists.txt builds every target with -ffp-contract=off).
+  for query in "--terrain-seed 1003 --count 10" "--terrain-seed 7 --max wheel=0 --count 5" \
+               "--terrain-seed 2001 --max leg=1,wheel=2 --count 5 --hedge 2" "--terrain-seed 41 --max legwheel=1 --count 3 --mode filter"; do
+    # shellcheck disable=SC2086
+    "${qemu_of[$arch]}" -L "/usr/$triple" "$x/usr/bin/robogan" design --model "$x/usr/share/robogan/default.rgm" $query --json \
+      >"$tmp/answer-$arch.json" 2>"$tmp/err" || { bad "$arch robogan design $query: $(cat "$tmp/err")"; continue; }
+    # shellcheck disable=SC2086
+    build/release/runtime/robogan design --model models/default.rgm $query --json >"$tmp/answer-amd64.json"
+    expect "$arch robogan design $query: the amd64 answer" python3 - "$tmp/answer-$arch.json" "$tmp/answer-amd64.json" <<'PY'
+import json, sys
+theirs, mine = (json.load(open(p)) for p in sys.argv[1:3])
+for d in (theirs, mine):
+    d.pop("timing_us"), d.pop("model")
+assert theirs == mine and mine["designs"], [(a["design"], a["probability"], b["design"], b["probability"])
+                                            for a, b in zip(theirs["designs"], mine["designs"]) if a != b][:3]
+PY
+  done
 done
 
 # 4. A tree without its model is refused at configure time, in one line naming the file.

@@ -93,13 +93,37 @@ bool write_file_atomic(const std::string& path, std::string_view data, std::stri
     if (n < 0) return fail("write failed", fd);
     done += static_cast<std::size_t>(n);
   }
-  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) return fail("fsync failed", fd);
+  if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions", fd);  // mkstemp made it 0600
+  if (::fsync(fd) != 0) return fail("fsync failed", fd);
   if (::close(fd) != 0) return fail("close failed", -1);
   if (::rename(tmp.c_str(), path.c_str()) != 0) return fail("rename failed", -1);
+  // The rename is durable only once the directory is: a failure here is a failed write too (the
+  // new file is in place, so nothing is unlinked).
   const auto slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dfd >= 0) { ::fsync(dfd); ::close(dfd); }
+  if (dfd < 0 || ::fsync(dfd) != 0) {
+    const int err = errno;
+    if (dfd >= 0) ::close(dfd);
+    if (error) *error = path + ": fsync of its directory failed: " + std::strerror(err);
+    return false;
+  }
+  ::close(dfd);
+  return true;
+}
+
+bool sync_file(const std::string& path, std::string* error) {
+  const int fd = ::open(path.c_str(), O_WRONLY);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    if (error) *error = path + ": fsync failed: " + std::strerror(err);
+    return false;
+  }
+  if (::close(fd) != 0) {
+    if (error) *error = path + ": close failed: " + std::strerror(errno);
+    return false;
+  }
   return true;
 }
 

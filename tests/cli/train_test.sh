@@ -109,6 +109,10 @@ for _ in $(seq 600); do [ "$(rows "$dir/w/metrics.csv")" -ge 7 ] && break; sleep
 kill -9 $pid; wait $pid 2>/dev/null
 killed_at=$(rows "$dir/w/metrics.csv")
 [ "$killed_at" -ge 7 ] && [ "$killed_at" -lt 14 ] && ok || bad "kill -9 of the validating run did not land mid-run (rows $killed_at of 14)"
+# A row the kill cut short ("1" of "15,0.21..."): not read back as iteration 1 scoring 1.0, which
+# kept best.bin at an early checkpoint and a stray row in metrics.csv.
+printf '1' >>"$dir/w/validation.csv"
+printf '1' >>"$dir/w/metrics.csv"
 check resume-w 0 "" -- "$T" train --run-dir "$dir/w" --resume --threads 1 --json
 # (best.bin's bytes also hold wall time and cache counts; what it proposes must be the same.)
 "$T" quality --run-dir "$dir/v" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --sampled 2 --json >"$dir/qv.json" 2>&1

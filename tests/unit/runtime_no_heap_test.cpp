@@ -87,7 +87,7 @@ const char* kind_name(Kind k) { return k == Kind::kPaper ? "paper" : k == Kind::
 void PrintTo(Kind k, std::ostream* os) { *os << kind_name(k); }
 class RuntimeNoHeapModels : public ::testing::TestWithParam<Kind> {};
 
-TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
+TEST_P(RuntimeNoHeapModels, LoadAndAThousandQueriesAllocateNothing) {
   // Start-up, allowed to allocate: the model file, its buffer, the arena, the terrains.
   // One file per model kind: ctest runs the two cases at once.
   const std::string path = ::testing::TempDir() + "/runtime_no_heap_test-" + kind_name(GetParam()) + ".rgm";
@@ -95,6 +95,9 @@ TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
                                                             : GetParam() == Kind::kHead      ? testing::random_headed_generator(21)
                                                                                              : testing::random_default_generator(21));
   constexpr int kMaxSamples = 64;
+  // Every (limits, mode, hedge) combination 16 times or more, every terrain more than twice, and
+  // every sample count: under qemu-user (CI's cross tests) 3,000 queries took a minute a model.
+  constexpr int kQueries = 1000;
   std::vector<std::vector<float>> maps;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
     const HeightMap m = rasterize(terrain_from_seed(seed));
@@ -117,7 +120,7 @@ TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
   if (worst == Status::kOk && model.arena_bytes(kMaxSamples) > arena.size()) worst = Status::kArenaTooSmall;
   if (worst == Status::kOk) worst = sampler.init(model, arena.data(), arena.size(), kMaxSamples);
   int queries = 0, designs = 0;
-  for (int i = 0; i < 3000 && worst == Status::kOk; ++i) {
+  for (int i = 0; i < kQueries && worst == Status::kOk; ++i) {
     if (i % 100 == 0) worst = sampler.encode_terrain(maps[static_cast<std::size_t>(i / 100) % maps.size()].data(), kMapCellsX, kMapCellsY);
     runtime::QueryOptions q;
     q.seed = static_cast<std::uint64_t>(i);
@@ -138,8 +141,8 @@ TEST_P(RuntimeNoHeapModels, LoadAndThousandsOfQueriesAllocateNothing) {
 
   ASSERT_EQ(worst, Status::kOk) << runtime::status_name(worst);
   EXPECT_EQ(corrupt, Status::kCrcMismatch);
-  EXPECT_EQ(queries, 3000);
-  EXPECT_GT(designs, 3000);
+  EXPECT_EQ(queries, kQueries);
+  EXPECT_GT(designs, kQueries);
   EXPECT_EQ(allocations, 0) << "heap allocations during load and queries";
 }
 

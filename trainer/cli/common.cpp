@@ -215,8 +215,13 @@ std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
+    // A last line without its newline is a write a kill cut short ("1" of "15,0.92..."): dropped,
+    // as a row of an iteration the checkpoint does not hold is.
+    if (in.eof()) break;
     const int it = std::atoi(line.c_str());
-    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) && it >= from && it <= up_to) rows.push_back(line + "\n");
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) && line.find(',') != std::string::npos && it >= from &&
+        it <= up_to)
+      rows.push_back(line + "\n");
   }
   return rows;
 }

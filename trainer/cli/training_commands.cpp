@@ -221,6 +221,11 @@ struct TrainCmd {
           validation->best_iteration = it;
         }
       }
+      // The rows appended so far reach the disk before the checkpoint that counts them.
+      for (const char* log : {"metrics.csv", "validation.csv"}) {
+        std::string err;
+        if (fs::exists(dir / log) && !sync_file((dir / log).string(), &err)) throw Failure(err);
+      }
       write_or_fail(checkpoint_path, bytes);
       saved = it;
     };
@@ -233,6 +238,7 @@ struct TrainCmd {
       Progress progress("train");
       trainer->run(*evaluator, stop, [&](const gan::IterationMetrics& m) {
         metrics << gan::metrics_csv_row(m) << std::flush;
+        if (!metrics) throw Failure("metrics " + (dir / "metrics.csv").string() + ": cannot append");
         if (m.iteration % config.checkpoint_every == 0 || m.iteration == config.iterations) checkpoint();
         progress.update(static_cast<std::size_t>(m.iteration - start), static_cast<std::size_t>(config.iterations - start));
       });

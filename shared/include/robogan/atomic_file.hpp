@@ -23,6 +23,9 @@ std::string byte_size_text(std::uintmax_t bytes);
 std::optional<std::string> oversize_error(const std::string& path, std::uintmax_t max_bytes,
                                           const std::string& limit_text = "allowed");
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error);
+// fsync of a file that is appended to (a run's metrics.csv), before the checkpoint that counts
+// its rows is written: after a power cut the rows are on disk if the checkpoint is.
+bool sync_file(const std::string& path, std::string* error);
 // Removes the temporaries that interrupted writes left in dir (not its subdirectories): a
 // resumed job's first step. Only for a directory no other process is writing to.
 void remove_interrupted_writes(const std::string& dir);

@@ -1,0 +1,83 @@
+// Crash-safe writes (shared/include/robogan/atomic_file.hpp): what a user relies on when a run's
+// checkpoint, table or model is saved, and when a killed job is resumed.
+#include "robogan/atomic_file.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace robogan;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("atomic_file_test-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string contents(const fs::path& p) {
+  std::string err;
+  return read_file(p.string(), &err).value_or("<unreadable: " + err + ">");
+}
+
+int temporaries(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().find(".tmp.") != std::string::npos;
+  return n;
+}
+
+TEST(AtomicFile, WriteReplacesTheFileWholeReadableByOthersAndLeavesNoTemporary) {
+  const fs::path d = scratch("replace");
+  const fs::path f = d / "checkpoint.bin";
+  std::string err;
+  ASSERT_TRUE(write_file_atomic(f.string(), "old", &err)) << err;
+  ASSERT_TRUE(write_file_atomic(f.string(), std::string(100000, 'n'), &err)) << err;
+  EXPECT_EQ(contents(f), std::string(100000, 'n'));
+  EXPECT_EQ(temporaries(d), 0);
+  struct stat st {};
+  ASSERT_EQ(::stat(f.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0644u);  // not mkstemp's 0600
+}
+
+TEST(AtomicFile, AFailedWriteNamesThePathAndLeavesNoTemporary) {
+  const fs::path d = scratch("fail");
+  std::string err;
+  EXPECT_FALSE(write_file_atomic((d / "no-such-dir" / "t.csv").string(), "x", &err));
+  EXPECT_NE(err.find("no-such-dir/t.csv"), std::string::npos) << err;
+  // The target is a directory: the rename fails after the temporary was written.
+  fs::create_directories(d / "table.csv");
+  err.clear();
+  EXPECT_FALSE(write_file_atomic((d / "table.csv").string(), "x", &err));
+  EXPECT_NE(err.find("rename failed"), std::string::npos) << err;
+  EXPECT_TRUE(fs::is_directory(d / "table.csv"));
+  EXPECT_EQ(temporaries(d), 0);
+}
+
+TEST(AtomicFile, SyncOfAnAppendedFileSucceedsAndAMissingOneIsNamed) {
+  const fs::path d = scratch("sync");
+  std::ofstream(d / "metrics.csv") << "iteration,loss\n1,0.5\n";
+  std::string err;
+  EXPECT_TRUE(sync_file((d / "metrics.csv").string(), &err)) << err;
+  EXPECT_FALSE(sync_file((d / "gone.csv").string(), &err));
+  EXPECT_NE(err.find("gone.csv: fsync failed"), std::string::npos) << err;
+}
+
+TEST(AtomicFile, ResumeRemovesOnlyTheTemporariesOfInterruptedWrites) {
+  const fs::path d = scratch("remove");
+  for (const char* name : {"checkpoint.bin.tmp.AbC123", "runs.json.tmp.x1Y2z3", "checkpoint.bin", "notes.tmp.txt", "a.tmp.AbC12"})
+    std::ofstream(d / name) << "x";
+  fs::create_directories(d / "sub");
+  std::ofstream(d / "sub" / "b.tmp.AbC123") << "x";
+  remove_interrupted_writes(d.string());
+  EXPECT_FALSE(fs::exists(d / "checkpoint.bin.tmp.AbC123"));
+  EXPECT_FALSE(fs::exists(d / "runs.json.tmp.x1Y2z3"));
+  for (const char* kept : {"checkpoint.bin", "notes.tmp.txt", "a.tmp.AbC12", "sub/b.tmp.AbC123"}) EXPECT_TRUE(fs::exists(d / kept)) << kept;
+}
+
+}  // namespace
