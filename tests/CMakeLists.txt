@@ -85,6 +85,8 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   set_tests_properties(ranking_ceiling_cli PROPERTIES TIMEOUT 120 LABELS "cli;fast")
   add_test(NAME compare_quality_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_quality_test.sh)
   set_tests_properties(compare_quality_cli PROPERTIES TIMEOUT 120 LABELS "cli;fast")
+  add_test(NAME tools_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tools_test.sh)
+  set_tests_properties(tools_cli PROPERTIES TIMEOUT 120 LABELS "cli;fast")
 
   # urdf (check_urdf on a sample of designs) and render, end to end.
   add_test(NAME robot_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/robot_cli_test.sh $<TARGET_FILE:robogan-train>)

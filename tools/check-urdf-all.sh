@@ -22,14 +22,23 @@ if [ -t 2 ]; then  # progress with an ETA on a terminal; nothing when piped
   done &
   ticker=$!
 fi
-# One design per index; two at a time (xargs -P 2).
+# One design per index; two at a time (xargs -P 2). The first failure stops xargs (exit 255) and
+# is told on stderr after the progress line is gone, with exit 1 (xargs' own "aborting" is not).
+status=0
 for ((i = 0; i < 4096; i++)); do
   d=""
   for ((p = 5; p >= 0; p--)); do d+=${letters[$(( (i >> (2 * p)) & 3 ))]}; done
   echo "$d"
-done | xargs -P 2 -I{} sh -c '"$0" urdf --design {} --out "$1/{}.urdf" >/dev/null &&
-  check_urdf "$1/{}.urdf" >"$1/{}.txt" 2>&1 && grep -q "Successfully Parsed XML" "$1/{}.txt" && rm "$1/{}.urdf" "$1/{}.txt" &&
-  echo {} >>"$1/done" ||
-  { echo "check-urdf-all: check_urdf rejects {}:"; head -5 "$1/{}.txt"; exit 255; }' "$T" "$tmp"
+done | xargs -P 2 -I{} sh -c '
+  if ! "$0" urdf --design {} --out "$1/{}.urdf" >/dev/null 2>"$1/{}.txt"; then
+    { echo "check-urdf-all: $0 urdf --design {} failed:"; head -5 "$1/{}.txt"; } >>"$1/failed"; exit 255
+  fi
+  if check_urdf "$1/{}.urdf" >"$1/{}.txt" 2>&1 && grep -q "Successfully Parsed XML" "$1/{}.txt"; then
+    rm "$1/{}.urdf" "$1/{}.txt"; echo {} >>"$1/done"
+  else
+    { echo "check-urdf-all: check_urdf rejects {}:"; head -5 "$1/{}.txt"; } >>"$1/failed"; exit 255
+  fi' "$T" "$tmp" 2>/dev/null || status=$?
 [ -z "$ticker" ] || { kill "$ticker" 2>/dev/null; ticker=; printf '\r\033[K' >&2; }
+if [ -s "$tmp/failed" ]; then cat "$tmp/failed" >&2; exit 1; fi
+[ "$status" -eq 0 ] || { echo "check-urdf-all: xargs failed with status $status" >&2; exit 1; }
 echo "check-urdf-all: check_urdf accepts all 4096 designs ($(( $(date +%s) - start )) s)"

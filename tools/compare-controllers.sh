@@ -10,9 +10,15 @@ usage="usage: tools/compare-controllers.sh [-t robogan-train] [-p policy.rgc] [-
 # Defaults from the checkout this script is in, so it runs from any directory.
 root=$(cd "$(dirname "$0")/.." && pwd)
 T=$root/build/release/trainer/robogan-train P=$root/models/controller.rgc S=1001-1020 G=ground-truth L=ground-truth-learned
-[ "${1-}" = --help ] || [ "${1-}" = -h ] && { echo "$usage"; exit 0; }
+for a in "$@"; do case $a in --help|-h) echo "$usage"; exit 0 ;; esac; done
 json=0 args=()
-for a in "$@"; do [ "$a" = --json ] && args+=(-j) || args+=("$a"); done
+for a in "$@"; do
+  case $a in
+    --json) args+=(-j) ;;
+    --*) echo "compare-controllers: unknown option $a (see --help)" >&2; exit 2 ;;
+    *) args+=("$a") ;;
+  esac
+done
 set -- ${args[@]+"${args[@]}"}
 while getopts :t:p:s:g:l:j o; do
   case $o in
@@ -23,6 +29,8 @@ while getopts :t:p:s:g:l:j o; do
 done
 shift $((OPTIND - 1))
 [ $# -eq 0 ] || { echo "compare-controllers: unexpected argument \"$1\" (see --help)" >&2; exit 2; }
+[[ $S =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]] ||
+  { echo "compare-controllers: -s \"$S\": expected seeds and ranges such as 1001-1020,7" >&2; exit 2; }
 [ -x "$T" ] || { echo "compare-controllers: $T: no robogan-train there (build it, or pass -t)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

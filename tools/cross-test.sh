@@ -4,7 +4,14 @@
 # then prints the stripped sizes per target. CI runs it after the README's test command.
 set -euo pipefail
 usage() { echo "usage: tools/cross-test.sh [PRESET...]   (default: aarch64 armhf)"; }
-case "${1:-}" in -h|--help) usage; exit 0 ;; -*) echo "cross-test: unknown option $1 (see --help)" >&2; exit 2 ;; esac
+for a in "$@"; do case "$a" in -h|--help) usage; exit 0 ;; esac; done
+for a in "$@"; do
+  case "$a" in
+    -*) echo "cross-test: unknown option $a (see --help)" >&2; exit 2 ;;
+    aarch64|armhf) ;;
+    *) echo "cross-test: $a: not a field-computer preset (aarch64, armhf)" >&2; exit 2 ;;
+  esac
+done
 cd "$(dirname "$0")/.."
 presets=("$@")
 [ ${#presets[@]} -gt 0 ] || presets=(aarch64 armhf)

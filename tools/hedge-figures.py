@@ -36,9 +36,13 @@ def main():
     a = p.parse_args()
     try:
         seeds = seeds_of(a.terrain_seeds)
+    except ValueError as e:
+        print(f"--terrain-seeds {a.terrain_seeds}: {e}", file=sys.stderr)
+        return 2
+    try:
         hedges = [int(h) for h in a.hedges.split(",")]
     except ValueError:
-        print(f"--terrain-seeds {a.terrain_seeds} / --hedges {a.hedges}: not a list of numbers or ranges", file=sys.stderr)
+        print(f"--hedges {a.hedges}: not a list of whole numbers such as 0,2", file=sys.stderr)
         return 2
     if len(set(hedges)) != len(hedges):
         print(f"--hedges {a.hedges}: a hedge count given twice", file=sys.stderr)

@@ -38,7 +38,7 @@ def feasible(design, limits):
 
 def main():
     p = Parser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--quality", required=True, help="robogan-train quality --json output")
+    p.add_argument("--quality", required=True, help="robogan-train quality --limits ... --json output (its queries)")
     p.add_argument("--ground-truth", required=True, help="directory of exhaustive-seed<N>-e2.csv tables (the one J)")
     p.add_argument("--independent", required=True, help="directory of exhaustive-seed<N>-e4.csv tables (starts 5 cm aside)")
     p.add_argument("--top", type=int, default=5, help="designs the oracle proposes per query (quality's --top)")

@@ -32,6 +32,9 @@ for d in "${dirs[@]}"; do
   for f in "$d/runtime/librobogan_runtime.a" "$d/runtime/robogan"; do
     [ -f "$f" ] || { echo "runtime-sizes: $f: missing; build $d first" >&2; exit 1; }
   done
+  readelf -h "$d/runtime/robogan" >/dev/null 2>&1 || { echo "runtime-sizes: $d/runtime/robogan: not an ELF program; build $d again" >&2; exit 1; }
+  strip=$(sed -n 's/^CMAKE_STRIP:FILEPATH=//p' "$d/CMakeCache.txt")
+  [ -x "$strip" ] || { echo "runtime-sizes: $d/CMakeCache.txt: no usable CMAKE_STRIP" >&2; exit 1; }
 done
 # A JSON string of any directory name.
 json_string() { python3 -c 'import json, sys; print(json.dumps(sys.argv[1]))' "$1"; }
@@ -43,7 +46,6 @@ for d in "${dirs[@]}"; do
   cache="$d/CMakeCache.txt"
   lib="$d/runtime/librobogan_runtime.a" exe="$d/runtime/robogan"
   strip=$(sed -n 's/^CMAKE_STRIP:FILEPATH=//p' "$cache")
-  [ -x "$strip" ] || { echo "runtime-sizes: $cache: no usable CMAKE_STRIP" >&2; exit 1; }
   sizecmd="${strip%strip}size"
   arch=$(readelf -h "$exe" | sed -n 's/^ *Machine: *//p')
   case "$arch" in

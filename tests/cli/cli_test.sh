@@ -20,7 +20,7 @@ check help 0 "" -- "$T" --help
 for sub in terrain eval exhaustive fidelity; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done
 check no-subcommand 2 "" -- "$T"
 check unknown-flag 2 "--bogus" -- "$T" eval --design llllll --terrain-seed 1 --bogus
-check bad-design 2 'design "lwq": expected 6 letters from n, l, w, b' -- "$T" eval --design lwq --terrain-seed 1
+check bad-design 2 '--design: design "lwq": expected 6 letters from n, l, w, b' -- "$T" eval --design lwq --terrain-seed 1
 check no-terrain 2 "--terrain" -- "$T" eval --design llllll
 check both-terrains 2 "excludes" -- "$T" eval --design llllll --terrain x.json --terrain-seed 1
 check missing-file 1 "$dir/none.json" -- "$T" eval --design llllll --terrain "$dir/none.json"
@@ -34,6 +34,12 @@ echo '{"format":"robogan-terrain","version":1,"blocks":[{"x_m":1,"y_m":0,"size_x
 check nan-height 1 "nan.json" -- "$T" eval --design llllll --terrain "$dir/nan.json"
 check bad-max-height 2 "--max-height" -- "$T" terrain --max-height -1 --out "$dir/x.json"
 check unwritable-out 1 "/nonexistent/dir/t.json" -- "$T" terrain --seed 1 --out /nonexistent/dir/t.json
+# A flat terrain has no blocks to size: asking for both is a usage error, and flat says so.
+check flat-and-height 2 "--max-height excludes --flat" -- "$T" terrain --flat --max-height 0.1 --out "$dir/x.json"
+check flat-and-spacing 2 "excludes --flat" -- "$T" terrain --flat --spacing 1 --out "$dir/x.json"
+[ ! -e "$dir/x.json" ] && ok || bad "a refused terrain command wrote its file"
+check flat 0 "" -- "$T" terrain --flat --out "$dir/flat.json"
+grep -qx "$dir/flat.json: flat, no blocks" "$dir/out" && ok || bad "terrain --flat says: $(cat "$dir/out")"
 
 # A terrain file and --terrain-seed give the same terrain, so the same J, bit for bit.
 check make-terrain 0 "" -- "$T" terrain --seed 5 --out "$dir/t5.json"

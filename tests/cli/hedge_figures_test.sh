@@ -16,6 +16,7 @@ A=(--robogan "$R" --model "$dir/head.rgm" --ground-truth "$dir")
 
 check help 0 "" -- python3 "$H" --help
 check bad-seeds 2 "--terrain-seeds abc" -- python3 "$H" "${A[@]}" --terrain-seeds abc
+check bad-hedges 2 "--hedges 0,x: not a list of whole numbers" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --hedges 0,x
 check hedge-too-many 2 "--hedges 0,4" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --hedges 0,4
 check hedge-not-below-count 2 "less than --count (2)" -- python3 "$H" "${A[@]}" --terrain-seeds 1001 --count 2 --hedges 2
 check no-table 1 "exhaustive-seed1001-e2.csv" -- python3 "$H" "${A[@]}" --terrain-seeds 1001

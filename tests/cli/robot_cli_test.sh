@@ -13,10 +13,10 @@ command -v check_urdf >/dev/null || { echo "FAIL check_urdf not found: install D
 
 check help-urdf 0 "" -- "$T" urdf --help
 check help-render 0 "" -- "$T" render --help
-check urdf-bad-design 2 'design "lwq": expected 6 letters from n, l, w, b' -- "$T" urdf --design lwq --out "$dir/x.urdf"
+check urdf-bad-design 2 '--design: design "lwq": expected 6 letters from n, l, w, b' -- "$T" urdf --design lwq --out "$dir/x.urdf"
 check urdf-no-out 2 "--out" -- "$T" urdf --design lwblwb
 check urdf-unwritable 1 "/nonexistent/dir/r.urdf" -- "$T" urdf --design lwblwb --out /nonexistent/dir/r.urdf
-check render-bad-design 2 'design "lwblwx": expected 6 letters' -- "$T" render --design lwblwx --terrain-seed 1 --out "$dir/x.png"
+check render-bad-design 2 '--design: design "lwblwx": expected 6 letters' -- "$T" render --design lwblwx --terrain-seed 1 --out "$dir/x.png"
 check render-no-terrain 2 "--terrain" -- "$T" render --design lwblwb --out "$dir/x.png"
 check render-missing-terrain 1 "$dir/none.json" -- "$T" render --design lwblwb --terrain "$dir/none.json" --out "$dir/x.png"
 check render-unwritable 1 "/nonexistent/dir/r.png" -- "$T" render --design lwblwb --terrain-seed 1 --duration 1 --out /nonexistent/dir/r.png

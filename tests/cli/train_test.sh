@@ -71,6 +71,9 @@ p = sys.argv[1]; b = bytearray(open(p, 'rb').read()); b[len(b) // 2] ^= 0x04; op
 PY
 check corrupt-checkpoint 1 "checkpoint $dir/flip/checkpoint.bin: corrupted (CRC mismatch)" -- "$T" quality --run-dir "$dir/flip" --terrain-seeds 1
 check bad-seed-range 2 "--terrain-seeds" -- "$T" quality --run-dir "$dir/a" --terrain-seeds 9-3
+# Refused before any work: before, the whole evaluation ran and printed its table, then exit 2.
+check min-ratio-alone 2 "--min-ratio needs --ground-truth" -- "$T" quality --run-dir "$dir/a" --terrain-seeds 1 --min-ratio 0.5
+[ ! -s "$dir/out" ] && ok || bad "quality --min-ratio without --ground-truth printed results: $(head -c 200 "$dir/out")"
 # Export: the runtime loads what the trainer writes; a failed write keeps the previous model.
 check export-a 0 "" -- "$T" export --run-dir "$dir/a" --out "$dir/a.rgm"
 check verify-a 0 "" -- "$R" model verify "$dir/a.rgm"

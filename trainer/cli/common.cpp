@@ -67,7 +67,7 @@ const std::atomic<bool>& stop_on_signals() {
 Design parse_design_or_throw(const std::string& text, const std::string& option) {
   std::string err;
   const auto d = parse_design(text, &err);
-  if (!d) throw UsageError(option.empty() ? err : option + ": " + err);
+  if (!d) throw UsageError(option + ": " + err);
   return *d;
 }
 

@@ -125,7 +125,7 @@ std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to
 std::vector<std::string> metrics_rows_for_resume(const std::string& path, int up_to, int from = 1);
 
 // A design of six letters; UsageError naming the text (after `option`, when given) otherwise.
-Design parse_design_or_throw(const std::string& text, const std::string& option = "");
+Design parse_design_or_throw(const std::string& text, const std::string& option);
 
 // Seeds and ranges such as "1001-1020,7"; UsageError naming `option` otherwise.
 std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);

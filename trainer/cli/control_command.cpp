@@ -224,6 +224,7 @@ struct ControlTrainCmd {
     } catch (const std::runtime_error& e) {
       throw Failure(resumable(e.what()));
     }
+    progress.finish();
     const json summary = {{"run_dir", run_dir},
                           {"iterations", state.iteration},
                           {"episodes", state.episodes},

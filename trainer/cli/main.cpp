@@ -53,9 +53,9 @@ struct TerrainCmd {
     auto* c = app.add_subcommand("terrain", "Make a terrain file. Parameters not given are drawn from the "
                                             "training distribution with --seed, as --terrain-seed does.");
     c->add_option("--seed", seed, "seed for the parameters and the block layout");
-    c->add_option("--max-height", max_height_m, "highest block, m")->check(CLI::Range(0.0, 2.0));
-    c->add_option("--spacing", spacing_m, "minimum distance between block centres, m")->check(CLI::Range(0.05, 10.0));
-    c->add_flag("--flat", flat, "no blocks");
+    auto* height = c->add_option("--max-height", max_height_m, "highest block, m")->check(CLI::Range(0.0, 2.0));
+    auto* spacing = c->add_option("--spacing", spacing_m, "minimum distance between block centres, m")->check(CLI::Range(0.05, 10.0));
+    c->add_flag("--flat", flat, "no blocks")->excludes(height)->excludes(spacing);
     c->add_option("--out", out, "terrain file to write")->required();
     c->add_flag("--json", as_json, "print a JSON summary");
     c->callback([this] { run(); });
@@ -68,10 +68,12 @@ struct TerrainCmd {
     const Terrain t = generate_terrain(p);
     write_or_fail(out, terrain_to_json(t));
     if (as_json) {
-      std::cout << json{{"file", out}, {"blocks", t.blocks.size()}, {"max_height_m", p.max_height_m},
+      std::cout << json{{"file", out}, {"blocks", t.blocks.size()}, {"flat", p.flat}, {"max_height_m", p.max_height_m},
                         {"min_spacing_m", p.min_spacing_m}, {"terrain_id", terrain_id(t)}}
                        .dump()
                 << "\n";
+    } else if (p.flat) {
+      std::printf("%s: flat, no blocks\n", out.c_str());
     } else {
       std::printf("%s: %zu blocks, max height %.3f m, spacing %.2f m\n", out.c_str(), t.blocks.size(),
                   p.max_height_m, p.min_spacing_m);
@@ -94,7 +96,7 @@ struct EvalCmd {
     c->callback([this] { run(); });
   }
   void run() {
-    const Design d = parse_design_or_throw(design);
+    const Design d = parse_design_or_throw(design, "--design");
     const Terrain t = terrain.load();
     sim::ProcessPoolEvaluator pool(sim.config(), 1);  // a crash in ODE cannot take this process down
     const sim::EvalJob job{d, &t};

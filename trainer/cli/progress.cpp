@@ -9,8 +9,9 @@ namespace robogan::cli {
 Progress::Progress(std::string label)
     : label_(std::move(label)), enabled_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()), last_() {}
 
-Progress::~Progress() {
+void Progress::finish() {
   if (drawn_) std::fputc('\n', stderr);
+  drawn_ = false;
 }
 
 void Progress::update(std::size_t done, std::size_t total) {

@@ -10,8 +10,10 @@ namespace robogan::cli {
 class Progress {
  public:
   explicit Progress(std::string label);
-  ~Progress();  // ends the line if one was drawn
+  ~Progress() { finish(); }
   void update(std::size_t done, std::size_t total);
+  // Ends the line if one was drawn, before a result is printed; later updates draw a new one.
+  void finish();
 
  private:
   std::string label_;

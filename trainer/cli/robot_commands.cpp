@@ -30,7 +30,7 @@ struct UrdfCmd {
     c->callback([this] { run(); });
   }
   void run() const {
-    const Design d = parse_design_or_throw(design);
+    const Design d = parse_design_or_throw(design, "--design");
     const std::string urdf = sim::design_urdf(d);
     write_or_fail(out, urdf);
     std::size_t links = 0, joints = 0;
@@ -64,7 +64,7 @@ struct RenderCmd {
     c->callback([this] { run(); });
   }
   void run() const {
-    const Design d = parse_design_or_throw(design);
+    const Design d = parse_design_or_throw(design, "--design");
     const Terrain t = terrain.load();
     experiments::RenderRequest req;
     req.design = d;

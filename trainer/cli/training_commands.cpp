@@ -452,6 +452,7 @@ struct QualityCmd {
     if (hedge > 0 && limits.empty()) throw UsageError("--hedge needs --limits (the answers through the runtime)");
     if (inventories_option->count() > 0 && limits != "random") throw UsageError("--inventories goes with --limits random");
     if (!policy_file.empty() && model_file.empty()) throw UsageError("--policy goes with --model (a run dir keeps its own policy)");
+    if (min_ratio > 0 && ground_truth.empty()) throw UsageError("--min-ratio needs --ground-truth");
     if (!limits.empty()) return run_limits(seeds);
     if (!model_file.empty()) throw UsageError("--model needs --limits");
     auto trainer = load_trainer(run_dir, checkpoint_file(best));
@@ -486,11 +487,8 @@ struct QualityCmd {
       std::printf("\nmean J of sampled designs: trained %.3f m, untrained %.3f m, random %.3f m\n", summary["mean_j_trained_m"].get<double>(),
                   summary["mean_j_untrained_m"].get<double>(), summary["mean_j_random_m"].get<double>());
     }
-    if (min_ratio > 0) {
-      if (ground_truth.empty()) throw UsageError("--min-ratio needs --ground-truth");
-      if (mean_ratio < min_ratio)
-        throw Failure("quality: mean ratio to the optimum " + std::to_string(mean_ratio) + " is below " + std::to_string(min_ratio));
-    }
+    if (min_ratio > 0 && mean_ratio < min_ratio)
+      throw Failure("quality: mean ratio to the optimum " + std::to_string(mean_ratio) + " is below " + std::to_string(min_ratio));
   }
 
   static std::vector<ModuleLimits> limits_list(const std::string& path) {
