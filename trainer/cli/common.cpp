@@ -39,7 +39,7 @@ void add_mpi_options(CLI::App* cmd) {
 }
 
 std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& config, int threads) {
-  if (sim::world_size() > 1) return std::make_unique<sim::MpiEvaluator>(config, 120.0, g_rank_timeout_s);
+  if (sim::world_size() > 1) return std::make_unique<sim::MpiEvaluator>(config, sim::kJobTimeout_s, g_rank_timeout_s);
   return std::make_unique<sim::ProcessPoolEvaluator>(config, threads);
 }
 #else

@@ -10,12 +10,25 @@
 #include "robogan/model_format.hpp"
 #include "robogan/random.hpp"
 #include "robogan/terrain.hpp"
+#include "sim/j_identity.hpp"
 
 namespace robogan::control {
 namespace {
 
 constexpr std::uint64_t kBit63 = 1ull << 63;
 enum Stream : std::uint64_t { kTrainTask = 1, kValidationTask = 2, kNoise = 3, kInit = 4 };
+
+// The sub-stream of an iteration's index-th draw (a task, a pair's noise).
+std::uint64_t iteration_stream(int iteration, int index) {
+  return static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(index);
+}
+
+// One terrain of 8 of elite data is held out for validation.
+bool held_out_for_validation(std::size_t terrain_index) { return terrain_index % 8 == 7; }
+
+// Episodes of one job of the full J, which validation and rescoring run (their evaluators are
+// built with the default SimConfig).
+std::uint64_t full_j_episodes() { return static_cast<std::uint64_t>(sim::episodes_of(sim::SimConfig{})); }
 
 bool is_rough(std::uint64_t terrain_seed) {
   return draw_terrain_params(terrain_seed).max_height_m >= TerrainDistribution::kMaxHeightCeiling_m / 2;
@@ -48,7 +61,7 @@ Task draw_task(Rng& rng, double rough_fraction, double mix_fraction, double elit
 }
 
 std::vector<double> noise(std::uint64_t seed, int iteration, int pair, std::size_t n) {
-  Rng rng(mix_seed(mix_seed(seed, kNoise), static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(pair)));
+  Rng rng(mix_seed(mix_seed(seed, kNoise), iteration_stream(iteration, pair)));
   std::vector<double> eps(n);
   for (double& e : eps) e = rng.normal();
   return eps;
@@ -71,7 +84,7 @@ std::vector<double> distances(sim::Evaluator& evaluator, std::span<const sim::Ev
 
 Task training_task(const EsConfig& c, int iteration, int index, std::span<const Task> elites) {
   const std::uint64_t seed = c.seed;
-  Rng rng(mix_seed(mix_seed(seed, kTrainTask), static_cast<std::uint64_t>(iteration) * 100003ull + static_cast<std::uint64_t>(index)));
+  Rng rng(mix_seed(mix_seed(seed, kTrainTask), iteration_stream(iteration, index)));
   return draw_task(rng, c.rough_fraction, c.mix_fraction, c.elite_fraction, elites);
 }
 
@@ -98,7 +111,7 @@ Elites elites_from_samples(std::span<const std::uint64_t> terrain_seeds, std::sp
   Elites e;
   const std::vector<std::vector<Design>> best = best_samples(designs, j_m, per_terrain);
   for (std::size_t k = 0; k < terrain_seeds.size(); ++k)
-    for (const Design& d : best[k]) (k % 8 == 7 ? e.validation : e.training).push_back({d, terrain_seeds[k]});
+    for (const Design& d : best[k]) (held_out_for_validation(k) ? e.validation : e.training).push_back({d, terrain_seeds[k]});
   return e;
 }
 
@@ -106,7 +119,8 @@ Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<c
                        std::span<const std::vector<double>> j_m, int candidates, int per_terrain, const sim::ModularPolicy& policy,
                        sim::Evaluator& full_j, std::uint64_t* episodes, const sim::ProgressFn& progress) {
   std::vector<std::vector<Design>> best = best_samples(designs, j_m, candidates);
-  for (std::size_t k = 7; k < best.size(); k += 8) best[k].clear();  // validation keeps the samples' own choice
+  for (std::size_t k = 0; k < best.size(); ++k)
+    if (held_out_for_validation(k)) best[k].clear();  // validation keeps the samples' own choice
   std::vector<Terrain> terrains;
   terrains.reserve(terrain_seeds.size());
   std::vector<sim::EvalJob> jobs;
@@ -116,7 +130,7 @@ Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<c
     for (const Design& d : best[k]) jobs.push_back({d, &terrains.back(), &policy});
   }
   const std::vector<double> j = distances(full_j, jobs, progress);
-  if (episodes) *episodes += 2 * static_cast<std::uint64_t>(jobs.size());
+  if (episodes) *episodes += full_j_episodes() * jobs.size();
   std::vector<std::vector<double>> rescored(best.size());
   for (std::size_t k = 0, at = 0; k < best.size(); at += best[k].size(), ++k)
     rescored[k].assign(j.begin() + static_cast<std::ptrdiff_t>(at), j.begin() + static_cast<std::ptrdiff_t>(at + best[k].size()));
@@ -155,7 +169,7 @@ double validation_score(const EsState& state, const sim::ModularPolicy& policy, 
     jobs.push_back({task.design, &terrains.back(), &policy});
   }
   const std::vector<double> j = distances(validation, jobs);
-  if (episodes) *episodes += static_cast<std::uint64_t>(2 * n);
+  if (episodes) *episodes += full_j_episodes() * static_cast<std::uint64_t>(n);
   return std::accumulate(j.begin(), j.end(), 0.0) / n;
 }
 

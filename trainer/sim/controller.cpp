@@ -25,8 +25,7 @@ PortCommand tripod_command(const TripodGait& gait, int port, Module module, doub
   // Turning left slows the left side, turning right the right side.
   const double side = 1.0 - std::max(0.0, port_is_left(port) ? turn : -turn);
   if (module == Module::kLeg || module == Module::kLegWheel) {
-    const bool tripod_a = port == 0 || port == 2 || port == 4;
-    double u = t_s / gait.period_s + (tripod_a ? 0.0 : 0.5);
+    double u = tripod_clock_cycles(gait, port, t_s);
     u -= std::floor(u);
     // sweep runs -1 -> +1 (back to front) during the swing and back during the stance; lift is
     // 0 in stance and reaches 1 a third of the way into the swing (J2's speed smooths it).
@@ -47,7 +46,8 @@ PortCommand tripod_command(const TripodGait& gait, int port, Module module, doub
     // it turns into a leg: splayed, sweeping and lifting like one (with the legs sideways the
     // wheelbase is 0.3 m, and stalled drives pitch the chassis over backwards).
     const bool rolls = module == Module::kLegWheel;
-    const double base_rad = rolls ? kPi / 3 + (gait.base_offset_rad - kPi / 3) * stall : gait.base_offset_rad;
+    const double base_rad =
+        rolls ? kLegJ1Splay_rad + (gait.base_offset_rad - kLegJ1Splay_rad) * stall : gait.base_offset_rad;
     const double base_forward = base_rad * port_row(port);
     const double sweep_rad = rolls ? gait.sweep_rad * stall : gait.sweep_rad;
     const double j1 = kLegJ1Neutral_rad + forward_sign * (base_forward + sweep_rad * side * ramp * sweep);

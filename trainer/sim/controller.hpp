@@ -11,6 +11,7 @@
 
 #include "robogan/design.hpp"
 #include "robogan/terrain.hpp"
+#include "robot_model.hpp"
 
 namespace robogan::sim {
 
@@ -58,10 +59,10 @@ struct TripodGait {
   double period_s = 1.2;
   double swing_fraction = 0.35;      // of the period, per leg; the tripods' swings alternate
   double sweep_rad = 0.6;          // J1 amplitude about the leg's base direction
-  double base_offset_rad = 3.14159265358979323846 / 8;  // corner legs splayed
+  double base_offset_rad = kPi / 8;  // corner legs splayed
   double lift_rad = 0.55;         // J2 at the top of the swing
   double stance_rad = -0.2;         // J2 while the foot carries the chassis (- lowers the foot)
-  double wheel_rate_rad_s = 8.796;  // the X8-3 drive's top speed: 0.92 m/s on a 0.105 m wheel
+  double wheel_rate_rad_s = kWheelDrive.speed_rad_s;  // the X8-3's top speed: 0.92 m/s on a 0.105 m wheel
   double ramp_s = 0.5;              // amplitudes ramp up from zero to avoid a jolt at t = 0
   // Steering back to the centre line (as the authors' learned policy is asked to): the turn
   // command slows one side's wheels and shortens its strides. Without it a robot keeps whatever
@@ -80,6 +81,12 @@ double steering_turn(const TripodGait& gait, double yaw_rad, double y_m);
 
 // How much leg-wheels step, in [0, 1], at a forward speed.
 double stall_amount(const TripodGait& gait, double forward_speed_m_s);
+
+// The tripod's clock at a port, in periods since t = 0: tripod A (ports 0, 2, 4) starts its swing
+// at 0, tripod B (1, 3, 5) half a period later. The gait and the learned policy's clock input.
+inline double tripod_clock_cycles(const TripodGait& gait, int port, double t_s) {
+  return t_s / gait.period_s + (port % 2 == 0 ? 0.0 : 0.5);
+}
 
 // Pure function of the gait, port, module, time, turn command and stall amount: the whole
 // controller but for the two feedbacks above.

@@ -32,8 +32,9 @@ PolicyInputs policy_inputs(const Design& design, const RobotState& state, const 
   const double c = std::cos(yaw), s = std::sin(yaw);
   const auto& w = state.chassis_omega_body_rad_s;
   const double clearance_m = state.chassis_pos_m[2] - ground.at(x, y);
-  in.chassis = {state.chassis_roll_rad, state.chassis_pitch_rad, 0.25 * w[0], 0.25 * w[1], 0.25 * w[2],
-                yaw, y, forward_speed_m_s, clearance_m / kInputHeightScale_m};
+  in.chassis = {state.chassis_roll_rad, state.chassis_pitch_rad, w[0] / kInputRateScale_rad_s,
+                w[1] / kInputRateScale_rad_s, w[2] / kInputRateScale_rad_s, yaw, y, forward_speed_m_s,
+                clearance_m / kInputHeightScale_m};
   for (std::size_t p = 0; p < kPortCount; ++p) {
     const Module m = design.ports[p];
     auto& v = in.limbs[p];
@@ -48,9 +49,8 @@ PolicyInputs policy_inputs(const Design& design, const RobotState& state, const 
       v[k++] = ps.qd_rad_s[1] / kLegJ2.speed_rad_s;
     }
     if (m == Module::kWheel || m == Module::kLegWheel) v[k++] = ps.wheel_rate_rad_s / kWheelDrive.speed_rad_s;
-    // The tripod's clock at this port: tripod B runs half a period behind A.
-    const bool tripod_a = p == 0 || p == 2 || p == 4;
-    const double phase_rad = 2 * kPi * (state.t_s / gait.period_s + (tripod_a ? 0.0 : 0.5));
+    // The tripod's clock at this port.
+    const double phase_rad = 2 * kPi * tripod_clock_cycles(gait, static_cast<int>(p), state.t_s);
     v[k++] = std::sin(phase_rad);
     v[k++] = std::cos(phase_rad);
     // The ground ahead of the port, relative to the ground at the port.

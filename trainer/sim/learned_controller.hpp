@@ -20,6 +20,7 @@ inline constexpr double kMaxLegCorrection_rad = 0.5;     // |correction| of J1 a
 inline constexpr double kGroundProbeNear_m = 0.25;       // probes ahead of each port, along the heading
 inline constexpr double kGroundProbeFar_m = 0.5;
 inline constexpr double kInputHeightScale_m = 0.2;       // heights and steps are fed in these units
+inline constexpr double kInputRateScale_rad_s = 4.0;      // and the chassis' angular rates in these
 
 // Ground height under (x, y): the highest block there, 0 off the blocks. Blocks sorted by x.
 class GroundHeight {

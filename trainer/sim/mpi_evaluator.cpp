@@ -232,7 +232,7 @@ void mpi_abort(int status) {
 
 int mpi_worker_loop() {
   SimConfig config;
-  double job_timeout_s = 120.0;
+  double job_timeout_s = kJobTimeout_s;
   std::vector<Terrain> terrains;
   std::unordered_map<std::uint16_t, ModularPolicy> policies;  // the jobs' own of this call, by slot
   Outbox out;

@@ -58,7 +58,7 @@ class MpiEvaluator final : public Evaluator {
   // ProcessPoolEvaluator; rank_timeout_s <= 0 means job_timeout_s + 30 s.
   // While it exists, SIGTERM makes evaluate() throw RankFailure and still reaches the handler
   // installed before it.
-  explicit MpiEvaluator(SimConfig config = {}, double job_timeout_s = 120.0, double rank_timeout_s = 0.0);
+  explicit MpiEvaluator(SimConfig config = {}, double job_timeout_s = kJobTimeout_s, double rank_timeout_s = 0.0);
   ~MpiEvaluator() override;
   MpiEvaluator(const MpiEvaluator&) = delete;
   MpiEvaluator& operator=(const MpiEvaluator&) = delete;

@@ -58,6 +58,10 @@ inline constexpr JointSpec kLegJ1{kPi / 6, 5 * kPi / 6, 20.0, 3.14, HebiActuator
 inline constexpr JointSpec kLegJ2{-kPi / 4, kPi / 4, 38.0, 1.571, HebiActuator::kX8_16};
 inline constexpr JointSpec kLegJ3{0.785, 2.356, 13.0, 1.466, HebiActuator::kX5_9};
 inline constexpr double kLegJ1Neutral_rad = kPi / 2;
+// The farthest J1 turns a leg from its port's direction, either way (J1's limit about neutral).
+inline constexpr double kLegJ1Splay_rad = kPi / 3;
+static_assert((kLegJ1Neutral_rad - kLegJ1.lo_rad - kLegJ1Splay_rad) * (kLegJ1Neutral_rad - kLegJ1.lo_rad - kLegJ1Splay_rad) < 1e-24 &&
+              (kLegJ1.hi_rad - kLegJ1Neutral_rad - kLegJ1Splay_rad) * (kLegJ1.hi_rad - kLegJ1Neutral_rad - kLegJ1Splay_rad) < 1e-24);
 inline constexpr double kLegJ3Neutral_rad = kPi / 2;
 // Geometry and masses read from the authors' URDF (urdf/llllll.urdf, bbbbbb.urdf, wwwwww.urdf of
 // JiahengHu/simulator_full_legwheel): J1's output and the shoulder bracket put the J2 axis 0.10 m
@@ -74,6 +78,9 @@ inline constexpr double kLowerLinkMass_kg = 0.36 + 0.382 + 0.01;   // X5-9 (J3),
 inline constexpr double kLegWheelLowerLinkMass_kg = 0.36 + 0.342 + 0.46;  // X5-9, tube, X8-3 drive
 inline constexpr double kFootRadius_m = 0.02;
 inline constexpr double kFootFriction = 1.2;
+// A leg's or a leg-wheel's lower link (the simulator's bodies and the URDF share these).
+constexpr double lower_link_m(bool with_wheel) { return with_wheel ? kLegWheelLowerLink_m : kLegLink_m; }
+constexpr double lower_link_mass_kg(bool with_wheel) { return with_wheel ? kLegWheelLowerLinkMass_kg : kLowerLinkMass_kg; }
 
 // Wheel module. The hand-crafted controller holds the steer joint (X5-9, +-pi/3, 13 Nm) at the
 // angle that points the wheel forward (-pi/3, 0, pi/3 by port position, as the authors' code), so the
@@ -107,6 +114,18 @@ inline constexpr double kGroundFriction = 0.8;
 inline constexpr double kBlockFriction = 0.7;
 inline constexpr double kChassisFriction = 0.5;      // assumed
 inline constexpr double kTorqueScale = 0.8;          // the authors' simulator scales limits by 0.8
+// Every joint is a velocity servo: its target speed is this gain times its position error.
+inline constexpr double kServoGain_1_s = 12.0;
+
+// Contact and joint softness as a physical spring-damper (simulation.cpp converts them per step
+// size to ODE's ERP and CFM, so that changing dt keeps the same physics). Contacts are compliant
+// (4 kN/m: a 17-kg six-legged robot sinks about 1.4 cm on a tripod, like rubber feet on soil);
+// at 1 kN/m the URDF-weight robots sank 7 cm, and stiffer contacts made the design ranking depend
+// on the step size (fidelity command).
+inline constexpr double kContactStiffness_N_m = 4.0e3;
+inline constexpr double kContactDamping_Ns_m = 3.0e2;
+inline constexpr double kJointStiffness_N_m = 1.0e6;
+inline constexpr double kJointDamping_Ns_m = 1.0e4;
 
 // Joint damping (N m s/rad) and Coulomb friction (N m) of the URDF's <dynamics>: 0.5 on X8
 // actuators (J1, J2, wheel drive), 0.1 on X5 (J3, wheel steer). They take their share of the

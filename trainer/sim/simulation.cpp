@@ -35,17 +35,9 @@ void init_once() {
   dSetMessageHandler(quiet_handler);
 }
 
-// Contact and joint softness as a physical spring-damper, converted per step size (ODE's
-// manual: ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)), so that changing dt keeps the same physics.
-// Contacts are compliant (4 kN/m: a 17-kg six-legged robot sinks about 1.4 cm on a tripod, like
-// rubber feet on soil); at 1 kN/m the URDF-weight robots sank 7 cm, and stiffer contacts made the
-// design ranking depend on the step size (fidelity command).
-constexpr double kContactStiffness_N_m = 4.0e3;
-constexpr double kContactDamping_Ns_m = 3.0e2;
-constexpr double kJointStiffness_N_m = 1.0e6;
-constexpr double kJointDamping_Ns_m = 1.0e4;
-double erp(double h, double kp, double kd) { return h * kp / (h * kp + kd); }
-double cfm(double h, double kp, double kd) { return 1.0 / (h * kp + kd); }
+// A spring-damper (robot_model.hpp) as ODE's ERP and CFM at step h (ODE's manual).
+double erp(double h_s, double kp_N_m, double kd_Ns_m) { return h_s * kp_N_m / (h_s * kp_N_m + kd_Ns_m); }
+double cfm(double h_s, double kp_N_m, double kd_Ns_m) { return 1.0 / (h_s * kp_N_m + kd_Ns_m); }
 
 constexpr int kMaxContactsPerPair = 4;
 constexpr double kStuckWindow_s = 2.0;     // the authors' 25 control steps of 1/12 s
@@ -53,6 +45,8 @@ constexpr double kStuckDistance_m = 0.02;
 constexpr double kFlipUpDot = 0.1;
 constexpr double kCourseHalfWidth_m = 2.0;
 constexpr double kMaxSpeed_m_s = 30.0;     // anything faster is an explosion
+constexpr double kMaxPosition_m = 1000.0;  // and anything farther than this from the start
+constexpr double kStartClearance_m = 0.005;  // the robot's lowest point above the ground at t = 0
 constexpr double kMaxSpin_rad_s = 200.0;
 
 enum class Surface : std::uint8_t { kGround, kBlock, kChassis, kFoot, kWheel };
@@ -160,7 +154,7 @@ class World {
   // each robot geom meets only the few blocks its bounding box overlaps (ODE's space-vs-space
   // collide2 tests every block).
   struct TerrainBox {
-    double x_min, x_max, y_min, y_max, z_max;
+    double x_min_m, x_max_m, y_min_m, y_max_m, z_max_m;
     dGeomID geom;
   };
   std::vector<TerrainBox> boxes_;
@@ -223,12 +217,11 @@ World::World(const Design& design, const Terrain& terrain, const SimConfig& cfg,
     longest_box_x_m_ = std::max(longest_box_x_m_, b.size_x_m);
   }
   // Stable: blocks with equal back edges keep file order, the same in a mirrored terrain.
-  std::stable_sort(boxes_.begin(), boxes_.end(), [](const TerrainBox& a, const TerrainBox& b) { return a.x_min < b.x_min; });
+  std::stable_sort(boxes_.begin(), boxes_.end(), [](const TerrainBox& a, const TerrainBox& b) { return a.x_min_m < b.x_min_m; });
 
-  // Start with the lowest point 5 mm above the ground.
   double depth_m = kChassisSizeZ_m / 2;
   for (Module m : design.ports) depth_m = std::max(depth_m, module_depth_m(m) - kPortZ_m);
-  chassis_z0_m_ = depth_m + 0.005;
+  chassis_z0_m_ = depth_m + kStartClearance_m;
   dMass m;
   dMassSetBoxTotal(&m, chassis_mass_kg(design), kChassisSizeX_m, kChassisSizeY_m, kChassisSizeZ_m);
   chassis_ = add_body(m, 0, 0, chassis_z0_m_);
@@ -260,8 +253,8 @@ void World::build_leg(int port, bool with_wheel) {
   const double ux = std::cos(pm.outward_rad), uy = std::sin(pm.outward_rad);
   const double hx = pm.x_m, hy = pm.y_m, hz = chassis_z0_m_ + kPortZ_m + kHipAbovePort_m;
   const double L = kLegLink_m;
-  const double L2 = with_wheel ? kLegWheelLowerLink_m : kLegLink_m;
-  const double lower_mass_kg = with_wheel ? kLegWheelLowerLinkMass_kg : kLowerLinkMass_kg;
+  const double L2 = lower_link_m(with_wheel);
+  const double lower_mass_kg = lower_link_mass_kg(with_wheel);
 
   // Upper link level, straight out of the port (J1 = pi/2, J2 = 0); lower link vertical,
   // hanging from the knee (J3 = pi/2). A knee the controller never moves is built rigid: the two
@@ -384,9 +377,9 @@ void World::collide() {
     if (aabb[4] <= 0) near_callback(this, g, ground_);
     // Blocks whose back edge lies in [min x - longest block, max x] can overlap in x.
     auto it = std::lower_bound(boxes_.begin(), boxes_.end(), aabb[0] - longest_box_x_m_,
-                               [](const TerrainBox& b, double x) { return b.x_min < x; });
-    for (; it != boxes_.end() && it->x_min <= aabb[1]; ++it) {
-      if (it->x_max < aabb[0] || it->y_max < aabb[2] || it->y_min > aabb[3] || it->z_max < aabb[4]) continue;
+                               [](const TerrainBox& b, double x) { return b.x_min_m < x; });
+    for (; it != boxes_.end() && it->x_min_m <= aabb[1]; ++it) {
+      if (it->x_max_m < aabb[0] || it->y_max_m < aabb[2] || it->y_min_m > aabb[3] || it->z_max_m < aabb[4]) continue;
       near_callback(this, g, it->geom);
     }
   }
@@ -463,7 +456,7 @@ void World::apply(const RobotState& state, const std::array<PortCommand, kPortCo
         const Joint1& j = parts.leg[k];
         if (!j.joint) continue;
         const double q = state.ports[i].q_rad[k];  // read this step by read_state
-        const double v = std::clamp(cfg_.servo_gain_1_s * (cmd[i].q_target_rad[k] - q), -j.max_speed_rad_s,
+        const double v = std::clamp(kServoGain_1_s * (cmd[i].q_target_rad[k] - q), -j.max_speed_rad_s,
                                     j.max_speed_rad_s);
         set_motor(j, j.sign * v, servo_torque_Nm(j, state.ports[i].qd_rad_s[k], cfg_.torque_scale));
       }
@@ -483,7 +476,7 @@ bool World::state_is_sane() const {
     const double* w = dBodyGetAngularVel(b);
     for (int k = 0; k < 3; ++k) {
       if (!std::isfinite(p[k]) || !std::isfinite(v[k]) || !std::isfinite(w[k])) return false;
-      if (std::abs(p[k]) > 1e3) return false;
+      if (std::abs(p[k]) > kMaxPosition_m) return false;
     }
     if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > kMaxSpeed_m_s * kMaxSpeed_m_s) return false;
     if (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > kMaxSpin_rad_s * kMaxSpin_rad_s) return false;
@@ -509,7 +502,7 @@ EvalResult World::run(Controller& controller, EpisodeTrace* trace) {
     for (const BodyPoint& bp : points_) trace->points.push_back(bp.what);
     record(0);
   }
-  double window_x = 0, window_y = 0;
+  double window_x_m = 0, window_y_m = 0;
   EvalResult r;
   long step = 0;
   for (; step < steps; ++step) {
@@ -533,12 +526,12 @@ EvalResult World::run(Controller& controller, EpisodeTrace* trace) {
     if (R[10] < kFlipUpDot) { r.reason = StopReason::kFlipped; ++step; break; }
     if (std::abs(p[1]) > kCourseHalfWidth_m) { r.reason = StopReason::kOffCourse; ++step; break; }
     if ((step + 1) % stuck_steps == 0) {
-      const double dx = p[0] - window_x, dy = p[1] - window_y;
+      const double dx = p[0] - window_x_m, dy = p[1] - window_y_m;
       if (step + 1 > stuck_steps && dx * dx + dy * dy < kStuckDistance_m * kStuckDistance_m) {
         r.reason = StopReason::kStuck; ++step; break;
       }
-      window_x = p[0];
-      window_y = p[1];
+      window_x_m = p[0];
+      window_y_m = p[1];
     }
   }
   r.distance_m = dBodyGetPosition(chassis_)[0];
@@ -677,9 +670,9 @@ EvalResult simulate_episode(const Design& design, const Terrain& terrain, const 
   return world.run(controller, trace);
 }
 
-RobotDescription describe_robot(const Design& design, bool rigid_knees) {
+RobotDescription describe_robot(const Design& design) {
   init_physics();
-  const World world(design, Terrain{}, SimConfig{}, rigid_knees);
+  const World world(design, Terrain{}, SimConfig{}, false);
   return world.describe();
 }
 
@@ -688,8 +681,8 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
   // mirrored terrain. Starting dy to the left is the terrain moved dy to the right.
   std::vector<double> starts_m;
   for (int k = 1; k <= config.start_pairs; ++k) {
-    starts_m.push_back(-k * config.start_spacing_m);
-    starts_m.push_back(k * config.start_spacing_m);
+    starts_m.push_back(-k * kStartSpacing_m);
+    starts_m.push_back(k * kStartSpacing_m);
   }
   if (starts_m.empty()) starts_m.push_back(0.0);
   std::vector<EvalResult> runs;
@@ -736,12 +729,6 @@ void use_learned_policy(SimConfig& config, std::shared_ptr<const ModularPolicy> 
   const std::string& hash = learned_policy_hash();
   std::copy(hash.begin(), hash.end(), config.policy_hash.begin());
   config.policy_hash[hash.size()] = '\0';
-}
-
-void set_controller(SimConfig& config, ControllerKind kind) {
-  config.controller = kind;
-  config.policy_hash = {};
-  if (kind == ControllerKind::kLearned && learned_policy()) use_learned_policy(config, learned_policy());
 }
 
 EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfig& config) {

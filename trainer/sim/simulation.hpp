@@ -13,6 +13,8 @@
 
 namespace robogan::sim {
 
+inline constexpr double kStartSpacing_m = 0.05;  // between side-shifted starts (--episodes 4, 8)
+
 enum class Stepper : std::uint8_t { kQuick = 0, kAccurate = 1 };  // dWorldQuickStep, dWorldStep
 
 struct SimConfig {
@@ -22,7 +24,6 @@ struct SimConfig {
   // (Spearman 0.90 against 0.96 on the fidelity terrains), and speed may not buy a ranking.
   Stepper stepper = Stepper::kAccurate;
   int quick_iterations = 20;
-  double servo_gain_1_s = 12.0;     // joint velocity target = gain * position error
   double torque_scale = kTorqueScale;
   bool early_stops = true;
   // J is the mean of the episode and its mirror image (mirrored design on the mirrored terrain).
@@ -30,11 +31,10 @@ struct SimConfig {
   // tripod phase, can end metres apart. Averaging the pair makes J exactly mirror-symmetric and
   // halves its variance (the authors averaged 3 environments per design).
   bool mirror_average = true;
-  // And over starts shifted sideways by +-k * start_spacing_m, k = 1..start_pairs (0 pairs: one
+  // And over starts shifted sideways by +-k * kStartSpacing_m, k = 1..start_pairs (0 pairs: one
   // start on the centre line). The default J is the pair alone (2 episodes): what every command
   // uses unless told otherwise (README, Simulation: the J).
   int start_pairs = 0;
-  double start_spacing_m = 0.05;
   ControllerKind controller = ControllerKind::kTripod;  // what simulate(design, terrain, config) drives with
   // kLearned: policy_hash of the registered policy (controller.hpp), for the J identity; a
   // simulation refuses to run when they differ. Plain chars keep SimConfig trivially copyable.
@@ -91,7 +91,7 @@ struct RobotDescription {
   std::vector<BodyDescription> bodies;
   std::vector<JointDescription> joints;
 };
-RobotDescription describe_robot(const Design& design, bool rigid_knees = false);
+RobotDescription describe_robot(const Design& design);
 
 // Call once per process before any simulation (idempotent).
 void init_physics();
@@ -134,8 +134,5 @@ EvalResult simulate(const Design& design, const Terrain& terrain, const SimConfi
 std::unique_ptr<Controller> make_controller(const SimConfig& config);
 // Registers policy (controller.hpp) and makes config drive with it.
 void use_learned_policy(SimConfig& config, std::shared_ptr<const ModularPolicy> policy);
-// Makes config drive with kind; kLearned names the registered policy (none: no hash, and a
-// simulation then refuses to run).
-void set_controller(SimConfig& config, ControllerKind kind);
 
 }  // namespace robogan::sim

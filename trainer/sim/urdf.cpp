@@ -139,7 +139,7 @@ void leg(Writer& w, int port, bool with_wheel) {
   const PortMount& pm = kPorts[static_cast<std::size_t>(port)];
   const Module module = with_wheel ? Module::kLegWheel : Module::kLeg;
   const double ux = std::cos(pm.outward_rad), uy = std::sin(pm.outward_rad);
-  const double L = kLegLink_m, L2 = with_wheel ? kLegWheelLowerLink_m : kLegLink_m;
+  const double L = kLegLink_m, L2 = lower_link_m(with_wheel);
   const std::string p = "port" + std::to_string(port) + "_";
   const std::string rod = "<cylinder radius=\"" + Writer::num(kLegLinkRadius_m) + "\" length=\"";
   // J1: yaw about +z at the hip, 0.10 m above the port; the module's pi/2 is straight out.
@@ -156,7 +156,7 @@ void leg(Writer& w, int port, bool with_wheel) {
   // J3: the knee at the end of the upper link, about u x z (+ swings the foot outward).
   w.joint(p + "j3", "revolute", p + "upper", p + "lower", ux * L, uy * L, 0, uy, -ux, 0, &kLegJ3, kLegJ3.lo_rad - kLegJ3Neutral_rad,
           kLegJ3.hi_rad - kLegJ3Neutral_rad, kX5Losses);
-  const double lower_mass_kg = with_wheel ? kLegWheelLowerLinkMass_kg : kLowerLinkMass_kg;
+  const double lower_mass_kg = lower_link_mass_kg(with_wheel);
   w.link_begin(p + "lower");
   w.inertial(lower_mass_kg, 0, 0, -L2 / 2, capsule(lower_mass_kg, 2, kLegLinkRadius_m, L2));
   w.shape("visual", "xyz=\"" + Writer::xyz(0, 0, -L2 / 2) + "\" rpy=\"0 0 0\"", rod + Writer::num(L2) + "\"/>", material_of(module));
