@@ -334,12 +334,9 @@ std::string serialize_state(const EsState& s) {
   w.put_vector(s.best_theta);
   w.put_tasks(s.elites.training);
   w.put_tasks(s.elites.validation);
-  std::string out(16, '\0');
-  auto* h = reinterpret_cast<std::uint8_t*>(out.data());
-  std::memcpy(h, kMagic, 4);
-  write_le32(h + 4, kStateVersion);
-  write_le32(h + 8, static_cast<std::uint32_t>(w.bytes.size()));
-  write_le32(h + 12, crc32(reinterpret_cast<const std::uint8_t*>(w.bytes.data()), w.bytes.size()));
+  std::string out(kFileHeaderBytes, '\0');
+  write_file_header(reinterpret_cast<std::uint8_t*>(out.data()), kMagic, kStateVersion,
+                    reinterpret_cast<const std::uint8_t*>(w.bytes.data()), static_cast<std::uint32_t>(w.bytes.size()));
   return out + w.bytes;
 }
 

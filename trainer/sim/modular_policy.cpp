@@ -200,12 +200,9 @@ std::uint32_t crc_of(std::string_view bytes) {
 
 std::string serialize_policy(const ModularPolicy& policy) {
   const std::string payload = payload_of(policy);
-  std::string out(16, '\0');
-  auto* h = reinterpret_cast<std::uint8_t*>(out.data());
-  std::memcpy(h, kMagic, 4);
-  write_le32(h + 4, kPolicyFormatVersion);
-  write_le32(h + 8, static_cast<std::uint32_t>(payload.size()));
-  write_le32(h + 12, crc_of(payload));
+  std::string out(kFileHeaderBytes, '\0');
+  write_file_header(reinterpret_cast<std::uint8_t*>(out.data()), kMagic, kPolicyFormatVersion,
+                    reinterpret_cast<const std::uint8_t*>(payload.data()), static_cast<std::uint32_t>(payload.size()));
   return out + payload;
 }
 

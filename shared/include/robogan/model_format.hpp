@@ -66,12 +66,21 @@ struct ModelHeader {
   std::uint32_t crc32 = 0;
 };
 
-// Writes the 16 header bytes for `payload` into out[0..16).
-inline void write_model_header(std::uint8_t* out, const std::uint8_t* payload, std::uint32_t payload_bytes) {
-  for (int i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(kModelMagic[i]);
-  write_le32(out + 4, kModelFormatVersion);
+// The 16 bytes every robogan file starts with, into out[0..16): its magic, format version,
+// payload size and the payload's CRC-32 (models here; the trainer's policy files and
+// policy-training checkpoints with their own magic and version).
+inline void write_file_header(std::uint8_t* out, const char (&magic)[4], std::uint32_t version, const std::uint8_t* payload,
+                              std::uint32_t payload_bytes) {
+  for (int i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(magic[i]);
+  write_le32(out + 4, version);
   write_le32(out + 8, payload_bytes);
   write_le32(out + 12, crc32(payload, payload_bytes));
+}
+inline constexpr std::size_t kFileHeaderBytes = 16;
+
+// A model file's header for `payload`.
+inline void write_model_header(std::uint8_t* out, const std::uint8_t* payload, std::uint32_t payload_bytes) {
+  write_file_header(out, kModelMagic, kModelFormatVersion, payload, payload_bytes);
 }
 
 // Reads the header fields; does not check them (the runtime's loader does, with a status each).
