@@ -91,8 +91,7 @@ void LearnedController::reset(const Design& design) {
 
 void LearnedController::command(const RobotState& state, std::array<PortCommand, kPortCount>& out) {
   tripod_.command(state, out);
-  // Half a microsecond of slack: t is a multiple of dt, not of the period, in floating point.
-  if (state.t_s + 5e-7 >= next_policy_t_s_) {
+  if (state.t_s + kPolicyClockSlack_s >= next_policy_t_s_) {
     const PolicyInputs in = policy_inputs(design_, state, gait_, tripod_.forward_speed_m_s(), ground_);
     policy_->forward(design_, in.chassis, in.limbs, raw_);
     next_policy_t_s_ += kPolicyPeriod_s;

@@ -16,6 +16,9 @@
 namespace robogan::sim {
 
 inline constexpr double kPolicyPeriod_s = 0.08;          // 12.5 Hz, [19]'s 1/12 s rounded to physics steps
+// The step times are sums of dt, not multiples of the period, in floating point: this much early
+// still counts as the policy's turn.
+inline constexpr double kPolicyClockSlack_s = 5e-7;
 inline constexpr double kMaxLegCorrection_rad = 0.5;     // |correction| of J1 and J2 targets
 inline constexpr double kGroundProbeNear_m = 0.25;       // probes ahead of each port, along the heading
 inline constexpr double kGroundProbeFar_m = 0.5;
