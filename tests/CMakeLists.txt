@@ -113,14 +113,16 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
     add_test(NAME mpi_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:robogan-train> ${MPIEXEC_EXECUTABLE})
     # LeakSanitizer off for this one under the asan preset: Open MPI's plugins leak at exit from
     # modules already unloaded, so no suppression can name them; every other test checks our leaks.
-    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 1200 LABELS cli ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    set_tests_properties(mpi_cli PROPERTIES TIMEOUT 1200 LABELS cli COST 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
   # The experiment suite's --quick smoke run: every method and figure, resume, bad input.
   add_test(NAME experiment_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh $<TARGET_FILE:robogan-train>)
-  set_tests_properties(experiment_quick PROPERTIES TIMEOUT 1500 LABELS cli)
+  # The longest tests first (COST, seconds on 2 cores under ctest -j2): on a fresh clone ctest has no
+  # timings of its own, and a long test started last runs alone at the end.
+  set_tests_properties(experiment_quick PROPERTIES TIMEOUT 1500 LABELS cli COST 430)
   # Learning works with the quick preset (about two minutes).
   add_test(NAME learning_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/learning_test.sh $<TARGET_FILE:robogan-train>)
-  set_tests_properties(learning_quick PROPERTIES TIMEOUT 900 LABELS cli)
+  set_tests_properties(learning_quick PROPERTIES TIMEOUT 900 LABELS cli COST 75)
 endif()
 
 # The field runtime: loader, sampler, no-heap check, benchmark. Test models come from the model
