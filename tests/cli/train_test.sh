@@ -101,10 +101,10 @@ check quality-best 0 "" -- "$T" quality --run-dir "$dir/v" --best --terrain-seed
 python3 - "$dir/v/validation.csv" "$dir/v.json" "$dir/out" <<'PY' && ok || bad "best.bin is not the best-scoring checkpoint"
 import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-best = max(rows, key=lambda r: float(r["mean_ratio"]))
+best = max(rows, key=lambda r: float(r["validation_score"]))
 summary, quality = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
 assert summary["best_iteration"] == int(best["iteration"]), (summary, best)
-assert abs(quality["mean_ratio"] - float(best["mean_ratio"])) < 1e-12, (quality["mean_ratio"], best)
+assert abs(quality["mean_ratio"] - float(best["validation_score"])) < 1e-12, (quality["mean_ratio"], best)
 PY
 "$T" train --config "$dir/tiny-paper.json" --run-dir "$dir/w" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" >/dev/null 2>&1 &
 pid=$!
@@ -147,7 +147,7 @@ check run-cv 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/cv" --
 python3 - "$dir/cv/validation.csv" "$dir/out" <<'PY' && ok || bad "conditioned run: best.bin is not the best score"
 import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-assert len(rows) == 7 and json.load(open(sys.argv[2]))["best_iteration"] == int(max(rows, key=lambda r: float(r["mean_ratio"]))["iteration"])
+assert len(rows) == 7 and json.load(open(sys.argv[2]))["best_iteration"] == int(max(rows, key=lambda r: float(r["validation_score"]))["iteration"])
 PY
 check export-cv 0 "" -- "$T" export --run-dir "$dir/cv" --best --out "$dir/cv.rgm"
 # Emergency answers: from the run (exported in memory) and from its model file alike; per-kind

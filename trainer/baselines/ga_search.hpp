@@ -1,6 +1,6 @@
 // Evolutionary search from scratch on one terrain (paper §V-C, Table II): the classical GA of
 // trainer/gan/METHOD.md (GA-20, GA-50) or deterministic crowding (GA-crowding), started from uniform random
-// designs, max_iterations generations. The same operators the trainer's data creation uses.
+// designs, for `iterations` generations. The same operators the trainer's data creation uses.
 #pragma once
 
 #include "gan/evolution.hpp"

@@ -71,7 +71,6 @@ class LearnedBaseline {
   // One iteration; its simulator evaluations are the cache's misses, as in RoboGAN's count.
   BaselineMetrics step(sim::CachedEvaluator& evaluator);
   bool finished() const { return evaluations_ >= config_.budget_evaluations; }
-  const BaselineConfig& config() const { return config_; }
   int iteration() const { return iteration_; }
   long long evaluations() const { return evaluations_; }
   double wall_s() const { return wall_s_; }

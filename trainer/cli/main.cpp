@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "common.hpp"
+#include "gan/evolution.hpp"
 #include "progress.hpp"
 #include "robogan/atomic_file.hpp"
 #include "robogan/random.hpp"
@@ -139,12 +140,9 @@ struct ExhaustiveCmd {
       res = pool->evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // Best first; ties broken by design index so the ranking is a pure function of the results.
-    std::vector<int> order(kDesignCount);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return res[static_cast<std::size_t>(a)].distance_m > res[static_cast<std::size_t>(b)].distance_m;
-    });
+    std::vector<double> j(kDesignCount);
+    for (std::size_t i = 0; i < j.size(); ++i) j[i] = res[i].distance_m;
+    const std::vector<int> order = gan::rank_order(j);  // best first, ties by design index, as the tables
     const int failures = static_cast<int>(std::count_if(res.begin(), res.end(), [](const sim::EvalResult& r) { return sim::is_failure(r.reason); }));
     if (!csv.empty()) {
       write_or_fail(csv, exhaustive_csv(res, order, sim::j_identity(sim.config())));

@@ -138,7 +138,7 @@ struct TrainCmd {
       // Absolute, so that --resume from another directory finds the same tables.
       write_or_fail(dir / "validation.json",
                     json{{"seeds", validate_seeds}, {"ground_truth", fs::absolute(ground_truth).string()}}.dump() + "\n");
-      write_or_fail(dir / "validation.csv", "iteration,mean_ratio\n");
+      write_or_fail(dir / "validation.csv", "iteration,validation_score\n");
     }
     return std::make_unique<gan::Trainer>(config);
   }
@@ -177,7 +177,7 @@ struct TrainCmd {
       v.tables.push_back(exhaustive_table(ground_truth, s, config, v.terrains.back(), [&]() -> sim::Evaluator& { return pool; }));
     }
     const std::string path = (dir / "validation.csv").string();
-    std::string kept = "iteration,mean_ratio\n";
+    std::string kept = "iteration,validation_score\n";
     for (const std::string& row : iteration_rows_up_to(path, iteration)) {
       kept += row;
       const int it = std::atoi(row.c_str());

@@ -13,8 +13,9 @@
 // Type swap (ours, off in the paper's method): with probability type_swap_rate a child then has
 // every port of one module type it holds changed to another type, keeping the port pattern.
 // Per-port mutation walks one port at a time, and one foreign module in an otherwise uniform
-// design is usually much worse than either (J of bbbbbb 13.7 m, of wbbbbb 3.5 m on terrain
-// 1001), so the GA alone rarely crosses from one module family to another.
+// design was often much worse than either on terrain version 1, where this default was chosen
+// (J of bbbbbb 13.7 m, of wbbbbb 3.5 m on its terrain 1001), so the GA alone rarely crossed from
+// one module family to another.
 #pragma once
 
 #include <vector>

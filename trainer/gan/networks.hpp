@@ -38,7 +38,7 @@ struct NetConfig {
   int conv_stride = 2;
   int hidden = 64;
   int hidden_layers = 3;
-  double input_scale_per_m = 6.25;  // 1 / 0.16 m, the tallest block of the distribution
+  double input_scale_per_m = 6.25;  // 1 / 0.16 m, terrain version 1's tallest block; kept so models compare
   int inventory_inputs = 0;         // 0: the paper's networks; kInventoryInputs: conditioned on c
 };
 

@@ -220,14 +220,14 @@ constexpr char kCheckpointMagic[] = "RGCK";
 constexpr std::uint32_t kCheckpointVersion = 2;
 }  // namespace
 
-void Trainer::write_state(nn::ByteWriter& w, bool with_counters) const {
+void Trainer::write_state(nn::ByteWriter& w) const {
   auto& self = const_cast<Trainer&>(*this);  // params() hands out mutable pointers; we only read
   nn::write_params(w, self.g_.params());
   nn::write_norm_stats(w, self.g_.norms());
   nn::write_params(w, self.d_.params());
   nn::write_adam(w, g_opt_);
   nn::write_adam(w, d_opt_);
-  if (with_counters) w.i64(iteration_);
+  w.i64(iteration_);
 }
 
 void Trainer::read_state(nn::ByteReader& r) {
@@ -247,7 +247,7 @@ std::string Trainer::save_checkpoint() const {
   w.i64(total_hits_);
   w.f64(wall_s_);
   w.f64(last_mean_j_);
-  write_state(w, true);
+  write_state(w);
   return nn::wrap_container(kCheckpointMagic, kCheckpointVersion, w.bytes());
 }
 
@@ -276,7 +276,7 @@ std::unique_ptr<Trainer> Trainer::load_checkpoint(std::string_view bytes) {
 
 std::uint32_t Trainer::state_digest() const {
   nn::ByteWriter w;
-  write_state(w, true);
+  write_state(w);
   return crc32(reinterpret_cast<const std::uint8_t*>(w.bytes().data()), w.bytes().size());
 }
 

@@ -70,7 +70,7 @@ class Trainer {
   Generator& generator() { return g_; }
 
  private:
-  void write_state(nn::ByteWriter& w, bool with_counters) const;
+  void write_state(nn::ByteWriter& w) const;
   void read_state(nn::ByteReader& r);
 
   TrainConfig config_;

@@ -37,8 +37,6 @@ class Dense {
   Mat forward(const Mat& x);
   Mat backward(const Mat& dy);
   std::vector<Param*> params() { return {&w, &b}; }
-  int in_features() const { return static_cast<int>(w.value.cols()); }
-  int out_features() const { return static_cast<int>(w.value.rows()); }
 
   Param w;  // out x in
   Param b;  // out x 1
