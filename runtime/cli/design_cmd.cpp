@@ -159,12 +159,15 @@ struct DesignCmd {
   bool as_json = false, sheet = false;
   std::string iface, inventory_log;
   InventoryOptions inventory_options;
+  const CLI::Option* timeout_periods = nullptr;  // given: needs a bus or a log to time out on
 
   void run() const {
     // Inputs first, so a usage problem is reported before any file is read.
     ModuleLimits limits = parse_limits_or_throw(max);
     if (!terrain_seed && terrain_file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
     if (hedge >= count) throw UsageError("--hedge " + std::to_string(hedge) + ": must be less than --count (" + std::to_string(count) + ")");
+    if (timeout_periods && timeout_periods->count() > 0 && iface.empty() && inventory_log.empty())
+      throw UsageError("--timeout-periods needs --iface or --inventory-log");
     std::optional<LiveInventory> inventory;
     if (!iface.empty() || !inventory_log.empty()) {
       LiveInventory inv;
@@ -334,9 +337,9 @@ void register_design_commands(CLI::App& app) {
   c->add_option("--listen-ms", cmd->inventory_options.listen_ms, "with --iface: listen this long before designing")
       ->check(CLI::Range(1, 600000))
       ->needs(iface);
-  c->add_option("--timeout-periods", cmd->inventory_options.tracker.timeout_periods,
-                "a module unseen for this many heartbeat periods is unavailable")
-      ->check(CLI::Range(1, 100));
+  cmd->timeout_periods = c->add_option("--timeout-periods", cmd->inventory_options.tracker.timeout_periods,
+                                       "with --iface or --inventory-log: a module unseen for this many heartbeat periods is unavailable")
+                             ->check(CLI::Range(1, 100));
   c->callback([cmd] { cmd->run(); });
 }
 

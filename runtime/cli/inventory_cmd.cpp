@@ -104,7 +104,7 @@ bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* en
   }
   std::string line;
   line.reserve(kMaxLogLine + 1);
-  int number = 0;
+  int number = 0, frames = 0;
   *end_us = 0;
   // Reads at most kMaxLogLine characters of a line; false at the end of the file.
   auto next_line = [&in, &line]() {
@@ -132,10 +132,16 @@ bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* en
       return false;
     }
     tracker->on_frame(rec.frame, rec.time_us);
+    ++frames;
     if (rec.time_us > *end_us) *end_us = rec.time_us;
   }
   if (in.bad()) {
     *error = path + ": read error: " + std::strerror(errno);
+    return false;
+  }
+  // An empty log is not a bus on which nothing answered: limits of zero would design an empty robot.
+  if (frames == 0) {
+    *error = path + ": no CAN frames in it: not a candump -L log of a bus";
     return false;
   }
   return true;
@@ -423,7 +429,7 @@ void register_inventory_command(CLI::App& app) {
   auto cmd = std::make_shared<Cmd>();
   CLI::App* sub = app.add_subcommand("inventory", "modules heard on the CAN bus (or in a candump -L log)");
   sub->add_option("--iface", cmd->iface, "SocketCAN interface to listen on, e.g. can0");
-  sub->add_option("--replay", cmd->replay, "candump -L log to replay instead of a live bus");
+  auto* replay = sub->add_option("--replay", cmd->replay, "candump -L log to replay instead of a live bus");
   auto* watch_flag = sub->add_flag("--watch", cmd->watch, "keep listening: redraw in place on a terminal, reprint on changes when piped");
   auto* json_flag = sub->add_flag("--json", cmd->display.json_out, "JSON (one object per line with --watch)");
   sub->add_flag("--limits", cmd->display.limits_only, "print only the design limits, e.g. leg=4,wheel=2,legwheel=2 (the JSON holds them too)")
@@ -434,7 +440,8 @@ void register_inventory_command(CLI::App& app) {
       ->needs(report_flag);
   sub->add_option("--listen-ms", cmd->options.listen_ms, "without --watch: listen this long, then print")
       ->check(CLI::Range(1, 600000))
-      ->excludes(watch_flag);
+      ->excludes(watch_flag)
+      ->excludes(replay);
   sub->add_option("--duration-ms", cmd->duration_ms, "with --watch: stop after this long (0 = until interrupted)")
       ->check(CLI::Range(0, 86400000))
       ->needs(watch_flag);

@@ -40,6 +40,10 @@ check bad-timeout 2 "--timeout-periods" -- "$R" inventory --replay "$F/healthy.l
 check missing-log 1 "$d/none.log: cannot open" -- "$R" inventory --replay "$d/none.log"
 { head -3 "$F/healthy.log"; echo "(1700000000.5) can0 7O1#00"; } >"$d/garbage.log"
 check garbage-log 1 "$d/garbage.log:4: not a candump -L line" -- "$R" inventory --replay "$d/garbage.log"
+# A log without a frame is no bus: limits of zero from it designed an empty robot, exit 0.
+printf '\n\n' >"$d/empty.log"
+check empty-log 1 "$d/empty.log: no CAN frames in it" -- "$R" inventory --replay "$d/empty.log"
+check replay-listen 2 "--replay excludes --listen-ms" -- "$R" inventory --replay "$F/healthy.log" --listen-ms 5
 check missing-iface 1 "can9: no such CAN interface" -- "$R" inventory --iface can9
 
 check healthy 0 "" -- "$R" inventory --replay "$F/healthy.log" --limits && out_has healthy-limits "leg=4,wheel=2,legwheel=2"
@@ -95,6 +99,8 @@ log_as_max head-log --head 3
 grep -q '"ranking":"predicted_j"' "$d/head-log-log.json" && ok || bad head-log "the head model did not rank by predicted J"
 check design-log-missing 1 "$d/none.log: cannot open" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$d/none.log"
 check design-both 2 "excludes" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --iface can0
+check design-empty-log 1 "$d/empty.log: no CAN frames in it" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$d/empty.log"
+check design-timeout-alone 2 "--timeout-periods needs --iface or --inventory-log" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --timeout-periods 5
 check design-missing-iface 1 "can9: no such CAN interface" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --iface can9
 
 # Oversized logs are refused before they are read: the file by its size (a sparse file), a
