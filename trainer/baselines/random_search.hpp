@@ -10,7 +10,8 @@
 namespace robogan::baselines {
 
 std::vector<Design> random_designs(int n, Rng& rng);
-// A uniformly random design within the limits (by rejection; all-none always qualifies). The
+// A random design within the limits: uniform by rejection, and after 256 rejected draws (tight
+// limits) drawn port by port among the types still allowed, which is no longer uniform. The
 // paper's fallback when a method proposes nothing that satisfies an emergency constraint.
 Design random_feasible_design(const ModuleLimits& limits, Rng& rng);
 

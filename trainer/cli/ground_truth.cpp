@@ -19,7 +19,7 @@ namespace robogan::cli {
 
 namespace fs = std::filesystem;
 
-// The exhaustive table of one terrain: J of every design, by design index.
+// The file name of one terrain's exhaustive table under a J (its episodes, duration, controller).
 std::string table_name(std::uint64_t seed, const gan::TrainConfig& c) {
   std::string name = "exhaustive-seed" + std::to_string(seed) + "-e" + std::to_string(c.episodes);
   if (c.duration_s != 20.0 || c.dt_s != 0.02) {

@@ -286,7 +286,7 @@ constexpr const char* kBestHelp = "use best.bin, the checkpoint that scored best
 const char* checkpoint_file(bool best) { return best ? "best.bin" : "checkpoint.bin"; }
 
 // The generator of a model file as the writer's weights: what export --model re-exports with a
-// new performance head. `file` has passed the runtime's loader.
+// new performance head. `m` has passed the runtime's loader.
 GeneratorWeights generator_of(const runtime::Model& m) {
   namespace fm = robogan::model;
   const fm::Model& f = *m.flatbuffer();

@@ -2,7 +2,8 @@
 //
 // Generator: for each latent z_i, M designs x_im are drawn from the per-port softmax; their
 // importance weights are w_im = softmax over m of the discriminator's logit l(x_im) (the logit is
-// log D/(1-D), so this is D/(1-D) normalised over the M samples, paper eq. 2); no gradient flows
+// log D/(1-D), so this is D/(1-D) normalised over the M samples; the paper's eq. 2 writes the
+// same idea with D / sum D, METHOD.md); no gradient flows
 // through the weights. L_G = -mean_i sum_m w_im log P(x_im | z_i, T).
 // Discriminator: binary cross-entropy, evolved designs labelled real, generated ones fake (eq. 3).
 #pragma once
