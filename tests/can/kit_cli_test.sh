@@ -17,6 +17,8 @@ printf 'fa\033[2Jil 1\n' >"$dir/escape"
 check script-escape-quoted 1 'unknown command "fa?[2Jil"' -- "$K" --iface vcan0 --kit leg:2 --script "$dir/escape" --log "$dir/esc.log"
 ! grep -q $'\033' "$dir/err" && ok || bad "an escape byte of the script reached stderr"
 check script-missing 1 "$dir/none: cannot open" -- "$K" --iface vcan0 --kit leg:2 --script "$dir/none" --log "$dir/none.log"
+# A script that is no text of lines (here endless NUL bytes) is refused at once; it used to fill memory.
+check script-endless 1 "/dev/zero:1: line longer than 256 characters" -- timeout 20 "$K" --iface vcan0 --kit leg:2 --script /dev/zero --log "$dir/zero.log"
 
 echo "kit_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -107,7 +107,22 @@ std::vector<Command> read_script(const Setup& setup) {
   std::string line;
   int number = 1;
   errno = 0;  // what a failed read leaves there is that read's reason
-  for (; std::getline(in, line); ++number) {
+  // A script line is a few words; a longer one (a binary file, /dev/zero) is refused before it
+  // takes memory.
+  constexpr std::size_t kMaxScriptLine = 256;
+  auto next_line = [&in, &line] {
+    line.clear();
+    for (int c = in.get(); c != std::char_traits<char>::eof(); c = in.get()) {
+      if (c == '\n') return true;
+      line.push_back(static_cast<char>(c));
+      if (line.size() > kMaxScriptLine) return true;
+    }
+    return !line.empty();
+  };
+  for (; next_line(); ++number) {
+    if (line.size() > kMaxScriptLine)
+      throw cli::Failure(setup.script_path + ":" + std::to_string(number) + ": line longer than " + std::to_string(kMaxScriptLine) +
+                         " characters: not a kit script");
     try {
       std::optional<Command> c = parse_command(line);
       if (!c) continue;
