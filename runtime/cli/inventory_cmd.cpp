@@ -106,17 +106,7 @@ bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* en
   line.reserve(kMaxLogLine + 1);
   int number = 0, frames = 0;
   *end_us = 0;
-  // Reads at most kMaxLogLine characters of a line; false at the end of the file.
-  auto next_line = [&in, &line]() {
-    line.clear();
-    for (int c = in.get(); c != std::char_traits<char>::eof(); c = in.get()) {
-      if (c == '\n') return true;
-      if (line.size() > kMaxLogLine) return true;  // too long: reported below
-      line.push_back(static_cast<char>(c));
-    }
-    return !line.empty();
-  };
-  while (next_line()) {
+  while (read_line_at_most(in, kMaxLogLine, &line)) {
     ++number;
     if (line.size() > kMaxLogLine) {
       *error = path + ":" + std::to_string(number) + ": line longer than " + std::to_string(kMaxLogLine) + " characters: not a candump -L log";

@@ -71,6 +71,16 @@ std::string byte_size_text(std::uintmax_t bytes) {
   return b;
 }
 
+bool read_line_at_most(std::istream& in, std::size_t max_chars, std::string* line) {
+  line->clear();
+  for (int c = in.get(); c != std::char_traits<char>::eof(); c = in.get()) {
+    if (c == '\n') return true;
+    line->push_back(static_cast<char>(c));
+    if (line->size() > max_chars) return true;
+  }
+  return !line->empty();
+}
+
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error) {
   std::string tmp = path + std::string(kTempSuffix);
   // Reports errno of the failed call, not of the cleanup after it.

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -78,6 +79,21 @@ TEST(AtomicFile, ResumeRemovesOnlyTheTemporariesOfInterruptedWrites) {
   EXPECT_FALSE(fs::exists(d / "checkpoint.bin.tmp.AbC123"));
   EXPECT_FALSE(fs::exists(d / "runs.json.tmp.x1Y2z3"));
   for (const char* kept : {"checkpoint.bin", "notes.tmp.txt", "a.tmp.AbC12", "sub/b.tmp.AbC123"}) EXPECT_TRUE(fs::exists(d / kept)) << kept;
+}
+
+TEST(AtomicFile, LinesAreReadNoFurtherThanTheLimit) {
+  std::istringstream in("ab\n\n" + std::string(100, 'x') + "\nlast");
+  std::string line;
+  ASSERT_TRUE(read_line_at_most(in, 8, &line));
+  EXPECT_EQ(line, "ab");
+  ASSERT_TRUE(read_line_at_most(in, 8, &line));
+  EXPECT_EQ(line, "");
+  ASSERT_TRUE(read_line_at_most(in, 8, &line));
+  EXPECT_EQ(line.size(), 9u);  // stopped one past the limit: the caller refuses the line
+  std::istringstream end("last");
+  ASSERT_TRUE(read_line_at_most(end, 8, &line));
+  EXPECT_EQ(line, "last");  // a last line without its newline
+  EXPECT_FALSE(read_line_at_most(end, 8, &line));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "robogan/atomic_file.hpp"
 #include "robogan/cli_errors.hpp"
 #include "robogan/random.hpp"
 
@@ -110,16 +111,7 @@ std::vector<Command> read_script(const Setup& setup) {
   // A script line is a few words; a longer one (a binary file, /dev/zero) is refused before it
   // takes memory.
   constexpr std::size_t kMaxScriptLine = 256;
-  auto next_line = [&in, &line] {
-    line.clear();
-    for (int c = in.get(); c != std::char_traits<char>::eof(); c = in.get()) {
-      if (c == '\n') return true;
-      line.push_back(static_cast<char>(c));
-      if (line.size() > kMaxScriptLine) return true;
-    }
-    return !line.empty();
-  };
-  for (; next_line(); ++number) {
+  for (; read_line_at_most(in, kMaxScriptLine, &line); ++number) {
     if (line.size() > kMaxScriptLine)
       throw cli::Failure(setup.script_path + ":" + std::to_string(number) + ": line longer than " + std::to_string(kMaxScriptLine) +
                          " characters: not a kit script");

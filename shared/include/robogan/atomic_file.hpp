@@ -4,7 +4,9 @@
 // killed mid-write (kill -9) leaves it behind for remove_interrupted_writes.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <istream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,6 +24,10 @@ std::string byte_size_text(std::uintmax_t bytes);
 // file is for the reader to report).
 std::optional<std::string> oversize_error(const std::string& path, std::uintmax_t max_bytes,
                                           const std::string& limit_text = "allowed");
+// One line of a text input, without its newline, read no further than max_chars + 1 characters:
+// a longer line (a binary file, /dev/zero) stops there, so line->size() > max_chars says so before
+// it takes memory. False at the end of the input with nothing read.
+bool read_line_at_most(std::istream& in, std::size_t max_chars, std::string* line);
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error);
 // fsync of a file that is appended to (a run's metrics.csv), before the checkpoint that counts
 // its rows is written: after a power cut the rows are on disk if the checkpoint is.
