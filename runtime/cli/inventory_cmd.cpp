@@ -89,11 +89,10 @@ LiveInventory snapshot(const can::Tracker& tracker, can::TimeUs now_us, const st
 // A log is read line by line, never whole, but a field computer still refuses one that is
 // larger than half a day of a busy bus, or a "line" longer than any candump -L line (CAN FD:
 // 64 data bytes, 128 hex digits), before spending memory on it.
-constexpr std::uintmax_t kMaxLogBytes = std::uintmax_t{256} << 20;
 constexpr std::size_t kMaxLogLine = 512;
 
 bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* end_us, std::string* error) {
-  if (auto too_large = oversize_error(path, kMaxLogBytes, "a candump log may be")) {
+  if (auto too_large = oversize_error(path, can::kMaxLogBytes, "a candump log may be")) {
     *error = *too_large;
     return false;
   }
@@ -105,6 +104,7 @@ bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* en
   std::string line;
   line.reserve(kMaxLogLine + 1);
   int number = 0, frames = 0;
+  char first_iface[can::kInterfaceNameMax + 1] = {};
   *end_us = 0;
   while (read_line_at_most(in, kMaxLogLine, &line)) {
     ++number;
@@ -119,6 +119,13 @@ bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* en
       std::string shown;
       for (char c : line.substr(0, 60)) shown += (c >= 0x20 && c < 0x7F) ? c : '?';
       *error = path + ":" + std::to_string(number) + ": not a candump -L line (" + can::to_string(st) + "): " + shown;
+      return false;
+    }
+    // A `candump -L any` log holds several buses, each a robot with node ids of its own.
+    if (frames == 0) std::memcpy(first_iface, rec.iface, sizeof first_iface);
+    else if (std::strcmp(first_iface, rec.iface) != 0) {
+      *error = path + ":" + std::to_string(number) + ": frames of " + rec.iface + " after " + first_iface +
+               ": a log of one bus is needed (keep one: grep ' " + first_iface + " ' " + path + ")";
       return false;
     }
     tracker->on_frame(rec.frame, rec.time_us);

@@ -43,6 +43,10 @@ check garbage-log 1 "$d/garbage.log:4: not a candump -L line" -- "$R" inventory 
 # A log without a frame is no bus: limits of zero from it designed an empty robot, exit 0.
 printf '\n\n' >"$d/empty.log"
 check empty-log 1 "$d/empty.log: no CAN frames in it" -- "$R" inventory --replay "$d/empty.log"
+# A `candump -L any` log of two buses (two robots' node ids) is refused, not merged.
+{ cat "$F/healthy.log"; sed -n 1p "$F/healthy.log" | sed 's/ can0 / can1 /'; } >"$d/two-buses.log"
+check two-buses 1 "$d/two-buses.log:$(($(wc -l <"$F/healthy.log") + 1)): frames of can1 after can0: a log of one bus is needed" -- "$R" inventory --replay "$d/two-buses.log"
+check two-buses-design 1 "frames of can1 after can0" -- "$R" design --terrain-seed 1001 --inventory-log "$d/two-buses.log"
 check replay-listen 2 "--replay excludes --listen-ms" -- "$R" inventory --replay "$F/healthy.log" --listen-ms 5
 check missing-iface 1 "can9: no such CAN interface" -- "$R" inventory --iface can9
 

@@ -19,6 +19,10 @@ check script-escape-quoted 1 'unknown command "fa?[2Jil"' -- "$K" --iface vcan0 
 check script-missing 1 "$dir/none: cannot open" -- "$K" --iface vcan0 --kit leg:2 --script "$dir/none" --log "$dir/none.log"
 # A script that is no text of lines (here endless NUL bytes) is refused at once; it used to fill memory.
 check script-endless 1 "/dev/zero:1: line longer than 256 characters" -- timeout 20 "$K" --iface vcan0 --kit leg:2 --script /dev/zero --log "$dir/zero.log"
+# A log larger than robogan reads back is refused before it fills memory, and none is written.
+printf 'sleep 700000\n' >"$dir/long"
+check log-too-large 1 "--log $dir/long.log: the log would pass 256 MiB" -- timeout 60 "$K" --iface vcan0 --kit leg:127 --period-ms 10 --script "$dir/long" --log "$dir/long.log"
+[ ! -e "$dir/long.log" ] && ok || bad "a refused log was written"
 
 echo "kit_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

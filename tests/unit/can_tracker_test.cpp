@@ -130,6 +130,20 @@ TEST(CanTracker, LostFramesAreNotDuplicates) {
   EXPECT_EQ(b.tracker.stats().counter_anomalies, 0u);
 }
 
+TEST(CanTracker, APeriodChangeIsAReconfigurationNotADuplicate) {
+  Bus b;
+  const auto beat = [&b](can::TimeUs t, std::uint16_t period_ms) {
+    b.beat(7, t, can::ModuleType::kWheel, can::NmtState::kOperational, can::Health::kOk, period_ms);
+  };
+  for (int i = 0; i < 5; ++i) beat(i * 100 * kMs, 100);
+  beat(500 * kMs, 1000);  // reconfigured to 1 s heartbeats, counter still stepping by one
+  EXPECT_EQ(b.at(7, 500 * kMs), Availability::kAvailable);
+  EXPECT_EQ(b.tracker.stats().counter_anomalies, 0u);
+  // Its timeout follows the new period: 3 s, not 300 ms.
+  EXPECT_EQ(b.at(7, 3400 * kMs), Availability::kAvailable);
+  EXPECT_EQ(b.at(7, 3500 * kMs + 1), Availability::kTimedOut);
+}
+
 TEST(CanTracker, ConflictingTypesAreNeverTrusted) {
   Bus b;
   b.beat(6, 0, can::ModuleType::kLeg);

@@ -12,7 +12,7 @@ namespace {
 
 class LogSink : public FrameSink {
  public:
-  LogSink(std::string* out, const std::string& iface) : out_(out), iface_(iface) {}
+  LogSink(std::string* out, const Setup& setup) : out_(out), iface_(setup.iface), path_(setup.log_path) {}
   bool send(const can::Frame& frame, TimeUs now_us) override {
     can::LogRecord r;
     r.time_us = now_us;
@@ -20,6 +20,10 @@ class LogSink : public FrameSink {
     r.frame = frame;
     char line[128];
     const std::size_t n = can::format_candump_line(r, line, sizeof line);
+    // Held in memory until the atomic write, so bounded by what a field computer reads back.
+    if (out_->size() + n + 1 > can::kMaxLogBytes)
+      throw cli::Failure("--log " + path_ + ": the log would pass " + byte_size_text(can::kMaxLogBytes) +
+                         ", more than robogan reads from a candump log: shorten the script or set --duration-ms");
     out_->append(line, n);
     out_->push_back('\n');
     return true;
@@ -28,6 +32,7 @@ class LogSink : public FrameSink {
  private:
   std::string* out_;
   const std::string& iface_;
+  const std::string& path_;
 };
 
 }  // namespace
@@ -37,7 +42,7 @@ void run_log(const Setup& setup) {
   const TimeUs end_us = setup.duration_ms ? start_us + setup.duration_ms * 1000LL : 0;
   log_event(start_us, start_text(setup));
   std::string log;  // written whole at the end, atomically: no half log on a failure
-  LogSink sink(&log, setup.iface);
+  LogSink sink(&log, setup);
   Kit kit(setup, start_us, sink);
   Script script(setup.script, start_us);
   // Jump from event to event: a command, a heartbeat or the end.

@@ -84,8 +84,9 @@ void Tracker::on_heartbeat(const Heartbeat& hb, TimeUs t) {
     suspect(r, Availability::kConflict, t);
     return;  // neither announcement is trusted; the record keeps the first module's state
   } else if (hb.state != NmtState::kBootUp) {
+    // A new period alone is a reconfiguration (CANopen 1017h needs no reboot): the timeout follows it.
     const std::uint8_t step = static_cast<std::uint8_t>(hb.counter - r.last_counter);
-    if (step == 0 || step > 128 || hb.period_ms != r.period_ms) {
+    if (step == 0 || step > 128) {
       ++stats_.counter_anomalies;
       ++r.counter_anomalies;
       suspect(r, Availability::kDuplicate, t);

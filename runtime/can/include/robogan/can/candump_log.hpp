@@ -11,6 +11,9 @@
 namespace robogan::can {
 
 inline constexpr std::size_t kInterfaceNameMax = 15;  // IFNAMSIZ - 1
+// The largest log a field computer reads (`robogan inventory --replay`, `design --inventory-log`):
+// half a day of a busy bus. robogan-kit --log writes no larger one.
+inline constexpr std::uint64_t kMaxLogBytes = std::uint64_t{256} << 20;
 
 struct LogRecord {
   TimeUs time_us = 0;
