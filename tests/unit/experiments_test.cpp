@@ -251,6 +251,11 @@ TEST(Claims, HeldOrNotByTheFigures) {
   auto claims = check_claims(s);
   ASSERT_EQ(claims.size(), 5u);
   for (const auto& c : claims) EXPECT_TRUE(c.held) << c.text << ": " << c.evidence;
+  // Each claim quotes the paper's Tables I and II, as the committed reports do.
+  const char* quoted[] = {"(paper: 5.73 vs 5.63 m)", "paper: 5.8 against 1.2 and 2.7)",
+                          "; paper: 5.36 m against at most 3.10 m)", "; paper: 5.36 m against at most 3.10 m)",
+                          "(paper: 0.003 min against 71.9 min)"};
+  for (int i = 0; i < 5; ++i) EXPECT_NE(claims[i].text.find(quoted[i]), std::string::npos) << claims[i].text;
   s[3].max_j.mean = 5.5;   // below GA-50
   s[3].distinct.mean = 5;  // less than twice Q-learning's 2.7
   s[3].query_s_median = 0.02;  // 5,000x faster only

@@ -203,6 +203,37 @@ std::vector<MethodSummary> summarise(const std::vector<MethodInfo>& methods, con
 }
 
 namespace {
+// The paper's Tables I and II (NaN: not given).
+struct PaperFigures {
+  const char* name;
+  double max_j_m, max_j_sd, distinct, distinct_sd, emergency_m, emergency_sd, runtime_min, runtime_sd;
+};
+constexpr PaperFigures kPaper[] = {
+    {"random", 0.72, 0.64, kNaN, kNaN, 0.63, 0.69, kNaN, kNaN},
+    {"ga-20", 4.21, 1.43, 1.8, 0.8, kNaN, kNaN, 25.4, 0.7},
+    {"ga-50", 5.63, 0.34, 2.0, 1.4, kNaN, kNaN, 71.9, 1.3},
+    {"ga-crowding", 5.33, 0.25, 6.4, 1.3, kNaN, kNaN, 97.6, 2.1},
+    {"fit2form", 4.03, 0.91, 1.2, 0.2, 2.55, 1.31, kNaN, kNaN},
+    {"q-learning", 4.31, 0.26, 2.7, 0.9, 3.10, 0.92, kNaN, kNaN},
+    {"molgan", 3.82, 0.55, 1.8, 0.3, 2.93, 1.00, kNaN, kNaN},
+    {"robogan", 5.10, 0.42, 2.2, 0.7, 3.77, 1.18, 0.003, kNaN},
+    {"robogan-crowding", 5.73, 0.22, 5.8, 1.5, 5.36, 0.52, 0.003, kNaN},
+};
+const PaperFigures* paper_of(const std::string& name) {
+  for (const PaperFigures& p : kPaper)
+    if (name == p.name) return &p;
+  return nullptr;
+}
+// A row the claims quote, which kPaper has.
+const PaperFigures& paper(const char* name) { return *paper_of(name); }
+// The most any of the paper's baselines kept under its emergency constraints.
+double paper_best_baseline_emergency_m() {
+  double best = 0;
+  for (const PaperFigures& p : kPaper)
+    if (std::string(p.name).rfind("robogan", 0) != 0 && std::isfinite(p.emergency_m)) best = std::max(best, p.emergency_m);
+  return best;
+}
+
 const MethodSummary* find(const std::vector<MethodSummary>& s, const std::string& name) {
   for (const auto& m : s)
     if (m.info.name == name) return &m;
@@ -216,7 +247,8 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
   const MethodSummary* ga50 = find(s, "ga-50");
   if (!crowd) return out;
   if (ga50) {
-    Claim c{"RoboGAN-crowding's quality is at least GA-50's (paper: 5.73 vs 5.63 m)", crowd->max_j.mean >= ga50->max_j.mean,
+    Claim c{"RoboGAN-crowding's quality is at least GA-50's (paper: " + fmt("%.2f", paper("robogan-crowding").max_j_m) + " vs " +
+                fmt("%.2f", paper("ga-50").max_j_m) + " m)", crowd->max_j.mean >= ga50->max_j.mean,
             "max distance " + pm(crowd->max_j) + " m against " + pm(ga50->max_j) + " m"};
     out.push_back(c);
   }
@@ -230,9 +262,10 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
         names += m->info.label;
         names += " " + pm(m->distinct, "%.1f");
       }
-    // "Far more": at least twice the best single-design learner (paper: 5.8 against 1.2 and 2.7).
+    // "Far more": at least twice the best single-design learner.
     out.push_back({"RoboGAN-crowding finds far more distinct solutions than the single-design learners (at least twice as "
-                   "many; paper: 5.8 against 1.2 and 2.7)",
+                   "many; paper: " + fmt("%.1f", paper("robogan-crowding").distinct) + " against " + fmt("%.1f", paper("fit2form").distinct) +
+                       " and " + fmt("%.1f", paper("q-learning").distinct) + ")",
                    crowd->distinct.mean >= 2 * single, "RoboGAN-crowding " + pm(crowd->distinct, "%.1f") + "; " + names});
   }
   for (const bool exact : {false, true}) {
@@ -248,12 +281,14 @@ std::vector<Claim> check_claims(const std::vector<MethodSummary>& s) {
     }
     out.push_back({std::string("RoboGAN-crowding is the best real-time method under emergency constraints (") +
                        (exact ? "each method queried with the limits: the runtime's constrained sampler" : "the paper's filter and random fallback") +
-                       "; paper: 5.36 m against at most 3.10 m)",
+                       "; paper: " + fmt("%.2f", paper("robogan-crowding").emergency_m) + " m against at most " +
+                       fmt("%.2f", paper_best_baseline_emergency_m()) + " m)",
                    best, "RoboGAN-crowding " + fmt("%.2f", value(*crowd)) + " m; " + others});
   }
   if (ga50) {
     const double ratio = ga50->runtime_s / crowd->query_s_median;
-    out.push_back({"A RoboGAN query is at least 10,000x faster than a GA-50 search (paper: 0.003 min against 71.9 min)",
+    out.push_back({"A RoboGAN query is at least 10,000x faster than a GA-50 search (paper: " +
+                       fmt("%g", paper("robogan-crowding").runtime_min) + " min against " + fmt("%.1f", paper("ga-50").runtime_min) + " min)",
                    std::isfinite(ratio) && ratio >= 1e4,
                    "GA-50 " + seconds(ga50->runtime_s) + " (one core; timed run scaled to the mean simulations), RoboGAN-crowding " +
                        seconds(crowd->query_s_median) + " (runtime query, median): " + fmt("%.3g", ratio) + "x"});
@@ -347,27 +382,6 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          "over training seeds; for the others, ± over runs. The query-to-query spread is in its own table.";
 }
 
-// The paper's Tables I and II (NaN: not given).
-struct PaperFigures {
-  const char* name;
-  double max_j_m, max_j_sd, distinct, distinct_sd, emergency_m, emergency_sd, runtime_min, runtime_sd;
-};
-constexpr PaperFigures kPaper[] = {
-    {"random", 0.72, 0.64, kNaN, kNaN, 0.63, 0.69, kNaN, kNaN},
-    {"ga-20", 4.21, 1.43, 1.8, 0.8, kNaN, kNaN, 25.4, 0.7},
-    {"ga-50", 5.63, 0.34, 2.0, 1.4, kNaN, kNaN, 71.9, 1.3},
-    {"ga-crowding", 5.33, 0.25, 6.4, 1.3, kNaN, kNaN, 97.6, 2.1},
-    {"fit2form", 4.03, 0.91, 1.2, 0.2, 2.55, 1.31, kNaN, kNaN},
-    {"q-learning", 4.31, 0.26, 2.7, 0.9, 3.10, 0.92, kNaN, kNaN},
-    {"molgan", 3.82, 0.55, 1.8, 0.3, 2.93, 1.00, kNaN, kNaN},
-    {"robogan", 5.10, 0.42, 2.2, 0.7, 3.77, 1.18, 0.003, kNaN},
-    {"robogan-crowding", 5.73, 0.22, 5.8, 1.5, 5.36, 0.52, 0.003, kNaN},
-};
-const PaperFigures* paper_of(const std::string& name) {
-  for (const PaperFigures& p : kPaper)
-    if (name == p.name) return &p;
-  return nullptr;
-}
 std::string paper_pm(double mean, double sd, const char* f = "%.2f") {
   if (!std::isfinite(mean)) return "–";
   return std::isfinite(sd) ? fmt(f, mean) + " ± " + fmt(f, sd) : fmt(f, mean);
