@@ -2,7 +2,6 @@
 
 #include "baselines/random_search.hpp"
 #include "gan/adversarial_updates.hpp"
-#include "nn/state_io.hpp"
 
 namespace robogan::baselines {
 
@@ -30,20 +29,12 @@ LearnedBaseline::StepResult MolGan::train_step(const gan::TerrainBatch& batch, s
 }
 
 void MolGan::write_state(nn::ByteWriter& w) const {
-  auto& self = const_cast<MolGan&>(*this);  // params() hands out mutable pointers; we only read
-  nn::write_params(w, self.g_.params());
-  nn::write_norm_stats(w, self.g_.norms());
-  nn::write_params(w, self.d_.params());
-  nn::write_adam(w, g_opt_);
-  nn::write_adam(w, d_opt_);
+  auto& self = const_cast<MolGan&>(*this);  // write_gan_state only reads the networks
+  gan::write_gan_state(w, self.g_, self.d_, g_opt_, d_opt_);
 }
 
 void MolGan::read_state(nn::ByteReader& r) {
-  nn::read_params(r, g_.params());
-  nn::read_norm_stats(r, g_.norms());
-  nn::read_params(r, d_.params());
-  nn::read_adam(r, g_opt_);
-  nn::read_adam(r, d_opt_);
+  gan::read_gan_state(r, g_, d_, g_opt_, d_opt_);
 }
 
 }  // namespace robogan::baselines

@@ -1,6 +1,7 @@
 #include "gan/adversarial_updates.hpp"
 
 #include "nn/port_softmax.hpp"
+#include "nn/state_io.hpp"
 
 namespace robogan::gan {
 
@@ -43,6 +44,22 @@ BganGeneratorLoss bgan_generator_gradient(Discriminator& d, const Mat& maps, con
   BganGeneratorLoss gl = bgan_generator_loss(logits, samples, sl, samples_per_z);
   nn::zero_grad(d.params());
   return gl;
+}
+
+void write_gan_state(nn::ByteWriter& w, Generator& g, Discriminator& d, const nn::Adam& g_opt, const nn::Adam& d_opt) {
+  nn::write_params(w, g.params());
+  nn::write_norm_stats(w, g.norms());
+  nn::write_params(w, d.params());
+  nn::write_adam(w, g_opt);
+  nn::write_adam(w, d_opt);
+}
+
+void read_gan_state(nn::ByteReader& r, Generator& g, Discriminator& d, nn::Adam& g_opt, nn::Adam& d_opt) {
+  nn::read_params(r, g.params());
+  nn::read_norm_stats(r, g.norms());
+  nn::read_params(r, d.params());
+  nn::read_adam(r, g_opt);
+  nn::read_adam(r, d_opt);
 }
 
 }  // namespace robogan::gan

@@ -12,7 +12,6 @@
 #include "gan/policy_gradient.hpp"
 #include "gan/terrain_batch.hpp"
 #include "nn/port_softmax.hpp"
-#include "nn/state_io.hpp"
 #include "robogan/model_format.hpp"
 #include "robogan/terrain.hpp"
 #include "sim/j_identity.hpp"
@@ -221,21 +220,13 @@ constexpr std::uint32_t kCheckpointVersion = 2;
 }  // namespace
 
 void Trainer::write_state(nn::ByteWriter& w) const {
-  auto& self = const_cast<Trainer&>(*this);  // params() hands out mutable pointers; we only read
-  nn::write_params(w, self.g_.params());
-  nn::write_norm_stats(w, self.g_.norms());
-  nn::write_params(w, self.d_.params());
-  nn::write_adam(w, g_opt_);
-  nn::write_adam(w, d_opt_);
+  auto& self = const_cast<Trainer&>(*this);  // write_gan_state only reads the networks
+  gan::write_gan_state(w, self.g_, self.d_, g_opt_, d_opt_);
   w.i64(iteration_);
 }
 
 void Trainer::read_state(nn::ByteReader& r) {
-  nn::read_params(r, g_.params());
-  nn::read_norm_stats(r, g_.norms());
-  nn::read_params(r, d_.params());
-  nn::read_adam(r, g_opt_);
-  nn::read_adam(r, d_opt_);
+  gan::read_gan_state(r, g_, d_, g_opt_, d_opt_);
   iteration_ = static_cast<int>(r.i64());
 }
 
