@@ -140,6 +140,10 @@ check table-escape-quoted 1 'bad design "?[2J?[31mEVIL"' -- "$T" "${L[@]}" --gro
 ! grep -q $'\033' "$dir/err" && pass=$((pass+1)) || { echo "FAIL an escape byte reached stderr"; fail=$((fail+1)); }
 awk -F, -v OFS=, 'NR == 4 { d = $2 } NR == 5 { $2 = d } { print }' "$t2" >"$dir/bad-twice/$(basename "$t2")"
 check table-design-twice 1 "appears twice" -- "$T" "${L[@]}" --ground-truth "$dir/bad-twice"
+# A row an older build wrote for a failed worker (J 0) is no J: the table is refused, not trusted.
+mkdir -p "$dir/bad-worker"
+awk -F, -v OFS=, 'NR == 6 { d = $2; $3 = 0; $4 = "worker_failed" } { print }' "$t2" >"$dir/bad-worker/$(basename "$t2")"
+check table-worker-failed 1 "row 4: design $(sed -n 6p "$t2" | cut -d, -f2) holds no J (its worker failed); delete it to recompute" -- "$T" "${L[@]}" --ground-truth "$dir/bad-worker"
 sed 's/$/\r/' "$t2" >"$dir/crlf/$(basename "$t2")"
 check table-crlf 0 "" -- "$T" "${L[@]}" --ground-truth "$dir/crlf" --json
 [ ! -s "$dir/err" ] && cmp -s "$dir/crlf/$(basename "$t2")" <(sed 's/$/\r/' "$t2") && pass=$((pass+1)) ||

@@ -40,6 +40,16 @@ for _ in $(seq 400); do [ -f "$dir/b/metrics.csv" ] && [ "$(wc -l <"$dir/b/metri
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 killed_at=$(( $(wc -l <"$dir/b/metrics.csv") - 1 ))  # rows of iterations 0-6 when it ends
 [ "$killed_at" -ge 3 ] && [ "$killed_at" -lt 7 ] && ok || bad "kill -9 did not land mid-run (rows $killed_at of 7)"
+# SIGINT: the iteration in hand is checkpointed and the run exits 1 saying so (never 0, which a
+# script would take for a finished policy); --resume ends as the straight run.
+"$T" control-train --run-dir "$dir/i" --iterations 6 --threads 2 "${small[@]}" >"$dir/i.out" 2>"$dir/i.err" &
+pid=$!
+for _ in $(seq 400); do [ -f "$dir/i/metrics.csv" ] && [ "$(wc -l <"$dir/i/metrics.csv")" -ge 3 ] && break; sleep 0.05; done
+kill -INT $pid; wait $pid; rc=$?
+[ "$rc" -eq 1 ] && [ "$(wc -l <"$dir/i.err")" -eq 1 ] && grep -q "interrupted after iteration [0-5]; .*checkpoint.bin saved, continue with --resume" "$dir/i.err" && [ ! -s "$dir/i.out" ] && ok ||
+  { bad "SIGINT: exit $rc, want 1 and one line saying how to continue"; cat "$dir/i.err"; }
+check resume-after-sigint 0 "" -- "$T" control-train --run-dir "$dir/i" --resume --threads 2
+cmp -s "$dir/a/policy.rgc" "$dir/i/policy.rgc" && ok || bad "resumed after SIGINT: policy.rgc differs from the uninterrupted run's"
 check resume 0 "" -- "$T" control-train --run-dir "$dir/b" --resume --threads 1 --json
 cmp -s "$dir/a/policy.rgc" "$dir/b/policy.rgc" && ok || bad "resumed policy.rgc differs from the uninterrupted run's"
 # The checkpoint: byte for byte but for the wall time it records (8 bytes after the 16-byte

@@ -26,6 +26,17 @@ kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 ls "$dir/b" | grep -vq '^head-samples-0000[0-2].csv$' && bad "kill -9 left a partial file: $(ls "$dir/b")" || ok
 killed_at=$(ls "$dir/b" | grep -c '^head-samples-0000[0-2].csv$')
 [ "$killed_at" -ge 1 ] && [ "$killed_at" -lt 3 ] && ok || bad "kill -9 did not land mid-run ($killed_at of 3 chunks)"
+# SIGINT between chunks: exit 1 with one line saying how to continue, never a finished-looking 0.
+"$T" head-data --out "$dir/i" --terrains 16 --threads 2 "${small[@]}" >/dev/null 2>"$dir/i.err" &
+pid=$!
+for _ in $(seq 400); do [ -f "$dir/i/head-samples-00000.csv" ] && break; sleep 0.05; done
+kill -INT $pid; wait $pid; rc=$?
+if [ "$(ls "$dir/i" | wc -l)" -lt 8 ]; then
+  [ "$rc" -eq 1 ] && [ "$(wc -l <"$dir/i.err")" -eq 1 ] && grep -q "interrupted with [1-7] of 8 chunks in $dir/i; run the same command again to continue" "$dir/i.err" && ok ||
+    { bad "SIGINT: exit $rc, want 1 and one line"; cat "$dir/i.err"; }
+else
+  bad "SIGINT did not land mid-run: $(ls "$dir/i")"
+fi
 check data-b 0 "" -- "$T" head-data --out "$dir/b" --terrains 6 --threads 1 "${small[@]}"
 diff -r "$dir/a" "$dir/b" >/dev/null && ok || bad "resumed head-data differs from the uninterrupted run"
 check extend 0 "" -- "$T" head-data --out "$dir/b" --terrains 8 --json "${small[@]}"

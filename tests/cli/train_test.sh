@@ -134,6 +134,16 @@ validated() { tail -n +2 "$1" | cut -d, -f1 | tr '\n' ' '; }
 check resume-s 0 "" -- "$T" train --run-dir "$dir/s" --resume --threads 2 --json
 [ "$(validated "$dir/s/validation.csv")" = "7 14 " ] && ok ||
   bad "stopped at iteration $stopped_at and resumed: validated at $(validated "$dir/s/validation.csv"), want 7 14"
+# SIGINT while the validation tables are computed: the run ends after the table in hand (not
+# after all of them), exit 1, and the same command continues from the tables written.
+mkdir -p "$dir/gt-int" && cp "$dir"/gt/exhaustive-seed2001-* "$dir/gt-int/"
+vt=(train --config "$dir/tiny-paper.json" --run-dir "$dir/vi" --threads 2 --validate-seeds 2002,2001 --ground-truth "$dir/gt-int")
+"$T" "${vt[@]}" >/dev/null 2>"$dir/vi.err" &
+pid=$!
+sleep 1; kill -INT $pid; wait $pid; rc=$?
+[ "$rc" -eq 1 ] && [ "$(wc -l <"$dir/vi.err")" -eq 1 ] && grep -q "interrupted with 1 of 2 validation tables in $dir/gt-int; run the same command again to continue" "$dir/vi.err" && ok ||
+  { bad "SIGINT during the validation tables: exit $rc"; cat "$dir/vi.err"; }
+check validation-tables-continue 0 "" -- "$T" "${vt[@]}"
 check export-best 0 "" -- "$T" export --run-dir "$dir/v" --best --out "$dir/v.rgm" --json
 grep -q "\"iteration\":$(python3 -c "import json; print(json.load(open('$dir/v.json'))['best_iteration'])")," "$dir/out" && ok || bad "export --best: $(cat "$dir/out")"
 check export-best-none 1 "no best.bin" -- "$T" export --run-dir "$dir/a" --best --out "$dir/x.rgm"

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <random>
 
 #include <signal.h>
@@ -59,9 +63,47 @@ TEST(ProcessPool, ReportsProgressUpToTheTotal) {
   EXPECT_EQ(calls, jobs.size());
 }
 
+// The pids of this process's children, from /proc.
+std::vector<pid_t> children() {
+  std::vector<pid_t> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    const auto close = line.rfind(')');  // "pid (comm) state ppid ..."; comm may hold spaces
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    if (rest >> state >> ppid && ppid == getpid()) out.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return out;
+}
+
+TEST(ProcessPool, AKilledWorkersJobRunsAgainWithTheSameResult) {
+  // kill -9 of a worker mid-episode (OOM killer, an operator): its job runs on a fresh worker and
+  // every J is a straight run's, so a table or a training run is not changed by it.
+  const Terrain t = terrain_from_seed(1);
+  std::vector<EvalJob> jobs;
+  for (int i = 0; i < 6; ++i) jobs.push_back({design_from_index(i * 683), &t});
+  SimConfig c;
+  c.duration_s = 30;
+  c.early_stops = false;
+  const auto straight = SerialEvaluator(c).evaluate(jobs);
+  int killed = 0;
+  const auto res = ProcessPoolEvaluator(c, 2).evaluate(jobs, [&](std::size_t done, std::size_t) {
+    if (done != 1 || killed > 0) return;
+    for (const pid_t child : children()) killed += kill(child, SIGKILL) == 0;
+  });
+  EXPECT_GT(killed, 0);
+  EXPECT_EQ(res, straight);
+}
+
 TEST(ProcessPool, AStalledWorkerIsReplacedAndItsJobReported) {
-  // A timeout far below one episode's cost: every job's worker is killed and replaced, the call
-  // still returns, and every job says its worker failed.
+  // A timeout far below one episode's cost: every job's worker is killed and replaced, each job
+  // runs kJobAttempts times, the call still returns, and every job says its worker failed.
   const Terrain t = terrain_from_seed(1);
   const std::vector<EvalJob> jobs(3, EvalJob{*parse_design("bbbbbb"), &t});
   SimConfig slow;

@@ -235,6 +235,19 @@ std::vector<std::string> metrics_rows_for_resume(const std::string& path, int up
   return rows;
 }
 
+void refuse_worker_failures(std::span<const sim::EvalJob> jobs, const std::vector<sim::EvalResult>& res, const std::string& what) {
+  std::size_t failed = 0, first = 0;
+  for (std::size_t i = 0; i < res.size(); ++i)
+    if (res[i].reason == sim::StopReason::kWorkerFailed && failed++ == 0) first = i;
+  if (failed == 0) return;
+  char timeout[32];
+  std::snprintf(timeout, sizeof timeout, "%g", sim::kJobTimeout_s);
+  throw Failure(what + ": design " + to_string(jobs[first].design) + " on terrain " + std::to_string(terrain_id(*jobs[first].terrain)) +
+                ": its worker failed " + std::to_string(sim::kJobAttempts) + " times (a crash, or no result in " + timeout +
+                " s)" + (failed > 1 ? ", and " + std::to_string(failed - 1) + " more jobs" : std::string()) +
+                "; nothing of it is measured");
+}
+
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order,
                            const std::string& j_identity) {
   std::string out = kTableIdentityPrefix + j_identity + "\nrank,design,distance_m,stop,sim_time_s\n";

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -100,6 +101,10 @@ void add_mpi_options(CLI::App* cmd);
 inline constexpr const char* kTableIdentityPrefix = "# j: ";
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const std::vector<int>& order,
                            const std::string& j_identity);
+
+// A job whose worker failed kJobAttempts times (a crash, or a hang past kJobTimeout_s) measured
+// nothing: Failure "<what>: design D on terrain T: its worker failed twice ...", naming the first.
+void refuse_worker_failures(std::span<const sim::EvalJob> jobs, const std::vector<sim::EvalResult>& res, const std::string& what);
 
 // Whole-file reads and atomic writes that throw Failure with the file named (`what` prefixes it).
 std::string read_or_fail(const std::filesystem::path& path, const std::string& what);

@@ -235,10 +235,14 @@ struct ControlTrainCmd {
                           {"policy", (dir / "policy.rgc").string()},
                           {"stopped", stop.load()}};
     if (as_json) std::cout << summary.dump() << "\n";
-    else
+    else if (!stop)
       std::printf("%d iterations, %llu episodes, %.0f s; best validation %.3f m at iteration %d -> %s\n", state.iteration,
                   static_cast<unsigned long long>(state.episodes), state.wall_s, state.best_validation_m, state.best_iteration,
                   (dir / "policy.rgc").c_str());
+    // As train: a script's `control-train ... && ship policy.rgc` must not ship a policy half trained.
+    if (stop)
+      throw Failure("interrupted after iteration " + std::to_string(state.iteration) + "; " + checkpoint.string() +
+                    " saved, continue with --resume");
   }
 };
 

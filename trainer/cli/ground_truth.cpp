@@ -69,16 +69,19 @@ std::optional<Table> read_table(const std::string& path) {
   while (std::getline(in, line)) {
     if (line.empty()) continue;  // a blank line an editor left at the end
     std::stringstream ls(line);
-    std::string rank, design, dist;
+    std::string rank, design, dist, stop;
     std::getline(ls, rank, ',');
     std::getline(ls, design, ',');
     std::getline(ls, dist, ',');
+    std::getline(ls, stop, ',');
     const auto d = parse_design(design);
     if (!d) throw damaged("bad design \"" + design + "\"");
     double j = 0;
     const auto [end, ec] = std::from_chars(dist.data(), dist.data() + dist.size(), j);
     if (dist.empty() || ec != std::errc() || end != dist.data() + dist.size() || !std::isfinite(j) || std::fabs(j) > sim::kMaxPlausibleJ_m)
       throw damaged("distance \"" + dist + "\" is not a J in metres");
+    // Written by a build that kept a failed worker's 0 as a J.
+    if (stop == sim::stop_reason_name(sim::StopReason::kWorkerFailed)) throw damaged("design " + design + " holds no J (its worker failed)");
     double& slot = t.j[static_cast<std::size_t>(design_index(*d))];
     if (!std::isnan(slot)) throw damaged("design " + design + " appears twice");
     slot = j;
@@ -120,6 +123,8 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
     Progress progress("exhaustive seed " + std::to_string(seed));
     res = pool().evaluate(jobs, [&](std::size_t d, std::size_t n) { progress.update(d, n); });
   }
+  // A failed job's 0 would stand in the table as that design's J for every later use of it.
+  refuse_worker_failures(jobs, res, "ground truth " + path + " not written");
   std::vector<double> j(kDesignCount);
   for (int i = 0; i < kDesignCount; ++i) j[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)].distance_m;
   const std::string csv = exhaustive_csv(res, gan::rank_order(j), identity);

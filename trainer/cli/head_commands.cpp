@@ -111,9 +111,12 @@ struct HeadDataCmd {
                         {"interrupted", have < chunks}}.dump()
                 << "\n";
     } else {
-      std::printf("%s: %d of %d chunks (%zu samples), %d written now%s\n", out.c_str(), have, chunks,
-                  static_cast<std::size_t>(have) * per_chunk, written, have < chunks ? "; interrupted, run again to continue" : "");
+      std::printf("%s: %d of %d chunks (%zu samples), %d written now\n", out.c_str(), have, chunks,
+                  static_cast<std::size_t>(have) * per_chunk, written);
     }
+    if (have < chunks)
+      throw Failure("interrupted with " + std::to_string(have) + " of " + std::to_string(chunks) + " chunks in " + out +
+                    "; run the same command again to continue");
   }
 };
 

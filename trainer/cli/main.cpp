@@ -144,9 +144,6 @@ struct ExhaustiveCmd {
     for (std::size_t i = 0; i < j.size(); ++i) j[i] = res[i].distance_m;
     const std::vector<int> order = gan::rank_order(j);  // best first, ties by design index, as the tables
     const int failures = static_cast<int>(std::count_if(res.begin(), res.end(), [](const sim::EvalResult& r) { return sim::is_failure(r.reason); }));
-    if (!csv.empty()) {
-      write_or_fail(csv, exhaustive_csv(res, order, sim::j_identity(sim.config())));
-    }
     const int shown = top == 0 ? kDesignCount : top;
     if (as_json) {
       json ranking = json::array();
@@ -167,6 +164,10 @@ struct ExhaustiveCmd {
                     sim::stop_reason_name(res[static_cast<std::size_t>(i)].reason));
       }
     }
+    // After the ranking is shown: a failed --out write (a full disk) does not hide minutes of work.
+    std::fflush(stdout);
+    if (!csv.empty()) write_or_fail(csv, exhaustive_csv(res, order, sim::j_identity(sim.config())));
+    refuse_worker_failures(jobs, res, "exhaustive");
   }
 };
 
@@ -238,6 +239,8 @@ struct FidelityCmd {
       cli::Progress p("reference");
       b = slow->evaluate(jobs, [&](std::size_t d, std::size_t n) { p.update(d, n); });
     }
+    refuse_worker_failures(jobs, a, "fidelity (shipped step)");
+    refuse_worker_failures(jobs, b, "fidelity (reference)");
     if (!csv.empty()) {
       std::string out = "terrain_seed,design,shipped_m,reference_m,shipped_stop,reference_stop\n";
       char line[200];

@@ -168,11 +168,17 @@ struct TrainCmd {
 
   // The validation terrains and tables, and the scores of the checkpoints so far (a resumed run
   // keeps those up to its checkpoint; later ones are redone, bit for bit).
-  Validation load_validation(const fs::path& dir, const gan::TrainConfig& config, sim::Evaluator& pool, int iteration) {
+  // SIGINT between two tables ends the run there (each table is minutes of simulation).
+  Validation load_validation(const fs::path& dir, const gan::TrainConfig& config, sim::Evaluator& pool, int iteration,
+                             const std::atomic<bool>& stop) {
     Validation v;
     v.seeds_text = validate_seeds;
     v.seeds = parse_seed_range(validate_seeds, "--validate-seeds");
     for (std::uint64_t s : v.seeds) {
+      if (stop)
+        throw Failure("interrupted with " + std::to_string(v.tables.size()) + " of " + std::to_string(v.seeds.size()) +
+                      " validation tables in " + ground_truth + "; " +
+                      (resume ? "continue with --resume" : "run the same command again to continue (no iteration was run)"));
       v.terrains.push_back(terrain_from_seed(s));
       v.tables.push_back(exhaustive_table(ground_truth, s, config, v.terrains.back(), [&]() -> sim::Evaluator& { return pool; }));
     }
@@ -201,7 +207,7 @@ struct TrainCmd {
     const std::atomic<bool>& stop = stop_on_signals();
     auto evaluator = make_evaluator(config.sim_config(), threads);
     std::optional<Validation> validation;
-    if (!validate_seeds.empty()) validation = load_validation(dir, config, *evaluator, trainer->iteration());
+    if (!validate_seeds.empty()) validation = load_validation(dir, config, *evaluator, trainer->iteration(), stop);
     int saved = trainer->iteration();  // the iteration the checkpoint on disk holds
     auto checkpoint = [&] {
       const std::string bytes = trainer->save_checkpoint();

@@ -143,25 +143,37 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
   std::vector<Worker> pool;
   pool.reserve(n_workers);
   std::size_t next = 0, done = 0;
+  std::vector<std::uint8_t> attempts(jobs.size(), 0);
+  std::vector<std::uint32_t> again;  // jobs whose worker failed, to run once more
   auto give = [&](Worker& w) {
-    while (next < jobs.size()) {
-      const auto index = static_cast<std::uint32_t>(next++);
+    while (!again.empty() || next < jobs.size()) {
+      const bool retry = !again.empty();
+      const std::uint32_t index = retry ? again.back() : static_cast<std::uint32_t>(next);
       if (write_all(w.to_child, &index, sizeof index)) {
+        if (retry) again.pop_back();
+        else ++next;
         w.job = index;
         w.started = std::chrono::steady_clock::now();
+        ++attempts[index];
         return;
       }
-      // The worker is gone before it could take the job: replace it and retry.
+      // The worker is gone before it could take the job: replace it and try again.
       retire(w, true);
       w = spawn(jobs, config_, pool);
-      --next;
     }
     w.job = -1;
   };
   auto fail_job = [&](Worker& w) {
-    out[static_cast<std::size_t>(w.job)] = {0.0, StopReason::kWorkerFailed, 0.0f};
-    ++done;
-    if (progress) progress(done, jobs.size());
+    const auto index = static_cast<std::uint32_t>(w.job);
+    // Each job's episodes start from the same physics state in any process, so a second worker
+    // gives the J the first would have: a killed or stalled worker changes no result.
+    if (attempts[index] < kJobAttempts) {
+      again.push_back(index);
+    } else {
+      out[index] = {0.0, StopReason::kWorkerFailed, 0.0f};
+      ++done;
+    }
+    if (progress) progress(done, jobs.size());  // also a sign of life for an MPI rank
     retire(w, true);
     w = spawn(jobs, config_, pool);
     give(w);

@@ -56,12 +56,14 @@ class SerialEvaluator final : public Evaluator {
 
 // An episode takes 30-90 ms here; one still running after this many wall seconds is taken as hung.
 inline constexpr double kJobTimeout_s = 120.0;
+// A job whose worker dies or hangs runs again on a fresh worker, up to this many runs in all.
+inline constexpr int kJobAttempts = 2;
 
 class ProcessPoolEvaluator final : public Evaluator {
  public:
   // workers <= 0: one per online core. A job running longer than job_timeout_s wall seconds,
-  // or whose worker dies, gets StopReason::kWorkerFailed and a fresh worker takes over. Time the
-  // whole pool was stopped (SIGSTOP, Ctrl-Z) does not count.
+  // or whose worker dies, runs again on a fresh worker; after kJobAttempts such runs it gets
+  // StopReason::kWorkerFailed. Time the whole pool was stopped (SIGSTOP, Ctrl-Z) does not count.
   explicit ProcessPoolEvaluator(SimConfig config = {}, int workers = 0, double job_timeout_s = kJobTimeout_s);
   std::vector<EvalResult> evaluate(std::span<const EvalJob> jobs, const ProgressFn& progress = {}) override;
   int workers() const override { return workers_; }
