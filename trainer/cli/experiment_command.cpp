@@ -24,7 +24,7 @@ struct ExperimentCmd {
                                  "Run every method of the paper's tables on unseen terrains against their exhaustive optimum; "
                                  "writes CSV, JSON and report.md with pictures into --out. Resumable: run it again to continue.");
     c->add_option("--suite", suite, "which comparison: paper (Tables I and II, §V-D)")->check(CLI::IsMember({"paper"}));
-    c->add_flag("--quick", quick, "smoke run of a few minutes: 2 terrains, 2 runs, short episodes, tiny training budgets");
+    c->add_flag("--quick", quick, "smoke run of 2-3 minutes: 2 terrains, 2 runs, short episodes, tiny training budgets");
     c->add_option("--out", out, "directory for the results, training runs and report")->required();
     c->add_option("--ground-truth", ground_truth, "directory of exhaustive tables (default: OUT/ground-truth); missing ones are computed there");
     c->add_option("--controller", controller,
