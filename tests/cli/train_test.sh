@@ -144,6 +144,13 @@ sleep 1; kill -INT $pid; wait $pid; rc=$?
 [ "$rc" -eq 1 ] && [ "$(wc -l <"$dir/vi.err")" -eq 1 ] && grep -q "interrupted with 1 of 2 validation tables in $dir/gt-int; run the same command again to continue" "$dir/vi.err" && ok ||
   { bad "SIGINT during the validation tables: exit $rc"; cat "$dir/vi.err"; }
 check validation-tables-continue 0 "" -- "$T" "${vt[@]}"
+# A second SIGINT does not wait for the table in hand: the process ends at once (128 + SIGINT),
+# leaving no table, temporary or checkpoint behind.
+"$T" train --config "$dir/tiny-paper.json" --run-dir "$dir/vk" --threads 2 --validate-seeds 2003 --ground-truth "$dir/gt-kill" >/dev/null 2>&1 &
+pid=$!
+sleep 1; kill -INT $pid; sleep 0.3; kill -INT $pid; wait $pid; rc=$?
+[ "$rc" -eq 130 ] && [ -z "$(ls -A "$dir/gt-kill" 2>/dev/null)" ] && [ ! -e "$dir/vk/checkpoint.bin" ] && ok ||
+  bad "a second SIGINT: exit $rc, want 130; left: $(ls -A "$dir/gt-kill" "$dir/vk" 2>&1 | tr '\n' ' ')"
 check export-best 0 "" -- "$T" export --run-dir "$dir/v" --best --out "$dir/v.rgm" --json
 grep -q "\"iteration\":$(python3 -c "import json; print(json.load(open('$dir/v.json'))['best_iteration'])")," "$dir/out" && ok || bad "export --best: $(cat "$dir/out")"
 check export-best-none 1 "no best.bin" -- "$T" export --run-dir "$dir/a" --best --out "$dir/x.rgm"

@@ -52,7 +52,17 @@ std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& confi
 
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
+// The first signal asks the command to stop at its next safe point (a checkpoint); a second one
+// ends it at once (the default action), which loses nothing written: every file is atomic.
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop.exchange(true)) {
+    signal(sig, SIG_DFL);
+    raise(sig);
+    return;
+  }
+  static const char kNote[] = "\nrobogan-train: stopping at the next checkpoint; press Ctrl-C again to quit at once\n";
+  if (isatty(STDERR_FILENO)) (void)!write(STDERR_FILENO, kNote, sizeof kNote - 1);
+}
 }  // namespace
 
 const std::atomic<bool>& stop_on_signals() {

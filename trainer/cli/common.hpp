@@ -136,7 +136,7 @@ Design parse_design_or_throw(const std::string& text, const std::string& option)
 std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);
 
 // Installs SIGINT and SIGTERM handlers that set the returned flag: long jobs check it between
-// steps, checkpoint and exit instead of dying mid-write.
+// steps, checkpoint and exit instead of dying mid-write. A second signal ends the process at once.
 const std::atomic<bool>& stop_on_signals();
 
 // Registers `experiment` (experiment_command.cpp).
