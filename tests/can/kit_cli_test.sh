@@ -12,6 +12,15 @@ check help 0 "" -- "$K" --help
 printf 'sleep 300\nfail 1\nsleep 300\n' >"$dir/script"
 check log-run 0 "" -- "$K" --iface vcan0 --kit leg:2,wheel:1 --script "$dir/script" --log "$dir/kit.log"
 grep -qE '^\(1700000000\.[0-9]{6}\) vcan0 [0-9A-F]{3}#[0-9A-F]*$' "$dir/kit.log" && ok || bad "kit.log holds no candump -L frames: $(head -3 "$dir/kit.log")"
+# --json: the same event log as one JSON object a line, same times and texts.
+check log-run-json 0 "" -- "$K" --iface vcan0 --kit leg:2,wheel:1 --script "$dir/script" --log "$dir/kit-json.log" --json
+python3 - "$dir/out" <<'PY' && ok || bad "--json event log: $(head -3 "$dir/out")"
+import json, sys
+events = [json.loads(line) for line in open(sys.argv[1])]
+assert [e["event"] for e in events] == ["kit leg:2,wheel:1 on vcan0, nodes 1-3, period 100 ms", "sleep 300", "fail 1", "sleep 300"], events
+assert [e["time_us"] for e in events] == [1700000000000000, 1700000000000000, 1700000000300000, 1700000000300000], events
+PY
+cmp -s "$dir/kit.log" "$dir/kit-json.log" && ok || bad "--json changed the frames written"
 check script-is-a-directory 1 "$dir: read error" -- "$K" --iface vcan0 --kit leg:2 --script "$dir" --log "$dir/dir.log"
 printf 'fa\033[2Jil 1\n' >"$dir/escape"
 check script-escape-quoted 1 'unknown command "fa?[2Jil"' -- "$K" --iface vcan0 --kit leg:2 --script "$dir/escape" --log "$dir/esc.log"

@@ -1,5 +1,7 @@
 #include "kit.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -132,7 +134,16 @@ std::vector<Command> read_script(const Setup& setup) {
   return script;
 }
 
-void log_event(TimeUs t, const std::string& what) { std::cout << time_text(t) << " " << what << std::endl; }
+namespace {
+bool g_json_events = false;
+}  // namespace
+
+void set_json_events(bool on) { g_json_events = on; }
+
+void log_event(TimeUs t, const std::string& what) {
+  if (g_json_events) std::cout << nlohmann::json{{"time_us", t}, {"event", what}}.dump() << std::endl;
+  else std::cout << time_text(t) << " " << what << std::endl;
+}
 
 std::string start_text(const Setup& setup) {
   return "kit " + setup.kit_spec + " on " + setup.iface + ", nodes " + std::to_string(setup.first_node) + "-" +

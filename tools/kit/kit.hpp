@@ -45,7 +45,9 @@ struct Setup {
 // The --script file's commands, their nodes checked against the kit. Throws cli::Failure.
 std::vector<Command> read_script(const Setup& setup);
 
-// "1700000000.250000 what" on stdout: the kit's event log.
+// "1700000000.250000 what" on stdout: the kit's event log; with set_json_events(true) one
+// JSON object a line instead, {"time_us": 1700000000250000, "event": "what"}.
+void set_json_events(bool on);
 void log_event(TimeUs t, const std::string& what);
 // The first event: "kit leg:4 on can0, nodes 1-4, period 100 ms".
 std::string start_text(const Setup& setup);

@@ -1,7 +1,7 @@
 // robogan-kit: a virtual module kit on a SocketCAN bus. Impersonates leg, wheel and leg-wheel
 // modules speaking the robogan CAN protocol (runtime/can/PROTOCOL.md): a boot-up heartbeat, then
 // heartbeats every period, emergencies on faults. Commands, from stdin or a --script file, change
-// them while it runs; each executed command is logged on stdout with its time.
+// them while it runs; each executed command is logged on stdout with its time (--json: as JSON lines).
 // With --log FILE.log it sends nothing: it runs the --script on a virtual clock and writes the
 // frames as a candump -L log (deterministic, instant, no bus), for fixtures and demonstrations.
 // kit.hpp is the kit; live_driver.cpp and log_driver.cpp run it.
@@ -44,9 +44,14 @@ int main(int argc, char** argv) {
   app.add_option("--script", s.script_path, "commands to run (one a line, 'sleep MS' between); default: read stdin");
   app.add_option("--duration-ms", s.duration_ms, "stop after this long (0 = until quit, SIGINT or SIGTERM)")->check(CLI::Range(0, 86400000));
   app.add_option("--seed", s.seed, "seed of the modules' heartbeat phases");
+  bool json_events = false;
+  app.add_flag("--json", json_events, "the event log on stdout as one JSON object a line: {\"time_us\": ..., \"event\": \"...\"}");
   app.add_option("--log", s.log_path, "send nothing: run --script on a virtual clock from 1700000000 s and write the frames as a candump -L log");
   app.footer("commands: fail N [CODE] | recover N | stop N | start N | restart N | remove N | insert N |\n"
              "          clone N [TYPE] (a second module on node N) | unclone N | sleep MS | quit");
-  app.callback([&s] { run(s); });
+  app.callback([&s, &json_events] {
+    kit::set_json_events(json_events);
+    run(s);
+  });
   return robogan::cli::parse_and_run(app, argc, argv, "robogan-kit");
 }
