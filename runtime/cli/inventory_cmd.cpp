@@ -125,7 +125,7 @@ bool replay_into(const std::string& path, can::Tracker* tracker, can::TimeUs* en
     if (frames == 0) std::memcpy(first_iface, rec.iface, sizeof first_iface);
     else if (std::strcmp(first_iface, rec.iface) != 0) {
       *error = path + ":" + std::to_string(number) + ": frames of " + rec.iface + " after " + first_iface +
-               ": a log of one bus is needed (keep one: grep ' " + first_iface + " ' " + path + ")";
+               ": a log of one bus is needed (keep one: grep ' " + first_iface + " ' '" + path + "')";
       return false;
     }
     tracker->on_frame(rec.frame, rec.time_us);

@@ -140,7 +140,9 @@ mkdir -p "$dir/gt-int" && cp "$dir"/gt/exhaustive-seed2001-* "$dir/gt-int/"
 vt=(train --config "$dir/tiny-paper.json" --run-dir "$dir/vi" --threads 2 --validate-seeds 2002,2001 --ground-truth "$dir/gt-int")
 "$T" "${vt[@]}" >/dev/null 2>"$dir/vi.err" &
 pid=$!
-sleep 1; kill -INT $pid; wait $pid; rc=$?
+# Workers running: the first table is being computed.
+for _ in $(seq 600); do [ -n "$(pgrep -P $pid)" ] && break; sleep 0.05; done
+kill -INT $pid; wait $pid; rc=$?
 [ "$rc" -eq 1 ] && [ "$(wc -l <"$dir/vi.err")" -eq 1 ] && grep -q "interrupted with 1 of 2 validation tables in $dir/gt-int; run the same command again to continue" "$dir/vi.err" && ok ||
   { bad "SIGINT during the validation tables: exit $rc"; cat "$dir/vi.err"; }
 check validation-tables-continue 0 "" -- "$T" "${vt[@]}"
@@ -148,7 +150,8 @@ check validation-tables-continue 0 "" -- "$T" "${vt[@]}"
 # leaving no table, temporary or checkpoint behind.
 "$T" train --config "$dir/tiny-paper.json" --run-dir "$dir/vk" --threads 2 --validate-seeds 2003 --ground-truth "$dir/gt-kill" >/dev/null 2>&1 &
 pid=$!
-sleep 1; kill -INT $pid; sleep 0.3; kill -INT $pid; wait $pid; rc=$?
+for _ in $(seq 600); do [ -n "$(pgrep -P $pid)" ] && break; sleep 0.05; done
+kill -INT $pid; sleep 0.3; kill -INT $pid; wait $pid; rc=$?
 [ "$rc" -eq 130 ] && [ -z "$(ls -A "$dir/gt-kill" 2>/dev/null)" ] && [ ! -e "$dir/vk/checkpoint.bin" ] && ok ||
   bad "a second SIGINT: exit $rc, want 130; left: $(ls -A "$dir/gt-kill" "$dir/vk" 2>&1 | tr '\n' ' ')"
 check export-best 0 "" -- "$T" export --run-dir "$dir/v" --best --out "$dir/v.rgm" --json

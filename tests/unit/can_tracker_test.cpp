@@ -144,6 +144,26 @@ TEST(CanTracker, APeriodChangeIsAReconfigurationNotADuplicate) {
   EXPECT_EQ(b.at(7, 3500 * kMs + 1), Availability::kTimedOut);
 }
 
+TEST(CanTracker, TwoModulesOnOneIdAtDifferentPeriodsStayDuplicate) {
+  // A 10-ms and a 1-s module share node 5, each with its own counter. Evidence comes about once
+  // a second (around each slow frame); the suspicion must outlast that gap, not 20 fast periods.
+  can::Tracker tracker{can::TrackerConfig{3, 20}};
+  std::uint8_t fast = 0, slow = 100;
+  can::TimeUs first_doubt = -1;
+  int trusted_after = 0;
+  for (can::TimeUs t = 0; t <= 30000 * kMs; t += 10 * kMs) {
+    tracker.on_frame(can::encode(can::Heartbeat{5, can::NmtState::kOperational, can::ModuleType::kWheel, can::Health::kOk, fast++, 10}), t);
+    if (t % (1000 * kMs) == 0 && t > 0)
+      tracker.on_frame(can::encode(can::Heartbeat{5, can::NmtState::kOperational, can::ModuleType::kWheel, can::Health::kOk, slow++, 1000}), t + 5 * kMs);
+    const Availability a = tracker.availability(5, t + 9 * kMs);
+    if (a == Availability::kDuplicate && first_doubt < 0) first_doubt = t;
+    if (first_doubt >= 0 && a != Availability::kDuplicate) ++trusted_after;
+  }
+  ASSERT_GE(first_doubt, 0);
+  EXPECT_LE(first_doubt, 1100 * kMs);
+  EXPECT_EQ(trusted_after, 0);
+}
+
 TEST(CanTracker, ConflictingTypesAreNeverTrusted) {
   Bus b;
   b.beat(6, 0, can::ModuleType::kLeg);

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "gan/trainer.hpp"
 #include "sim/evaluator.hpp"
 
 namespace robogan::sim {
@@ -109,12 +110,20 @@ TEST(ProcessPool, AStalledWorkerIsReplacedAndItsJobReported) {
   SimConfig slow;
   slow.duration_s = 3600;  // minutes of work per job
   slow.early_stops = false;
-  const auto res = ProcessPoolEvaluator(slow, 2, 0.2).evaluate(jobs);
+  int calls = 0;  // one per failed attempt, the last of each job counting it as done
+  const auto res = ProcessPoolEvaluator(slow, 2, 0.2).evaluate(jobs, [&](std::size_t, std::size_t) { ++calls; });
+  EXPECT_EQ(calls, static_cast<int>(jobs.size()) * kJobAttempts);
   ASSERT_EQ(res.size(), jobs.size());
   for (const EvalResult& r : res) {
     EXPECT_EQ(r.reason, StopReason::kWorkerFailed);
     EXPECT_EQ(r.distance_m, 0.0);
   }
+  EXPECT_EQ(worker_failure_text(jobs[0]), "design bbbbbb on terrain seed 1: its worker failed 2 times (a crash, or no result in 120 s)");
+  // Training never takes such a job for J 0: it stops (train then names its checkpoint).
+  ProcessPoolEvaluator stalling(slow, 2, 0.2);
+  const std::vector<Design> designs{*parse_design("bbbbbb")};
+  const std::vector<int> on{0};
+  EXPECT_THROW(gan::score(stalling, designs, on, {&t, 1}), WorkerFailure);
 }
 
 TEST(StoppedBetween, IsTheWholeGapWhenLongerThanOneTurnElseZero) {

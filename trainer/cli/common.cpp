@@ -52,21 +52,25 @@ std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& confi
 
 namespace {
 std::atomic<bool> g_stop{false};
+bool g_note_on_stderr = false;  // stderr is a terminal: say what a Ctrl-C does
 // The first signal asks the command to stop at its next safe point (a checkpoint); a second one
 // ends it at once (the default action), which loses nothing written: every file is atomic.
 extern "C" void on_stop_signal(int sig) {
+  const int saved_errno = errno;
   if (g_stop.exchange(true)) {
     signal(sig, SIG_DFL);
     raise(sig);
-    return;
+  } else if (sig == SIGINT && g_note_on_stderr) {
+    static const char kNote[] = "\nrobogan-train: stopping at the next checkpoint; press Ctrl-C again to quit at once\n";
+    (void)!write(STDERR_FILENO, kNote, sizeof kNote - 1);
   }
-  static const char kNote[] = "\nrobogan-train: stopping at the next checkpoint; press Ctrl-C again to quit at once\n";
-  if (isatty(STDERR_FILENO)) (void)!write(STDERR_FILENO, kNote, sizeof kNote - 1);
+  errno = saved_errno;
 }
 }  // namespace
 
 const std::atomic<bool>& stop_on_signals() {
   struct sigaction sa{};
+  g_note_on_stderr = isatty(STDERR_FILENO) != 0;
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
@@ -250,12 +254,8 @@ void refuse_worker_failures(std::span<const sim::EvalJob> jobs, const std::vecto
   for (std::size_t i = 0; i < res.size(); ++i)
     if (res[i].reason == sim::StopReason::kWorkerFailed && failed++ == 0) first = i;
   if (failed == 0) return;
-  char timeout[32];
-  std::snprintf(timeout, sizeof timeout, "%g", sim::kJobTimeout_s);
-  throw Failure(what + ": design " + to_string(jobs[first].design) + " on terrain " + std::to_string(terrain_id(*jobs[first].terrain)) +
-                ": its worker failed " + std::to_string(sim::kJobAttempts) + " times (a crash, or no result in " + timeout +
-                " s)" + (failed > 1 ? ", and " + std::to_string(failed - 1) + " more jobs" : std::string()) +
-                "; nothing of it is measured");
+  throw Failure(what + ": " + sim::worker_failure_text(jobs[first]) +
+                (failed > 1 ? ", and " + std::to_string(failed - 1) + " more jobs" : std::string()) + "; nothing of it is measured");
 }
 
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order,

@@ -103,7 +103,7 @@ std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const s
                            const std::string& j_identity);
 
 // A job whose worker failed kJobAttempts times (a crash, or a hang past kJobTimeout_s) measured
-// nothing: Failure "<what>: design D on terrain T: its worker failed twice ...", naming the first.
+// nothing: Failure "<what>: " + sim::worker_failure_text(the first such job) + ....
 void refuse_worker_failures(std::span<const sim::EvalJob> jobs, const std::vector<sim::EvalResult>& res, const std::string& what);
 
 // Whole-file reads and atomic writes that throw Failure with the file named (`what` prefixes it).

@@ -225,6 +225,7 @@ struct ControlTrainCmd {
       throw Failure(resumable(e.what()));
     }
     progress.finish();
+    const bool stopped = state.iteration < total;  // a signal after the last iteration stops nothing
     const json summary = {{"run_dir", run_dir},
                           {"iterations", state.iteration},
                           {"episodes", state.episodes},
@@ -233,14 +234,14 @@ struct ControlTrainCmd {
                           {"best_validation_m", state.best_validation_m},
                           {"elites", {{"training", state.elites.training.size()}, {"validation", state.elites.validation.size()}}},
                           {"policy", (dir / "policy.rgc").string()},
-                          {"stopped", stop.load()}};
+                          {"stopped", stopped}};
     if (as_json) std::cout << summary.dump() << "\n";
-    else if (!stop)
+    else if (!stopped)
       std::printf("%d iterations, %llu episodes, %.0f s; best validation %.3f m at iteration %d -> %s\n", state.iteration,
                   static_cast<unsigned long long>(state.episodes), state.wall_s, state.best_validation_m, state.best_iteration,
                   (dir / "policy.rgc").c_str());
     // As train: a script's `control-train ... && ship policy.rgc` must not ship a policy half trained.
-    if (stop)
+    if (stopped)
       throw Failure("interrupted after iteration " + std::to_string(state.iteration) + "; " + checkpoint.string() +
                     " saved, continue with --resume");
   }

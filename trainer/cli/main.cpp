@@ -165,6 +165,8 @@ struct ExhaustiveCmd {
       }
     }
     // After the ranking is shown: a failed --out write (a full disk) does not hide minutes of work.
+    // The CSV is written even with a failed job (its stop column says so, and no ground-truth
+    // reader takes it), so the other 4095 measurements are kept.
     std::fflush(stdout);
     if (!csv.empty()) write_or_fail(csv, exhaustive_csv(res, order, sim::j_identity(sim.config())));
     refuse_worker_failures(jobs, res, "exhaustive");

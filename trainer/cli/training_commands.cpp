@@ -196,6 +196,9 @@ struct TrainCmd {
   }
 
   void run() {
+    // First: a signal from the moment the run dir exists is a stop, never a kill mid-setup. Before
+    // the evaluator too: under MPI it installs its own SIGTERM handler, which must win.
+    const std::atomic<bool>& stop = stop_on_signals();
     const fs::path dir(run_dir);
     if (!resume && validate_seeds.empty() != ground_truth.empty())
       throw UsageError("--validate-seeds and --ground-truth go together");
@@ -203,8 +206,6 @@ struct TrainCmd {
     auto trainer = resume ? resume_run(dir) : start_fresh(dir);
     const gan::TrainConfig& config = trainer->config();
     const std::string checkpoint_path = (dir / "checkpoint.bin").string();
-    // Before the evaluator: under MPI it installs its own SIGTERM handler, which must win.
-    const std::atomic<bool>& stop = stop_on_signals();
     auto evaluator = make_evaluator(config.sim_config(), threads);
     std::optional<Validation> validation;
     if (!validate_seeds.empty()) validation = load_validation(dir, config, *evaluator, trainer->iteration(), stop);
@@ -249,17 +250,19 @@ struct TrainCmd {
         progress.update(static_cast<std::size_t>(m.iteration - start), static_cast<std::size_t>(config.iterations - start));
       });
     };
-#ifdef ROBOGAN_HAVE_MPI
+    // The state in memory is mid-iteration; the checkpoint on disk is the one to continue from.
+    const auto resumable = [&](const char* what) {
+      return std::string(what) + "; " + checkpoint_path + " holds iteration " + std::to_string(saved) + ": continue with --resume";
+    };
     try {
       run_iterations();
+    } catch (const sim::WorkerFailure& e) {
+      throw Failure(resumable(e.what()));
+#ifdef ROBOGAN_HAVE_MPI
     } catch (const sim::RankFailure& e) {
-      // The state in memory is mid-iteration; the checkpoint on disk is the one to continue from.
-      throw sim::RankFailure(std::string(e.what()) + "; " + checkpoint_path + " holds iteration " + std::to_string(saved) +
-                             ": continue with --resume, with any number of ranks");
-    }
-#else
-    run_iterations();
+      throw sim::RankFailure(resumable(e.what()) + ", with any number of ranks");
 #endif
+    }
     checkpoint();
     const bool stopped = !trainer->finished();
     if (as_json) {

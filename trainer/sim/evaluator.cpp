@@ -1,6 +1,7 @@
 #include "evaluator.hpp"
 
 #include <poll.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -80,11 +82,16 @@ struct Worker {
   std::chrono::steady_clock::time_point started;
 };
 
-[[noreturn]] void worker_main(int in, int out, std::span<const EvalJob> jobs, const SimConfig& cfg) {
+[[noreturn]] void worker_main(int in, int out, std::span<const EvalJob> jobs, const SimConfig& cfg, pid_t parent,
+                              const sigset_t& parent_mask) {
   // Ctrl-C reaches the whole process group: the parent decides what to do (a trainer finishes
-  // its checkpoint) and retires the workers; a worker whose parent died ends on the closed pipe.
+  // its checkpoint) and retires the workers. A worker whose parent died ends on the closed pipe,
+  // or, mid-episode (a parent killed by a second Ctrl-C), by PDEATHSIG.
   signal(SIGINT, SIG_IGN);
   signal(SIGTERM, SIG_IGN);
+  sigprocmask(SIG_SETMASK, &parent_mask, nullptr);  // spawn() blocked them across fork
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(0);  // the parent died before prctl
   std::uint32_t index = 0;
   while (read_all(in, &index, sizeof index)) {
     WireResult w{index, evaluate_job(jobs[index], cfg)};
@@ -96,16 +103,26 @@ struct Worker {
 Worker spawn(std::span<const EvalJob> jobs, const SimConfig& cfg, std::vector<Worker>& others) {
   int down[2], up[2];
   if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  // Until the child ignores them, a Ctrl-C would run the parent's handler in it (or, as a second
+  // Ctrl-C, kill it): block them across fork; the parent gets a pending one when it unblocks.
+  sigset_t stops, before;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stops, &before);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     for (const Worker& o : others) {  // a worker holds no other worker's pipes
       if (o.pid > 0) { ::close(o.to_child); ::close(o.from_child); }
     }
     ::close(down[1]);
     ::close(up[0]);
-    worker_main(down[0], up[1], jobs, cfg);
+    worker_main(down[0], up[1], jobs, cfg, parent, before);
   }
+  const int fork_errno = errno;
+  sigprocmask(SIG_SETMASK, &before, nullptr);
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(fork_errno));
   ::close(down[0]);
   ::close(up[1]);
   Worker w;
@@ -126,6 +143,13 @@ void retire(Worker& w, bool kill_it) {
 }
 
 }  // namespace
+
+std::string worker_failure_text(const EvalJob& job) {
+  char timeout[32];
+  std::snprintf(timeout, sizeof timeout, "%g", kJobTimeout_s);
+  return "design " + to_string(job.design) + " on terrain seed " + std::to_string(job.terrain->params.seed) + ": its worker failed " +
+         std::to_string(kJobAttempts) + " times (a crash, or no result in " + timeout + " s)";
+}
 
 ProcessPoolEvaluator::ProcessPoolEvaluator(SimConfig config, int workers, double job_timeout_s)
     : config_(config), workers_(workers > 0 ? workers : online_cores()), job_timeout_s_(job_timeout_s) {}

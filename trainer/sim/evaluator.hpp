@@ -14,6 +14,8 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -58,6 +60,13 @@ class SerialEvaluator final : public Evaluator {
 inline constexpr double kJobTimeout_s = 120.0;
 // A job whose worker dies or hangs runs again on a fresh worker, up to this many runs in all.
 inline constexpr int kJobAttempts = 2;
+
+// "design D on terrain seed N: its worker failed 2 times (a crash, or no result in 120 s)": a job
+// whose result is StopReason::kWorkerFailed measured nothing, and is never to be taken as J 0.
+std::string worker_failure_text(const EvalJob& job);
+struct WorkerFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class ProcessPoolEvaluator final : public Evaluator {
  public:

@@ -1,5 +1,7 @@
 #include "robogan/can/tracker.hpp"
 
+#include <algorithm>
+
 namespace robogan::can {
 namespace {
 
@@ -27,7 +29,7 @@ TimeUs Tracker::timeout_us(const NodeRecord& r) const {
 }
 
 TimeUs Tracker::hold_us(const NodeRecord& r) const {
-  return static_cast<TimeUs>(config_.hold_periods) * r.period_ms * 1000;
+  return static_cast<TimeUs>(config_.hold_periods) * r.suspicion_period_ms * 1000;
 }
 
 DecodeStatus Tracker::on_frame(const Frame& frame, TimeUs time_us) {
@@ -47,10 +49,13 @@ DecodeStatus Tracker::on_frame(const Frame& frame, TimeUs time_us) {
   return d.status;
 }
 
-void Tracker::suspect(NodeRecord& r, Availability kind, TimeUs t) {
+void Tracker::suspect(NodeRecord& r, Availability kind, TimeUs t, std::uint16_t period_ms) {
+  const bool held = r.suspicion != Availability::kAvailable && t - r.last_suspicion_us < hold_us(r);
   // A conflict outranks a duplicate while it is held.
-  const bool conflict_held = r.suspicion == Availability::kConflict && t - r.last_suspicion_us < hold_us(r);
-  if (!conflict_held) r.suspicion = kind;
+  if (!(held && r.suspicion == Availability::kConflict)) r.suspicion = kind;
+  // Held for the slowest period heard on the id: two modules at 10 ms and 1 s give evidence about
+  // once a second, so 20 of the fast periods would trust them most of the time.
+  r.suspicion_period_ms = std::max({held ? r.suspicion_period_ms : std::uint16_t{0}, r.period_ms, period_ms});
   r.last_suspicion_us = t;
 }
 
@@ -64,14 +69,14 @@ void Tracker::on_heartbeat(const Heartbeat& hb, TimeUs t) {
         // An emergency announced another type for this node before its first heartbeat.
         ++stats_.type_conflicts;
         r.other_type = r.type;
-        suspect(r, Availability::kConflict, t);
+        suspect(r, Availability::kConflict, t, hb.period_ms);
       } else {
         // Silent long enough to be gone: a different module now holds the id; forget the old one.
-        const Availability suspicion = r.suspicion;
-        const TimeUs last_suspicion_us = r.last_suspicion_us;
+        const NodeRecord old = r;
         r = NodeRecord{};
-        r.suspicion = suspicion;
-        r.last_suspicion_us = last_suspicion_us;
+        r.suspicion = old.suspicion;
+        r.suspicion_period_ms = old.suspicion_period_ms;
+        r.last_suspicion_us = old.last_suspicion_us;
       }
     }
     if (!r.known) r.first_seen_us = t;
@@ -81,7 +86,7 @@ void Tracker::on_heartbeat(const Heartbeat& hb, TimeUs t) {
   } else if (hb.type != r.type) {
     ++stats_.type_conflicts;
     r.other_type = hb.type;
-    suspect(r, Availability::kConflict, t);
+    suspect(r, Availability::kConflict, t, hb.period_ms);
     return;  // neither announcement is trusted; the record keeps the first module's state
   } else if (hb.state != NmtState::kBootUp) {
     // A new period alone is a reconfiguration (CANopen 1017h needs no reboot): the timeout follows it.
@@ -89,7 +94,7 @@ void Tracker::on_heartbeat(const Heartbeat& hb, TimeUs t) {
     if (step == 0 || step > 128) {
       ++stats_.counter_anomalies;
       ++r.counter_anomalies;
-      suspect(r, Availability::kDuplicate, t);
+      suspect(r, Availability::kDuplicate, t, hb.period_ms);
     }
   }
   if (hb.state == NmtState::kBootUp) r.emcy_active = false;  // a restart clears an emergency
@@ -111,7 +116,7 @@ void Tracker::on_emergency(const Emergency& em, TimeUs t) {
   } else if (em.type != r.type) {
     ++stats_.type_conflicts;
     r.other_type = em.type;
-    suspect(r, Availability::kConflict, t);
+    suspect(r, Availability::kConflict, t, r.period_ms);
     return;
   }
   ++r.emergencies;

@@ -16,7 +16,7 @@ namespace robogan::can {
 
 struct TrackerConfig {
   int timeout_periods = 3;  // unseen for more than this many of its periods -> unavailable
-  int hold_periods = 20;    // a duplicate/conflict suspicion lasts this many periods after its last evidence
+  int hold_periods = 20;    // a duplicate/conflict suspicion lasts this many of the slowest period heard on the id after its last evidence
 };
 
 enum class Availability : std::uint8_t {
@@ -42,6 +42,7 @@ struct NodeRecord {
   Availability suspicion = Availability::kAvailable;  // kDuplicate, kConflict or kAvailable (none)
   std::uint8_t last_counter = 0;
   std::uint16_t period_ms = 0;
+  std::uint16_t suspicion_period_ms = 0;  // the slowest period heard while suspected: the hold's unit
   std::uint16_t emcy_code = 0;
   std::uint8_t emcy_register = 0;
   TimeUs first_seen_us = 0;
@@ -115,7 +116,7 @@ class Tracker {
   void on_heartbeat(const Heartbeat& hb, TimeUs t);
   void on_emergency(const Emergency& em, TimeUs t);
   void on_error_frame(const Frame& f);
-  void suspect(NodeRecord& r, Availability kind, TimeUs t);
+  void suspect(NodeRecord& r, Availability kind, TimeUs t, std::uint16_t period_ms);
   TimeUs timeout_us(const NodeRecord& r) const;
   TimeUs hold_us(const NodeRecord& r) const;
 
