@@ -205,15 +205,12 @@ std::string to_table(const LiveInventory& inv, const can::Tracker& tracker, cons
   return s.str();
 }
 
-// What a piped --watch reprints on: availability, state, faults, link and bus state.
-std::string view_key(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link) {
-  std::ostringstream s;
-  for (const InventoryModule& m : inv.modules) {
-    const std::string kind = m.reason.substr(0, m.reason.find(':'));
-    s << m.node << module_letter(m.type) << m.state << m.available << kind << tracker.node(m.node).emcy_active << ';';
-  }
-  s << link.state << tracker.bus().bus_off << tracker.bus().error_passive;
-  return s.str();
+// What a piped --watch reprints on: the tracker's view fingerprint and the link state, both
+// without allocating (it runs on every frame, thousands a second on a big kit).
+std::uint64_t view_key(const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us) {
+  std::uint64_t h = tracker.view_fingerprint(now_us);
+  for (const char c : link.state) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
 }
 
 // Display: one inventory as the limits, JSON or a table.
@@ -244,18 +241,19 @@ class WatchView {
       next_draw_us_ = now_us + 250000;
       return;
     }
-    const LiveInventory inv = snapshot(tracker, now_us, source);
-    std::string key = view_key(inv, tracker, link);
-    if (key == last_key_) return;
-    display_.print(inv, tracker, link, now_us, false);
-    last_key_ = std::move(key);
+    const std::uint64_t key = view_key(tracker, link, now_us);
+    if (printed_ && key == last_key_) return;
+    display_.print(snapshot(tracker, now_us, source), tracker, link, now_us, false);
+    last_key_ = key;
+    printed_ = true;
   }
 
  private:
   const Display& display_;
   bool tty_;
   can::TimeUs next_draw_us_ = 0;
-  std::string last_key_ = "\x01";
+  std::uint64_t last_key_ = 0;
+  bool printed_ = false;
 };
 
 #if ROBOGAN_HAVE_SOCKETCAN

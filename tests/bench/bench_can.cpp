@@ -69,4 +69,15 @@ static void BM_Summary127Nodes(benchmark::State& state) {
 }
 BENCHMARK(BM_Summary127Nodes);
 
+// What `inventory --watch` (piped, as the systemd unit runs it) spends per frame to learn whether
+// its view changed: 127 modules at 10 ms bring 12,700 frames a second.
+static void BM_ViewFingerprint127Nodes(benchmark::State& state) {
+  can::Tracker tracker;
+  for (int n = 1; n <= 127; ++n)
+    tracker.on_frame(can::encode(can::Heartbeat{static_cast<std::uint8_t>(n), can::NmtState::kOperational,
+                                                can::ModuleType::kWheel, can::Health::kOk, 0, 100}), 0);
+  for (auto _ : state) benchmark::DoNotOptimize(tracker.view_fingerprint(1000));
+}
+BENCHMARK(BM_ViewFingerprint127Nodes);
+
 BENCHMARK_MAIN();

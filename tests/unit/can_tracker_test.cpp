@@ -164,6 +164,27 @@ TEST(CanTracker, TwoModulesOnOneIdAtDifferentPeriodsStayDuplicate) {
   EXPECT_EQ(trusted_after, 0);
 }
 
+TEST(CanTracker, ViewFingerprintChangesWithWhatADisplayShowsOnly) {
+  Bus b;
+  for (int n = 1; n <= 3; ++n) b.beat(n, 0);
+  const std::uint64_t steady = b.tracker.view_fingerprint(0);
+  for (int n = 1; n <= 3; ++n) b.beat(n, 100 * kMs);  // plain heartbeats: the same view
+  EXPECT_EQ(b.tracker.view_fingerprint(100 * kMs), steady);
+  EXPECT_NE(b.tracker.view_fingerprint(401 * kMs), steady);  // all timed out
+  b.emcy(2, 0x5000, 110 * kMs);
+  const std::uint64_t fault = b.tracker.view_fingerprint(110 * kMs);
+  EXPECT_NE(fault, steady);
+  b.emcy(2, 0, 120 * kMs);
+  EXPECT_EQ(b.tracker.view_fingerprint(120 * kMs), steady);  // cleared: as before
+  b.beat(3, 130 * kMs, can::ModuleType::kLeg, can::NmtState::kStopped);
+  EXPECT_NE(b.tracker.view_fingerprint(130 * kMs), steady);
+  Bus other;
+  other.beat(1, 0, can::ModuleType::kWheel);
+  Bus legs;
+  legs.beat(1, 0, can::ModuleType::kLeg);
+  EXPECT_NE(other.tracker.view_fingerprint(0), legs.tracker.view_fingerprint(0));
+}
+
 TEST(CanTracker, ConflictingTypesAreNeverTrusted) {
   Bus b;
   b.beat(6, 0, can::ModuleType::kLeg);

@@ -177,6 +177,22 @@ InventorySummary Tracker::summary(TimeUs now_us) const {
   return s;
 }
 
+std::uint64_t Tracker::view_fingerprint(TimeUs now_us) const {
+  std::uint64_t h = 14695981039346656037ull;
+  const auto mix = [&h](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b, v >>= 8) h = (h ^ (v & 0xFF)) * 1099511628211ull;
+  };
+  for (int id = kMinNode; id <= kMaxNode; ++id) {
+    const NodeRecord& r = nodes_[id];
+    if (!r.known) continue;
+    mix(static_cast<std::uint64_t>(id) | static_cast<std::uint64_t>(availability(id, now_us)) << 8 |
+        static_cast<std::uint64_t>(r.heartbeat_seen ? static_cast<int>(r.state) : 0xFF) << 16 |
+        static_cast<std::uint64_t>(r.type) << 24 | static_cast<std::uint64_t>(r.emcy_active) << 32);
+  }
+  mix(static_cast<std::uint64_t>(bus_.bus_off) | static_cast<std::uint64_t>(bus_.error_passive) << 1);
+  return h;
+}
+
 TimeUs Tracker::next_deadline_us(TimeUs now_us) const {
   TimeUs next = 0;
   auto consider = [&](TimeUs t) {

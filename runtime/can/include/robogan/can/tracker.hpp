@@ -104,6 +104,11 @@ class Tracker {
   // A record for node ids outside 1..127 is the empty one.
   const NodeRecord& node(int id) const;
   InventorySummary summary(TimeUs now_us) const;
+  // A hash (FNV-1a) of what a display of the inventory shows: per node heard its availability,
+  // NMT state (none before a heartbeat), type and active fault, and the bus-off and
+  // error-passive flags. Equal while plain heartbeats keep coming, so a watcher compares it per
+  // frame and rebuilds its view only on a change.
+  std::uint64_t view_fingerprint(TimeUs now_us) const;
   // Time at which a node's availability next changes without new frames (a timeout or the end of
   // a suspicion), or 0 when none is pending; lets a caller sleep exactly until then.
   TimeUs next_deadline_us(TimeUs now_us) const;
