@@ -205,14 +205,6 @@ std::string to_table(const LiveInventory& inv, const can::Tracker& tracker, cons
   return s.str();
 }
 
-// What a piped --watch reprints on: the tracker's view fingerprint and the link state, both
-// without allocating (it runs on every frame, thousands a second on a big kit).
-std::uint64_t view_key(const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us) {
-  std::uint64_t h = tracker.view_fingerprint(now_us);
-  for (const char c : link.state) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  return h;
-}
-
 // Display: one inventory as the limits, JSON or a table.
 struct Display {
   bool json_out = false, limits_only = false;
@@ -229,7 +221,8 @@ struct Display {
   }
 };
 
-// --watch: on a terminal, redraws in place at most every 250 ms; piped, reprints on a change of view_key.
+// --watch: on a terminal, redraws in place at most every 250 ms; piped, reprints when the tracker's
+// view fingerprint or the link state changes.
 class WatchView {
  public:
   WatchView(const Display& display, bool tty) : display_(display), tty_(tty) {}
@@ -241,10 +234,12 @@ class WatchView {
       next_draw_us_ = now_us + 250000;
       return;
     }
-    const std::uint64_t key = view_key(tracker, link, now_us);
-    if (printed_ && key == last_key_) return;
+    // Checked per frame, so without allocating: thousands a second on a big kit.
+    const std::uint64_t view = tracker.view_fingerprint(now_us);
+    if (printed_ && view == last_view_ && link.state == last_link_state_) return;
     display_.print(snapshot(tracker, now_us, source), tracker, link, now_us, false);
-    last_key_ = key;
+    last_view_ = view;
+    last_link_state_ = link.state;
     printed_ = true;
   }
 
@@ -252,7 +247,8 @@ class WatchView {
   const Display& display_;
   bool tty_;
   can::TimeUs next_draw_us_ = 0;
-  std::uint64_t last_key_ = 0;
+  std::uint64_t last_view_ = 0;
+  std::string last_link_state_;
   bool printed_ = false;
 };
 

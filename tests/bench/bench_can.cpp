@@ -60,11 +60,17 @@ static void BM_Decode(benchmark::State& state) {
 }
 BENCHMARK(BM_Decode);
 
-static void BM_Summary127Nodes(benchmark::State& state) {
+// A tracker that has heard 127 operational wheels.
+static can::Tracker tracker_of_127_wheels() {
   can::Tracker tracker;
   for (int n = 1; n <= 127; ++n)
     tracker.on_frame(can::encode(can::Heartbeat{static_cast<std::uint8_t>(n), can::NmtState::kOperational,
                                                 can::ModuleType::kWheel, can::Health::kOk, 0, 100}), 0);
+  return tracker;
+}
+
+static void BM_Summary127Nodes(benchmark::State& state) {
+  const can::Tracker tracker = tracker_of_127_wheels();
   for (auto _ : state) benchmark::DoNotOptimize(tracker.summary(1000));
 }
 BENCHMARK(BM_Summary127Nodes);
@@ -72,10 +78,7 @@ BENCHMARK(BM_Summary127Nodes);
 // What `inventory --watch` (piped, as the systemd unit runs it) spends per frame to learn whether
 // its view changed: 127 modules at 10 ms bring 12,700 frames a second.
 static void BM_ViewFingerprint127Nodes(benchmark::State& state) {
-  can::Tracker tracker;
-  for (int n = 1; n <= 127; ++n)
-    tracker.on_frame(can::encode(can::Heartbeat{static_cast<std::uint8_t>(n), can::NmtState::kOperational,
-                                                can::ModuleType::kWheel, can::Health::kOk, 0, 100}), 0);
+  const can::Tracker tracker = tracker_of_127_wheels();
   for (auto _ : state) benchmark::DoNotOptimize(tracker.view_fingerprint(1000));
 }
 BENCHMARK(BM_ViewFingerprint127Nodes);

@@ -31,6 +31,20 @@ std::vector<EvalJob> some_jobs(const std::vector<Terrain>& terrains, int stride)
   return jobs;
 }
 
+// Episodes long enough (tens of ms) for a kill or a stop to land in the middle of one.
+SimConfig long_episodes() {
+  SimConfig c;
+  c.duration_s = 30;
+  c.early_stops = false;
+  return c;
+}
+
+std::vector<EvalJob> spread_jobs(const Terrain& t, int count, int stride) {
+  std::vector<EvalJob> jobs;
+  for (int i = 0; i < count; ++i) jobs.push_back({design_from_index(i * stride), &t});
+  return jobs;
+}
+
 }  // namespace
 
 TEST(ProcessPool, ResultsDoNotDependOnWorkerCountOrOrder) {
@@ -87,11 +101,8 @@ TEST(ProcessPool, AKilledWorkersJobRunsAgainWithTheSameResult) {
   // kill -9 of a worker mid-episode (OOM killer, an operator): its job runs on a fresh worker and
   // every J is a straight run's, so a table or a training run is not changed by it.
   const Terrain t = terrain_from_seed(1);
-  std::vector<EvalJob> jobs;
-  for (int i = 0; i < 6; ++i) jobs.push_back({design_from_index(i * 683), &t});
-  SimConfig c;
-  c.duration_s = 30;
-  c.early_stops = false;
+  const std::vector<EvalJob> jobs = spread_jobs(t, 6, 683);
+  const SimConfig c = long_episodes();
   const auto straight = SerialEvaluator(c).evaluate(jobs);
   int killed = 0;
   const auto res = ProcessPoolEvaluator(c, 2).evaluate(jobs, [&](std::size_t done, std::size_t) {
@@ -140,11 +151,8 @@ TEST(ProcessPool, APausedRunComesBackWithTheSameResults) {
   // group of its own so that the stop reaches only it and its workers.
   ASSERT_EQ(setpgid(0, 0), 0);
   const Terrain t = terrain_from_seed(1);
-  std::vector<EvalJob> jobs;
-  for (int i = 0; i < 8; ++i) jobs.push_back({design_from_index(i * 331), &t});
-  SimConfig c;
-  c.duration_s = 30;
-  c.early_stops = false;
+  const std::vector<EvalJob> jobs = spread_jobs(t, 8, 331);
+  const SimConfig c = long_episodes();
   const auto straight = SerialEvaluator(c).evaluate(jobs);
   const pid_t group = getpgrp();
   const pid_t stopper = fork();

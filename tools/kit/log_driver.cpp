@@ -12,17 +12,17 @@ namespace {
 
 class LogSink : public FrameSink {
  public:
-  LogSink(std::string* out, const Setup& setup) : out_(out), iface_(setup.iface), path_(setup.log_path) {}
+  LogSink(std::string* out, const Setup& setup) : out_(out), setup_(setup) {}
   bool send(const can::Frame& frame, TimeUs now_us) override {
     can::LogRecord r;
     r.time_us = now_us;
-    std::snprintf(r.iface, sizeof r.iface, "%s", iface_.c_str());
+    std::snprintf(r.iface, sizeof r.iface, "%s", setup_.iface.c_str());
     r.frame = frame;
     char line[128];
     const std::size_t n = can::format_candump_line(r, line, sizeof line);
     // Held in memory until the atomic write, so bounded by what a field computer reads back.
     if (out_->size() + n + 1 > can::kMaxLogBytes)
-      throw cli::Failure("--log " + path_ + ": the log would pass " + byte_size_text(can::kMaxLogBytes) +
+      throw cli::Failure("--log " + setup_.log_path + ": the log would pass " + byte_size_text(can::kMaxLogBytes) +
                          ", more than robogan reads from a candump log: shorten the script or set --duration-ms");
     out_->append(line, n);
     out_->push_back('\n');
@@ -31,8 +31,7 @@ class LogSink : public FrameSink {
 
  private:
   std::string* out_;
-  const std::string& iface_;
-  const std::string& path_;
+  const Setup& setup_;
 };
 
 }  // namespace

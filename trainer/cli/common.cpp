@@ -250,12 +250,7 @@ std::vector<std::string> metrics_rows_for_resume(const std::string& path, int up
 }
 
 void refuse_worker_failures(std::span<const sim::EvalJob> jobs, const std::vector<sim::EvalResult>& res, const std::string& what) {
-  std::size_t failed = 0, first = 0;
-  for (std::size_t i = 0; i < res.size(); ++i)
-    if (res[i].reason == sim::StopReason::kWorkerFailed && failed++ == 0) first = i;
-  if (failed == 0) return;
-  throw Failure(what + ": " + sim::worker_failure_text(jobs[first]) +
-                (failed > 1 ? ", and " + std::to_string(failed - 1) + " more jobs" : std::string()) + "; nothing of it is measured");
+  if (const auto failure = sim::worker_failure(jobs, res)) throw Failure(what + ": " + *failure);
 }
 
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& res, const std::vector<int>& order,

@@ -102,8 +102,7 @@ inline constexpr const char* kTableIdentityPrefix = "# j: ";
 std::string exhaustive_csv(const std::vector<sim::EvalResult>& by_index, const std::vector<int>& order,
                            const std::string& j_identity);
 
-// A job whose worker failed kJobAttempts times (a crash, or a hang past kJobTimeout_s) measured
-// nothing: Failure "<what>: " + sim::worker_failure_text(the first such job) + ....
+// Failure "<what>: " + sim::worker_failure(jobs, res) when a job's worker failed kJobAttempts times.
 void refuse_worker_failures(std::span<const sim::EvalJob> jobs, const std::vector<sim::EvalResult>& res, const std::string& what);
 
 // Whole-file reads and atomic writes that throw Failure with the file named (`what` prefixes it).

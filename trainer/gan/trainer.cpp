@@ -37,12 +37,11 @@ Scored score(sim::Evaluator& evaluator, std::span<const Design> designs, std::sp
   jobs.reserve(designs.size());
   for (std::size_t i = 0; i < designs.size(); ++i) jobs.push_back({designs[i], &terrains[static_cast<std::size_t>(terrain_of[i])]});
   const auto results = evaluator.evaluate(jobs);
+  // An explosion is the design's own (J 0); a failed worker measured nothing, and a 0 for it
+  // would enter the data the generator learns from.
+  if (const auto failure = sim::worker_failure(jobs, results)) throw sim::WorkerFailure(*failure);
   Scored s;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const sim::EvalResult& r = results[i];
-    // An explosion is the design's own (J 0); a failed worker measured nothing, and a 0 for it
-    // would enter the data the generator learns from.
-    if (r.reason == sim::StopReason::kWorkerFailed) throw sim::WorkerFailure(sim::worker_failure_text(jobs[i]));
+  for (const sim::EvalResult& r : results) {
     s.j_m.push_back(sim::is_failure(r.reason) ? 0.0 : r.distance_m);
     s.failures += sim::is_failure(r.reason);
   }

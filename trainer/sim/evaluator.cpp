@@ -151,6 +151,15 @@ std::string worker_failure_text(const EvalJob& job) {
          std::to_string(kJobAttempts) + " times (a crash, or no result in " + timeout + " s)";
 }
 
+std::optional<std::string> worker_failure(std::span<const EvalJob> jobs, std::span<const EvalResult> results) {
+  std::size_t failed = 0, first = 0;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (results[i].reason == StopReason::kWorkerFailed && failed++ == 0) first = i;
+  if (failed == 0) return std::nullopt;
+  return worker_failure_text(jobs[first]) + (failed > 1 ? ", and " + std::to_string(failed - 1) + " more jobs" : std::string()) +
+         "; nothing of it is measured";
+}
+
 ProcessPoolEvaluator::ProcessPoolEvaluator(SimConfig config, int workers, double job_timeout_s)
     : config_(config), workers_(workers > 0 ? workers : online_cores()), job_timeout_s_(job_timeout_s) {}
 
@@ -168,39 +177,34 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
   pool.reserve(n_workers);
   std::size_t next = 0, done = 0;
   std::vector<std::uint8_t> attempts(jobs.size(), 0);
-  std::vector<std::uint32_t> again;  // jobs whose worker failed, to run once more
-  auto give = [&](Worker& w) {
-    while (!again.empty() || next < jobs.size()) {
-      const bool retry = !again.empty();
-      const std::uint32_t index = retry ? again.back() : static_cast<std::uint32_t>(next);
-      if (write_all(w.to_child, &index, sizeof index)) {
-        if (retry) again.pop_back();
-        else ++next;
-        w.job = index;
-        w.started = std::chrono::steady_clock::now();
-        ++attempts[index];
-        return;
-      }
-      // The worker is gone before it could take the job: replace it and try again.
+  auto send = [&](Worker& w, std::uint32_t index) {
+    // A worker gone before it could take the job is replaced.
+    while (!write_all(w.to_child, &index, sizeof index)) {
       retire(w, true);
       w = spawn(jobs, config_, pool);
     }
-    w.job = -1;
+    w.job = index;
+    w.started = std::chrono::steady_clock::now();
+    ++attempts[index];
+  };
+  auto give = [&](Worker& w) {
+    if (next < jobs.size()) send(w, static_cast<std::uint32_t>(next++));
+    else w.job = -1;
   };
   auto fail_job = [&](Worker& w) {
     const auto index = static_cast<std::uint32_t>(w.job);
     // Each job's episodes start from the same physics state in any process, so a second worker
     // gives the J the first would have: a killed or stalled worker changes no result.
-    if (attempts[index] < kJobAttempts) {
-      again.push_back(index);
-    } else {
+    const bool again = attempts[index] < kJobAttempts;
+    if (!again) {
       out[index] = {0.0, StopReason::kWorkerFailed, 0.0f};
       ++done;
     }
     if (progress) progress(done, jobs.size());  // also a sign of life for an MPI rank
     retire(w, true);
     w = spawn(jobs, config_, pool);
-    give(w);
+    if (again) send(w, index);
+    else give(w);
   };
   for (std::size_t i = 0; i < n_workers; ++i) {
     pool.push_back(spawn(jobs, config_, pool));

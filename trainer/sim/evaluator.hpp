@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,9 @@ inline constexpr int kJobAttempts = 2;
 // "design D on terrain seed N: its worker failed 2 times (a crash, or no result in 120 s)": a job
 // whose result is StopReason::kWorkerFailed measured nothing, and is never to be taken as J 0.
 std::string worker_failure_text(const EvalJob& job);
+// That text for the first such job of a batch (with how many more, and "nothing of it is
+// measured"), or nullopt when every job has a J: the one check every consumer of J makes.
+std::optional<std::string> worker_failure(std::span<const EvalJob> jobs, std::span<const EvalResult> results);
 struct WorkerFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
