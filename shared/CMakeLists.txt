@@ -9,7 +9,7 @@ target_compile_features(robogan_shared PUBLIC cxx_std_17)
 set_target_properties(robogan_shared PROPERTIES EXPORT_NAME shared)  # robogan::shared (cmake/RoboganInstall.cmake)
 robogan_warnings(robogan_shared)
 
-add_library(robogan_shared_io src/terrain_file.cpp src/atomic_file.cpp)
+add_library(robogan_shared_io src/terrain_file.cpp src/atomic_file.cpp src/dir_lock.cpp)
 target_link_libraries(robogan_shared_io PUBLIC robogan_shared PRIVATE nlohmann_json::nlohmann_json)
 robogan_warnings(robogan_shared_io)
 

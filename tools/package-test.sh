@@ -86,6 +86,15 @@ for d in "${dirs[@]}"; do
           dpkg-deb --ctrl-tarfile "$deb" | tar -x -O "./$s" >"$tmp/$s" 2>/dev/null || true
           expect "$deb: maintainer script $s" sh -n "$tmp/$s"
         done
+        # postinst with systemd present (a stand-in directory) and a systemctl that logs its calls:
+        # an upgrade restarts the running inventory services, a first install starts none.
+        mkdir -p "$tmp/sd/run" "$tmp/sd/bin"
+        printf '#!/bin/sh\necho "$*" >>"%s"\n' "$tmp/sd/calls" >"$tmp/sd/bin/systemctl" && chmod +x "$tmp/sd/bin/systemctl"
+        sed "s|/run/systemd/system|$tmp/sd/run|" "$tmp/postinst" >"$tmp/sd/postinst"
+        rm -f "$tmp/sd/calls"; PATH="$tmp/sd/bin:$PATH" sh "$tmp/sd/postinst" configure 0.0.9
+        expect "$deb: postinst of an upgrade does not restart the inventory services" grep -qF "try-restart robogan-inventory@*.service" "$tmp/sd/calls"
+        rm -f "$tmp/sd/calls"; PATH="$tmp/sd/bin:$PATH" sh "$tmp/sd/postinst" configure
+        expect "$deb: postinst of a first install restarts services" sh -c "! grep -q try-restart '$tmp/sd/calls'"
         bins=("$x/usr/bin/robogan" "$x/usr/bin/robogan-kit")
         if [ "$want" = amd64 ]; then runtime_deb_amd64=$deb; else cross_roots+=("$want:$x"); fi ;;
       robogan-trainer)

@@ -178,6 +178,10 @@ struct DesignCmd {
       limits = tighter(limits, inv.limits());
       inventory = std::move(inv);
     }
+    // Only the empty chassis is within such limits: nothing a team can build and drive.
+    if (std::all_of(std::begin(kModuleTypes), std::end(kModuleTypes), [&](Module t) { return limits.limit(t) == 0; }))
+      throw Failure(std::string(inventory ? (iface.empty() ? inventory_log : iface) + ": no module available" : "--max " + max) +
+                    ": limits " + format_limits(limits, LimitsStyle::kProse) + " leave no module to build with");
     const auto lm = model.load();
     Terrain terrain;
     if (terrain_seed) {

@@ -149,12 +149,20 @@ void register_model_commands(CLI::App& app) {
       "install", "Verify a model file and install it as the newest model of DIR, by default the model directory that `robogan design` reads first (atomic write; the previous one is kept).");
   install->add_option("FILE", s->install_file, "model file (.rgm)")->required();
   install->add_option("--dir", s->install_dir, "model directory, as given to --model-dir (default: " + default_model_dir() + ")");
-  install->add_flag("--json", s->install_json, "print JSON {installed, previous}");
+  install->add_flag("--json", s->install_json, "print JSON {installed, previous, already_installed}");
   install->callback([s] {
     if (s->install_dir.empty()) s->install_dir = default_model_dir();
     const Installed done = install_model(s->install_file, s->install_dir);
-    if (s->install_json) std::cout << json{{"installed", done.path}, {"previous", done.previous}}.dump() << "\n";
-    else std::printf("installed %s%s%s\n", done.path.c_str(), done.previous.empty() ? "" : "; previous kept: ", done.previous.c_str());
+    if (s->install_json) {
+      std::cout << json{{"installed", done.path},
+                        {"previous", done.previous.empty() ? json() : json(done.previous)},
+                        {"already_installed", done.already}}
+                       .dump()
+                << "\n";
+    } else {
+      std::printf("%s %s%s%s\n", done.already ? "already installed as" : "installed", done.path.c_str(),
+                  done.previous.empty() ? "" : "; previous kept: ", done.previous.c_str());
+    }
   });
 }
 

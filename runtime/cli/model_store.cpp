@@ -1,8 +1,11 @@
 #include "model_store.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +13,7 @@
 #include <string_view>
 
 #include "robogan/atomic_file.hpp"
+#include "robogan/dir_lock.hpp"
 #include "robogan/model_format.hpp"
 #include "robogan/runtime/model_file.hpp"
 
@@ -42,6 +46,21 @@ long sequence_of(const std::string& name) {
     n = n * 10 + (name[i] - '0');
   }
   return n;
+}
+
+// Creates the missing levels of dir readable by all (0755 whatever the umask): the service and
+// `robogan design` run as other users than the `sudo robogan model install` that made it.
+void make_model_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::path made;
+  for (const fs::path& part : fs::path(dir)) {
+    made /= part;
+    if (fs::is_directory(made, ec)) continue;
+    if (::mkdir(made.c_str(), 0755) != 0 && errno != EEXIST)
+      throw Failure(dir + ": cannot create model directory " + made.string() + ": " + std::strerror(errno));
+    ::chmod(made.c_str(), 0755);
+  }
+  if (!fs::is_directory(dir, ec)) throw Failure(dir + ": cannot create model directory: not a directory");
 }
 
 std::string load_error(const LoadedModel& m) {
@@ -89,10 +108,15 @@ std::unique_ptr<LoadedModel> read_model(const std::string& path) {
   return m;
 }
 
-std::vector<std::string> installed_models(const std::string& dir) {
+std::vector<std::string> installed_models(const std::string& dir, std::string* unreadable) {
   std::vector<std::pair<long, std::string>> found;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+  fs::directory_iterator it(dir, ec);
+  // A directory that is there but cannot be listed (a umask of 077 at install) must not read as
+  // one without models: the caller would quietly answer with another model.
+  if (ec && ec != std::errc::no_such_file_or_directory && unreadable)
+    *unreadable = dir + ": cannot list the installed models: " + ec.message();
+  for (const auto& entry : it) {
     const long n = sequence_of(entry.path().filename().string());
     if (n >= 0) found.emplace_back(n, entry.path().string());
   }
@@ -105,10 +129,20 @@ std::vector<std::string> installed_models(const std::string& dir) {
 Installed install_model(const std::string& file, const std::string& dir) {
   const auto m = read_model(file);
   if (m->status != runtime::Status::kOk) throw Failure(m->error + "; not installed");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw Failure(dir + ": cannot create model directory");
-  const std::vector<std::string> before = installed_models(dir);
+  make_model_dir(dir);
+  // From the listing to the cleanup: two installs at once would take the same number.
+  DirLock lock;
+  std::string lock_error;
+  if (!lock.lock(dir, "robogan", "model install", DirLock::Mode::kWait, &lock_error)) throw Failure(lock_error + "; not installed");
+  std::string unreadable;
+  const std::vector<std::string> before = installed_models(dir, &unreadable);
+  if (!unreadable.empty()) throw Failure(unreadable + "; not installed");
+  // The same model again would push the real fallback out for a copy of itself.
+  if (!before.empty()) {
+    const auto newest = read_model(before.front());
+    if (newest->status == runtime::Status::kOk && newest->size == m->size && std::equal(m->bytes, m->bytes + m->size, newest->bytes))
+      return Installed{before.front(), before.size() > 1 ? before[1] : "", true};
+  }
   const long next = before.empty() ? 1 : sequence_of(fs::path(before.front()).filename().string()) + 1;
   if (next > kMaxSequence)
     throw Failure(before.front() + ": the last model number; remove the installed models to install another; not installed");
@@ -119,7 +153,8 @@ Installed install_model(const std::string& file, const std::string& dir) {
   if (!write_file_atomic(target, std::string_view(reinterpret_cast<const char*>(m->bytes), m->size), &err)) throw Failure(err);
   // Keep the newest valid older model as the fallback; the rest go (a corrupt one too: it
   // could never be a fallback).
-  Installed out{target, ""};
+  Installed out{target, "", false};
+  std::error_code ec;
   for (const std::string& path : before) {
     if (out.previous.empty() && read_model(path)->status == runtime::Status::kOk) out.previous = path;
     else fs::remove(path, ec);
@@ -163,14 +198,18 @@ std::unique_ptr<LoadedModel> ModelChoice::load() const {
     if (!fs::is_directory(dir))
       throw Failure(dir + (fs::exists(dir) ? ": not a directory (--model-dir takes the directory models are installed in; --model a file)"
                                            : ": model directory does not exist"));
-    const std::vector<std::string> paths = installed_models(dir);
+    std::string unreadable;
+    const std::vector<std::string> paths = installed_models(dir, &unreadable);
+    if (!unreadable.empty()) throw Failure(unreadable);
     if (paths.empty()) throw Failure(dir + ": no installed model (robogan model install FILE --dir " + dir + ")");
     if (auto m = newest_valid(paths, &skipped)) return m;
     throw Failure(dir + ": no valid model; the newest: " + skipped.front());
   }
   // No choice given: the model directory's newest valid model, else the shipped one.
   const std::string model_dir = default_model_dir();
-  if (auto m = newest_valid(installed_models(model_dir), &skipped)) return m;
+  std::string unreadable;
+  if (auto m = newest_valid(installed_models(model_dir, &unreadable), &skipped)) return m;
+  if (!unreadable.empty()) skipped.push_back(unreadable);
   const std::string shipped = shipped_model_path();
   for (const std::string& s : skipped) std::cerr << "robogan: warning: " << s << "; using the shipped " << shipped << "\n";
   auto m = read_model(shipped);

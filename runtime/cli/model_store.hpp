@@ -35,14 +35,18 @@ struct LoadedModel {
 // Reads and checks; never throws for a bad model (see status and error).
 std::unique_ptr<LoadedModel> read_model(const std::string& path);
 
-// Installed models in dir, newest first.
-std::vector<std::string> installed_models(const std::string& dir);
+// Installed models in dir, newest first (none for a missing dir). A dir that exists but cannot
+// be listed sets *unreadable to "DIR: cannot list the installed models: REASON".
+std::vector<std::string> installed_models(const std::string& dir, std::string* unreadable);
 
-// Verifies `file`, writes it atomically as the next model-NNNNNN.rgm in dir (created when
-// missing), and removes all but it and the newest valid one before it, the fallback.
+// Verifies `file`, writes it atomically as the next model-NNNNNN.rgm in dir (created 0755 when
+// missing), and removes all but it and the newest valid one before it, the fallback. The same
+// bytes as the newest installed model install nothing (already set): a retried install keeps
+// the real fallback.
 struct Installed {
   std::string path;
   std::string previous;  // the fallback kept, "" when dir held no valid model
+  bool already = false;
 };
 Installed install_model(const std::string& file, const std::string& dir);
 

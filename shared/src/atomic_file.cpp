@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace robogan {
 namespace {
@@ -82,45 +83,112 @@ bool read_line_at_most(std::istream& in, std::size_t max_chars, std::string* lin
 }
 
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error) {
-  std::string tmp = path + std::string(kTempSuffix);
-  // Reports errno of the failed call, not of the cleanup after it.
-  auto fail = [&](const std::string& what, int fd) {
-    const int err = errno;
-    if (fd >= 0) ::close(fd);
-    ::unlink(tmp.c_str());
-    if (error) *error = path + ": " + what + ": " + std::strerror(err);
+  AtomicFileWriter w;
+  return w.open(path, error) && w.write(data, error) && w.commit(error);
+}
+
+bool AtomicFileWriter::fail(const std::string& what, std::string* error) {
+  const int err = errno;  // of the failed call, not of the cleanup after it
+  if (error) *error = path_ + ": " + what + ": " + std::strerror(err);
+  discard();
+  return false;
+}
+
+bool AtomicFileWriter::not_open(std::string* error) const {
+  if (error) *error = (path_.empty() ? std::string("AtomicFileWriter") : path_) + ": not open for writing (a failed write ends it)";
+  return false;
+}
+
+void AtomicFileWriter::discard() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!tmp_.empty()) ::unlink(tmp_.c_str());
+  fd_ = -1;
+  tmp_.clear();
+}
+
+namespace {
+
+// What a path that is not a regular file is, for the refusal; empty for a file or nothing.
+std::string not_a_file(const std::filesystem::file_status& st) {
+  namespace fs = std::filesystem;
+  switch (st.type()) {
+    case fs::file_type::not_found:
+    case fs::file_type::regular: return "";
+    case fs::file_type::directory: return "a directory";
+    case fs::file_type::character: return "a character device";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::fifo: return "a named pipe";
+    case fs::file_type::socket: return "a socket";
+    default: return "not a regular file";
+  }
+}
+
+}  // namespace
+
+bool AtomicFileWriter::open(const std::string& path, std::string* error) {
+  namespace fs = std::filesystem;
+  discard();
+  path_ = path;
+  // The rename would put a file where a device, pipe or directory was (as root, /dev/null), or
+  // where a link was: refuse the first, write the second's own file, beside it.
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (const std::string what = not_a_file(st); !what.empty()) {
+    if (error) *error = path + ": is " + what + ", not a file; nothing written";
     return false;
-  };
-  const int fd = mkstemp(tmp.data());
-  if (fd < 0) {
+  }
+  std::string target = path;
+  if (fs::is_symlink(fs::symlink_status(path, ec))) {
+    const fs::path real = fs::weakly_canonical(path, ec);
+    if (!ec) target = real.string();
+  }
+  target_ = target;
+  std::string tmp = target + std::string(kTempSuffix);
+  fd_ = mkstemp(tmp.data());
+  if (fd_ < 0) {
     if (error) *error = path + ": cannot create temporary file: " + std::strerror(errno);
     return false;
   }
+  tmp_ = std::move(tmp);
+  return true;
+}
+
+bool AtomicFileWriter::write(std::string_view data, std::string* error) {
+  if (fd_ < 0) return not_open(error);
   std::size_t done = 0;
   while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    const ssize_t n = ::write(fd_, data.data() + done, data.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return fail("write failed", fd);
+    if (n < 0) return fail("write failed", error);
     done += static_cast<std::size_t>(n);
   }
-  if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions", fd);  // mkstemp made it 0600
-  if (::fsync(fd) != 0) return fail("fsync failed", fd);
-  if (::close(fd) != 0) return fail("close failed", -1);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) return fail("rename failed", -1);
+  return true;
+}
+
+bool AtomicFileWriter::commit(std::string* error) {
+  if (fd_ < 0) return not_open(error);
+  if (::fchmod(fd_, 0644) != 0) return fail("cannot set permissions", error);  // mkstemp made it 0600
+  if (::fsync(fd_) != 0) return fail("fsync failed", error);
+  const int fd = std::exchange(fd_, -1);
+  if (::close(fd) != 0) return fail("close failed", error);
+  if (::rename(tmp_.c_str(), target_.c_str()) != 0) return fail("rename failed", error);
+  tmp_.clear();  // it is the file now
   // The rename is durable only once the directory is: a failure here is a failed write too (the
   // new file is in place, so nothing is unlinked).
-  const auto slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const auto slash = target_.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : target_.substr(0, slash));
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd < 0 || ::fsync(dfd) != 0) {
     const int err = errno;
     if (dfd >= 0) ::close(dfd);
-    if (error) *error = path + ": fsync of its directory failed: " + std::strerror(err);
+    if (error) *error = path_ + ": fsync of its directory failed: " + std::strerror(err);
     return false;
   }
   ::close(dfd);
   return true;
 }
+
+AtomicFileWriter::~AtomicFileWriter() { discard(); }
 
 bool sync_file(const std::string& path, std::string* error) {
   const int fd = ::open(path.c_str(), O_WRONLY);
@@ -137,14 +205,20 @@ bool sync_file(const std::string& path, std::string* error) {
   return true;
 }
 
-void remove_interrupted_writes(const std::string& dir) {
+void remove_interrupted_writes(const std::string& dir, std::chrono::seconds min_age) {
   namespace fs = std::filesystem;
   constexpr std::size_t kStem = kTempSuffix.size() - 6;  // ".tmp." before the six random characters
   std::error_code ec;
+  const auto now = fs::file_time_type::clock::now();
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     const auto at = name.rfind(kTempSuffix.substr(0, kStem));
-    if (at != std::string::npos && name.size() == at + kTempSuffix.size() && entry.is_regular_file(ec)) fs::remove(entry.path(), ec);
+    if (at == std::string::npos || name.size() != at + kTempSuffix.size() || !entry.is_regular_file(ec)) continue;
+    if (min_age.count() > 0) {
+      const auto written = entry.last_write_time(ec);
+      if (ec || now - written < min_age) continue;  // maybe another process's write in progress
+    }
+    fs::remove(entry.path(), ec);
   }
 }
 

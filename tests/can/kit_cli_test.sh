@@ -31,7 +31,9 @@ check script-endless 1 "/dev/zero:1: line longer than 256 characters" -- timeout
 # A log larger than robogan reads back is refused before it fills memory, and none is written.
 printf 'sleep 700000\n' >"$dir/long"
 check log-too-large 1 "--log $dir/long.log: the log would pass 256 MiB" -- timeout 60 "$K" --iface vcan0 --kit leg:127 --period-ms 10 --script "$dir/long" --log "$dir/long.log"
-[ ! -e "$dir/long.log" ] && ok || bad "a refused log was written"
+[ ! -e "$dir/long.log" ] && ! ls "$dir" | grep -q 'long.log.tmp' && ok || bad "a refused log was written, or its temporary left"
+# A log that cannot be written is refused before the script runs, not after.
+check log-no-dir 1 "$dir/no-dir/kit.log: cannot create temporary file" -- timeout 60 "$K" --iface vcan0 --kit leg:127 --period-ms 10 --script "$dir/long" --log "$dir/no-dir/kit.log"
 
 echo "kit_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -13,3 +13,11 @@ check() {
   if [ "$want" -ne 0 ] && [ "$(wc -l <"$dir/err")" -ne 1 ]; then bad "$name: error is not one line"; cat "$dir/err"; return; fi
   ok
 }
+# hold_lock DIR: another process holds DIR's run lock (as a running train would) until
+# `kill $holder`; returns once it is held.
+hold_lock() {
+  mkdir -p "$1"
+  flock -o "$1/.lock" sleep 60 & holder=$!  # -o: the lock is flock's, gone with `kill $holder`
+  for _ in $(seq 200); do flock -n "$1/.lock" true || return 0; sleep 0.05; done
+  bad "hold_lock: $1/.lock was never held"
+}

@@ -7,17 +7,7 @@ set -u
 T=${1:?usage: control_test.sh path/to/robogan-train}
 dir=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass+1)); }
-bad() { echo "FAIL $*"; fail=$((fail+1)); }
-check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
-  local name=$1 want=$2 needle=$3; shift 4
-  "$@" >"$dir/out" 2>"$dir/err"; local rc=$?
-  if [ "$rc" -ne "$want" ]; then bad "$name: exit $rc, want $want"; cat "$dir/err"; return; fi
-  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$dir/err"; then bad "$name: stderr lacks '$needle'"; cat "$dir/err"; return; fi
-  if [ "$want" -ne 0 ] && [ "$(wc -l <"$dir/err")" -ne 1 ]; then bad "$name: error is not one line"; cat "$dir/err"; return; fi
-  ok
-}
+source "$(dirname "$0")/check_lib.sh"
 small=(--pairs 2 --episode 1.5 --validate-every 2 --validation-tasks 2 --seed 4)
 
 check help-train 0 "" -- "$T" control-train --help
@@ -33,6 +23,14 @@ check keep-policies 0 "" -- "$T" control-train --run-dir "$dir/k" --iterations 6
 cmp -s "$dir/k/policy.rgc" "$dir/a/policy.rgc" && ok || bad "--keep-policies changed the run's policy"
 for f in "$dir"/k/policies/*.rgc; do cmp -s "$f" "$dir/k/policy.rgc" && break; done && cmp -s "$f" "$dir/k/policy.rgc" && ok || bad "the best policy is none of the kept ones"
 check again-refused 2 "already holds a run" -- "$T" control-train --run-dir "$dir/a" --iterations 6 "${small[@]}"
+# A run in progress there (its lock held): neither a resume nor a new run may write to it.
+hold_lock "$dir/a"
+check locked-resume 1 "$dir/a is in use by another" -- "$T" control-train --run-dir "$dir/a" --resume --iterations 8
+kill $holder; wait $holder 2>/dev/null
+hold_lock "$dir/n"
+check locked-fresh 1 "$dir/n is in use by another" -- "$T" control-train --run-dir "$dir/n" --iterations 6 "${small[@]}"
+[ ! -e "$dir/n/metrics.csv" ] && ok || bad "a refused control-train wrote into its run dir"
+kill $holder; wait $holder 2>/dev/null
 # Interrupted: kill -9 once a few iterations are checkpointed, then resume with one worker.
 "$T" control-train --run-dir "$dir/b" --iterations 6 --threads 2 "${small[@]}" >/dev/null 2>&1 &
 pid=$!

@@ -105,6 +105,11 @@ print([k for k in a if a[k] != b.get(k)][:3])
 sys.exit(0 if a == b and a else 1)
 PY
 check other-settings 2 "other settings" -- "$T" experiment --quick --out "$dir/a" --runs 3
+# A suite in progress there (its lock held): a second one may not write beside it.
+hold_lock "$dir/a"
+check locked-out 1 "$dir/a is in use by another" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2
+kill $holder; wait $holder 2>/dev/null
+cmp -s "$dir/a/runs.json" "$dir/a-runs.json" && ok || bad "a refused experiment changed runs.json"
 # --iterations sizes every learned method's budget: a suite of another budget is another suite.
 check other-iterations 2 "other settings" -- "$T" experiment --quick --out "$dir/a" --iterations 4
 
@@ -127,7 +132,13 @@ mkdir -p "$dir/b/train/robogan/seed-1" "$dir/b/ground-truth"
 printf 'partial' >"$dir/b/runs.json.tmp.AbC123"
 printf 'partial' >"$dir/b/train/robogan/seed-1/checkpoint.bin.tmp.AbC123"
 printf 'partial' >"$dir/b/ground-truth/exhaustive-seed1001-e1.csv.tmp.AbC123"
+touch -d '2 hours ago' "$dir/b/ground-truth/exhaustive-seed1001-e1.csv.tmp.AbC123"
+# The ground-truth directory may be shared (another command's --ground-truth): a fresh temporary
+# there is someone's write in progress, and stays.
+printf 'writing' >"$dir/b/ground-truth/exhaustive-seed1002-e1.csv.tmp.XyZ789"
 check resume-b 0 "" -- "$T" experiment --suite paper --quick --out "$dir/b" --threads 2
+[ -f "$dir/b/ground-truth/exhaustive-seed1002-e1.csv.tmp.XyZ789" ] && ok || bad "the suite removed a fresh temporary of its shared ground-truth dir"
+rm -f "$dir/b/ground-truth/exhaustive-seed1002-e1.csv.tmp.XyZ789"
 python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1]))["wall_s"] >= float(sys.argv[2]) else 1)' \
   "$dir/b/summary.json" "${stopped_wall:-0}" && ok || bad "the continued suite's wall time does not include the stopped session's"
 [ -z "$(find "$dir/b" -name '*.tmp.*')" ] && ok || bad "temporaries left in the suite dir: $(find "$dir/b" -name '*.tmp.*')"

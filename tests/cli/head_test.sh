@@ -38,7 +38,7 @@ else
   bad "SIGINT did not land mid-run: $(ls "$dir/i")"
 fi
 check data-b 0 "" -- "$T" head-data --out "$dir/b" --terrains 6 --threads 1 "${small[@]}"
-diff -r "$dir/a" "$dir/b" >/dev/null && ok || bad "resumed head-data differs from the uninterrupted run"
+diff -r -x .lock "$dir/a" "$dir/b" >/dev/null && ok || bad "resumed head-data differs from the uninterrupted run"
 check extend 0 "" -- "$T" head-data --out "$dir/b" --terrains 8 --json "${small[@]}"
 grep -q '"chunks_written":1' "$dir/out" && ok || bad "extend: $(cat "$dir/out")"
 check other-j 1 "holds J of" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 6 --duration 4
@@ -69,6 +69,15 @@ check train-foreign-seed 1 "head-samples-00001.csv:5: terrain_seed 9999999999999
 cp -r "$dir/a" "$dir/copied"
 cp "$dir/a/head-samples-00000.csv" "$dir/copied/head-samples-00007.csv"
 check train-copied-chunk 1 "head-samples-00007.csv holds chunk 0" -- "$T" head-train --data "$dir/copied" --out "$dir/h.bin" "${hs[@]}"
+# Chunks of two head-data runs (another --seed) in one directory are refused, not trained on as one.
+check data-seed2 0 "" -- "$T" head-data --out "$dir/s2" --terrains 8 --seed 2 "${small[@]}"
+cp -r "$dir/a" "$dir/mixed" && cp "$dir/s2/head-samples-00003.csv" "$dir/mixed/"
+check train-mixed-runs 1 "head-samples-00003.csv was made with --seed 2" -- "$T" head-train --data "$dir/mixed" --out "$dir/h.bin" "${hs[@]}"
+# One head-data at a time in a directory: a second one is refused and writes no chunk.
+hold_lock "$dir/locked"
+check data-locked 1 "$dir/locked is in use by another" -- "$T" head-data --out "$dir/locked" --terrains 2 "${small[@]}"
+[ -z "$(ls "$dir/locked")" ] && ok || bad "a refused head-data wrote $(ls "$dir/locked")"
+kill $holder; wait $holder 2>/dev/null
 # Too few terrains to hold any out: no held-out figures, rather than zeros.
 check head-train-none-held-out 0 "" -- "$T" head-train --data "$dir/a" --out "$dir/h0.bin" --json "${hs[@]}" --validation-fraction 0.01
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["validation_terrains"] == 0 and d["validation_rmse_m"] is None and d["validation_spearman"] is None, d' "$dir/out" &&

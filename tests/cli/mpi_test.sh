@@ -119,7 +119,7 @@ interrupt() {  # interrupt NAME SIGNAL EXPECTED_STDERR -- extra train options
   fi
 }
 interrupt killed KILL "MPI job ended by SIGTERM" --
-interrupt hung STOP "MPI rank [12] has sent nothing for" -- --rank-timeout 3
+interrupt hung STOP "MPI rank [12] has sent nothing for [0-9]* s while holding work ([0-9]* jobs from design [nlwb]\{6\} on terrain seed [0-9]*)" -- --rank-timeout 3
 
 # control-train: a worker rank killed mid-run ends the job with one line naming the checkpoint;
 # --resume on 2 ranks ends in the uninterrupted run's checkpoint (but for wall time) and policy.

@@ -35,6 +35,7 @@ check max-unknown 2 '--max "hoof=2": unknown module type' -- "$R" design "${M[@]
 check max-negative 2 '--max "leg=-1": count must be a whole number from 0 to 6' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=-1
 check max-too-many 2 '--max "wheel=7"' -- "$R" design "${M[@]}" --terrain-seed 1 --max wheel=7
 check max-syntax 2 '--max "leg"' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg
+check max-nothing 1 '--max leg=0,wheel=0,legwheel=0: limits leg <= 0, wheel <= 0, legwheel <= 0 leave no module to build with' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=0,wheel=0,legwheel=0
 check max-none 2 'none' -- "$R" design "${M[@]}" --terrain-seed 1 --max none=1
 check no-terrain 2 "--terrain" -- "$R" design "${M[@]}"
 check both-terrains 2 "excludes" -- "$R" design "${M[@]}" --terrain x.json --terrain-seed 1
@@ -75,6 +76,11 @@ if [ -f "$default_model" ]; then
 fi
 touch "$dir/plainfile"
 check install-unwritable 1 "$dir/plainfile/models: cannot create model directory" -- "$R" model install "$dir/m1.rgm" --dir "$dir/plainfile/models"
+# Made under a strict umask (sudo on a hardened board), the model directory is still readable by
+# the service and `robogan design`, which run as other users; a first install has no fallback.
+check install-umask 0 "" -- sh -c 'umask 077; "$0" model install "$1" --dir "$2" --json' "$R" "$dir/m1.rgm" "$dir/um/var/models"
+[ "$(stat -c %a "$dir/um" "$dir/um/var" "$dir/um/var/models" | tr '\n' ' ')" = "755 755 755 " ] && ok || bad "model dirs under umask 077: $(stat -c '%a %n' "$dir/um" "$dir/um/var" "$dir/um/var/models")"
+python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert j["previous"] is None and j["already_installed"] is False, j' "$dir/out" && ok || bad "first install JSON: $(cat "$dir/out")"
 
 # Oversized inputs are refused before they are read (sparse files: no disk, and no memory
 # spent, in well under a second).
@@ -175,6 +181,22 @@ D="$dir/models"
 check install-1 0 "" -- "$R" model install "$dir/m1.rgm" --dir "$D"
 check install-2 0 "" -- "$R" model install "$dir/m2.rgm" --dir "$D"
 [ -f "$D/model-000001.rgm" ] && [ -f "$D/model-000002.rgm" ] && ok || bad "install keeps the previous model"
+# Installs into one directory take turns: while another holds it, an install waits and writes
+# nothing; eight at once each get a number of their own.
+mkdir -p "$dir/turns"
+flock -o "$dir/turns/.lock" sleep 60 & holder=$!
+for _ in $(seq 200); do flock -n "$dir/turns/.lock" true || break; sleep 0.05; done
+"$R" model install "$dir/m1.rgm" --dir "$dir/turns" >/dev/null 2>&1 & waiting=$!
+sleep 0.5
+[ -z "$(ls "$dir/turns")" ] && kill -0 $waiting 2>/dev/null && ok || bad "an install did not wait for the directory's lock: $(ls "$dir/turns")"
+kill $holder; wait $holder 2>/dev/null; wait $waiting && [ "$(ls "$dir/turns")" = model-000001.rgm ] && ok || bad "the waiting install: $(ls "$dir/turns")"
+for i in 1 2 3 4; do "$R" model install "$dir/m2.rgm" --dir "$dir/turns" >>"$dir/turns.out" & "$R" model install "$dir/m3.rgm" --dir "$dir/turns" >>"$dir/turns.out" & done; wait
+# (a run of the same model says "already installed as" the one before it)
+[ "$(grep '^installed ' "$dir/turns.out" | sed 's/;.*//' | sort | uniq -d)" = "" ] && [ "$(wc -l <"$dir/turns.out")" -eq 8 ] && ok || bad "parallel installs: $(cat "$dir/turns.out")"
+# The same model again (a retried install) installs nothing: the fallback stays the other model.
+check install-2-again 0 "" -- "$R" model install "$dir/m2.rgm" --dir "$D" --json
+python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert j=={"installed": sys.argv[2]+"/model-000002.rgm", "previous": sys.argv[2]+"/model-000001.rgm", "already_installed": True}, j' "$dir/out" "$D" &&
+  [ "$(ls "$D")" = "$(printf 'model-000001.rgm\nmodel-000002.rgm')" ] && ok || bad "same model installed twice: $(cat "$dir/out"; ls "$D")"
 check install-corrupt 1 "flipped.rgm: CRC32 mismatch" -- "$R" model install "$dir/flipped.rgm" --dir "$D"
 [ "$(ls "$D")" = "$(printf 'model-000001.rgm\nmodel-000002.rgm')" ] && ok || { bad "corrupt install left files: $(ls "$D")"; }
 want=$("$R" design --model "$dir/m2.rgm" --terrain-seed 4 --json | python3 -c 'import json,sys; print([d["design"] for d in json.load(sys.stdin)["designs"]])')

@@ -55,6 +55,23 @@ check rerun-without-resume 2 "already holds a run" -- "$T" train --config "$dir/
 check resume-with-preset 2 "--resume continues" -- "$T" train --preset paper --run-dir "$dir/a" --resume
 check resume-with-config 2 "--resume continues" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/a" --resume
 check resume-nothing 1 "no checkpoint.bin" -- "$T" train --run-dir "$dir/empty" --resume
+# One writer per run dir: a run holds its lock while it runs (here stopped mid-run, which keeps
+# it), and a second train on that dir, new or resumed, is refused and changes nothing there.
+"$T" train --config "$dir/tiny.json" --run-dir "$dir/l" --threads 1 --json >"$dir/l.json" 2>/dev/null &
+pid=$!
+for _ in $(seq 600); do [ "$(rows "$dir/l/metrics.csv")" -ge 3 ] && break; sleep 0.05; done
+kill -STOP $pid
+cp "$dir/l/metrics.csv" "$dir/l-metrics.csv"
+check lock-resume 1 "$dir/l is in use by another robogan-train (pid $pid, train)" -- "$T" train --run-dir "$dir/l" --resume
+check lock-new 1 "$dir/l is in use by another robogan-train (pid $pid, train)" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/l"
+flock -n "$dir/l/.lock" true && bad "lock: a running train does not hold $dir/l/.lock" || ok
+cmp -s "$dir/l/metrics.csv" "$dir/l-metrics.csv" && ok || bad "lock: a refused train changed the run's metrics"
+kill -CONT $pid; wait $pid; rc=$?
+[ "$rc" -eq 0 ] && [ "$(digest "$dir/l.json")" = "$(digest "$dir/a.json")" ] && ok || bad "lock: the run went wrong beside a refused one (exit $rc)"
+hold_lock "$dir/m"
+check lock-fresh 1 "$dir/m is in use by another" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/m"
+[ ! -e "$dir/m/config.json" ] && ok || bad "lock: a refused fresh train wrote config.json"
+kill $holder; wait $holder 2>/dev/null
 check missing-config 1 "$dir/none.json" -- "$T" train --config "$dir/none.json" --run-dir "$dir/d"
 echo '{"iterations": 5, "lr": 0.1}' >"$dir/typo.json"
 check config-unknown-key 1 "typo.json: unknown setting \"lr\"" -- "$T" train --config "$dir/typo.json" --run-dir "$dir/d"

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -51,12 +52,63 @@ TEST(AtomicFile, AFailedWriteNamesThePathAndLeavesNoTemporary) {
   std::string err;
   EXPECT_FALSE(write_file_atomic((d / "no-such-dir" / "t.csv").string(), "x", &err));
   EXPECT_NE(err.find("no-such-dir/t.csv"), std::string::npos) << err;
-  // The target is a directory: the rename fails after the temporary was written.
+  // The target is a directory: refused before a temporary is made.
   fs::create_directories(d / "table.csv");
   err.clear();
   EXPECT_FALSE(write_file_atomic((d / "table.csv").string(), "x", &err));
-  EXPECT_NE(err.find("rename failed"), std::string::npos) << err;
+  EXPECT_NE(err.find("table.csv: is a directory, not a file"), std::string::npos) << err;
   EXPECT_TRUE(fs::is_directory(d / "table.csv"));
+  EXPECT_EQ(temporaries(d), 0);
+}
+
+TEST(AtomicFile, AFileWrittenInPiecesAppearsOnlyWhenCommitted) {
+  const fs::path d = scratch("pieces");
+  const fs::path f = d / "log.txt";
+  std::string err;
+  ASSERT_TRUE(write_file_atomic(f.string(), "old log\n", &err)) << err;
+  {
+    AtomicFileWriter w;
+    ASSERT_TRUE(w.open(f.string(), &err)) << err;
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(w.write("line " + std::to_string(i) + "\n", &err)) << err;
+    EXPECT_EQ(contents(f), "old log\n");  // readers see the old file until the commit
+    EXPECT_EQ(temporaries(d), 1);
+    ASSERT_TRUE(w.commit(&err)) << err;
+    EXPECT_FALSE(w.write("after\n", &err));  // a committed writer is done
+  }
+  EXPECT_EQ(contents(f), "line 0\nline 1\nline 2\n");
+  EXPECT_EQ(temporaries(d), 0);
+  {
+    AtomicFileWriter w;  // abandoned, as when a command fails half way: the old file stays
+    ASSERT_TRUE(w.open(f.string(), &err)) << err;
+    ASSERT_TRUE(w.write("half", &err)) << err;
+  }
+  EXPECT_EQ(contents(f), "line 0\nline 1\nline 2\n");
+  EXPECT_EQ(temporaries(d), 0);
+  AtomicFileWriter missing;
+  EXPECT_FALSE(missing.open((d / "no-such-dir" / "log.txt").string(), &err));
+  EXPECT_NE(err.find("no-such-dir/log.txt: cannot create temporary file"), std::string::npos) << err;
+}
+
+TEST(AtomicFile, ADeviceOrPipeIsRefusedAndALinkKeepsPointingAtTheNewFile) {
+  const fs::path d = scratch("special");
+  std::string err;
+  // As root, a rename over /dev/null would have made it a file for every process on the machine.
+  EXPECT_FALSE(write_file_atomic("/dev/null", "x", &err));
+  EXPECT_EQ(err, "/dev/null: is a character device, not a file; nothing written");
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  ASSERT_EQ(::mkfifo((d / "pipe").c_str(), 0644), 0);
+  EXPECT_FALSE(write_file_atomic((d / "pipe").string(), "x", &err));
+  EXPECT_NE(err.find("pipe: is a named pipe"), std::string::npos) << err;
+  EXPECT_TRUE(fs::is_fifo(d / "pipe"));
+  fs::create_directories(d / "table.csv");
+  AtomicFileWriter w;
+  EXPECT_FALSE(w.open((d / "table.csv").string(), &err));  // at once, not after a long write
+  EXPECT_NE(err.find("table.csv: is a directory"), std::string::npos) << err;
+  ASSERT_TRUE(write_file_atomic((d / "real.log").string(), "old", &err)) << err;
+  fs::create_symlink("real.log", d / "link.log");
+  ASSERT_TRUE(write_file_atomic((d / "link.log").string(), "new", &err)) << err;
+  EXPECT_TRUE(fs::is_symlink(d / "link.log"));
+  EXPECT_EQ(contents(d / "real.log"), "new");
   EXPECT_EQ(temporaries(d), 0);
 }
 
@@ -79,6 +131,16 @@ TEST(AtomicFile, ResumeRemovesOnlyTheTemporariesOfInterruptedWrites) {
   EXPECT_FALSE(fs::exists(d / "checkpoint.bin.tmp.AbC123"));
   EXPECT_FALSE(fs::exists(d / "runs.json.tmp.x1Y2z3"));
   for (const char* kept : {"checkpoint.bin", "notes.tmp.txt", "a.tmp.AbC12", "sub/b.tmp.AbC123"}) EXPECT_TRUE(fs::exists(d / kept)) << kept;
+}
+
+TEST(AtomicFile, InASharedDirectoryOnlyOldTemporariesAreRemoved) {
+  const fs::path d = scratch("shared");
+  std::ofstream(d / "old.csv.tmp.AbC123") << "x";
+  std::ofstream(d / "fresh.csv.tmp.XyZ789") << "x";  // another process's write in progress
+  fs::last_write_time(d / "old.csv.tmp.AbC123", fs::file_time_type::clock::now() - std::chrono::hours(2));
+  remove_interrupted_writes(d.string(), std::chrono::hours(1));
+  EXPECT_FALSE(fs::exists(d / "old.csv.tmp.AbC123"));
+  EXPECT_TRUE(fs::exists(d / "fresh.csv.tmp.XyZ789"));
 }
 
 TEST(AtomicFile, LinesAreReadNoFurtherThanTheLimit) {

@@ -72,7 +72,7 @@ std::optional<Command> parse_command(const std::string& line) {
       break;
     }
     case Verb::kSleep:
-      if (!(in >> c.value) || c.value < 0 || c.value > 3600000) throw std::invalid_argument("sleep: expected milliseconds");
+      if (!(in >> c.value) || c.value < 0 || c.value > 3600000) throw std::invalid_argument("sleep: expected milliseconds, 0 to 3600000");
       break;
     case Verb::kQuit: break;
     default: want_node();  // recover stop start restart remove insert unclone

@@ -10,9 +10,14 @@ namespace robogan::kit {
 
 namespace {
 
+// Lines go to the log's temporary as they come, in 64-KiB pieces: a long script takes no memory.
 class LogSink : public FrameSink {
  public:
-  LogSink(std::string* out, const Setup& setup) : out_(out), setup_(setup) {}
+  explicit LogSink(const Setup& setup) : setup_(setup) {
+    std::string err;
+    if (!file_.open(setup.log_path, &err)) throw cli::Failure(err);
+    buffer_.reserve(kPiece);
+  }
   bool send(const can::Frame& frame, TimeUs now_us) override {
     can::LogRecord r;
     r.time_us = now_us;
@@ -20,18 +25,34 @@ class LogSink : public FrameSink {
     r.frame = frame;
     char line[128];
     const std::size_t n = can::format_candump_line(r, line, sizeof line);
-    // Held in memory until the atomic write, so bounded by what a field computer reads back.
-    if (out_->size() + n + 1 > can::kMaxLogBytes)
+    // No longer than what a field computer reads back.
+    if (bytes_ + n + 1 > can::kMaxLogBytes)
       throw cli::Failure("--log " + setup_.log_path + ": the log would pass " + byte_size_text(can::kMaxLogBytes) +
                          ", more than robogan reads from a candump log: shorten the script or set --duration-ms");
-    out_->append(line, n);
-    out_->push_back('\n');
+    buffer_.append(line, n);
+    buffer_.push_back('\n');
+    bytes_ += n + 1;
+    if (buffer_.size() >= kPiece) flush();
     return true;
+  }
+  // The whole log, atomically: a failure before this leaves no half log.
+  void commit() {
+    flush();
+    std::string err;
+    if (!file_.commit(&err)) throw cli::Failure(err);
   }
 
  private:
-  std::string* out_;
+  static constexpr std::size_t kPiece = 64 * 1024;
+  void flush() {
+    std::string err;
+    if (!file_.write(buffer_, &err)) throw cli::Failure(err);
+    buffer_.clear();
+  }
   const Setup& setup_;
+  AtomicFileWriter file_;
+  std::string buffer_;
+  std::size_t bytes_ = 0;
 };
 
 }  // namespace
@@ -40,8 +61,7 @@ void run_log(const Setup& setup) {
   const TimeUs start_us = 1700000000LL * 1000000;
   const TimeUs end_us = setup.duration_ms ? start_us + setup.duration_ms * 1000LL : 0;
   log_event(start_us, start_text(setup));
-  std::string log;  // written whole at the end, atomically: no half log on a failure
-  LogSink sink(&log, setup);
+  LogSink sink(setup);
   Kit kit(setup, start_us, sink);
   Script script(setup.script, start_us);
   // Jump from event to event: a command, a heartbeat or the end.
@@ -55,8 +75,7 @@ void run_log(const Setup& setup) {
     if (end_us && end_us < wake_us) wake_us = end_us;
     now_us = wake_us;
   }
-  std::string err;
-  if (!write_file_atomic(setup.log_path, log, &err)) throw cli::Failure(err);
+  sink.commit();
 }
 
 }  // namespace robogan::kit

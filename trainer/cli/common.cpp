@@ -50,6 +50,13 @@ std::unique_ptr<sim::Evaluator> make_batch_evaluator(const sim::SimConfig& confi
 }
 #endif
 
+DirLock lock_run_dir(const fs::path& dir, const std::string& command) {
+  DirLock lock;
+  std::string err;
+  if (!lock.lock(dir, "robogan-train", command, DirLock::Mode::kTry, &err)) throw Failure(err);
+  return lock;
+}
+
 namespace {
 std::atomic<bool> g_stop{false};
 bool g_note_on_stderr = false;  // stderr is a terminal: say what a Ctrl-C does

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "robogan/cli_errors.hpp"
+#include "robogan/dir_lock.hpp"
 #include "robogan/terrain.hpp"
 #include "robogan/terrain_file.hpp"
 #include "sim/evaluator.hpp"
@@ -137,6 +138,11 @@ std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::
 // Installs SIGINT and SIGTERM handlers that set the returned flag: long jobs check it between
 // steps, checkpoint and exit instead of dying mid-write. A second signal ends the process at once.
 const std::atomic<bool>& stop_on_signals();
+
+// Holds `dir`'s DirLock (robogan/dir_lock.hpp) for `command`, from before the command's first
+// write there until it ends: Failure "DIR is in use by another robogan-train (pid N, train): ..."
+// when another process holds it.
+DirLock lock_run_dir(const std::filesystem::path& dir, const std::string& command);
 
 // Registers `experiment` (experiment_command.cpp).
 void add_experiment_command(CLI::App& app);

@@ -45,6 +45,7 @@ struct ControlTrainCmd {
   std::string elite_data;
   int elite_rescore = 0;  // 0: elites by the samples' own J
   bool keep_policies = false;
+  DirLock lock;  // held from before the first write to the run dir until exit
   static constexpr int kElitesPerTerrain = 3;
 
   void add(CLI::App& app) {
@@ -130,6 +131,7 @@ struct ControlTrainCmd {
         if (o->count() > 0)
           throw UsageError(o->get_name() + ": --resume continues with the run's own settings (only --iterations and --threads may change)");
       if (!fs::exists(checkpoint)) throw Failure(checkpoint.string() + ": no checkpoint to resume");
+      lock = lock_run_dir(dir, "control-train --resume");
       remove_interrupted_writes(run_dir);
       std::string err;
       if (!control::parse_state(read_or_fail(checkpoint, "checkpoint"), &state, &err)) throw Failure(checkpoint.string() + ": " + err);
@@ -137,7 +139,12 @@ struct ControlTrainCmd {
       // Row 0 (the tripod's validation score) and the checkpointed iterations; later rows are redone.
       rows = metrics_rows_for_resume((dir / "metrics.csv").string(), state.iteration, 0);
     } else {
-      if (fs::exists(checkpoint)) throw UsageError(run_dir + ": already holds a run (checkpoint.bin); --resume continues it");
+      const auto refuse_a_run = [&] {
+        if (fs::exists(checkpoint)) throw UsageError(run_dir + ": already holds a run (checkpoint.bin); --resume continues it");
+      };
+      // Locked first where it exists: a run in progress there is "in use", not "holds a run".
+      if (fs::is_directory(dir)) lock = lock_run_dir(dir, "control-train");
+      refuse_a_run();
       std::optional<sim::ModularPolicy> start;  // read before the run directory is made: a bad file leaves nothing behind
       if (!init_policy.empty()) {
         std::string err;
@@ -160,6 +167,10 @@ struct ControlTrainCmd {
       std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec) throw Failure(run_dir + ": cannot create: " + ec.message());
+      if (!lock.held()) {
+        lock = lock_run_dir(dir, "control-train");
+        refuse_a_run();  // again: one may have started there since the first look
+      }
       if (iterations) config.iterations = *iterations;
       state = control::initial_state(config, start ? &*start : nullptr, std::move(elites));
       if (elite_rescore > 0) {

@@ -50,6 +50,7 @@ struct HeadDataCmd {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) throw Failure("head-data: cannot create " + out + ": " + ec.message());
+    const DirLock lock = lock_run_dir(out, "head-data");  // two at once would overwrite each other's chunks
     const int chunks = (terrains + spec.terrains - 1) / spec.terrains;
     std::vector<int> missing;
     for (int c = 0; c < chunks; ++c) {

@@ -77,6 +77,7 @@ struct TrainCmd {
   int threads = 0;
   std::optional<int> iterations;
   std::optional<std::uint64_t> seed;
+  DirLock lock;  // held from before the first write to the run dir until exit
 
   void add(CLI::App& app) {
     auto* c = app.add_subcommand("train", "Train a RoboGAN generator; checkpoints into --run-dir, resumable.");
@@ -100,9 +101,15 @@ struct TrainCmd {
     c->callback([this] { run(); });
   }
 
-  std::unique_ptr<gan::Trainer> start_fresh(const fs::path& dir) {
+  void refuse_a_run_in(const fs::path& dir) const {
     if (fs::exists(dir / "checkpoint.bin"))
       throw UsageError("run dir " + run_dir + " already holds a run: pass --resume to continue it, or choose another --run-dir");
+  }
+
+  std::unique_ptr<gan::Trainer> start_fresh(const fs::path& dir) {
+    // Locked first where it exists: a run in progress there is "in use", not "holds a run".
+    if (fs::is_directory(dir)) lock = lock_run_dir(dir, "train");
+    refuse_a_run_in(dir);
     gan::TrainConfig config = *gan::preset_config(preset);
     if (!config_file.empty()) {
       try {
@@ -125,6 +132,10 @@ struct TrainCmd {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
+    if (!lock.held()) {
+      lock = lock_run_dir(dir, "train");
+      refuse_a_run_in(dir);  // again: one may have started there since the first look
+    }
     if (config.controller == sim::ControllerKind::kLearned) {
       save_run_policy(dir);
     } else {
@@ -148,6 +159,7 @@ struct TrainCmd {
         !ground_truth.empty() || !controller.empty())
       throw UsageError("--resume continues with the run's own settings: drop --preset, --config, --crowding, --iterations, "
                        "--seed, --validate-seeds, --ground-truth and --controller");
+    if (fs::is_directory(dir)) lock = lock_run_dir(dir, "train --resume");  // else load_trainer names what is missing
     auto trainer = load_trainer(run_dir);
     remove_interrupted_writes(dir);
     // Keep the metrics of the iterations the checkpoint holds; later rows are redone.

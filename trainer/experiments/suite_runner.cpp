@@ -105,6 +105,7 @@ class SuiteRunner {
     std::error_code ec;
     fs::create_directories(out_ / "train", ec);
     if (ec) throw Failure("--out " + out_.string() + ": " + ec.message());
+    lock_ = cli::lock_run_dir(out_, "experiment");
     const fs::path settings = out_ / "suite.json";
     if (fs::exists(settings)) {
       json theirs;
@@ -129,9 +130,10 @@ class SuiteRunner {
     }
     if (fs::exists(out_ / "wall_s")) previous_s_ = std::atof(cli::read_or_fail(out_ / "wall_s", "suite wall time").c_str());
     // What a kill -9 inside an atomic write left behind, in the suite's own directories only: a
-    // truth_dir elsewhere may be another process's, mid-write.
+    // truth_dir elsewhere is not ours. Even our own may be shared (another command's
+    // --ground-truth OUT/ground-truth, writing a table now): only temporaries an hour old go.
     remove_interrupted_writes(out_);
-    if (truth_dir_ == out_ / "ground-truth") remove_interrupted_writes(truth_dir_);
+    if (truth_dir_ == out_ / "ground-truth") remove_interrupted_writes(truth_dir_, std::chrono::hours(1));
     for (const auto& entry : fs::recursive_directory_iterator(out_ / "train", ec)) {  // train/<method>/seed-<k>
       if (entry.is_directory()) remove_interrupted_writes(entry.path());
     }
@@ -422,6 +424,7 @@ class SuiteRunner {
 
   const SuiteSettings& s_;
   fs::path out_, truth_dir_;
+  DirLock lock_;  // on out_, from before its first write until the suite ends
   const std::atomic<bool>& stop_;
   std::vector<TestTerrain> terrains_;
   std::vector<TestTerrain> validation_;

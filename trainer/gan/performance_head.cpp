@@ -80,6 +80,13 @@ std::size_t HeadData::samples() const {
   return n;
 }
 
+namespace {
+std::string spec_text(const HeadChunkSpec& s) {
+  return "--seed " + std::to_string(s.seed) + " --chunk-terrains " + std::to_string(s.terrains) + " --designs-per-terrain " +
+         std::to_string(s.designs_per_terrain);
+}
+}  // namespace
+
 HeadData load_head_data(const std::string& dir) {
   std::vector<fs::path> files;
   std::error_code ec;
@@ -92,6 +99,7 @@ HeadData load_head_data(const std::string& dir) {
   std::sort(files.begin(), files.end());
   std::vector<HeadSample> samples;
   std::string j_identity;
+  HeadChunkSpec spec;
   for (const fs::path& p : files) {
     std::string err;
     const auto text = read_file(p.string(), &err);
@@ -99,9 +107,15 @@ HeadData load_head_data(const std::string& dir) {
     const HeadChunk c = parse_chunk_csv(*text, p.string());
     if (p.filename() != chunk_file_name(c.spec.chunk))  // a copied chunk would count its samples twice
       throw std::runtime_error(p.string() + " holds chunk " + std::to_string(c.spec.chunk) + ", which is " + chunk_file_name(c.spec.chunk));
-    if (p == files.front()) j_identity = c.j_identity;
+    if (p == files.front()) j_identity = c.j_identity, spec = c.spec;
     if (c.j_identity != j_identity) {
       throw std::runtime_error(p.string() + " holds J of \"" + c.j_identity + "\", the others \"" + j_identity + "\"");
+    }
+    // Chunks of another seed or size are another sample of terrains and designs (two head-data
+    // runs into one directory), not more of this one.
+    if (c.spec.seed != spec.seed || c.spec.terrains != spec.terrains || c.spec.designs_per_terrain != spec.designs_per_terrain) {
+      throw std::runtime_error(p.string() + " was made with " + spec_text(c.spec) + ", " + files.front().string() + " with " +
+                               spec_text(spec) + ": one head-data run's chunks only");
     }
     samples.insert(samples.end(), c.rows.begin(), c.rows.end());
   }

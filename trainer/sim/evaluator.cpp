@@ -178,11 +178,10 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
   std::size_t next = 0, done = 0;
   std::vector<std::uint8_t> attempts(jobs.size(), 0);
   auto send = [&](Worker& w, std::uint32_t index) {
-    // A worker gone before it could take the job is replaced.
-    while (!write_all(w.to_child, &index, sizeof index)) {
-      retire(w, true);
-      w = spawn(jobs, config_, pool);
-    }
+    // A worker gone before it could take the job fails the write; its closed pipe then reads as a
+    // death in flight, an attempt like any other, so a machine whose new workers all die at once
+    // ends each job after kJobAttempts instead of spawning forever.
+    (void)write_all(w.to_child, &index, sizeof index);
     w.job = index;
     w.started = std::chrono::steady_clock::now();
     ++attempts[index];

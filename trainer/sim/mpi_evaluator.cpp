@@ -440,9 +440,12 @@ std::vector<EvalResult> MpiEvaluator::evaluate(std::span<const EvalJob> jobs, co
       const Rank& r = ranks[static_cast<std::size_t>(w)];
       if (r.in_flight.empty()) continue;
       const double silent_s = std::chrono::duration<double>(now - r.last_heard).count();
-      if (silent_s > rank_timeout_s_)
+      if (silent_s > rank_timeout_s_) {
+        const Batch& b = r.in_flight.front();  // the batch it was working on: the hang is one of its jobs
         fail("MPI rank " + std::to_string(w) + " has sent nothing for " + std::to_string(static_cast<int>(silent_s)) +
-                          " s while holding work: it died or hung");
+             " s while holding work (" + std::to_string(b.end - b.begin) + " jobs from design " + to_string(jobs[b.begin].design) +
+             " on terrain seed " + std::to_string(jobs[b.begin].terrain->params.seed) + "): it died or hung");
+      }
     }
     wait.pause(std::chrono::milliseconds(2));
   }

@@ -4,6 +4,7 @@
 // killed mid-write (kill -9) leaves it behind for remove_interrupted_writes.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <istream>
@@ -28,12 +29,37 @@ std::optional<std::string> oversize_error(const std::string& path, std::uintmax_
 // a longer line (a binary file, /dev/zero) stops there, so line->size() > max_chars says so before
 // it takes memory. False at the end of the input with nothing read.
 bool read_line_at_most(std::istream& in, std::size_t max_chars, std::string* line);
+// A path that is a directory, device or pipe is refused ("PATH: is a character device, not a
+// file; nothing written"); a symbolic link is written through: its file is replaced, the link kept.
 bool write_file_atomic(const std::string& path, std::string_view data, std::string* error);
+// The same for a file written in pieces (a long log): each write() goes to the temporary as it
+// comes, so nothing is held in memory; commit() makes it the file as write_file_atomic does. A
+// writer destroyed or failed before commit removes its temporary and leaves the old file. Each
+// call returns false with *error naming the path and what failed.
+class AtomicFileWriter {
+ public:
+  AtomicFileWriter() = default;
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  ~AtomicFileWriter();
+  bool open(const std::string& path, std::string* error);
+  bool write(std::string_view data, std::string* error);
+  bool commit(std::string* error);
+
+ private:
+  bool fail(const std::string& what, std::string* error);
+  bool not_open(std::string* error) const;
+  void discard();
+  std::string path_, target_, tmp_;  // target_: path_, or the file a link at path_ names
+  int fd_ = -1;
+};
 // fsync of a file that is appended to (a run's metrics.csv), before the checkpoint that counts
 // its rows is written: after a power cut the rows are on disk if the checkpoint is.
 bool sync_file(const std::string& path, std::string* error);
 // Removes the temporaries that interrupted writes left in dir (not its subdirectories): a
-// resumed job's first step. Only for a directory no other process is writing to.
-void remove_interrupted_writes(const std::string& dir);
+// resumed job's first step. For a directory no other process is writing to; in one that others
+// may share (a ground-truth directory), min_age spares those written to more recently, since a
+// write's temporary lives for the moments of one write.
+void remove_interrupted_writes(const std::string& dir, std::chrono::seconds min_age = std::chrono::seconds(0));
 
 }  // namespace robogan
