@@ -178,10 +178,19 @@ struct DesignCmd {
       limits = tighter(limits, inv.limits());
       inventory = std::move(inv);
     }
-    // Only the empty chassis is within such limits: nothing a team can build and drive.
-    if (std::all_of(std::begin(kModuleTypes), std::end(kModuleTypes), [&](Module t) { return limits.limit(t) == 0; }))
-      throw Failure(std::string(inventory ? (iface.empty() ? inventory_log : iface) + ": no module available" : "--max " + max) +
-                    ": limits " + format_limits(limits, LimitsStyle::kProse) + " leave no module to build with");
+    // Only the empty chassis is within such limits: nothing a team can build and drive. Named by
+    // where the zeros come from: --max alone, the bus alone, or the two together.
+    const auto none_left = [](const ModuleLimits& l) {
+      return std::all_of(std::begin(kModuleTypes), std::end(kModuleTypes), [&](Module t) { return l.limit(t) == 0; });
+    };
+    if (none_left(limits)) {
+      const std::string bus = inventory ? (iface.empty() ? inventory_log : iface) : "";
+      const bool max_alone = none_left(parse_limits_or_throw(max));
+      const std::string source = !inventory || max_alone ? "--max " + max
+                                 : none_left(inventory->limits()) ? bus + ": no module available"
+                                                                  : "--max " + max + " with the modules of " + bus;
+      throw Failure(source + ": limits " + format_limits(limits, LimitsStyle::kProse) + " leave no module to build with");
+    }
     const auto lm = model.load();
     Terrain terrain;
     if (terrain_seed) {

@@ -56,11 +56,15 @@ void make_model_dir(const std::string& dir) {
   for (const fs::path& part : fs::path(dir)) {
     made /= part;
     if (fs::is_directory(made, ec)) continue;
-    if (::mkdir(made.c_str(), 0755) != 0 && errno != EEXIST)
-      throw Failure(dir + ": cannot create model directory " + made.string() + ": " + std::strerror(errno));
-    ::chmod(made.c_str(), 0755);
+    if (::mkdir(made.c_str(), 0755) == 0) {
+      ::chmod(made.c_str(), 0755);  // only what was made here: mkdir's mode is cut by the umask
+      continue;
+    }
+    const int err = errno;
+    if (err == EEXIST && fs::is_directory(made, ec)) continue;  // made meanwhile by another install
+    throw Failure(dir + ": cannot create model directory" + (made == fs::path(dir) ? std::string() : " " + made.string()) + ": " +
+                  (err == EEXIST ? std::string("not a directory") : std::strerror(err)));
   }
-  if (!fs::is_directory(dir, ec)) throw Failure(dir + ": cannot create model directory: not a directory");
 }
 
 std::string load_error(const LoadedModel& m) {
@@ -140,8 +144,12 @@ Installed install_model(const std::string& file, const std::string& dir) {
   // The same model again would push the real fallback out for a copy of itself.
   if (!before.empty()) {
     const auto newest = read_model(before.front());
-    if (newest->status == runtime::Status::kOk && newest->size == m->size && std::equal(m->bytes, m->bytes + m->size, newest->bytes))
-      return Installed{before.front(), before.size() > 1 ? before[1] : "", true};
+    if (newest->status == runtime::Status::kOk && newest->size == m->size && std::equal(m->bytes, m->bytes + m->size, newest->bytes)) {
+      Installed same{before.front(), "", true};
+      for (std::size_t i = 1; i < before.size() && same.previous.empty(); ++i)
+        if (read_model(before[i])->status == runtime::Status::kOk) same.previous = before[i];
+      return same;
+    }
   }
   const long next = before.empty() ? 1 : sequence_of(fs::path(before.front()).filename().string()) + 1;
   if (next > kMaxSequence)
@@ -195,9 +203,12 @@ std::unique_ptr<LoadedModel> ModelChoice::load() const {
   }
   std::vector<std::string> skipped;
   if (!dir.empty()) {
-    if (!fs::is_directory(dir))
-      throw Failure(dir + (fs::exists(dir) ? ": not a directory (--model-dir takes the directory models are installed in; --model a file)"
-                                           : ": model directory does not exist"));
+    std::error_code ec;
+    const fs::file_status st = fs::status(dir, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory) throw Failure(dir + ": cannot read the model directory: " + ec.message());
+    if (!fs::is_directory(st))
+      throw Failure(dir + (fs::exists(st) ? ": not a directory (--model-dir takes the directory models are installed in; --model a file)"
+                                          : ": model directory does not exist"));
     std::string unreadable;
     const std::vector<std::string> paths = installed_models(dir, &unreadable);
     if (!unreadable.empty()) throw Failure(unreadable);

@@ -133,17 +133,23 @@ bool AtomicFileWriter::open(const std::string& path, std::string* error) {
   // where a link was: refuse the first, write the second's own file, beside it.
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {  // a directory not searchable, a loop of links
+    if (error) *error = path + ": cannot write there: " + ec.message();
+    return false;
+  }
   if (const std::string what = not_a_file(st); !what.empty()) {
     if (error) *error = path + ": is " + what + ", not a file; nothing written";
     return false;
   }
-  std::string target = path;
-  if (fs::is_symlink(fs::symlink_status(path, ec))) {
-    const fs::path real = fs::weakly_canonical(path, ec);
-    if (!ec) target = real.string();
+  // Through links (a dangling one too: its file is made), as far as the 40 the kernel follows.
+  fs::path target = path;
+  for (int hops = 0; hops < 40 && fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
+    const fs::path next = fs::read_symlink(target, ec);
+    if (ec) break;
+    target = next.is_absolute() ? next : target.parent_path() / next;
   }
-  target_ = target;
-  std::string tmp = target + std::string(kTempSuffix);
+  target_ = target.string();
+  std::string tmp = target_ + std::string(kTempSuffix);
   fd_ = mkstemp(tmp.data());
   if (fd_ < 0) {
     if (error) *error = path + ": cannot create temporary file: " + std::strerror(errno);

@@ -82,9 +82,12 @@ out_has design-log-node7 "node 7 legwheel: not operational: stopped"
 out_has design-log-limits "limits: leg <= 3, wheel <= 1, legwheel <= 1"
 check design-log-max 0 "" -- "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --max leg=2 --json
 out_has design-log-max-tighter '"limits":{"leg":2,"legwheel":1,"wheel":1}'
-# A log and limits that leave no module: one line, exit 1, not the empty chassis as an answer.
-check design-log-nothing 1 "$F/faults.log: no module available: limits leg <= 0, wheel <= 0, legwheel <= 0 leave no module to build with" -- \
+# Limits that leave no module: one line naming where the zeros come from, exit 1, not the empty
+# chassis as an answer (faults.log has a leg, a wheel and a leg-wheel available).
+check design-log-nothing 1 "--max leg=0,wheel=0,legwheel=0: limits leg <= 0, wheel <= 0, legwheel <= 0 leave no module to build with" -- \
   "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/faults.log" --max leg=0,wheel=0,legwheel=0
+check design-log-nothing-together 1 "--max leg=0,wheel=0 with the modules of $F/eight-legs.log: limits leg <= 0, wheel <= 0, legwheel <= 0" -- \
+  "$R" design --model "$d/m.rgm" --terrain-seed 1 --inventory-log "$F/eight-legs.log" --max leg=0,wheel=0
 # The log's inventory drives a model's query exactly as --max does: an inventory-conditioned
 # model (the limits are the network's input) and one with a performance head (they bound the
 # designs it scores). log_as_max NAME MODEL_KIND SEED

@@ -13,11 +13,17 @@ check() {
   if [ "$want" -ne 0 ] && [ "$(wc -l <"$dir/err")" -ne 1 ]; then bad "$name: error is not one line"; cat "$dir/err"; return; fi
   ok
 }
-# hold_lock DIR: another process holds DIR's run lock (as a running train would) until
+# hold_lock DIR: another process holds DIR's lock (as a running train would) until
 # `kill $holder`; returns once it is held.
+# blocked_on_lock PID: PID waits for an flock (a "->" line of /proc/locks); false after 10 s.
+blocked_on_lock() {
+  for _ in $(seq 200); do grep -qE -- "-> +FLOCK +ADVISORY +WRITE +$1 " /proc/locks && return 0; sleep 0.05; done
+  return 1
+}
 hold_lock() {
   mkdir -p "$1"
-  flock -o "$1/.lock" sleep 60 & holder=$!  # -o: the lock is flock's, gone with `kill $holder`
+  # The killed process is the one holding it: no child left to keep the lock (or ctest) waiting.
+  sh -c 'exec 9>>"$1" && flock 9 && exec sleep 60' hold_lock "$1/.lock" & holder=$!
   for _ in $(seq 200); do flock -n "$1/.lock" true || return 0; sleep 0.05; done
   bad "hold_lock: $1/.lock was never held"
 }

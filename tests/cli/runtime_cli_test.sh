@@ -7,18 +7,7 @@ R=${1:?usage: runtime_cli_test.sh path/to/robogan path/to/make_test_model}
 MAKE=${2:?usage: runtime_cli_test.sh path/to/robogan path/to/make_test_model}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-pass=0 fail=0
-check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
-  local name=$1 want=$2 needle=$3; shift 4
-  "$@" >"$dir/out" 2>"$dir/err"; local rc=$?
-  local lines; lines=$(wc -l <"$dir/err")
-  if [ "$rc" -ne "$want" ]; then echo "FAIL $name: exit $rc, want $want"; cat "$dir/err"; fail=$((fail+1)); return; fi
-  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$dir/err"; then echo "FAIL $name: stderr lacks '$needle':"; cat "$dir/err"; fail=$((fail+1)); return; fi
-  if [ "$want" -ne 0 ] && [ "$lines" -ne 1 ]; then echo "FAIL $name: error is $lines lines"; cat "$dir/err"; fail=$((fail+1)); return; fi
-  pass=$((pass+1))
-}
-ok() { pass=$((pass+1)); }
-bad() { echo "FAIL $1"; fail=$((fail+1)); }
+source "$(dirname "$0")/check_lib.sh"
 
 # Nothing installed in the model directory that `design` reads first, unless a check says so.
 export ROBOGAN_MODEL_DIR="$dir/no-installed-models"
@@ -183,12 +172,9 @@ check install-2 0 "" -- "$R" model install "$dir/m2.rgm" --dir "$D"
 [ -f "$D/model-000001.rgm" ] && [ -f "$D/model-000002.rgm" ] && ok || bad "install keeps the previous model"
 # Installs into one directory take turns: while another holds it, an install waits and writes
 # nothing; eight at once each get a number of their own.
-mkdir -p "$dir/turns"
-flock -o "$dir/turns/.lock" sleep 60 & holder=$!
-for _ in $(seq 200); do flock -n "$dir/turns/.lock" true || break; sleep 0.05; done
+hold_lock "$dir/turns"
 "$R" model install "$dir/m1.rgm" --dir "$dir/turns" >/dev/null 2>&1 & waiting=$!
-sleep 0.5
-[ -z "$(ls "$dir/turns")" ] && kill -0 $waiting 2>/dev/null && ok || bad "an install did not wait for the directory's lock: $(ls "$dir/turns")"
+blocked_on_lock $waiting && [ -z "$(ls "$dir/turns")" ] && ok || bad "an install did not wait for the directory's lock: $(ls "$dir/turns")"
 kill $holder; wait $holder 2>/dev/null; wait $waiting && [ "$(ls "$dir/turns")" = model-000001.rgm ] && ok || bad "the waiting install: $(ls "$dir/turns")"
 for i in 1 2 3 4; do "$R" model install "$dir/m2.rgm" --dir "$dir/turns" >>"$dir/turns.out" & "$R" model install "$dir/m3.rgm" --dir "$dir/turns" >>"$dir/turns.out" & done; wait
 # (a run of the same model says "already installed as" the one before it)

@@ -109,6 +109,14 @@ TEST(AtomicFile, ADeviceOrPipeIsRefusedAndALinkKeepsPointingAtTheNewFile) {
   ASSERT_TRUE(write_file_atomic((d / "link.log").string(), "new", &err)) << err;
   EXPECT_TRUE(fs::is_symlink(d / "link.log"));
   EXPECT_EQ(contents(d / "real.log"), "new");
+  fs::create_symlink("made.log", d / "dangling.log");  // its file is made, the link kept
+  ASSERT_TRUE(write_file_atomic((d / "dangling.log").string(), "made", &err)) << err;
+  EXPECT_TRUE(fs::is_symlink(d / "dangling.log"));
+  EXPECT_EQ(contents(d / "made.log"), "made");
+  fs::create_symlink("loop-b", d / "loop-a");
+  fs::create_symlink("loop-a", d / "loop-b");
+  EXPECT_FALSE(write_file_atomic((d / "loop-a").string(), "x", &err));
+  EXPECT_NE(err.find("loop-a: cannot write there: Too many levels of symbolic links"), std::string::npos) << err;
   EXPECT_EQ(temporaries(d), 0);
 }
 

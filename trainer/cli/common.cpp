@@ -57,6 +57,12 @@ DirLock lock_run_dir(const fs::path& dir, const std::string& command) {
   return lock;
 }
 
+void lock_for_new_run(DirLock& lock, const fs::path& dir, const std::string& command, const std::function<void()>& refuse_existing) {
+  if (lock.held() || !fs::is_directory(dir)) return;
+  lock = lock_run_dir(dir, command);
+  refuse_existing();
+}
+
 namespace {
 std::atomic<bool> g_stop{false};
 bool g_note_on_stderr = false;  // stderr is a terminal: say what a Ctrl-C does

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -143,6 +144,12 @@ const std::atomic<bool>& stop_on_signals();
 // write there until it ends: Failure "DIR is in use by another robogan-train (pid N, train): ..."
 // when another process holds it.
 DirLock lock_run_dir(const std::filesystem::path& dir, const std::string& command);
+// For a new run in `dir`: where dir exists, locks it (so a run in progress there is "in use",
+// not one to resume) and calls refuse_existing, which throws when dir already holds a run. Call
+// it before the run's directory is made and again after: once locked it does nothing, and the
+// second look catches a run that started there in between.
+void lock_for_new_run(DirLock& lock, const std::filesystem::path& dir, const std::string& command,
+                      const std::function<void()>& refuse_existing);
 
 // Registers `experiment` (experiment_command.cpp).
 void add_experiment_command(CLI::App& app);

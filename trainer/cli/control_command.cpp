@@ -142,9 +142,7 @@ struct ControlTrainCmd {
       const auto refuse_a_run = [&] {
         if (fs::exists(checkpoint)) throw UsageError(run_dir + ": already holds a run (checkpoint.bin); --resume continues it");
       };
-      // Locked first where it exists: a run in progress there is "in use", not "holds a run".
-      if (fs::is_directory(dir)) lock = lock_run_dir(dir, "control-train");
-      refuse_a_run();
+      lock_for_new_run(lock, dir, "control-train", refuse_a_run);
       std::optional<sim::ModularPolicy> start;  // read before the run directory is made: a bad file leaves nothing behind
       if (!init_policy.empty()) {
         std::string err;
@@ -167,10 +165,7 @@ struct ControlTrainCmd {
       std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec) throw Failure(run_dir + ": cannot create: " + ec.message());
-      if (!lock.held()) {
-        lock = lock_run_dir(dir, "control-train");
-        refuse_a_run();  // again: one may have started there since the first look
-      }
+      lock_for_new_run(lock, dir, "control-train", refuse_a_run);
       if (iterations) config.iterations = *iterations;
       state = control::initial_state(config, start ? &*start : nullptr, std::move(elites));
       if (elite_rescore > 0) {

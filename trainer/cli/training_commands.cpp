@@ -107,9 +107,7 @@ struct TrainCmd {
   }
 
   std::unique_ptr<gan::Trainer> start_fresh(const fs::path& dir) {
-    // Locked first where it exists: a run in progress there is "in use", not "holds a run".
-    if (fs::is_directory(dir)) lock = lock_run_dir(dir, "train");
-    refuse_a_run_in(dir);
+    lock_for_new_run(lock, dir, "train", [&] { refuse_a_run_in(dir); });
     gan::TrainConfig config = *gan::preset_config(preset);
     if (!config_file.empty()) {
       try {
@@ -132,10 +130,7 @@ struct TrainCmd {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
-    if (!lock.held()) {
-      lock = lock_run_dir(dir, "train");
-      refuse_a_run_in(dir);  // again: one may have started there since the first look
-    }
+    lock_for_new_run(lock, dir, "train", [&] { refuse_a_run_in(dir); });
     if (config.controller == sim::ControllerKind::kLearned) {
       save_run_policy(dir);
     } else {

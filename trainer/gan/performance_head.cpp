@@ -107,7 +107,10 @@ HeadData load_head_data(const std::string& dir) {
     const HeadChunk c = parse_chunk_csv(*text, p.string());
     if (p.filename() != chunk_file_name(c.spec.chunk))  // a copied chunk would count its samples twice
       throw std::runtime_error(p.string() + " holds chunk " + std::to_string(c.spec.chunk) + ", which is " + chunk_file_name(c.spec.chunk));
-    if (p == files.front()) j_identity = c.j_identity, spec = c.spec;
+    if (p == files.front()) {
+      j_identity = c.j_identity;
+      spec = c.spec;
+    }
     if (c.j_identity != j_identity) {
       throw std::runtime_error(p.string() + " holds J of \"" + c.j_identity + "\", the others \"" + j_identity + "\"");
     }
