@@ -105,8 +105,10 @@ std::optional<Terrain> parse_terrain_json(const std::string& text, std::string* 
   if (!j.is_object()) err = "top level must be an object";
   else if (!j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != "robogan-terrain")
     err = "\"format\" must be \"robogan-terrain\"";
-  else if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<std::int64_t>() != 1)
-    err = "unsupported \"version\" (this build reads version 1)";
+  else if (!j.contains("version"))
+    err = "no \"version\" (a terrain file from `robogan-train terrain` has \"version\": 1)";
+  else if (!j["version"].is_number_integer() || j["version"].get<std::int64_t>() != 1)
+    err = "unsupported \"version\" " + j["version"].dump() + " (this build reads version 1)";
   else if (j.contains("terrain_version") &&
            (!j["terrain_version"].is_number_integer() || j["terrain_version"].get<std::int64_t>() < 1 ||
             j["terrain_version"].get<std::int64_t>() > kTerrainVersion))

@@ -32,6 +32,10 @@ check script-endless 1 "/dev/zero:1: line longer than 256 characters" -- timeout
 printf 'sleep 700000\n' >"$dir/long"
 check log-too-large 1 "--log $dir/long.log: the log would pass 256 MiB" -- timeout 60 "$K" --iface vcan0 --kit leg:127 --period-ms 10 --script "$dir/long" --log "$dir/long.log"
 [ ! -e "$dir/long.log" ] && ! ls "$dir" | grep -q 'long.log.tmp' && ok || bad "a refused log was written, or its temporary left"
+# A script that ends before the first frame makes no log (replay would refuse an empty one).
+printf 'sleep 0\n' >"$dir/at-once"
+check log-empty 1 "--log $dir/empty.log: the script ended before the first frame; no log written" -- "$K" --iface vcan0 --kit leg:2 --script "$dir/at-once" --log "$dir/empty.log"
+[ ! -e "$dir/empty.log" ] && ok || bad "an empty log was written"
 # A log that cannot be written is refused before the script runs, not after.
 check log-no-dir 1 "$dir/no-dir/kit.log: cannot create temporary file" -- timeout 60 "$K" --iface vcan0 --kit leg:127 --period-ms 10 --script "$dir/long" --log "$dir/no-dir/kit.log"
 

@@ -169,7 +169,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"{" HDR R"(,"height_grid":{"cells_x":50,"cells_y":20,"heights_m":[1,2]}})", "1000 numbers"},
         // Wrong types and sizes are named, not a library's error or a wrapped number.
         BadCase{R"({"format":5,"version":1,"blocks":[]})", "\"format\" must be \"robogan-terrain\""},
-        BadCase{R"({"format":"robogan-terrain","version":4294967297,"blocks":[]})", "unsupported \"version\""},
+        BadCase{R"({"format":"robogan-terrain","version":4294967297,"blocks":[]})", "unsupported \"version\" 4294967297"},
+        BadCase{R"({"format":"robogan-terrain","blocks":[]})", "no \"version\""},
         BadCase{"{" HDR R"(,"height_grid":{"cells_x":50.5,"cells_y":20,"heights_m":[]}})", "got 50.5 x 20"},
         BadCase{"{" HDR R"(,"height_grid":{"cells_x":1e300,"cells_y":20,"heights_m":[]}})", "got 1e+300 x 20"},
         // The distribution version and the recorded parameters: a version no build made, nonsense draws.

@@ -37,6 +37,8 @@ class LogSink : public FrameSink {
   }
   // The whole log, atomically: a failure before this leaves no half log.
   void commit() {
+    if (bytes_ == 0)  // inventory --replay refuses an empty log: say so here, where it is made
+      throw cli::Failure("--log " + setup_.log_path + ": the script ended before the first frame; no log written");
     flush();
     std::string err;
     if (!file_.commit(&err)) throw cli::Failure(err);

@@ -137,9 +137,9 @@ inline int parse_and_run(CLI::App& app, int argc, char** argv, const char* progr
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 && flush_standard_output(program) ? 0 : 1;  // help that went nowhere is no success
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 && flush_standard_output(program) ? 0 : 1;
   } catch (const CLI::ParseError& e) {
     std::string text = not_a_number_text(e.what());
     if (text.empty()) text = unknown_command_text(app, argc, argv);
