@@ -163,7 +163,8 @@ struct DesignCmd {
 
   void run() const {
     // Inputs first, so a usage problem is reported before any file is read.
-    ModuleLimits limits = parse_limits_or_throw(max);
+    const ModuleLimits max_limits = parse_limits_or_throw(max);
+    ModuleLimits limits = max_limits;
     if (!terrain_seed && terrain_file.empty()) throw UsageError("one of --terrain FILE or --terrain-seed N is required");
     if (hedge >= count) throw UsageError("--hedge " + std::to_string(hedge) + ": must be less than --count (" + std::to_string(count) + ")");
     if (timeout_periods && timeout_periods->count() > 0 && iface.empty() && inventory_log.empty())
@@ -185,7 +186,7 @@ struct DesignCmd {
     };
     if (none_left(limits)) {
       const std::string bus = inventory ? (iface.empty() ? inventory_log : iface) : "";
-      const bool max_alone = none_left(parse_limits_or_throw(max));
+      const bool max_alone = none_left(max_limits);
       const std::string source = !inventory || max_alone ? "--max " + max
                                  : none_left(inventory->limits()) ? bus + ": no module available"
                                                                   : "--max " + max + " with the modules of " + bus;

@@ -42,7 +42,7 @@ diff -r -x .lock "$dir/a" "$dir/b" >/dev/null && ok || bad "resumed head-data di
 check extend 0 "" -- "$T" head-data --out "$dir/b" --terrains 8 --json "${small[@]}"
 grep -q '"chunks_written":1' "$dir/out" && ok || bad "extend: $(cat "$dir/out")"
 check other-j 1 "holds J of" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 6 --duration 4
-check other-spec 1 "another --seed" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 5 --duration 3
+check other-spec 1 "was made with --seed 1 --chunk-terrains 2 --designs-per-terrain 6, not --seed 1 --chunk-terrains 2 --designs-per-terrain 5" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 5 --duration 3
 cp -r "$dir/a" "$dir/damaged"
 head -c 200 "$dir/a/head-samples-00001.csv" >"$dir/damaged/head-samples-00001.csv"
 check damaged-chunk 1 "head-samples-00001.csv" -- "$T" head-data --out "$dir/damaged" --terrains 6 "${small[@]}"

@@ -69,10 +69,8 @@ struct HeadDataCmd {
         throw Failure("head-data: " + path.string() + " holds J of \"" + have.j_identity + "\", not \"" + identity +
                       "\"; use another --out");
       }
-      if (have.spec.seed != spec.seed || have.spec.terrains != spec.terrains ||
-          have.spec.designs_per_terrain != spec.designs_per_terrain) {
-        throw Failure("head-data: " + path.string() + " was made with another --seed, --chunk-terrains or --designs-per-terrain");
-      }
+      if (!gan::same_data_set(have.spec, spec))
+        throw Failure("head-data: " + path.string() + " was made with " + gan::spec_text(have.spec) + ", not " + gan::spec_text(spec));
     }
     const std::atomic<bool>& stop = stop_on_signals();
     std::unique_ptr<sim::Evaluator> pool;

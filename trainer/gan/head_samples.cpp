@@ -19,6 +19,15 @@ constexpr const char* kSpecPrefix = "# head samples: ";
 constexpr const char* kHeader = "terrain_seed,design,j_m";
 }  // namespace
 
+bool same_data_set(const HeadChunkSpec& a, const HeadChunkSpec& b) {
+  return a.seed == b.seed && a.terrains == b.terrains && a.designs_per_terrain == b.designs_per_terrain;
+}
+
+std::string spec_text(const HeadChunkSpec& s) {
+  return "--seed " + std::to_string(s.seed) + " --chunk-terrains " + std::to_string(s.terrains) + " --designs-per-terrain " +
+         std::to_string(s.designs_per_terrain);
+}
+
 std::uint64_t head_terrain_seed(std::uint64_t seed, int chunk, int k) {
   const std::uint64_t s = mix_seed(mix_seed(mix_seed(seed, kTerrainStream), static_cast<std::uint64_t>(chunk)),
                                    static_cast<std::uint64_t>(k));

@@ -33,6 +33,11 @@ struct HeadChunkSpec {
   int designs_per_terrain = 128;
 };
 
+// Chunks of one data set (one head-data run): the same seed, terrains per chunk and designs per
+// terrain; "--seed 1 --chunk-terrains 8 --designs-per-terrain 128", for messages.
+bool same_data_set(const HeadChunkSpec& a, const HeadChunkSpec& b);
+std::string spec_text(const HeadChunkSpec& s);
+
 // The training-terrain seed of terrain k of chunk c (bit 63 set: never a test terrain).
 std::uint64_t head_terrain_seed(std::uint64_t seed, int chunk, int k);
 

@@ -80,13 +80,6 @@ std::size_t HeadData::samples() const {
   return n;
 }
 
-namespace {
-std::string spec_text(const HeadChunkSpec& s) {
-  return "--seed " + std::to_string(s.seed) + " --chunk-terrains " + std::to_string(s.terrains) + " --designs-per-terrain " +
-         std::to_string(s.designs_per_terrain);
-}
-}  // namespace
-
 HeadData load_head_data(const std::string& dir) {
   std::vector<fs::path> files;
   std::error_code ec;
@@ -116,7 +109,7 @@ HeadData load_head_data(const std::string& dir) {
     }
     // Chunks of another seed or size are another sample of terrains and designs (two head-data
     // runs into one directory), not more of this one.
-    if (c.spec.seed != spec.seed || c.spec.terrains != spec.terrains || c.spec.designs_per_terrain != spec.designs_per_terrain) {
+    if (!same_data_set(c.spec, spec)) {
       throw std::runtime_error(p.string() + " was made with " + spec_text(c.spec) + ", " + files.front().string() + " with " +
                                spec_text(spec) + ": one head-data run's chunks only");
     }
