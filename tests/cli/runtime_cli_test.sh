@@ -304,8 +304,8 @@ check unknown-option-after-known 2 'unknown option "--limits" for design' -- "$R
 check unknown-option-after-positional 2 'unknown option "--bogus" for verify' -- "$R" model verify x.rgm --bogus
 # An answer that cannot be written is a failure, not a success with the answer lost.
 if [ -w /dev/full ]; then
-  check stdout-full 1 "cannot write standard output" -- sh -c '"$0" design --model "$1" --terrain-seed 1 --json >/dev/full' "$R" "$dir/m1.rgm"
-  check help-full 1 "cannot write standard output" -- sh -c '"$0" design --help >/dev/full' "$R"
+  check stdout-full 1 "cannot write standard output: No space left on device" -- sh -c '"$0" design --model "$1" --terrain-seed 1 --json >/dev/full' "$R" "$dir/m1.rgm"
+  check help-full 1 "cannot write standard output: No space left on device" -- sh -c '"$0" design --help >/dev/full' "$R"
 fi
 printf '{"format": 5, "version": 1, "blocks": []}' >"$dir/format5.json"
 check terrain-format-type 1 '"format" must be "robogan-terrain"' -- "$R" design "${M[@]}" --terrain "$dir/format5.json"

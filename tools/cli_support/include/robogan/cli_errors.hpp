@@ -74,10 +74,15 @@ inline void print_error(const char* program, const std::string& text) {
 // Standard output that could not be written (a full disk, a closed pipe end) is a failure, not
 // a success with the answer lost.
 inline bool flush_standard_output(const char* program) {
+  // Output larger than the buffer fails at its own write, before this flush: its errno is
+  // still the last one set then (nothing but output follows it), so it names the reason.
+  const bool failed_before = !std::cout.good() || std::ferror(stdout);
+  const int earlier_errno = failed_before ? errno : 0;
   errno = 0;
   std::cout.flush();
   if (std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout)) return true;
-  print_error(program, std::string("cannot write standard output") + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
+  const int reason = errno ? errno : earlier_errno;
+  print_error(program, std::string("cannot write standard output") + (reason ? std::string(": ") + std::strerror(reason) : std::string()));
   return false;
 }
 
