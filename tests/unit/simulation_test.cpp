@@ -1,7 +1,13 @@
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <memory>
 
 #include "sim/simulation.hpp"
@@ -168,6 +174,74 @@ TEST(Simulation, ExplosionIsReportedWithADefinedScore) {
   EXPECT_EQ(r.reason, StopReason::kExploded);
   EXPECT_EQ(r.distance_m, 0.0);
   EXPECT_LT(r.sim_time_s, cfg.duration_s);
+}
+
+// Memory that runs out mid-episode (ulimit -v on a batch machine, strict overcommit) ends the
+// episode as an error or a crash, never as a J: ODE's step then leaves every body where it was
+// while the controller's clock runs on, and the J read after it would be wrong with no sign of
+// it. Each run caps its address space a little more above what it uses; caps from "nothing
+// left" to "plenty" cross the ones where only a step's memory is short. Exit status: 0 an
+// error, 1 a wrong J, 3 the right J (the cap did not bite).
+[[noreturn]] void episode_under_memory_cap(const Terrain& terrain, const SimConfig& cfg, double unlimited_j_m,
+                                           rlim_t headroom) {
+  long pages = 0;
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr || std::fscanf(f, "%ld", &pages) != 1) std::_Exit(2);
+  std::fclose(f);
+  const rlim_t cap = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + headroom;
+  const rlimit limit{cap, cap};
+  if (setrlimit(RLIMIT_AS, &limit) != 0) std::_Exit(2);
+  try {
+    const EvalResult r = simulate(D("bbbbbb"), terrain, cfg);
+    std::_Exit(r.distance_m == unlimited_j_m ? 3 : 1);
+  } catch (const std::exception&) {
+    std::_Exit(0);
+  }
+}
+
+// J simulated in a child, so that the calling process's heap does not grow to what the episode
+// needs (a capped episode would reuse that memory and never run short).
+double j_simulated_apart(const Terrain& terrain, const SimConfig& cfg) {
+  int fds[2];
+  if (pipe(fds) != 0) return std::nan("");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const double j_m = simulate(D("bbbbbb"), terrain, cfg).distance_m;
+    std::_Exit(write(fds[1], &j_m, sizeof j_m) == sizeof j_m ? 0 : 1);
+  }
+  close(fds[1]);
+  double j_m = std::nan("");
+  if (pid < 0 || read(fds[0], &j_m, sizeof j_m) != sizeof j_m) j_m = std::nan("");
+  close(fds[0]);
+  if (pid > 0) waitpid(pid, nullptr, 0);
+  return j_m;
+}
+
+TEST(SimulationDeathTest, MemoryThatRunsOutIsNeverAJ) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator aborts when memory runs out";
+#endif
+  // Each run in a fresh process (the test binary run again up to it), whose heap the tests
+  // before this one have not grown.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const Terrain rough = terrain_from_seed(1);
+  SimConfig cfg;
+  cfg.duration_s = 5.0;
+  const double j_m = j_simulated_apart(rough, cfg);
+  ASSERT_TRUE(std::isfinite(j_m));
+  int errors = 0, ran = 0;
+  for (rlim_t headroom = 0; headroom <= (2u << 20); headroom += 64u << 10) {
+    const auto never_a_wrong_j = [&](int status) {
+      const bool wrong = WIFEXITED(status) && WEXITSTATUS(status) == 1;
+      errors += WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      ran += WIFEXITED(status) && WEXITSTATUS(status) == 3;
+      return !wrong;
+    };
+    EXPECT_EXIT(episode_under_memory_cap(rough, cfg, j_m, headroom), never_a_wrong_j, "")
+        << "a wrong J with " << headroom / 1024 << " KiB to spare";
+  }
+  EXPECT_GT(errors, 0) << "no cap made the episode run short";
+  EXPECT_GT(ran, 0) << "no cap left the episode enough";
 }
 
 TEST(Simulation, StuckRobotStopsEarly) {

@@ -93,9 +93,19 @@ struct Worker {
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(0);  // the parent died before prctl
   std::uint32_t index = 0;
-  while (read_all(in, &index, sizeof index)) {
-    WireResult w{index, evaluate_job(jobs[index], cfg)};
-    if (!write_all(out, &w, sizeof w)) break;
+  // An exception must not unwind into the parent's code, which this forked copy shares: the
+  // worker says why in one line and dies, and the pool treats that as any death (one retry,
+  // then the job is reported failed by design).
+  try {
+    while (read_all(in, &index, sizeof index)) {
+      WireResult w{index, evaluate_job(jobs[index], cfg)};
+      if (!write_all(out, &w, sizeof w)) break;
+    }
+  } catch (const std::exception& e) {
+    const std::string line = std::string(program_invocation_short_name) + ": worker " + std::to_string(getpid()) +
+                             ", design " + to_string(jobs[index].design) + ": " + e.what() + "\n";
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, line.data(), line.size());
+    _exit(1);
   }
   _exit(0);
 }

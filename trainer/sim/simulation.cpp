@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
 #include <vector>
 
 namespace robogan::sim {
@@ -511,8 +512,7 @@ EvalResult World::run(Controller& controller, EpisodeTrace* trace) {
     controller.command(state, cmd);
     apply(state, cmd);
     collide();
-    if (cfg_.stepper == Stepper::kQuick) dWorldQuickStep(world_, cfg_.dt_s);
-    else dWorldStep(world_, cfg_.dt_s);
+    step_physics(world_, cfg_.dt_s, cfg_.stepper);
     dJointGroupEmpty(contacts_);
     if (!state_is_sane()) {
       r = {0.0, StopReason::kExploded, static_cast<float>(static_cast<double>(step + 1) * cfg_.dt_s)};
@@ -655,6 +655,11 @@ RobotDescription World::describe() const {
 }
 
 }  // namespace
+
+void step_physics(dWorldID world, double dt_s, Stepper stepper) {
+  const int stepped = stepper == Stepper::kQuick ? dWorldQuickStep(world, dt_s) : dWorldStep(world, dt_s);
+  if (!stepped) throw std::runtime_error("out of memory: ODE could not allocate the memory of a physics step");
+}
 
 void init_physics() {
   static std::once_flag once;

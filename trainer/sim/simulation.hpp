@@ -11,6 +11,8 @@
 #include "robogan/design.hpp"
 #include "robogan/terrain.hpp"
 
+struct dxWorld;
+
 namespace robogan::sim {
 
 inline constexpr double kStartSpacing_m = 0.05;  // between side-shifted starts (--episodes 4, 8)
@@ -117,6 +119,12 @@ struct EpisodeTrace {
   std::vector<TraceSnapshot> snapshots;           // at t = 0, every snapshot_every_s, and at the end
   EvalResult result;
 };
+
+// One physics step of an ODE world (dxWorld* is ODE's dWorldID). std::runtime_error when ODE
+// cannot allocate the step's memory: ODE then leaves every body where it was while the
+// controller's clock runs on, so a J read after it would be wrong with no sign of it (ulimit -v
+// on a batch machine, strict overcommit).
+void step_physics(dxWorld* world, double dt_s, Stepper stepper);
 
 // One episode, J = forward displacement, whatever mirror_average says; recorded into *trace
 // when given.
