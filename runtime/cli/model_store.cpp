@@ -138,6 +138,9 @@ Installed install_model(const std::string& file, const std::string& dir) {
   DirLock lock;
   std::string lock_error;
   if (!lock.lock(dir, "robogan", "model install", DirLock::Mode::kWait, &lock_error)) throw Failure(lock_error + "; not installed");
+  // Only an install writes model files, and it holds the lock: a model's temporary here is one a
+  // killed install (or a power cut) left, 0.6-1 MB each.
+  remove_interrupted_writes(dir, std::chrono::seconds(0), kPrefix);
   std::string unreadable;
   const std::vector<std::string> before = installed_models(dir, &unreadable);
   if (!unreadable.empty()) throw Failure(unreadable + "; not installed");

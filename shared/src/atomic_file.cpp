@@ -211,7 +211,7 @@ bool sync_file(const std::string& path, std::string* error) {
   return true;
 }
 
-void remove_interrupted_writes(const std::string& dir, std::chrono::seconds min_age) {
+void remove_interrupted_writes(const std::string& dir, std::chrono::seconds min_age, std::string_view name_prefix) {
   namespace fs = std::filesystem;
   constexpr std::size_t kStem = kTempSuffix.size() - 6;  // ".tmp." before the six random characters
   std::error_code ec;
@@ -219,7 +219,9 @@ void remove_interrupted_writes(const std::string& dir, std::chrono::seconds min_
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     const auto at = name.rfind(kTempSuffix.substr(0, kStem));
-    if (at == std::string::npos || name.size() != at + kTempSuffix.size() || !entry.is_regular_file(ec)) continue;
+    if (at == std::string::npos || name.size() != at + kTempSuffix.size() || !name.starts_with(name_prefix) ||
+        !entry.is_regular_file(ec))
+      continue;
     if (min_age.count() > 0) {
       const auto written = entry.last_write_time(ec);
       if (ec || now - written < min_age) continue;  // maybe another process's write in progress

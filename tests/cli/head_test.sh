@@ -39,7 +39,9 @@ else
 fi
 check data-b 0 "" -- "$T" head-data --out "$dir/b" --terrains 6 --threads 1 "${small[@]}"
 diff -r -x .lock "$dir/a" "$dir/b" >/dev/null && ok || bad "resumed head-data differs from the uninterrupted run"
+printf x >"$dir/b/head-samples-00099.csv.tmp.AbC123"; printf x >"$dir/b/notes.txt.tmp.AbC123"  # a killed run's chunk; not ours
 check extend 0 "" -- "$T" head-data --out "$dir/b" --terrains 8 --json "${small[@]}"
+[ ! -e "$dir/b/head-samples-00099.csv.tmp.AbC123" ] && [ -e "$dir/b/notes.txt.tmp.AbC123" ] && ok || bad "head-data and temporaries: $(ls "$dir/b")"
 grep -q '"chunks_written":1' "$dir/out" && ok || bad "extend: $(cat "$dir/out")"
 check other-j 1 "holds J of" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 6 --duration 4
 check other-spec 1 "was made with --seed 1 --chunk-terrains 2 --designs-per-terrain 6, not --seed 1 --chunk-terrains 2 --designs-per-terrain 5" -- "$T" head-data --out "$dir/a" --terrains 6 --chunk-terrains 2 --designs-per-terrain 5 --duration 3

@@ -179,8 +179,12 @@ kill $holder; wait $holder 2>/dev/null; wait $waiting && [ "$(ls "$dir/turns")" 
 for i in 1 2 3 4; do "$R" model install "$dir/m2.rgm" --dir "$dir/turns" >>"$dir/turns.out" & "$R" model install "$dir/m3.rgm" --dir "$dir/turns" >>"$dir/turns.out" & done; wait
 # (a run of the same model says "already installed as" the one before it)
 [ "$(grep '^installed ' "$dir/turns.out" | sed 's/;.*//' | sort | uniq -d)" = "" ] && [ "$(wc -l <"$dir/turns.out")" -eq 8 ] && ok || bad "parallel installs: $(cat "$dir/turns.out")"
+# A killed install's temporary goes with the next install; another program's stays.
+printf x >"$D/model-000007.rgm.tmp.AbC123"; printf x >"$D/notes.txt.tmp.AbC123"
 # The same model again (a retried install) installs nothing: the fallback stays the other model.
 check install-2-again 0 "" -- "$R" model install "$dir/m2.rgm" --dir "$D" --json
+[ ! -e "$D/model-000007.rgm.tmp.AbC123" ] && [ -e "$D/notes.txt.tmp.AbC123" ] && ok || bad "install and temporaries: $(ls "$D")"
+rm -f "$D/notes.txt.tmp.AbC123"
 python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert j=={"installed": sys.argv[2]+"/model-000002.rgm", "previous": sys.argv[2]+"/model-000001.rgm", "already_installed": True}, j' "$dir/out" "$D" &&
   [ "$(ls "$D")" = "$(printf 'model-000001.rgm\nmodel-000002.rgm')" ] && ok || bad "same model installed twice: $(cat "$dir/out"; ls "$D")"
 check install-corrupt 1 "flipped.rgm: CRC32 mismatch" -- "$R" model install "$dir/flipped.rgm" --dir "$D"

@@ -141,6 +141,14 @@ TEST(AtomicFile, ResumeRemovesOnlyTheTemporariesOfInterruptedWrites) {
   for (const char* kept : {"checkpoint.bin", "notes.tmp.txt", "a.tmp.AbC12", "sub/b.tmp.AbC123"}) EXPECT_TRUE(fs::exists(d / kept)) << kept;
 }
 
+TEST(AtomicFile, APrefixKeepsToTheTemporariesOfThoseFiles) {
+  const fs::path d = scratch("prefix");
+  for (const char* name : {"model-000003.rgm.tmp.AbC123", "notes.txt.tmp.AbC123"}) std::ofstream(d / name) << "x";
+  remove_interrupted_writes(d.string(), std::chrono::seconds(0), "model-");
+  EXPECT_FALSE(fs::exists(d / "model-000003.rgm.tmp.AbC123"));
+  EXPECT_TRUE(fs::exists(d / "notes.txt.tmp.AbC123"));
+}
+
 TEST(AtomicFile, InASharedDirectoryOnlyOldTemporariesAreRemoved) {
   const fs::path d = scratch("shared");
   std::ofstream(d / "old.csv.tmp.AbC123") << "x";

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "robogan/atomic_file.hpp"
 #include "common.hpp"
 #include "gan/head_samples.hpp"
 #include "gan/performance_head.hpp"
@@ -51,6 +52,7 @@ struct HeadDataCmd {
     fs::create_directories(out, ec);
     if (ec) throw Failure("head-data: cannot create " + out + ": " + ec.message());
     const DirLock lock = lock_run_dir(out, "head-data");  // two at once would overwrite each other's chunks
+    remove_interrupted_writes(out, std::chrono::seconds(0), "head-samples-");  // a killed run's chunk
     const int chunks = (terrains + spec.terrains - 1) / spec.terrains;
     std::vector<int> missing;
     for (int c = 0; c < chunks; ++c) {

@@ -59,7 +59,9 @@ bool sync_file(const std::string& path, std::string* error);
 // Removes the temporaries that interrupted writes left in dir (not its subdirectories): a
 // resumed job's first step. For a directory no other process is writing to; in one that others
 // may share (a ground-truth directory), min_age spares those written to more recently, since a
-// write's temporary lives for the moments of one write.
-void remove_interrupted_writes(const std::string& dir, std::chrono::seconds min_age = std::chrono::seconds(0));
+// write's temporary lives for the moments of one write. A name_prefix keeps to the temporaries
+// of those files (model-, head-samples-), where a directory also holds others' files.
+void remove_interrupted_writes(const std::string& dir, std::chrono::seconds min_age = std::chrono::seconds(0),
+                               std::string_view name_prefix = {});
 
 }  // namespace robogan
