@@ -32,6 +32,15 @@ check script-endless 1 "/dev/zero:1: line longer than 256 characters" -- timeout
 printf 'sleep 700000\n' >"$dir/long"
 check log-too-large 1 "--log $dir/long.log: the log would pass 256 MiB" -- timeout 60 "$K" --iface vcan0 --kit leg:127 --period-ms 10 --script "$dir/long" --log "$dir/long.log"
 [ ! -e "$dir/long.log" ] && ! ls "$dir" | grep -q 'long.log.tmp' && ok || bad "a refused log was written, or its temporary left"
+# Interrupted while it writes (seconds for a long log), it leaves neither log nor temporary.
+for sig in TERM INT; do
+  (trap - INT; exec "$K" --iface vcan0 --kit leg:40,wheel:40,legwheel:40 --period-ms 10 --script "$dir/long" --log "$dir/stopped.log" 2>"$dir/stop.err") &
+  pid=$!
+  for _ in $(seq 100); do ls "$dir" | grep -q 'stopped.log.tmp' && break; sleep 0.05; done
+  kill -"$sig" "$pid"; wait "$pid"; rc=$?
+  [ "$rc" -eq 1 ] && grep -q "stopped.log: interrupted; no log written" "$dir/stop.err" && [ ! -e "$dir/stopped.log" ] &&
+    ! ls "$dir" | grep -q 'stopped.log.tmp' && ok || bad "SIG$sig during --log: exit $rc, $(cat "$dir/stop.err"; ls "$dir")"
+done
 # A script that ends before the first frame makes no log (replay would refuse an empty one).
 printf 'sleep 0\n' >"$dir/at-once"
 check log-empty 1 "--log $dir/empty.log: the script ended before the first frame; no log written" -- "$K" --iface vcan0 --kit leg:2 --script "$dir/at-once" --log "$dir/empty.log"
