@@ -284,6 +284,7 @@ struct DesignCmd {
                         {"candidates", stats.candidates},
                         {"fallbacks", stats.fallbacks},
                         {"feasible_mass", stats.feasible_mass},
+                        {"prior_weight_m", by_head ? json(stats.prior_weight_m) : json(nullptr)},
                         {"timing_us", timing_us}}
                        .dump()
                 << "\n";
@@ -301,8 +302,9 @@ struct DesignCmd {
     std::printf("generator probability of a design within the limits: %.3f\n", stats.feasible_mass);
     if (by_head && m.head_prior_weight_m() > 0)
       std::printf("ranked by the performance head's score over all %d designs within the limits: predicted J plus %.2g m per nat "
-                  "of the generator's log-probability of each port's module\n",
-                  stats.candidates, static_cast<double>(m.head_prior_weight_m()));
+                  "(the model's %.2g times the square root of that probability) of the generator's log-probability of each "
+                  "port's module\n",
+                  stats.candidates, static_cast<double>(stats.prior_weight_m), static_cast<double>(m.head_prior_weight_m()));
     else if (by_head)
       std::printf("ranked by the performance head's predicted J over all %d designs within the limits\n", stats.candidates);
     std::printf("\nrank  design  %sprobability  within limits  uses\n", by_head ? "predicted J  " : "");

@@ -15,6 +15,12 @@ namespace robogan::runtime {
 
 namespace {
 
+// The generator prior's weight: the model's, as far as the limits leave the generator its mass
+// (rank_by_head says why).
+float prior_weight_within(const Model& m, double feasible_mass) {
+  return m.head_prior_weight_m() * static_cast<float>(std::sqrt(std::clamp(feasible_mass, 0.0, 1.0)));
+}
+
 constexpr int kLogits = kPortCount * kModuleTypeCount;
 constexpr int kSeenWords = kDesignCount / 64;
 
@@ -334,16 +340,17 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
 
   if (by_head) {
     int kept = 0;
-    const int scored = rank_by_head(options.limits, n, out, capacity, &kept);
+    const int scored = rank_by_head(options.limits, n, feasible_mass, out, capacity, &kept);
     kept = hedge_tail(out, kept, options.hedge, design_of, [&](Module t, RankedDesign* pick) {
       int one = 0;
-      rank_by_head(without_type(options.limits, t), n, pick, 1, &one);
+      const ModuleLimits without = without_type(options.limits, t);
+      rank_by_head(without, n, this->feasible_mass(without, n), pick, 1, &one);
       pick->hedges = t;
       return one == 1;
     });
     for (int i = 0; i < kept; ++i) describe(out[i], mass_of(out[i].design));
     if (written) *written = kept;
-    if (stats) *stats = QueryStats{n, scored, fallbacks, feasible_mass};
+    if (stats) *stats = QueryStats{n, scored, fallbacks, feasible_mass, prior_weight_within(*model_, feasible_mass)};
     return Status::kOk;
   }
 
@@ -399,11 +406,24 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
   return Status::kOk;
 }
 
+// The generator's mass within the limits, mean_k P(design within the limits | z_k).
+double Sampler::feasible_mass(const ModuleLimits& limits, int n) {
+  const LimitSpace space(limits);
+  auto* total = reinterpret_cast<double*>(arena_ + plan_.dp_sum);
+  double mass = 0;
+  for (int k = 0; k < n; ++k) {
+    fill_tables(space, nullptr, f32(plan_.probs) + k * kLogits, nullptr, total);
+    mass += total[0];
+  }
+  return mass / n;
+}
+
 // Every design within the limits, scored by the performance head: a depth-first walk over the
 // ports keeps the hidden layer's input sum after each port (plan.head_partial), so a design costs
 // its last port's sum, a ReLU and the output's dot product. The best `capacity` land in out, best
 // first (ties: lower design index, the walk's order). Returns the number of designs scored.
-int Sampler::rank_by_head(const ModuleLimits& limits, int n, RankedDesign* out, int capacity, int* kept) {
+int Sampler::rank_by_head(const ModuleLimits& limits, int n, double feasible_mass, RankedDesign* out, int capacity,
+                          int* kept) {
   const Model& m = *model_;
   const int width = m.head_hidden().out_features;
   const float* ports = f32(plan_.head_ports);
@@ -412,9 +432,12 @@ int Sampler::rank_by_head(const ModuleLimits& limits, int n, RankedDesign* out, 
   const float* w_out = m.head_output().weight;
   const float b_out = m.head_output().bias[0];
   // The generator as a prior: per port and type, prior_weight_m x log of its probability averaged
-  // over the query's latent samples.
+  // over the query's latent samples. It counts as far as the limits leave the generator its
+  // mass (weight x sqrt of it): where they leave almost none (no wheels, no leg-wheels), its
+  // choice among what is left is one it was never trained to make, and it ranked one-leg designs
+  // above six legs that the head rated 3 m better (README, Field runtime).
   float prior[kLogits] = {};
-  const float weight = m.head_prior_weight_m();
+  const float weight = prior_weight_within(m, feasible_mass);
   if (weight > 0.0f) {
     const float* probs = f32(plan_.probs);
     for (int i = 0; i < kLogits; ++i) {

@@ -226,6 +226,7 @@ for k in ("timing_us", "model"):
 # design and limits alone, and a model without a head ranks by probability with no prediction.
 assert got.pop("ranking") == "probability"
 assert got.pop("hedge") == 0
+assert got.pop("prior_weight_m") is None
 for x in got["designs"]:
     x.pop("assembly")
     assert x.pop("predicted_j_m") is None

@@ -376,17 +376,28 @@ TEST(RuntimeSampler, PerformanceHeadWithTheGeneratorAsPriorRanksByTheBlendedScor
   o.seed = 21;
   o.limits.set(Module::kWheel, 1);
   std::array<double, kPortCount * kModuleTypeCount> mean{};
+  double feasible_mass = 0;  // mean over the samples of P(a design within the limits | z)
+  const auto port = [](const Design& d, int p) { return static_cast<std::size_t>(p * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(p)])); };
   for (const auto& z : testing::runtime_latents(o.seed, o.samples, 64)) {
     const Probs p = testing::reference_port_probabilities(g, map, z);
     for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += p[i] / o.samples;
+    for (int i = 0; i < kDesignCount; ++i) {
+      const Design d = design_from_index(i);
+      if (!satisfies(d, o.limits)) continue;
+      double pd = 1;
+      for (int q = 0; q < kPortCount; ++q) pd *= p[port(d, q)];
+      feasible_mass += pd / o.samples;
+    }
   }
+  ASSERT_LT(feasible_mass, 0.9);  // the limits take mass away: the weight is less than the model's
+  const double weight = 2.0 * std::sqrt(feasible_mass);
   std::vector<std::pair<double, int>> score;
   for (int i = 0; i < kDesignCount; ++i) {
     const Design d = design_from_index(i);
     if (!satisfies(d, o.limits)) continue;
     double prior = 0;
-    for (int p = 0; p < kPortCount; ++p) prior += std::log(mean[static_cast<std::size_t>(p * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(p)]))]);
-    score.push_back({testing::reference_predicted_j(g, map, d) + 2.0 * prior, i});
+    for (int p = 0; p < kPortCount; ++p) prior += std::log(mean[port(d, p)]);
+    score.push_back({testing::reference_predicted_j(g, map, d) + weight * prior, i});
   }
   std::stable_sort(score.begin(), score.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   RankedDesign out[6];

@@ -86,6 +86,7 @@ struct QueryStats {
   int candidates = 0;         // distinct feasible designs ranked (by predicted J: every one within the limits)
   int fallbacks = 0;          // filter mode: draws replaced by a random feasible design
   double feasible_mass = 0;   // mean over z of P(design within limits | z)
+  float prior_weight_m = 0;   // ranked by the head: the generator prior's weight, m per nat
 };
 
 class Sampler {
@@ -116,7 +117,8 @@ class Sampler {
  private:
   void run_generator(int n, const ModuleLimits& limits);
   void run_trunk(const ConvLayer* convs, int count, const DenseLayer& dense, float* feature);
-  int rank_by_head(const ModuleLimits& limits, int n, RankedDesign* out, int capacity, int* kept);
+  int rank_by_head(const ModuleLimits& limits, int n, double feasible_mass, RankedDesign* out, int capacity, int* kept);
+  double feasible_mass(const ModuleLimits& limits, int n);
   float* f32(std::size_t offset) const;
 
   const Model* model_ = nullptr;
