@@ -302,7 +302,7 @@ struct DesignCmd {
     std::printf("generator probability of a design within the limits: %.3f\n", stats.feasible_mass);
     if (by_head && m.head_prior_weight_m() > 0)
       std::printf("ranked by the performance head's score over all %d designs within the limits: predicted J plus %.2g m per nat "
-                  "(the model's %.2g times the square root of that probability) of the generator's log-probability of each "
+                  "(the model's %.2g times that probability to the power 0.05) of the generator's log-probability of each "
                   "port's module\n",
                   stats.candidates, static_cast<double>(stats.prior_weight_m), static_cast<double>(m.head_prior_weight_m()));
     else if (by_head)

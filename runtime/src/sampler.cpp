@@ -16,9 +16,11 @@ namespace robogan::runtime {
 namespace {
 
 // The generator prior's weight: the model's, as far as the limits leave the generator its mass
-// (rank_by_head says why).
+// (rank_by_head says why): times mass^0.05, 1 with every module available, 0.3 where the limits
+// leave 1e-11 of it, the exponent chosen on the validation terrains (models/default.md).
+constexpr double kPriorMassExponent = 0.05;
 float prior_weight_within(const Model& m, double feasible_mass) {
-  return m.head_prior_weight_m() * static_cast<float>(std::sqrt(std::clamp(feasible_mass, 0.0, 1.0)));
+  return m.head_prior_weight_m() * static_cast<float>(std::pow(std::clamp(feasible_mass, 0.0, 1.0), kPriorMassExponent));
 }
 
 constexpr int kLogits = kPortCount * kModuleTypeCount;
@@ -433,7 +435,7 @@ int Sampler::rank_by_head(const ModuleLimits& limits, int n, double feasible_mas
   const float b_out = m.head_output().bias[0];
   // The generator as a prior: per port and type, prior_weight_m x log of its probability averaged
   // over the query's latent samples. It counts as far as the limits leave the generator its
-  // mass (weight x sqrt of it): where they leave almost none (no wheels, no leg-wheels), its
+  // mass (prior_weight_within): where they leave almost none (no wheels, no leg-wheels), its
   // choice among what is left is one it was never trained to make, and it ranked one-leg designs
   // above six legs that the head rated 3 m better (README, Field runtime).
   float prior[kLogits] = {};

@@ -367,14 +367,16 @@ TEST(RuntimeSampler, PerformanceHeadRanksEveryFeasibleDesignByPredictedJ) {
 // With a prior weight w the ranking score is predicted J + w * sum_p log(mean_k P_k(port p's module)).
 TEST(RuntimeSampler, PerformanceHeadWithTheGeneratorAsPriorRanksByTheBlendedScore) {
   GeneratorWeights g = testing::random_headed_generator(9);
-  g.head->prior_weight_m = 2.0f;
+  constexpr double kWeight = 0.6;  // m per nat: where prior and head trade off, so that its scaling shows
+  g.head->prior_weight_m = static_cast<float>(kWeight);
   Loaded l(g);
   const std::vector<float> map = height_map(4);
   ASSERT_EQ(l.sampler.encode_terrain(map.data(), kMapCellsX, kMapCellsY), Status::kOk);
   QueryOptions o;
   o.samples = 12;
   o.seed = 21;
-  o.limits.set(Module::kWheel, 1);
+  o.limits.set(Module::kWheel, 0);  // legs only: little of the generator's mass is left
+  o.limits.set(Module::kLegWheel, 0);
   std::array<double, kPortCount * kModuleTypeCount> mean{};
   double feasible_mass = 0;  // mean over the samples of P(a design within the limits | z)
   const auto port = [](const Design& d, int p) { return static_cast<std::size_t>(p * kModuleTypeCount + static_cast<int>(d.ports[static_cast<std::size_t>(p)])); };
@@ -389,17 +391,21 @@ TEST(RuntimeSampler, PerformanceHeadWithTheGeneratorAsPriorRanksByTheBlendedScor
       feasible_mass += pd / o.samples;
     }
   }
-  ASSERT_LT(feasible_mass, 0.9);  // the limits take mass away: the weight is less than the model's
-  const double weight = 2.0 * std::sqrt(feasible_mass);
-  std::vector<std::pair<double, int>> score;
-  for (int i = 0; i < kDesignCount; ++i) {
-    const Design d = design_from_index(i);
-    if (!satisfies(d, o.limits)) continue;
-    double prior = 0;
-    for (int p = 0; p < kPortCount; ++p) prior += std::log(mean[port(d, p)]);
-    score.push_back({testing::reference_predicted_j(g, map, d) + weight * prior, i});
-  }
-  std::stable_sort(score.begin(), score.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  ASSERT_LT(feasible_mass, 0.05);  // the limits take mass away: the weight is less than the model's
+  const auto ranking = [&](double weight) {
+    std::vector<std::pair<double, int>> score;
+    for (int i = 0; i < kDesignCount; ++i) {
+      const Design d = design_from_index(i);
+      if (!satisfies(d, o.limits)) continue;
+      double prior = 0;
+      for (int p = 0; p < kPortCount; ++p) prior += std::log(mean[port(d, p)]);
+      score.push_back({testing::reference_predicted_j(g, map, d) + weight * prior, i});
+    }
+    std::stable_sort(score.begin(), score.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    return score;
+  };
+  const std::vector<std::pair<double, int>> score = ranking(kWeight * std::pow(feasible_mass, 0.05));
+  const std::vector<std::pair<double, int>> unscaled = ranking(kWeight);
   RankedDesign out[6];
   int written = 0;
   ASSERT_EQ(l.sampler.query(o, out, 6, &written), Status::kOk);
@@ -412,6 +418,9 @@ TEST(RuntimeSampler, PerformanceHeadWithTheGeneratorAsPriorRanksByTheBlendedScor
     EXPECT_NEAR(mine, score[static_cast<std::size_t>(i)].first, 2e-3) << i << " " << to_string(out[i].design);
     EXPECT_NEAR(out[i].predicted_j_m, testing::reference_predicted_j(g, map, out[i].design), 1e-3);
   }
+  bool scaled_differs = false;  // the weight's scaling changed the answer
+  for (int i = 0; i < written; ++i) scaled_differs |= design_index(out[i].design) != unscaled[static_cast<std::size_t>(i)].second;
+  EXPECT_TRUE(scaled_differs) << "mass within the limits " << feasible_mass;
   // The prior changes the answer: without it the first design differs or the order does.
   g.head->prior_weight_m = 0.0f;
   Loaded plain(g);
