@@ -437,7 +437,7 @@ int Sampler::rank_by_head(const ModuleLimits& limits, int n, double feasible_mas
   // over the query's latent samples. It counts as far as the limits leave the generator its
   // mass (prior_weight_within): where they leave almost none (no wheels, no leg-wheels), its
   // choice among what is left is one it was never trained to make, and it ranked one-leg designs
-  // above six legs that the head rated 3 m better (README, Field runtime).
+  // above six legs that the head rated 3 m better (models/default.md: The prior under limits).
   float prior[kLogits] = {};
   const float weight = prior_weight_within(m, feasible_mass);
   if (weight > 0.0f) {
