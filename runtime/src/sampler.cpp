@@ -346,7 +346,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
     kept = hedge_tail(out, kept, options.hedge, design_of, [&](Module t, RankedDesign* pick) {
       int one = 0;
       const ModuleLimits without = without_type(options.limits, t);
-      rank_by_head(without, n, this->feasible_mass(without, n), pick, 1, &one);
+      rank_by_head(without, n, mass_within(without, n), pick, 1, &one);
       pick->hedges = t;
       return one == 1;
     });
@@ -409,7 +409,7 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
 }
 
 // The generator's mass within the limits, mean_k P(design within the limits | z_k).
-double Sampler::feasible_mass(const ModuleLimits& limits, int n) {
+double Sampler::mass_within(const ModuleLimits& limits, int n) {
   const LimitSpace space(limits);
   auto* total = reinterpret_cast<double*>(arena_ + plan_.dp_sum);
   double mass = 0;

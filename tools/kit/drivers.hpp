@@ -12,4 +12,8 @@ void run_live(const Setup& setup);
 // written to setup.log_path as a candump -L log (deterministic and instant).
 void run_log(const Setup& setup);
 
+// Both drivers end on SIGINT or SIGTERM: from this call on, stop_requested() turns true at one.
+void catch_stop_signals();
+bool stop_requested();
+
 }  // namespace robogan::kit

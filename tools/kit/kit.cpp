@@ -1,6 +1,9 @@
 #include "kit.hpp"
 
+#include <signal.h>
 #include <nlohmann/json.hpp>
+
+#include "drivers.hpp"
 
 #include <cerrno>
 #include <cstdio>
@@ -139,6 +142,19 @@ bool g_json_events = false;
 }  // namespace
 
 void set_json_events(bool on) { g_json_events = on; }
+
+namespace {
+volatile sig_atomic_t g_stop = 0;
+void on_stop_signal(int) { g_stop = 1; }
+}  // namespace
+
+void catch_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+bool stop_requested() { return g_stop != 0; }
 
 void log_event(TimeUs t, const std::string& what) {
   if (g_json_events) std::cout << nlohmann::json{{"time_us", t}, {"event", what}}.dump() << std::endl;

@@ -1,5 +1,4 @@
 #include <poll.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -12,9 +11,6 @@
 namespace robogan::kit {
 
 namespace {
-
-volatile sig_atomic_t g_stop = 0;
-void on_stop_signal(int) { g_stop = 1; }
 
 // Sends on the link; a lost link is logged once until it is back.
 class LinkSink : public FrameSink {
@@ -72,17 +68,14 @@ void run_live(const Setup& setup) {
   const TimeUs start_us = can::realtime_now_us();
   LinkSink sink(link);
   Kit kit(setup, start_us, sink);
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  catch_stop_signals();
   log_event(start_us, start_text(setup));
 
   const TimeUs end_us = setup.duration_ms ? start_us + setup.duration_ms * 1000LL : 0;
   Script script(setup.script, start_us);
   bool read_stdin = setup.script_path.empty();
   std::string pending;
-  while (!g_stop) {
+  while (!stop_requested()) {
     TimeUs now_us = can::realtime_now_us();
     if (!script.run_due(kit, now_us)) return;
     const TimeUs next_us = kit.tick(now_us);

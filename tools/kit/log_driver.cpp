@@ -1,5 +1,3 @@
-#include <signal.h>
-
 #include <cstdio>
 #include <string>
 
@@ -11,11 +9,6 @@
 namespace robogan::kit {
 
 namespace {
-
-// A long log takes seconds to write: Ctrl-C or SIGTERM then ends it with no log and no
-// temporary left (the writer discards it as the sink goes).
-volatile sig_atomic_t g_stop = 0;
-void on_stop_signal(int) { g_stop = 1; }
 
 // Lines go to the log's temporary as they come, in 64-KiB pieces: a long script takes no memory.
 class LogSink : public FrameSink {
@@ -73,13 +66,12 @@ void run_log(const Setup& setup) {
   LogSink sink(setup);
   Kit kit(setup, start_us, sink);
   Script script(setup.script, start_us);
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  catch_stop_signals();
   // Jump from event to event: a command, a heartbeat or the end.
   for (TimeUs now_us = start_us;;) {
-    if (g_stop) throw cli::Failure("--log " + setup.log_path + ": interrupted; no log written");
+    // A long log takes seconds: stopped, it leaves no log and no temporary (the sink discards it).
+    // A long log takes seconds: stopped, it leaves no log and no temporary (the sink discards it).
+    if (stop_requested()) throw cli::Failure("--log " + setup.log_path + ": interrupted; no log written");
     if (!script.run_due(kit, now_us) || (end_us && now_us >= end_us)) break;
     TimeUs wake_us = script.wake(kit.tick(now_us));
     if (script.done() && !end_us) {  // script over without quit, once its last sleep has passed

@@ -118,7 +118,7 @@ class Sampler {
   void run_generator(int n, const ModuleLimits& limits);
   void run_trunk(const ConvLayer* convs, int count, const DenseLayer& dense, float* feature);
   int rank_by_head(const ModuleLimits& limits, int n, double feasible_mass, RankedDesign* out, int capacity, int* kept);
-  double feasible_mass(const ModuleLimits& limits, int n);
+  double mass_within(const ModuleLimits& limits, int n);
   float* f32(std::size_t offset) const;
 
   const Model* model_ = nullptr;
