@@ -113,6 +113,29 @@ TEST(ProcessPool, AKilledWorkersJobRunsAgainWithTheSameResult) {
   EXPECT_EQ(res, straight);
 }
 
+std::size_t open_fds() {
+  return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator("/proc/self/fd"), {}));
+}
+
+TEST(ProcessPool, AnAbandonedBatchLeavesNoWorkerNorPipe) {
+  // A caller's progress callback that throws (a stop it checks, a full disk) ends the batch: the
+  // exception reaches the caller, and no worker is left blocked on its pipe, nor a pipe open,
+  // nor SIGPIPE ignored for the rest of the process.
+  const Terrain t = terrain_from_seed(1);
+  const std::vector<EvalJob> jobs = spread_jobs(t, 40, 97);
+  const std::size_t fds_before = open_fds();
+  struct Stop {};
+  EXPECT_THROW(ProcessPoolEvaluator(short_episodes(), 2).evaluate(jobs, [](std::size_t done, std::size_t) {
+    if (done == 3) throw Stop{};
+  }),
+               Stop);
+  EXPECT_TRUE(children().empty());
+  EXPECT_EQ(open_fds(), fds_before);
+  struct sigaction now{};
+  sigaction(SIGPIPE, nullptr, &now);
+  EXPECT_EQ(now.sa_handler, SIG_DFL);
+}
+
 TEST(ProcessPool, AStalledWorkerIsReplacedAndItsJobReported) {
   // A timeout far below one episode's cost: every job's worker is killed and replaced, each job
   // runs kJobAttempts times, the call still returns, and every job says its worker failed.

@@ -112,7 +112,13 @@ struct Worker {
 
 Worker spawn(std::span<const EvalJob> jobs, const SimConfig& cfg, std::vector<Worker>& others) {
   int down[2], up[2];
-  if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (pipe(down) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (pipe(up) != 0) {
+    const int pipe_errno = errno;
+    ::close(down[0]);
+    ::close(down[1]);
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(pipe_errno));
+  }
   // Until the child ignores them, a Ctrl-C would run the parent's handler in it (or, as a second
   // Ctrl-C, kill it): block them across fork; the parent gets a pending one when it unblocks.
   sigset_t stops, before;
@@ -132,7 +138,10 @@ Worker spawn(std::span<const EvalJob> jobs, const SimConfig& cfg, std::vector<Wo
   }
   const int fork_errno = errno;
   sigprocmask(SIG_SETMASK, &before, nullptr);
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(fork_errno));
+  if (pid < 0) {
+    for (const int fd : {down[0], down[1], up[0], up[1]}) ::close(fd);
+    throw std::runtime_error(std::string("fork: ") + std::strerror(fork_errno));
+  }
   ::close(down[0]);
   ::close(up[1]);
   Worker w;
@@ -185,6 +194,16 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
   const std::size_t n_workers = std::min<std::size_t>(static_cast<std::size_t>(workers_), jobs.size());
   std::vector<Worker> pool;
   pool.reserve(n_workers);
+  // Whatever ends the batch (a progress callback that throws, a failed fork or poll), no worker
+  // outlives it: one left would keep its pipes and block on the next job forever.
+  struct PoolGuard {
+    std::vector<Worker>& pool;
+    const struct sigaction& old_sigpipe;
+    ~PoolGuard() {
+      for (Worker& w : pool) retire(w, true);
+      sigaction(SIGPIPE, &old_sigpipe, nullptr);
+    }
+  } guard{pool, old};
   std::size_t next = 0, done = 0;
   std::vector<std::uint8_t> attempts(jobs.size(), 0);
   auto send = [&](Worker& w, std::uint32_t index) {
@@ -249,7 +268,6 @@ std::vector<EvalResult> ProcessPoolEvaluator::evaluate(std::span<const EvalJob> 
     }
   }
   for (Worker& w : pool) retire(w, false);
-  sigaction(SIGPIPE, &old, nullptr);
   return out;
 }
 
