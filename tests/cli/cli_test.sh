@@ -5,16 +5,7 @@ set -u
 T=${1:?usage: cli_test.sh path/to/robogan-train}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-pass=0 fail=0
-check() {  # check NAME EXPECTED_RC STDERR_SUBSTRING -- command...
-  local name=$1 want=$2 needle=$3; shift 4
-  "$@" >"$dir/out" 2>"$dir/err"; local rc=$?
-  local lines; lines=$(wc -l <"$dir/err")
-  if [ "$rc" -ne "$want" ]; then echo "FAIL $name: exit $rc, want $want"; cat "$dir/err"; fail=$((fail+1)); return; fi
-  if [ -n "$needle" ] && ! grep -qF -- "$needle" "$dir/err"; then echo "FAIL $name: stderr lacks '$needle':"; cat "$dir/err"; fail=$((fail+1)); return; fi
-  if [ "$want" -ne 0 ] && [ "$lines" -ne 1 ]; then echo "FAIL $name: error is $lines lines"; cat "$dir/err"; fail=$((fail+1)); return; fi
-  pass=$((pass+1))
-}
+source "$(dirname "$0")/check_lib.sh"
 
 check help 0 "" -- "$T" --help
 for sub in terrain eval exhaustive fidelity; do check "help-$sub" 0 "" -- "$T" "$sub" --help; done
@@ -56,7 +47,14 @@ check fidelity-out-nowhere 1 "--out $dir/none/f.csv: cannot write there" -- "$T"
 
 # exhaustive: identical ranking with 1 and 2 workers (short episodes keep this quick), all finite.
 "$T" exhaustive --terrain-seed 3 --duration 1.5 --threads 1 --top 0 --json >"$dir/r1.json" 2>/dev/null
+# A write of --out killed mid-way (kill -9) left its temporary: the next run removes it, and keeps
+# another file's and one too fresh to be sure it is not a running write's.
+for name in r2.csv.tmp.AbC123 r2.csv.tmp.XyZ789 r3.csv.tmp.AbC123; do echo x > "$dir/$name"; done
+touch -d '2 hours ago' "$dir/r2.csv.tmp.AbC123" "$dir/r3.csv.tmp.AbC123"
 "$T" exhaustive --terrain-seed 3 --duration 1.5 --threads 2 --top 0 --json --out "$dir/r2.csv" >"$dir/r2.json" 2>/dev/null
+[ ! -e "$dir/r2.csv.tmp.AbC123" ] && [ -e "$dir/r2.csv.tmp.XyZ789" ] && [ -e "$dir/r3.csv.tmp.AbC123" ] && ok ||
+  bad "exhaustive --out: a killed write's temporary not removed, or another kept one removed"
+rm -f "$dir/r2.csv.tmp.XyZ789" "$dir/r3.csv.tmp.AbC123"
 python3 - "$dir/r1.json" "$dir/r2.json" "$dir/r2.csv" <<'PY' && pass=$((pass+1)) || fail=$((fail+1))
 import json, math, sys, csv
 r1, r2 = (json.load(open(p)) for p in sys.argv[1:3])
@@ -101,7 +99,14 @@ check landscape-seeds 2 "--terrain-seeds" -- "$T" landscape --terrain-seeds 3-x
 check landscape-episodes 2 "--episodes" -- "$T" landscape --episodes 3
 check landscape-picture-terrains-alone 2 "--picture-terrains requires --picture" -- "$T" landscape --terrain-seeds 2 --picture-terrains 2
 check landscape-picture-nowhere 1 "--picture $dir/none/land.png: cannot write there" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --ground-truth "$dir/lgt" --picture "$dir/none/land.png"
+# A table's write killed mid-way left its temporary in the ground-truth directory: computing a
+# table removes it, but not one fresh enough to be another command's write in progress.
+mkdir -p "$dir/lgt" && echo x > "$dir/lgt/exhaustive-seed2-e1-d1.5.csv.tmp.AbC123" && echo x > "$dir/lgt/exhaustive-seed5-e1-d1.5.csv.tmp.XyZ789"
+touch -d '2 hours ago' "$dir/lgt/exhaustive-seed2-e1-d1.5.csv.tmp.AbC123"
 check landscape-run 0 "" -- "$T" landscape --terrain-seeds 2,5 --duration 1.5 --episodes 1 --threads 2 --ground-truth "$dir/lgt" --json --picture "$dir/land.png"
+[ ! -e "$dir/lgt/exhaustive-seed2-e1-d1.5.csv.tmp.AbC123" ] && [ -e "$dir/lgt/exhaustive-seed5-e1-d1.5.csv.tmp.XyZ789" ] && ok ||
+  bad "ground truth: a killed table write's temporary not removed, or a fresh one removed"
+rm -f "$dir/lgt/exhaustive-seed5-e1-d1.5.csv.tmp.XyZ789"
 python3 - "$dir/out" "$dir/lgt" "$dir/land.png" "$T" <<'PY' && pass=$((pass+1)) || { echo "FAIL landscape figures do not follow from its tables"; fail=$((fail+1)); }
 import json, subprocess, sys, glob
 out = json.load(open(sys.argv[1]))

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -110,6 +111,9 @@ std::vector<double> exhaustive_table(const std::string& dir, std::uint64_t seed,
                                      const Terrain& terrain, const std::function<sim::Evaluator&()>& pool) {
   const std::string path = (fs::path(dir) / table_name(seed, c)).string();
   const std::string identity = table_identity(c);
+  // A table's write killed mid-way (kill -9) left a temporary; the directory may be shared by
+  // commands writing tables now, so only temporaries an hour old go (none, where it is read-only).
+  remove_interrupted_writes(dir, std::chrono::hours(1), "exhaustive-seed");
   if (auto t = current_table(path, identity)) return *t;
   // Before minutes of simulation: a table that cannot be kept is an error now.
   std::error_code ec;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -130,6 +131,11 @@ struct ExhaustiveCmd {
   void run() {
     const Terrain t = terrain.load();
     check_output_path(csv, "--out");
+    if (!csv.empty()) {  // an earlier run's write of this file killed mid-way; an hour old, so not a running one's
+      const std::filesystem::path out(csv);
+      remove_interrupted_writes(out.parent_path().empty() ? "." : out.parent_path().string(), std::chrono::hours(1),
+                                out.filename().string() + ".tmp.");
+    }
     std::vector<sim::EvalJob> jobs;
     for (int i = 0; i < kDesignCount; ++i) jobs.push_back({design_from_index(i), &t});
     const auto pool = make_batch_evaluator(sim.config(), threads);
