@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "experiments/generator_proposer.hpp"
@@ -346,6 +347,10 @@ TEST(Plots, ChartsAreWrittenAsPngEvenWithMissingBars) {
   LineChart bent = lines;
   bent.series[0].y[2] = 0.9;
   EXPECT_NE(line_chart_png(bent), line_chart_png(lines));
+  LineChart gaps = lines;  // a diverged point is a gap in its line, and the axes end at the finite data
+  gaps.series[0].x.insert(gaps.series[0].x.begin() + 1, std::numeric_limits<double>::infinity());
+  gaps.series[0].y.insert(gaps.series[0].y.begin() + 1, kNaN);
+  EXPECT_TRUE(is_png(line_chart_png(gaps)));
   EXPECT_TRUE(is_png(designs_png({{terrain_from_seed(1001), "c", {{d("wwwwww"), 3.0}, {d("lnlnln"), 1.0}}}})));
   EXPECT_TRUE(is_png(designs_png({})));
 }

@@ -130,9 +130,14 @@ std::string line_chart_png(const LineChart& chart) {
   f.right = 150;
   Canvas c(static_cast<int>(f.w), static_cast<int>(f.h));
   double xhi = 0, yhi = 0;
+  // A point that is not finite (a diverged run's NaN) is a gap in its line, not the axis's end.
+  const auto finite_point = [](const LineSeries& s, std::size_t i) { return std::isfinite(s.x[i]) && std::isfinite(s.y[i]); };
   for (const auto& s : chart.series) {
-    for (double x : s.x) xhi = std::max(xhi, x);
-    for (double y : s.y) yhi = std::max(yhi, y);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!finite_point(s, i)) continue;
+      xhi = std::max(xhi, s.x[i]);
+      yhi = std::max(yhi, s.y[i]);
+    }
   }
   xhi = xhi > 0 ? xhi : 1;
   yhi = yhi > 0 ? yhi * 1.1 : 1;
@@ -148,10 +153,16 @@ std::string line_chart_png(const LineChart& chart) {
     if (s.x.empty()) continue;
     c.colour(s.rgb);
     cairo_set_line_width(c.cr, 1.8);
+    bool pen_down = false;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!finite_point(s, i)) {
+        pen_down = false;
+        continue;
+      }
       const double px = f.x0() + s.x[i] * xscale, py = f.y0() - s.y[i] * scale;
-      if (i == 0) cairo_move_to(c.cr, px, py);
-      else cairo_line_to(c.cr, px, py);
+      if (pen_down) cairo_line_to(c.cr, px, py);
+      else cairo_move_to(c.cr, px, py);
+      pen_down = true;
     }
     cairo_stroke(c.cr);
     c.line(f.x1() + 10, ly, f.x1() + 28, ly, 3);

@@ -160,6 +160,22 @@ class Backoff {
 // Sends that complete in the background; buffers live until MPI is done with them.
 class Outbox {
  public:
+  Outbox() = default;
+  Outbox(const Outbox&) = delete;
+  Outbox& operator=(const Outbox&) = delete;
+  // Left by an exception with sends in flight: MPI may still read their buffers, so they must not
+  // be freed. A live receiver takes them within moments; what is still pending after a second is
+  // left to the process's end (which follows: the command failed) rather than freed under MPI.
+  ~Outbox() {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    while (!pending_.empty() && std::chrono::steady_clock::now() < until) {
+      int done = 0;
+      if (MPI_Test(&pending_.front().request, &done, MPI_STATUS_IGNORE) != MPI_SUCCESS) break;
+      if (done) pending_.pop_front();
+      else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (!pending_.empty()) new std::deque<Pending>(std::move(pending_));  // NOLINT: kept alive on purpose
+  }
   void send(std::vector<char> bytes, int dest, int tag) {
     auto& p = pending_.emplace_back();
     p.bytes = std::move(bytes);
