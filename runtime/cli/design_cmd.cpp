@@ -330,7 +330,7 @@ void register_design_commands(CLI::App& app) {
   auto* tf = c->add_option("--terrain", cmd->terrain_file, "terrain file (JSON; may carry a height_grid)");
   auto* ts = c->add_option("--terrain-seed", cmd->terrain_seed, "terrain drawn from the training distribution");
   tf->excludes(ts);
-  c->add_option("--max", cmd->max, "module limits, e.g. leg=2,wheel=4,legwheel=0 (types not named: no limit)");
+  c->add_option("--max", cmd->max, "modules on hand, e.g. leg=2,wheel=4,legwheel=0 (types not named, or 6 or more: no limit)");
   c->add_option("--count", cmd->count, "designs to list")->check(CLI::Range(1, kMaxCount));
   c->add_option("--hedge", cmd->hedge,
                 "the last N designs (0-3) each do without the module type the designs above rely on most, so a shortage of "

@@ -21,8 +21,12 @@ check model-no-subcommand 2 "" -- "$R" model
 
 # --max and the other options: usage errors (2) naming the input.
 check max-unknown 2 '--max "hoof=2": unknown module type' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=2,hoof=2
-check max-negative 2 '--max "leg=-1": count must be a whole number from 0 to 6' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=-1
-check max-too-many 2 '--max "wheel=7"' -- "$R" design "${M[@]}" --terrain-seed 1 --max wheel=7
+check max-negative 2 '--max "leg=-1": count must be a whole number of modules (6 or more: no limit)' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=-1
+# Eight wheels on hand limit nothing on six ports: the answer is the unlimited one.
+check max-more-than-ports 0 "" -- "$R" design "${M[@]}" --terrain-seed 1 --max wheel=8,leg=2 --json
+sed -E 's/"timing_us":[^,}]*//' "$dir/out" >"$dir/eight.json"
+check max-six 0 "" -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=2 --json
+sed -E 's/"timing_us":[^,}]*//' "$dir/out" | cmp -s - "$dir/eight.json" && ok || bad "--max wheel=8 answered other than no wheel limit"
 check max-syntax 2 '--max "leg"' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg
 check max-nothing 1 '--max leg=0,wheel=0,legwheel=0: limits leg <= 0, wheel <= 0, legwheel <= 0 leave no module to build with' -- "$R" design "${M[@]}" --terrain-seed 1 --max leg=0,wheel=0,legwheel=0
 check max-none 2 'none' -- "$R" design "${M[@]}" --terrain-seed 1 --max none=1

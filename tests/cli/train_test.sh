@@ -208,8 +208,8 @@ check limits-model-best 2 "excludes" -- "$T" quality --model "$dir/cv.rgm" --bes
 printf '# kits\nwheel=0\n\nall\nleg=1,legwheel=0\n' >"$dir/kits.txt"
 check limits-file 0 "" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/kits.txt" --json
 python3 -c "import json,sys; q=json.load(open('$dir/out'))['queries']; assert [x['limits'] for x in q]==['wheel=0','','leg=1,legwheel=0'], q" && ok || bad "limits file: $(head -c 300 "$dir/out")"
-printf 'wheel=7\n' >"$dir/bad-kits.txt"
-check limits-bad-file 1 "bad-kits.txt:1: \"wheel=7\": count must be a whole number from 0 to 6" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/bad-kits.txt"
+printf 'wheel=x\n' >"$dir/bad-kits.txt"
+check limits-bad-file 1 "bad-kits.txt:1: \"wheel=x\": count must be a whole number of modules" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/bad-kits.txt"
 printf 'leg=1,leg=2\n' >"$dir/twice-kits.txt"
 check limits-twice 1 'twice-kits.txt:1: "leg=2": this module type is limited twice' -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/twice-kits.txt"
 printf 'all\nleg=2\0\n' >"$dir/nul-kits.txt"

@@ -65,6 +65,22 @@ TEST(ModuleLimits, ATypeNamedTwiceOrADanglingCommaIsAnError) {
   EXPECT_TRUE(l.unlimited());
 }
 
+TEST(ModuleLimits, ACountIsTheModulesOnHandSoSixOrMoreIsNoLimit) {
+  // As a CAN inventory of 8 legs limits nothing on six ports, so does --max leg=8.
+  ModuleLimits l;
+  std::string_view where;
+  ASSERT_EQ(parse_module_limits("leg=8,wheel=6,legwheel=5", &l, &where), LimitsParseError::kOk);
+  EXPECT_EQ(l.limit(Module::kLeg), ModuleLimits::kUnlimited);
+  EXPECT_EQ(l.limit(Module::kWheel), ModuleLimits::kUnlimited);
+  EXPECT_EQ(l.limit(Module::kLegWheel), 5);
+  ASSERT_EQ(parse_module_limits("wheel=999999999", &l, &where), LimitsParseError::kOk);
+  EXPECT_TRUE(l.unlimited());
+  for (const char* bad : {"wheel=1000000000", "wheel=-1", "wheel=1.5", "wheel=+2", "wheel=2 "}) {
+    EXPECT_EQ(parse_module_limits(bad, &l, &where), LimitsParseError::kBadCount) << bad;
+    EXPECT_EQ(where, bad);
+  }
+}
+
 TEST(ModuleLimits, FormatsInEachStyle) {
   const ModuleLimits none;
   EXPECT_EQ(format_limits(none, LimitsStyle::kArgument), "");

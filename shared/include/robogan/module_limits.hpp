@@ -43,16 +43,17 @@ inline const char* limits_error_reason(LimitsParseError e) {
     case LimitsParseError::kOk: return "no error";
     case LimitsParseError::kSyntax: return "expected TYPE=COUNT items separated by commas, e.g. leg=2,wheel=4,legwheel=0";
     case LimitsParseError::kUnknownModule: return "unknown module type (types: leg, wheel, legwheel)";
-    case LimitsParseError::kBadCount: return "count must be a whole number from 0 to 6";
+    case LimitsParseError::kBadCount: return "count must be a whole number of modules (6 or more: no limit)";
     case LimitsParseError::kNoneNotLimitable: return "empty ports (none) cannot be limited";
     case LimitsParseError::kRepeated: return "this module type is limited twice";
   }
   return "cannot parse";
 }
 
-// Parses "leg=2,wheel=4,legwheel=0" (types: leg, wheel, legwheel; counts 0..6; types not named
-// stay unlimited; a type named twice is an error). On error, `where` is the offending item of
-// the text.
+// Parses "leg=2,wheel=4,legwheel=0" (types: leg, wheel, legwheel; types not named stay
+// unlimited; a type named twice is an error). A count is the modules on hand: 6 or more is no
+// limit on a six-port design, as a CAN inventory of 8 legs is (can/limits.hpp). On error,
+// `where` is the offending item of the text.
 inline LimitsParseError parse_module_limits(std::string_view text, ModuleLimits* out, std::string_view* where) {
   ModuleLimits limits;
   bool named[kModuleTypeCount] = {};
@@ -74,11 +75,12 @@ inline LimitsParseError parse_module_limits(std::string_view text, ModuleLimits*
     else if (name == "none") return LimitsParseError::kNoneNotLimitable;
     else return LimitsParseError::kUnknownModule;
     int value = 0;
+    if (count.size() > 9) return LimitsParseError::kBadCount;  // more digits than any box holds
     for (char c : count) {
-      if (c < '0' || c > '9' || value > kPortCount) return LimitsParseError::kBadCount;
+      if (c < '0' || c > '9') return LimitsParseError::kBadCount;
       value = value * 10 + (c - '0');
     }
-    if (value > kPortCount) return LimitsParseError::kBadCount;
+    if (value > kPortCount) value = kPortCount;
     if (named[static_cast<int>(m)]) return LimitsParseError::kRepeated;
     named[static_cast<int>(m)] = true;
     limits.set(m, value);
