@@ -179,16 +179,12 @@ struct DesignCmd {
       limits = tighter(limits, inv.limits());
       inventory = std::move(inv);
     }
-    // Only the empty chassis is within such limits: nothing a team can build and drive. Named by
-    // where the zeros come from: --max alone, the bus alone, or the two together.
-    const auto none_left = [](const ModuleLimits& l) {
-      return std::all_of(std::begin(kModuleTypes), std::end(kModuleTypes), [&](Module t) { return l.limit(t) == 0; });
-    };
-    if (none_left(limits)) {
+    // Named by where the zeros come from: --max alone, the bus alone, or the two together.
+    if (limits.none_left()) {
       const std::string bus = inventory ? (iface.empty() ? inventory_log : iface) : "";
-      const bool max_alone = none_left(max_limits);
+      const bool max_alone = max_limits.none_left();
       const std::string source = !inventory || max_alone ? "--max " + max
-                                 : none_left(inventory->limits()) ? bus + ": no module available"
+                                 : inventory->limits().none_left() ? bus + ": no module available"
                                                                   : "--max " + max + " with the modules of " + bus;
       throw Failure(source + ": limits " + format_limits(limits, LimitsStyle::kProse) + " leave no module to build with");
     }

@@ -212,6 +212,8 @@ printf 'wheel=x\n' >"$dir/bad-kits.txt"
 check limits-bad-file 1 "bad-kits.txt:1: \"wheel=x\": count must be a whole number of modules" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/bad-kits.txt"
 printf 'leg=1,leg=2\n' >"$dir/twice-kits.txt"
 check limits-twice 1 'twice-kits.txt:1: "leg=2": this module type is limited twice' -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/twice-kits.txt"
+printf 'wheel=2\nleg=0,wheel=0,legwheel=0\n' >"$dir/empty-kits.txt"
+check limits-empty-kit 1 'empty-kits.txt:2: "leg=0,wheel=0,legwheel=0": leaves no module to build with' -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/empty-kits.txt"
 printf 'all\nleg=2\0\n' >"$dir/nul-kits.txt"
 check limits-nul-byte 1 'nul-kits.txt:2: "leg=2?": count must be' -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/nul-kits.txt"
 check limits-no-gt 2 "--ground-truth" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --limits random

@@ -41,6 +41,19 @@ TEST(Inventory, EachKindDrawsWhatItsNameSays) {
   }
 }
 
+TEST(Inventory, ARandomKitHoldsAtLeastOneModule) {
+  // 1 in 343 draws of three counts 0-6 is empty: an empty kit is no query (robogan design refuses
+  // it) and would count as a perfect answer in quality's figures, so it is drawn again.
+  Rng rng(11);
+  int all_six = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const ModuleLimits kit = draw_inventory(InventoryKind::kRandomKit, rng);
+    EXPECT_FALSE(kit.none_left()) << "draw " << i;
+    all_six += kit.unlimited();
+  }
+  EXPECT_GT(all_six, 20);  // still every kit, the full one included (1 in 342)
+}
+
 TEST(Inventory, CodeIsTheLimitOverSixInTypeOrder) {
   ModuleLimits l;
   l.set(Module::kLeg, 0);

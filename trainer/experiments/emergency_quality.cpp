@@ -54,6 +54,8 @@ std::vector<ModuleLimits> parse_limits_list(const std::string& text, const std::
       throw std::invalid_argument(source + ":" + std::to_string(n) + ": \"" + item + "\": " + limits_error_reason(e) +
                                   " (or \"all\")");
     }
+    if (l.none_left())  // as `robogan design` refuses it: no query, not a perfect answer
+      throw std::invalid_argument(source + ":" + std::to_string(n) + ": \"" + line + "\": leaves no module to build with");
     out.push_back(l);
   }
   if (out.empty()) throw std::invalid_argument(source + ": no limits in it");

@@ -29,8 +29,10 @@ ModuleLimits draw_inventory(InventoryKind kind, Rng& rng) {
         if (static_cast<Module>(t) != keep) l.max[t] = static_cast<int>(rng.below(4));
       break;
     }
-    case InventoryKind::kRandomKit:
-      for (int t = 1; t < kModuleTypeCount; ++t) l.max[t] = static_cast<int>(rng.below(kPortCount + 1));
+    case InventoryKind::kRandomKit:  // a kit holds at least one module: an empty one is drawn again
+      do {
+        for (int t = 1; t < kModuleTypeCount; ++t) l.max[t] = static_cast<int>(rng.below(kPortCount + 1));
+      } while (l.none_left());
       break;
   }
   return l;

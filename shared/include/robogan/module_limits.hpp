@@ -25,6 +25,12 @@ struct ModuleLimits {
       if (v < kUnlimited) return false;
     return true;
   }
+  // Only the empty chassis is within them: nothing a team can build and drive.
+  bool none_left() const {
+    for (int t = 1; t < kModuleTypeCount; ++t)
+      if (max[t] > 0) return false;
+    return true;
+  }
 };
 
 inline bool satisfies(const Design& d, const ModuleLimits& limits) {
