@@ -70,7 +70,6 @@ void run_log(const Setup& setup) {
   // Jump from event to event: a command, a heartbeat or the end.
   for (TimeUs now_us = start_us;;) {
     // A long log takes seconds: stopped, it leaves no log and no temporary (the sink discards it).
-    // A long log takes seconds: stopped, it leaves no log and no temporary (the sink discards it).
     if (stop_requested()) throw cli::Failure("--log " + setup.log_path + ": interrupted; no log written");
     if (!script.run_due(kit, now_us) || (end_us && now_us >= end_us)) break;
     TimeUs wake_us = script.wake(kit.tick(now_us));
