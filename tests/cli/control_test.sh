@@ -75,6 +75,15 @@ check init-policy 0 "" -- "$T" control-train --run-dir "$dir/f" --iterations 2 -
 check init-policy-resume-refused 2 "--mix-fraction: --resume continues" -- "$T" control-train --run-dir "$dir/f" --resume --mix-fraction 0.2
 check init-policy-bad 1 "--init-policy: $dir/a/metrics.csv: not a robogan policy file" -- "$T" control-train --run-dir "$dir/g" --init-policy "$dir/a/metrics.csv"
 [ ! -e "$dir/g" ] && ok || bad "a refused --init-policy left $dir/g behind"
+# --knees: the start policy gains knee inputs and outputs at zero (a larger file), which drive
+# servo knees, so the knee run's J differs from its start's; the checkpoint keeps it on --resume.
+check knees 0 "" -- "$T" control-train --run-dir "$dir/kn" --iterations 2 --threads 2 "${small[@]}" --init-policy "$dir/a/policy.rgc" --knees
+[ "$(stat -c %s "$dir/kn/policy.rgc")" -gt "$(stat -c %s "$dir/a/policy.rgc")" ] && ok || bad "a --knees run's policy is no larger than its start's"
+check knees-resume-refused 2 "--knees: --resume continues" -- "$T" control-train --run-dir "$dir/kn" --resume --knees
+check knees-resume 0 "" -- "$T" control-train --run-dir "$dir/kn" --resume --iterations 3 --threads 2
+"$T" eval --design llllll --terrain-seed 1003 --controller "learned=$dir/a/policy.rgc" --json >"$dir/rigid.json"
+"$T" eval --design llllll --terrain-seed 1003 --controller "learned=$dir/kn/policy.rgc" --json >"$dir/knees.json"
+! cmp -s "$dir/rigid.json" "$dir/knees.json" && ok || bad "the knee policy drives llllll as its rigid-kneed start does"
 # Elites: each head-data terrain's best designs; a resume keeps them without the directory.
 mkdir -p "$dir/hd"
 "$T" head-data --out "$dir/hd" --terrains 8 --chunk-terrains 8 --designs-per-terrain 4 --duration 1 --threads 2 >/dev/null 2>&1

@@ -19,8 +19,8 @@ namespace robogan::sim {
 namespace {
 
 // A policy with every parameter random, output layers included: strong, arbitrary corrections.
-std::shared_ptr<ModularPolicy> random_policy(std::uint64_t seed, double scale) {
-  auto p = std::make_shared<ModularPolicy>();
+std::shared_ptr<ModularPolicy> random_policy(std::uint64_t seed, double scale, bool knees = false) {
+  auto p = std::make_shared<ModularPolicy>(knees);
   Rng rng(seed);
   for (double& v : p->parameters()) v = scale * rng.normal();
   return p;
@@ -68,6 +68,86 @@ TEST(LearnedController, PolicyFileRoundTripsAndRefusesDamage) {
   version[4] = 9;
   EXPECT_FALSE(parse_policy(version, &err));
   EXPECT_NE(err.find("version 9"), std::string::npos) << err;
+}
+
+TEST(LearnedController, APolicyThatDrivesTheKneesIsTheSamePolicyWithKneeInputsAndOutputsAtZero) {
+  const auto rigid = random_policy(5, 0.3);
+  const ModularPolicy knees = rigid->with_knees();
+  EXPECT_FALSE(rigid->drives_knees());
+  EXPECT_TRUE(knees.drives_knees());
+  EXPECT_EQ(knees.parameters().size(), static_cast<std::size_t>(ModularPolicy::parameter_count(true)));
+  EXPECT_GT(ModularPolicy::parameter_count(true), ModularPolicy::parameter_count(false));
+  // Same inputs, and for the knee policy each leg's knee angle and rate after them: the same
+  // J1, J2 and drive outputs, and a zero knee correction.
+  const Design d = *parse_design("lwbnlb");
+  Rng rng(9);
+  std::array<double, PolicyShape::kChassisInputs> chassis{};
+  for (double& v : chassis) v = rng.normal();
+  std::array<ModularPolicy::NodeVector, kPortCount> in_rigid, in_knees, out_rigid, out_knees;
+  for (std::size_t p = 0; p < kPortCount; ++p) {
+    in_rigid[p].resize(PolicyShape::inputs(d.ports[p]));
+    in_knees[p].resize(PolicyShape::inputs(d.ports[p], true));
+    for (int k = 0; k < in_knees[p].size(); ++k) {
+      const double v = rng.normal();
+      if (k < in_rigid[p].size()) in_rigid[p][k] = v;
+      in_knees[p][k] = v;
+    }
+  }
+  rigid->forward(d, chassis, in_rigid, out_rigid);
+  knees.forward(d, chassis, in_knees, out_knees);
+  for (std::size_t p = 0; p < kPortCount; ++p) {
+    const bool legged = d.ports[p] == Module::kLeg || d.ports[p] == Module::kLegWheel;
+    ASSERT_EQ(out_knees[p].size(), out_rigid[p].size() + (legged ? 1 : 0)) << p;
+    for (int k = 0; k < out_rigid[p].size(); ++k) EXPECT_EQ(out_knees[p][k], out_rigid[p][k]) << p;
+    if (legged) {
+      EXPECT_EQ(out_knees[p][out_rigid[p].size()], 0.0) << p;
+    }
+  }
+  // Its knees are servos: the simulator builds them as joints, not rigid.
+  EXPECT_TRUE(LearnedController(rigid).holds_knees_fixed());
+  EXPECT_FALSE(LearnedController(std::make_shared<ModularPolicy>(knees)).holds_knees_fixed());
+  EXPECT_FALSE(ModularPolicy::from_parameters(std::vector<double>(7)));
+  EXPECT_EQ(*ModularPolicy::from_parameters(knees.parameters()), knees);
+}
+
+TEST(LearnedController, APolicyFileSaysWhetherThePolicyDrivesTheKnees) {
+  const auto rigid = random_policy(6, 0.3);
+  const ModularPolicy knees = rigid->with_knees();
+  std::string err;
+  const auto a = parse_policy(serialize_policy(*rigid), &err);
+  ASSERT_TRUE(a) << err;
+  EXPECT_FALSE(a->drives_knees());
+  EXPECT_EQ(*a, *rigid);
+  const auto b = parse_policy(serialize_policy(knees), &err);
+  ASSERT_TRUE(b) << err;
+  EXPECT_TRUE(b->drives_knees());
+  EXPECT_EQ(*b, knees);
+  EXPECT_NE(policy_hash(knees), policy_hash(*rigid));
+  // A file of neither shape is refused by its shape.
+  std::string other = serialize_policy(*rigid);
+  other[16 + 4 * 4] = 3;  // leg inputs
+  const std::string_view payload = std::string_view(other).substr(16);
+  const std::uint32_t crc = crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
+  for (int k = 0; k < 4; ++k) other[12 + k] = static_cast<char>((crc >> (8 * k)) & 0xFF);
+  EXPECT_FALSE(parse_policy(other, &err));
+  EXPECT_NE(err.find("network shape differs from this build's (field 4)"), std::string::npos) << err;
+}
+
+TEST(LearnedController, KneeCorrectionsStayInsideTheKneesRange) {
+  PortCommand prior;
+  prior.q_target_rad = {kLegJ1Neutral_rad, 0.0, kLegJ3Neutral_rad};
+  for (double raw : {-1e6, -3.0, -0.5, 0.0, 0.5, 3.0, 1e6}) {
+    ModularPolicy::NodeVector leg(3);
+    leg << 0.0, 0.0, raw;
+    const PortCommand c = corrected_command(prior, Module::kLeg, leg);
+    EXPECT_GE(c.q_target_rad[2], kLegJ3.lo_rad);
+    EXPECT_LE(c.q_target_rad[2], kLegJ3.hi_rad);
+    EXPECT_NEAR(c.q_target_rad[2], kLegJ3Neutral_rad + kMaxKneeCorrection_rad * std::tanh(raw), 1e-3);
+    EXPECT_EQ(c.q_target_rad[0], kLegJ1Neutral_rad);
+  }
+  ModularPolicy::NodeVector leg_wheel(4);
+  leg_wheel << 0.0, 0.0, 0.0, 1e6;
+  EXPECT_NEAR(corrected_command(prior, Module::kLegWheel, leg_wheel).q_target_rad[2], kLegJ3Neutral_rad + kMaxKneeCorrection_rad, 1e-12);
 }
 
 TEST(LearnedController, JIdentityNamesThePolicy) {
@@ -148,22 +228,31 @@ class CheckingController final : public Controller {
     for (std::size_t p = 0; p < kPortCount; ++p) {
       const Module m = design_.ports[p];
       if (m == Module::kLeg || m == Module::kLegWheel) {
-        const std::array<JointSpec, 2> spec{kLegJ1, kLegJ2};
-        for (std::size_t k = 0; k < 2; ++k) {
+        const std::array<JointSpec, 3> spec{kLegJ1, kLegJ2, kLegJ3};
+        for (std::size_t k = 0; k < 3; ++k) {
           bad_target += out[p].q_target_rad[k] < spec[k].lo_rad || out[p].q_target_rad[k] > spec[k].hi_rad;
-          // ODE's stops are soft: a joint may overshoot its range by a little under load.
-          bad_angle += s.ports[p].q_rad[k] < spec[k].lo_rad - 0.05 || s.ports[p].q_rad[k] > spec[k].hi_rad + 0.05;
+          // ODE's stops are soft: a joint may overshoot its range by a little under load (the
+          // weak knee, back-driven into its stop, by a little more).
+          const double slack_rad = k == 2 ? 0.1 : 0.05;
+          bad_angle += s.ports[p].q_rad[k] < spec[k].lo_rad - slack_rad || s.ports[p].q_rad[k] > spec[k].hi_rad + slack_rad;
           // The servo never commands more than the joint's speed; a foot striking a block can
-          // still back-drive a joint for a step, so only the rate over 1.5x is counted.
-          bad_speed += std::abs(s.ports[p].qd_rad_s[k]) > spec[k].speed_rad_s * 1.5;
-          ++joint_samples;
+          // still back-drive a joint for a step, so only the rate over 1.5x is counted. The knee's
+          // X5-9 holds 10.4 N m, less than a leg's load can put on it, so it is counted apart.
+          const bool fast = std::abs(s.ports[p].qd_rad_s[k]) > spec[k].speed_rad_s * 1.5;
+          if (k == 2) {
+            knee_fast += fast;
+            ++knee_samples;
+          } else {
+            bad_speed += fast;
+            ++joint_samples;
+          }
         }
       }
       if (m == Module::kWheel || m == Module::kLegWheel) bad_target += std::abs(out[p].wheel_rate_rad_s) > kWheelDrive.speed_rad_s;
     }
     ++commands;
   }
-  long commands = 0, joint_samples = 0, bad_target = 0, bad_angle = 0, bad_speed = 0;
+  long commands = 0, joint_samples = 0, bad_target = 0, bad_angle = 0, bad_speed = 0, knee_samples = 0, knee_fast = 0;
 
  private:
   Controller& inner_;
@@ -175,8 +264,9 @@ TEST(LearnedController, RandomPoliciesKeepEveryJointInsideItsLimits) {
   // range and speed (the servo's clamp; torque is the motor's force limit), no explosion.
   Rng rng(11);
   long commands = 0;
-  for (int i = 0; i < 12; ++i) {
-    LearnedController learned(random_policy(100 + static_cast<std::uint64_t>(i), 1.0));
+  for (int i = 0; i < 16; ++i) {
+    // Every fourth drives the knees too (servo knees, their targets corrected).
+    LearnedController learned(random_policy(100 + static_cast<std::uint64_t>(i), 1.0, i % 4 == 3));
     CheckingController check(learned);
     const Design d = design_from_index(static_cast<int>(rng.below(kDesignCount)));
     SimConfig cfg;
@@ -186,6 +276,11 @@ TEST(LearnedController, RandomPoliciesKeepEveryJointInsideItsLimits) {
     EXPECT_EQ(check.bad_target, 0) << to_string(d);
     EXPECT_EQ(check.bad_angle, 0) << to_string(d);
     EXPECT_LE(check.bad_speed, check.joint_samples / 200) << to_string(d);
+    // Rigid knees never move; a policy's servo knees are back-driven at most now and then.
+    if (i % 4 != 3) {
+      EXPECT_EQ(check.knee_fast, 0) << to_string(d);
+    }
+    EXPECT_LE(check.knee_fast, check.knee_samples / 10) << to_string(d);
     commands += check.commands;
   }
   EXPECT_GT(commands, 1000);
@@ -271,6 +366,26 @@ TEST(PolicyEs, IterationsDoNotDependOnTheWorkerCount) {
   EXPECT_EQ(a.theta, b.theta);
   EXPECT_NE(a.theta, initial_state(small_config()).theta);
   EXPECT_EQ(a.best_theta, b.best_theta);
+}
+
+TEST(PolicyEs, ARunThatAddsTheKneesStartsFromItsPolicyAndResumesAsOne) {
+  const sim::ModularPolicy start = sim::ModularPolicy::initial(99);
+  EsState s = initial_state(small_config(), &start, {}, true);
+  EXPECT_EQ(s.theta, start.with_knees().parameters());
+  EXPECT_EQ(s.config.init_policy_crc, sim::policy_crc(start));
+  EXPECT_TRUE(policy_of(s.theta).drives_knees());
+  EXPECT_TRUE(policy_of(initial_state(small_config(), nullptr, {}, true).theta).drives_knees());
+  Evaluators two(small_config(), 2);
+  es_iteration(s, two());
+  EsState resumed;
+  std::string err;
+  ASSERT_TRUE(parse_state(serialize_state(s), &resumed, &err)) << err;
+  EXPECT_EQ(resumed.theta, s.theta);
+  EXPECT_EQ(resumed.adam_v, s.adam_v);
+  es_iteration(resumed, two());
+  es_iteration(s, two());
+  EXPECT_EQ(resumed.theta, s.theta);
+  EXPECT_NE(s.theta, start.with_knees().parameters());
 }
 
 TEST(PolicyEs, ResumingFromACheckpointContinuesExactly) {

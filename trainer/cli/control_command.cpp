@@ -42,6 +42,7 @@ struct ControlTrainCmd {
   control::EsConfig config;
   std::optional<int> iterations;
   std::string init_policy;
+  bool knees = false;
   std::string elite_data;
   int elite_rescore = 0;  // 0: elites by the samples' own J
   bool keep_policies = false;
@@ -68,6 +69,9 @@ struct ControlTrainCmd {
     c->add_option("--mix-fraction", config.mix_fraction, "share of training designs mixing two limb types port by port (default 0)")
         ->check(CLI::Range(0.0, 1.0));
     c->add_option("--init-policy", init_policy, "start from this policy file (.rgc) instead of the tripod, e.g. to fine-tune the shipped one");
+    c->add_flag("--knees", knees,
+                "the policy drives the knees too: the start (the tripod or --init-policy) gains knee inputs and outputs at zero, "
+                "and its knees are simulated as servos instead of rigid");
     auto* fraction = c->add_option("--elite-fraction", config.elite_fraction,
                                    "share of training and validation tasks that are elites from --elite-data")
                          ->check(CLI::Range(0.0, 1.0));
@@ -81,7 +85,7 @@ struct ControlTrainCmd {
         ->check(CLI::Range(kElitesPerTerrain, 4096))
         ->needs(fraction);
     for (const char* name : {"--seed", "--pairs", "--sigma", "--learning-rate", "--episode", "--validate-every",
-                             "--validation-tasks", "--rough-fraction", "--mix-fraction", "--init-policy", "--elite-fraction",
+                             "--validation-tasks", "--rough-fraction", "--mix-fraction", "--init-policy", "--knees", "--elite-fraction",
                              "--elite-data", "--elite-rescore"})
       run_settings.push_back(c->get_option(name));
     c->add_flag("--keep-policies", keep_policies,
@@ -90,14 +94,9 @@ struct ControlTrainCmd {
     c->callback([this] { run(); });
   }
 
-  static sim::ModularPolicy policy_of(const std::vector<double>& theta) {
-    sim::ModularPolicy p;
-    p.parameters() = theta;
-    return p;
-  }
   static void save_policy(const fs::path& path, const std::vector<double>& theta) {
     std::string err;
-    if (!sim::save_policy_file(path.string(), policy_of(theta), &err)) throw Failure(err);
+    if (!sim::save_policy_file(path.string(), control::policy_of(theta), &err)) throw Failure(err);
   }
 
   // The checkpoint last: a run killed between these writes resumes from the previous checkpoint,
@@ -167,18 +166,18 @@ struct ControlTrainCmd {
       if (ec) throw Failure(run_dir + ": cannot create: " + ec.message());
       lock_for_new_run(lock, dir, "control-train", refuse_a_run);
       if (iterations) config.iterations = *iterations;
-      state = control::initial_state(config, start ? &*start : nullptr, std::move(elites));
+      state = control::initial_state(config, start ? &*start : nullptr, std::move(elites), knees);
       if (elite_rescore > 0) {
         const auto t0 = std::chrono::steady_clock::now();
         Progress rescoring("elite rescoring");
         state.elites = control::rescored_elites(data.terrain_seeds, data.designs, data.j_m, elite_rescore, kElitesPerTerrain,
-                                                policy_of(state.theta),
+                                                control::policy_of(state.theta),
                                                 evaluators().validation, &state.episodes,
                                                 [&](std::size_t done, std::size_t all) { rescoring.update(done, all); });
         state.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // part of the run's time
       }
       // Iteration 0: the starting policy's score (from the tripod: the network adds nothing, so the tripod's).
-      state.best_validation_m = control::validation_score(state, policy_of(state.theta), evaluators().validation, &state.episodes);
+      state.best_validation_m = control::validation_score(state, control::policy_of(state.theta), evaluators().validation, &state.episodes);
       state.best_iteration = 0;
       state.best_theta = state.theta;
       char row[200];

@@ -139,12 +139,21 @@ Elites rescored_elites(std::span<const std::uint64_t> terrain_seeds, std::span<c
   return e;
 }
 
-EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start, Elites elites) {
+sim::ModularPolicy policy_of(const std::vector<double>& theta) {
+  auto p = sim::ModularPolicy::from_parameters(theta);
+  if (!p) throw std::logic_error("policy parameters of neither shape (" + std::to_string(theta.size()) + ")");
+  return *std::move(p);
+}
+
+EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start, Elites elites, bool knees) {
   EsState s;
   s.config = config;
   s.elites = std::move(elites);
   s.config.init_policy_crc = start ? sim::policy_crc(*start) : 0;
-  s.theta = start ? start->parameters() : sim::ModularPolicy::initial(mix_seed(config.seed, kInit)).parameters();
+  if (start)
+    s.theta = knees ? start->with_knees().parameters() : start->parameters();
+  else
+    s.theta = sim::ModularPolicy::initial(mix_seed(config.seed, kInit), knees).parameters();
   s.adam_m.assign(s.theta.size(), 0.0);
   s.adam_v.assign(s.theta.size(), 0.0);
   return s;
@@ -180,7 +189,8 @@ IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
   const int n = 2 * c.pairs;
   // Episode 2k runs theta + sigma eps_k, 2k+1 theta - sigma eps_k, both on task k.
   std::vector<Terrain> terrains;
-  std::vector<sim::ModularPolicy> policies(static_cast<std::size_t>(n));
+  const sim::ModularPolicy current = policy_of(s.theta);
+  std::vector<sim::ModularPolicy> policies(static_cast<std::size_t>(n), current);
   std::vector<sim::EvalJob> jobs;
   terrains.reserve(static_cast<std::size_t>(c.pairs));
   for (int k = 0; k < c.pairs; ++k) {
@@ -189,7 +199,6 @@ IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
     const std::vector<double> eps = noise(c.seed, it, k, dim);
     for (int sign = 1; sign >= -1; sign -= 2) {
       sim::ModularPolicy& p = policies[jobs.size()];
-      p.parameters() = s.theta;
       for (std::size_t i = 0; i < dim; ++i) p.parameters()[i] += sign * c.sigma * eps[i];
       jobs.push_back({task.design, &terrains.back(), &p});
     }
@@ -231,9 +240,7 @@ IterationReport es_iteration(EsState& s, const EsEvaluators& evaluators) {
   rep.iteration = it;
   rep.train_mean_m = std::accumulate(f.begin(), f.end(), 0.0) / n;
   if (c.validate_every > 0 && it % c.validate_every == 0) {
-    sim::ModularPolicy p;
-    p.parameters() = s.theta;
-    rep.validation_m = validation_score(s, p, evaluators.validation, &s.episodes);
+    rep.validation_m = validation_score(s, policy_of(s.theta), evaluators.validation, &s.episodes);
     rep.validated = true;
     if (rep.validation_m > s.best_validation_m) {
       s.best_validation_m = rep.validation_m;
@@ -274,6 +281,12 @@ struct Reader {
   std::string_view bytes;
   std::size_t at = 0;
   bool ok = true;
+  template <typename T>
+  T peek() const {
+    T v{};
+    if (at + sizeof v <= bytes.size()) std::memcpy(&v, bytes.data() + at, sizeof v);
+    return v;
+  }
   template <typename T>
   T get() {
     T v{};
@@ -358,7 +371,6 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
   if (crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()) != read_le32(h + 12))
     return fail("CRC mismatch: the checkpoint is damaged");
   Reader r{payload};
-  const std::size_t dim = static_cast<std::size_t>(sim::ModularPolicy::parameter_count());
   EsState out;
   EsConfig& c = out.config;
   c.seed = r.get<std::uint64_t>(); c.iterations = r.get<int>(); c.pairs = r.get<int>(); c.sigma = r.get<double>();
@@ -372,6 +384,9 @@ bool parse_state(std::string_view bytes, EsState* s, std::string* error) {
   out.iteration = r.get<int>();
   out.episodes = r.get<std::uint64_t>();
   out.wall_s = r.get<double>();
+  // The parameters' count says whether the policy drives the knees.
+  const std::size_t dim = static_cast<std::size_t>(
+      sim::ModularPolicy::parameter_count(r.peek<std::uint64_t>() == static_cast<std::uint64_t>(sim::ModularPolicy::parameter_count(true))));
   out.theta = r.get_vector(dim);
   out.adam_m = r.get_vector(dim);
   out.adam_v = r.get_vector(dim);

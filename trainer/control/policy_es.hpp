@@ -101,7 +101,12 @@ struct EsState {
 
 // From the tripod (a network whose output layers are zero), or, with `start`, from its
 // parameters; the state's config.init_policy_crc names the start (0: the tripod).
-EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start = nullptr, Elites elites = {});
+// knees: the run's policy drives the knees too (the start, the tripod's zero network or the
+// policy given, gains knee inputs and outputs at zero weight; a checkpoint's parameter count
+// records it).
+EsState initial_state(const EsConfig& config, const sim::ModularPolicy* start = nullptr, Elites elites = {}, bool knees = false);
+// The policy of a run's parameters (EsState::theta, best_theta), of either shape.
+sim::ModularPolicy policy_of(const std::vector<double>& theta);
 
 // What one iteration measured (a row of metrics.csv).
 struct IterationReport {

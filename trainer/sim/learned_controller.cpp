@@ -26,7 +26,7 @@ double GroundHeight::at(double x_m, double y_m) const {
 }
 
 PolicyInputs policy_inputs(const Design& design, const RobotState& state, const TripodGait& gait,
-                           double forward_speed_m_s, const GroundHeight& ground) {
+                           double forward_speed_m_s, const GroundHeight& ground, bool knees) {
   PolicyInputs in;
   const double x = state.chassis_pos_m[0], y = state.chassis_pos_m[1], yaw = state.chassis_yaw_rad;
   const double c = std::cos(yaw), s = std::sin(yaw);
@@ -38,7 +38,7 @@ PolicyInputs policy_inputs(const Design& design, const RobotState& state, const 
   for (std::size_t p = 0; p < kPortCount; ++p) {
     const Module m = design.ports[p];
     auto& v = in.limbs[p];
-    v.resize(PolicyShape::inputs(m));
+    v.resize(PolicyShape::inputs(m, knees));
     if (m == Module::kNone) continue;
     int k = 0;
     const PortState& ps = state.ports[p];
@@ -59,6 +59,10 @@ PolicyInputs policy_inputs(const Design& design, const RobotState& state, const 
     const double here_m = ground.at(px, py);
     v[k++] = (ground.at(px + c * kGroundProbeNear_m, py + s * kGroundProbeNear_m) - here_m) / kInputHeightScale_m;
     v[k++] = (ground.at(px + c * kGroundProbeFar_m, py + s * kGroundProbeFar_m) - here_m) / kInputHeightScale_m;
+    if (knees && (m == Module::kLeg || m == Module::kLegWheel)) {
+      v[k++] = ps.q_rad[2] - kLegJ3Neutral_rad;
+      v[k++] = ps.qd_rad_s[2] / kLegJ3.speed_rad_s;
+    }
   }
   return in;
 }
@@ -76,6 +80,10 @@ PortCommand corrected_command(const PortCommand& prior, Module module, const Mod
     const double vmax = kWheelDrive.speed_rad_s;
     c.wheel_rate_rad_s = std::clamp(prior.wheel_rate_rad_s + vmax * std::tanh(raw[k++]), -vmax, vmax);
   }
+  // A policy that drives the knees gives their correction last.
+  if ((module == Module::kLeg || module == Module::kLegWheel) && k < raw.size())
+    c.q_target_rad[2] = std::clamp(prior.q_target_rad[2] + kMaxKneeCorrection_rad * std::tanh(raw[k++]), kLegJ3.lo_rad,
+                                   kLegJ3.hi_rad);
   return c;
 }
 
@@ -86,13 +94,13 @@ void LearnedController::reset(const Design& design) {
   design_ = design;
   tripod_.reset(design);
   next_policy_t_s_ = 0;
-  for (std::size_t p = 0; p < kPortCount; ++p) raw_[p] = ModularPolicy::NodeVector::Zero(PolicyShape::outputs(design.ports[p]));
+  for (std::size_t p = 0; p < kPortCount; ++p) raw_[p] = ModularPolicy::NodeVector::Zero(PolicyShape::outputs(design.ports[p], policy_->drives_knees()));
 }
 
 void LearnedController::command(const RobotState& state, std::array<PortCommand, kPortCount>& out) {
   tripod_.command(state, out);
   if (state.t_s + kPolicyClockSlack_s >= next_policy_t_s_) {
-    const PolicyInputs in = policy_inputs(design_, state, gait_, tripod_.forward_speed_m_s(), ground_);
+    const PolicyInputs in = policy_inputs(design_, state, gait_, tripod_.forward_speed_m_s(), ground_, policy_->drives_knees());
     policy_->forward(design_, in.chassis, in.limbs, raw_);
     next_policy_t_s_ += kPolicyPeriod_s;
   }

@@ -3,7 +3,9 @@
 // the paper's [19], named as such in the README: the tripod as prior (the network's outputs are
 // corrections on its joint targets and drive rates, so a zero network is the tripod and training
 // starts from it), and inputs [19] does not have: each limb's tripod clock phase and the ground
-// height ahead of its port. Knees stay rigid as under the tripod. Every target goes through the
+// height ahead of its port. Knees stay rigid as under the tripod unless the policy drives them
+// (ModularPolicy::drives_knees: then they are servos, and the network corrects their targets
+// too, with their angle and rate as inputs, as [19] drives every joint). Every target goes through the
 // simulator's servo, which limits speed and torque; position targets are clipped to the ranges.
 #pragma once
 
@@ -20,6 +22,7 @@ inline constexpr double kPolicyPeriod_s = 0.08;          // 12.5 Hz, [19]'s 1/12
 // still counts as the policy's turn.
 inline constexpr double kPolicyClockSlack_s = 5e-7;
 inline constexpr double kMaxLegCorrection_rad = 0.5;     // |correction| of J1 and J2 targets
+inline constexpr double kMaxKneeCorrection_rad = 0.785;  // of J3's: its range about pi/2 (FACTS §1: 0.785-2.356)
 inline constexpr double kGroundProbeNear_m = 0.25;       // probes ahead of each port, along the heading
 inline constexpr double kGroundProbeFar_m = 0.5;
 inline constexpr double kInputHeightScale_m = 0.2;       // heights and steps are fed in these units
@@ -42,9 +45,10 @@ struct PolicyInputs {
   std::array<ModularPolicy::NodeVector, kPortCount> limbs;
 };
 PolicyInputs policy_inputs(const Design& design, const RobotState& state, const TripodGait& gait,
-                           double forward_speed_m_s, const GroundHeight& ground);
+                           double forward_speed_m_s, const GroundHeight& ground, bool knees = false);
 
-// The tripod's command corrected by the network's raw outputs, clipped to ranges and speeds.
+// The tripod's command corrected by the network's raw outputs, clipped to ranges and speeds
+// (the knee's too when raw holds its correction, last).
 PortCommand corrected_command(const PortCommand& prior, Module module, const ModularPolicy::NodeVector& raw);
 
 class LearnedController final : public Controller {
@@ -53,7 +57,7 @@ class LearnedController final : public Controller {
   void set_terrain(const Terrain& terrain) override { ground_.set(terrain); }
   void reset(const Design& design) override;
   void command(const RobotState& state, std::array<PortCommand, kPortCount>& out) override;
-  bool holds_knees_fixed() const override { return true; }
+  bool holds_knees_fixed() const override { return !policy_->drives_knees(); }
 
  private:
   std::shared_ptr<const ModularPolicy> policy_;

@@ -27,25 +27,25 @@ struct Layout {
   Layer chassis_in, chassis_update;
   std::array<Layer, kPortCount> down;
   int total = 0;
-  Layout() {
+  explicit Layout(bool knees) {
     auto add = [&](Layer& l, int rows, int cols) {
       l = {total, rows, cols};
       total += l.size();
     };
     for (std::size_t t = 0; t < 3; ++t) {
-      add(limb[t].in, kH, S::inputs(kLimbTypes[t]));
+      add(limb[t].in, kH, S::inputs(kLimbTypes[t], knees));
       add(limb[t].up, kM, kH);
       add(limb[t].update, kH, kH + kM);
-      add(limb[t].out, S::outputs(kLimbTypes[t]), kH);
+      add(limb[t].out, S::outputs(kLimbTypes[t], knees), kH);
     }
     add(chassis_in, kH, S::kChassisInputs);
     add(chassis_update, kH, kH + kPortCount * kM);
     for (Layer& l : down) add(l, kM, kH);
   }
 };
-const Layout& layout() {
-  static const Layout l;
-  return l;
+const Layout& layout(bool knees) {
+  static const Layout rigid(false), with_knees(true);
+  return knees ? with_knees : rigid;
 }
 
 // y = W x + b, with x given as a pointer to cols values.
@@ -63,21 +63,23 @@ using MsgVec = Eigen::Matrix<double, kM, 1>;
 
 }  // namespace
 
-int PolicyShape::inputs(Module m) {
+int PolicyShape::inputs(Module m, bool knees) {
+  const int knee = knees ? kKneeInputs : 0;
   switch (m) {
-    case Module::kLeg: return kLegInputs;
+    case Module::kLeg: return kLegInputs + knee;
     case Module::kWheel: return kWheelInputs;
-    case Module::kLegWheel: return kLegWheelInputs;
+    case Module::kLegWheel: return kLegWheelInputs + knee;
     case Module::kNone: break;
   }
   return 0;
 }
 
-int PolicyShape::outputs(Module m) {
+int PolicyShape::outputs(Module m, bool knees) {
+  const int knee = knees ? kKneeOutputs : 0;
   switch (m) {
-    case Module::kLeg: return kLegOutputs;
+    case Module::kLeg: return kLegOutputs + knee;
     case Module::kWheel: return kWheelOutputs;
-    case Module::kLegWheel: return kLegWheelOutputs;
+    case Module::kLegWheel: return kLegWheelOutputs + knee;
     case Module::kNone: break;
   }
   return 0;
@@ -89,18 +91,52 @@ int limb_type_index(Module m) {
   return -1;
 }
 
-ModularPolicy::ModularPolicy() : theta_(static_cast<std::size_t>(layout().total), 0.0) {}
+ModularPolicy::ModularPolicy(bool knees) : knees_(knees), theta_(static_cast<std::size_t>(layout(knees).total), 0.0) {}
 
-int ModularPolicy::parameter_count() { return layout().total; }
+int ModularPolicy::parameter_count(bool knees) { return layout(knees).total; }
 
-ModularPolicy ModularPolicy::initial(std::uint64_t seed) {
-  ModularPolicy p;
+std::optional<ModularPolicy> ModularPolicy::from_parameters(std::vector<double> theta) {
+  for (bool knees : {false, true}) {
+    if (theta.size() != static_cast<std::size_t>(parameter_count(knees))) continue;
+    ModularPolicy p(knees);
+    p.theta_ = std::move(theta);
+    return p;
+  }
+  return std::nullopt;
+}
+
+ModularPolicy ModularPolicy::with_knees() const {
+  if (knees_) return *this;
+  ModularPolicy p(true);
+  const Layout &from = layout(false), &to = layout(true);
+  // Each layer's weights into the top-left of its wider one (column-major), its bias on top.
+  auto copy = [&](const Layer& a, const Layer& b) {
+    for (int j = 0; j < a.cols; ++j)
+      for (int i = 0; i < a.rows; ++i)
+        p.theta_[static_cast<std::size_t>(b.offset + i + j * b.rows)] = theta_[static_cast<std::size_t>(a.offset + i + j * a.rows)];
+    for (int i = 0; i < a.rows; ++i)
+      p.theta_[static_cast<std::size_t>(b.offset + b.rows * b.cols + i)] = theta_[static_cast<std::size_t>(a.offset + a.rows * a.cols + i)];
+  };
+  for (std::size_t t = 0; t < 3; ++t) {
+    copy(from.limb[t].in, to.limb[t].in);
+    copy(from.limb[t].up, to.limb[t].up);
+    copy(from.limb[t].update, to.limb[t].update);
+    copy(from.limb[t].out, to.limb[t].out);
+  }
+  copy(from.chassis_in, to.chassis_in);
+  copy(from.chassis_update, to.chassis_update);
+  for (std::size_t k = 0; k < kPortCount; ++k) copy(from.down[k], to.down[k]);
+  return p;
+}
+
+ModularPolicy ModularPolicy::initial(std::uint64_t seed, bool knees) {
+  ModularPolicy p(knees);
   Rng rng(mix_seed(seed, 0x90c1));
   auto fill = [&](const Layer& l) {
     const double scale = 1.0 / std::sqrt(static_cast<double>(l.cols));
     for (int i = 0; i < l.rows * l.cols; ++i) p.theta_[static_cast<std::size_t>(l.offset + i)] = scale * rng.normal();
   };
-  const Layout& L = layout();
+  const Layout& L = layout(knees);
   for (const LimbLayers& t : L.limb) {
     fill(t.in);
     fill(t.up);
@@ -115,7 +151,7 @@ ModularPolicy ModularPolicy::initial(std::uint64_t seed) {
 void ModularPolicy::forward(const Design& design, const std::array<double, PolicyShape::kChassisInputs>& chassis_inputs,
                             const std::array<NodeVector, kPortCount>& inputs,
                             std::array<NodeVector, kPortCount>& outputs) const {
-  const Layout& L = layout();
+  const Layout& L = layout(knees_);
   std::array<StateVec, kPortCount> h;
   StateVec hc;
   affine(theta_, L.chassis_in, chassis_inputs.data(), hc);
@@ -160,7 +196,7 @@ void ModularPolicy::forward(const Design& design, const std::array<double, Polic
       outputs[p].resize(0);
       continue;
     }
-    outputs[p].resize(PolicyShape::outputs(design.ports[p]));
+    outputs[p].resize(PolicyShape::outputs(design.ports[p], knees_));
     affine(theta_, L.limb[static_cast<std::size_t>(t)].out, h[p].data(), outputs[p]);
   }
 }
@@ -169,12 +205,18 @@ namespace {
 
 constexpr char kMagic[4] = {'R', 'G', 'C', '1'};
 // The shape numbers a file records, so that a file of another shape is refused by name.
-std::array<std::uint32_t, 10> shape_numbers() {
-  return {static_cast<std::uint32_t>(S::kState),         static_cast<std::uint32_t>(S::kMessage),
-          static_cast<std::uint32_t>(S::kRounds),        static_cast<std::uint32_t>(S::kChassisInputs),
-          static_cast<std::uint32_t>(S::kLegInputs),     static_cast<std::uint32_t>(S::kWheelInputs),
-          static_cast<std::uint32_t>(S::kLegWheelInputs), static_cast<std::uint32_t>(S::kLegOutputs),
-          static_cast<std::uint32_t>(S::kWheelOutputs),  static_cast<std::uint32_t>(S::kLegWheelOutputs)};
+std::array<std::uint32_t, 10> shape_numbers(bool knees) {
+  auto u = [](int v) { return static_cast<std::uint32_t>(v); };
+  return {u(S::kState),
+          u(S::kMessage),
+          u(S::kRounds),
+          u(S::kChassisInputs),
+          u(S::inputs(Module::kLeg, knees)),
+          u(S::inputs(Module::kWheel, knees)),
+          u(S::inputs(Module::kLegWheel, knees)),
+          u(S::outputs(Module::kLeg, knees)),
+          u(S::outputs(Module::kWheel, knees)),
+          u(S::outputs(Module::kLegWheel, knees))};
 }
 
 std::string payload_of(const ModularPolicy& policy) {
@@ -182,7 +224,7 @@ std::string payload_of(const ModularPolicy& policy) {
   auto put32 = [&](std::uint32_t v) {
     for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>(v >> (8 * i)));
   };
-  for (std::uint32_t v : shape_numbers()) put32(v);
+  for (std::uint32_t v : shape_numbers(policy.drives_knees())) put32(v);
   put32(static_cast<std::uint32_t>(policy.parameters().size()));
   for (double d : policy.parameters()) {
     std::uint64_t bits = 0;
@@ -222,12 +264,19 @@ std::optional<ModularPolicy> parse_policy(std::string_view bytes, std::string* e
   const std::string_view payload = bytes.substr(16);
   if (crc_of(payload) != crc) return fail("CRC mismatch: the file is damaged");
   const auto* p = reinterpret_cast<const std::uint8_t*>(payload.data());
-  const auto shape = shape_numbers();
-  if (payload.size() < 4 * (shape.size() + 1)) return fail("payload too short for the shape");
-  for (std::size_t i = 0; i < shape.size(); ++i)
-    if (read_le32(p + 4 * i) != shape[i]) return fail("network shape differs from this build's (field " + std::to_string(i) + ")");
+  const auto rigid = shape_numbers(false), with_knees = shape_numbers(true);
+  if (payload.size() < 4 * (rigid.size() + 1)) return fail("payload too short for the shape");
+  auto differs = [&](const std::array<std::uint32_t, 10>& shape) {
+    for (std::size_t i = 0; i < shape.size(); ++i)
+      if (read_le32(p + 4 * i) != shape[i]) return static_cast<int>(i);
+    return -1;
+  };
+  const bool knees = differs(with_knees) < 0;
+  const int field = differs(rigid);
+  if (!knees && field >= 0) return fail("network shape differs from this build's (field " + std::to_string(field) + ")");
+  const auto& shape = knees ? with_knees : rigid;
   const std::uint32_t n = read_le32(p + 4 * shape.size());
-  ModularPolicy policy;
+  ModularPolicy policy(knees);
   if (n != policy.parameters().size())
     return fail("parameter count " + std::to_string(n) + ", this build's network has " + std::to_string(policy.parameters().size()));
   if (payload.size() != 4 * (shape.size() + 1) + 8ull * n)

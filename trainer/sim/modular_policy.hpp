@@ -35,12 +35,17 @@ struct PolicyShape {
   static constexpr int kLegOutputs = 2;       // J1, J2 corrections
   static constexpr int kWheelOutputs = 1;     // drive-rate correction
   static constexpr int kLegWheelOutputs = 3;  // both
+  // A policy that drives the knees too (ModularPolicy::drives_knees) has, for legs and
+  // leg-wheels, the knee's angle and rate as its last two inputs and its correction as the last output.
+  static constexpr int kKneeInputs = 2;
+  static constexpr int kKneeOutputs = 1;
   static constexpr int kMaxNodeValues = 16;  // ModularPolicy::NodeVector's fixed capacity
-  static int inputs(Module m);
-  static int outputs(Module m);
+  static int inputs(Module m, bool knees = false);
+  static int outputs(Module m, bool knees = false);
 };
 
-static_assert(PolicyShape::kLegInputs <= PolicyShape::kMaxNodeValues && PolicyShape::kLegWheelInputs <= PolicyShape::kMaxNodeValues &&
+static_assert(PolicyShape::kLegInputs + PolicyShape::kKneeInputs <= PolicyShape::kMaxNodeValues &&
+              PolicyShape::kLegWheelInputs + PolicyShape::kKneeInputs <= PolicyShape::kMaxNodeValues &&
               PolicyShape::kWheelInputs <= PolicyShape::kMaxNodeValues);
 
 // The three limb types in weight order.
@@ -50,11 +55,18 @@ int limb_type_index(Module m);  // 0, 1, 2; -1 for kNone
 class ModularPolicy {
  public:
   // Zero parameters (so the output layers start at 0: the policy adds nothing to its prior).
-  ModularPolicy();
+  // knees: the policy drives the knees (J3) too, so the simulator builds them as servos, not rigid.
+  explicit ModularPolicy(bool knees = false);
   // Hidden layers drawn N(0, 1/fan_in) from seed; output layers 0.
-  static ModularPolicy initial(std::uint64_t seed);
+  static ModularPolicy initial(std::uint64_t seed, bool knees = false);
+  // A policy of either shape from its parameters (their count says which); nullopt if neither.
+  static std::optional<ModularPolicy> from_parameters(std::vector<double> theta);
+  // This policy with knee inputs and outputs added at zero weight: its J1, J2 and drive commands
+  // are as before, its knees are held at the prior's pi/2, by servos that yield under load.
+  ModularPolicy with_knees() const;
 
-  static int parameter_count();
+  static int parameter_count(bool knees = false);
+  bool drives_knees() const { return knees_; }
   const std::vector<double>& parameters() const { return theta_; }
   std::vector<double>& parameters() { return theta_; }
 
@@ -65,14 +77,17 @@ class ModularPolicy {
   void forward(const Design& design, const std::array<double, PolicyShape::kChassisInputs>& chassis_inputs,
                const std::array<NodeVector, kPortCount>& inputs, std::array<NodeVector, kPortCount>& outputs) const;
 
-  friend bool operator==(const ModularPolicy& a, const ModularPolicy& b) { return a.theta_ == b.theta_; }
+  friend bool operator==(const ModularPolicy& a, const ModularPolicy& b) { return a.knees_ == b.knees_ && a.theta_ == b.theta_; }
 
  private:
+  bool knees_ = false;
   std::vector<double> theta_;
 };
 
 // The policy file (.rgc): "RGC1", format version, payload bytes, CRC32 of the payload (all
-// little-endian u32), then the payload: the shape numbers and the parameters as f64.
+// little-endian u32), then the payload: the shape numbers and the parameters as f64. The shape
+// numbers say whether the policy drives the knees (a build from before knees refuses such a file
+// by its shape).
 inline constexpr int kPolicyFormatVersion = 1;
 std::string serialize_policy(const ModularPolicy& policy);
 // nullopt with *error naming what is wrong (not a policy file, version, CRC, shape).
