@@ -26,6 +26,18 @@ std::shared_ptr<ModularPolicy> random_policy(std::uint64_t seed, double scale, b
   return p;
 }
 
+// A policy file whose payload was edited, with the header's size and CRC made to match it.
+std::string with_matching_header(std::string bytes) {
+  const std::string_view payload = std::string_view(bytes).substr(16);
+  const std::uint32_t size = static_cast<std::uint32_t>(payload.size());
+  const std::uint32_t crc = crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
+  for (int k = 0; k < 4; ++k) {
+    bytes[8 + k] = static_cast<char>((size >> (8 * k)) & 0xFF);
+    bytes[12 + k] = static_cast<char>((crc >> (8 * k)) & 0xFF);
+  }
+  return bytes;
+}
+
 TEST(LearnedController, ZeroOutputLayersDriveExactlyAsTheTripod) {
   // A fresh network's output layers are 0: it adds nothing, and training starts at the tripod.
   auto policy = std::make_shared<ModularPolicy>(ModularPolicy::initial(7));
@@ -54,14 +66,9 @@ TEST(LearnedController, PolicyFileRoundTripsAndRefusesDamage) {
   EXPECT_FALSE(parse_policy(bytes.substr(0, bytes.size() - 8), &err));
   EXPECT_NE(err.find("truncated"), std::string::npos) << err;
   // Padded with the header's size and CRC made to match: the payload's size is what is wrong.
-  std::string padded = bytes + std::string(8, '\0');
-  const std::string_view payload = std::string_view(padded).substr(16);
-  for (int k = 0; k < 4; ++k) {
-    padded[8 + k] = static_cast<char>((payload.size() >> (8 * k)) & 0xFF);
-    padded[12 + k] = static_cast<char>((crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size()) >> (8 * k)) & 0xFF);
-  }
+  const std::string padded = with_matching_header(bytes + std::string(8, '\0'));
   EXPECT_FALSE(parse_policy(padded, &err));
-  EXPECT_NE(err.find("payload of " + std::to_string(payload.size()) + " bytes"), std::string::npos) << err;
+  EXPECT_NE(err.find("payload of " + std::to_string(padded.size() - 16) + " bytes"), std::string::npos) << err;
   EXPECT_FALSE(parse_policy("RGAN" + bytes.substr(4), &err));
   EXPECT_NE(err.find("not a robogan policy"), std::string::npos) << err;
   std::string version = bytes;
@@ -126,10 +133,7 @@ TEST(LearnedController, APolicyFileSaysWhetherThePolicyDrivesTheKnees) {
   // A file of neither shape is refused by its shape.
   std::string other = serialize_policy(*rigid);
   other[16 + 4 * 4] = 3;  // leg inputs
-  const std::string_view payload = std::string_view(other).substr(16);
-  const std::uint32_t crc = crc32(reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
-  for (int k = 0; k < 4; ++k) other[12 + k] = static_cast<char>((crc >> (8 * k)) & 0xFF);
-  EXPECT_FALSE(parse_policy(other, &err));
+  EXPECT_FALSE(parse_policy(with_matching_header(other), &err));
   EXPECT_NE(err.find("network shape differs from this build's (field 4)"), std::string::npos) << err;
 }
 

@@ -91,7 +91,7 @@ int limb_type_index(Module m) {
   return -1;
 }
 
-ModularPolicy::ModularPolicy(bool knees) : knees_(knees), theta_(static_cast<std::size_t>(layout(knees).total), 0.0) {}
+ModularPolicy::ModularPolicy(bool knees) : theta_(static_cast<std::size_t>(layout(knees).total), 0.0) {}
 
 int ModularPolicy::parameter_count(bool knees) { return layout(knees).total; }
 
@@ -106,7 +106,7 @@ std::optional<ModularPolicy> ModularPolicy::from_parameters(std::vector<double> 
 }
 
 ModularPolicy ModularPolicy::with_knees() const {
-  if (knees_) return *this;
+  if (drives_knees()) return *this;
   ModularPolicy p(true);
   const Layout &from = layout(false), &to = layout(true);
   // Each layer's weights into the top-left of its wider one (column-major), its bias on top.
@@ -151,7 +151,7 @@ ModularPolicy ModularPolicy::initial(std::uint64_t seed, bool knees) {
 void ModularPolicy::forward(const Design& design, const std::array<double, PolicyShape::kChassisInputs>& chassis_inputs,
                             const std::array<NodeVector, kPortCount>& inputs,
                             std::array<NodeVector, kPortCount>& outputs) const {
-  const Layout& L = layout(knees_);
+  const Layout& L = layout(drives_knees());
   std::array<StateVec, kPortCount> h;
   StateVec hc;
   affine(theta_, L.chassis_in, chassis_inputs.data(), hc);
@@ -196,7 +196,7 @@ void ModularPolicy::forward(const Design& design, const std::array<double, Polic
       outputs[p].resize(0);
       continue;
     }
-    outputs[p].resize(PolicyShape::outputs(design.ports[p], knees_));
+    outputs[p].resize(PolicyShape::outputs(design.ports[p], drives_knees()));
     affine(theta_, L.limb[static_cast<std::size_t>(t)].out, h[p].data(), outputs[p]);
   }
 }

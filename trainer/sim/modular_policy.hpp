@@ -66,7 +66,8 @@ class ModularPolicy {
   ModularPolicy with_knees() const;
 
   static int parameter_count(bool knees = false);
-  bool drives_knees() const { return knees_; }
+  // Which shape the parameters have (their count differs).
+  bool drives_knees() const { return theta_.size() == static_cast<std::size_t>(parameter_count(true)); }
   const std::vector<double>& parameters() const { return theta_; }
   std::vector<double>& parameters() { return theta_; }
 
@@ -77,10 +78,9 @@ class ModularPolicy {
   void forward(const Design& design, const std::array<double, PolicyShape::kChassisInputs>& chassis_inputs,
                const std::array<NodeVector, kPortCount>& inputs, std::array<NodeVector, kPortCount>& outputs) const;
 
-  friend bool operator==(const ModularPolicy& a, const ModularPolicy& b) { return a.knees_ == b.knees_ && a.theta_ == b.theta_; }
+  friend bool operator==(const ModularPolicy& a, const ModularPolicy& b) { return a.theta_ == b.theta_; }
 
  private:
-  bool knees_ = false;
   std::vector<double> theta_;
 };
 
