@@ -84,6 +84,14 @@ check knees-resume 0 "" -- "$T" control-train --run-dir "$dir/kn" --resume --ite
 "$T" eval --design llllll --terrain-seed 1003 --controller "learned=$dir/a/policy.rgc" --json >"$dir/rigid.json"
 "$T" eval --design llllll --terrain-seed 1003 --controller "learned=$dir/kn/policy.rgc" --json >"$dir/knees.json"
 ! cmp -s "$dir/rigid.json" "$dir/knees.json" && ok || bad "the knee policy drives llllll as its rigid-kneed start does"
+# Servo knees have their own physics version in the J identity; a rigid policy's J has none.
+"$T" exhaustive --terrain-seed 3 --duration 0.5 --top 0 --controller "learned=$dir/kn/policy.rgc" --out "$dir/tk.csv" >/dev/null 2>&1
+head -1 "$dir/tk.csv" | grep -q "learned 1 policy [0-9a-f]\{8\}, servo knees 2," && ok || bad "knee table identity: $(head -1 "$dir/tk.csv")"
+# A servo knee pressed to its stop while its servo pulls it off once blew this episode up in one
+# step (216 rad/s at 11.5 s); the stop's fudge factor keeps it physical.
+models=$(cd "$(dirname "$0")/../../models" && pwd)
+check knee-stop-no-explosion 0 "" -- "$T" eval --design lwblnw --terrain-seed 1012 --episodes 1 --controller "learned=$models/controller/knees-fbafd4df.rgc" --json
+grep -q '"distance_m":[1-9]' "$dir/out" && ok || bad "lwblnw on 1012 under the knee policy: $(cat "$dir/out")"
 # Elites: each head-data terrain's best designs; a resume keeps them without the directory.
 mkdir -p "$dir/hd"
 "$T" head-data --out "$dir/hd" --terrains 8 --chunk-terrains 8 --designs-per-terrain 4 --duration 1 --threads 2 >/dev/null 2>&1

@@ -161,6 +161,12 @@ TEST(LearnedController, JIdentityNamesThePolicy) {
   EXPECT_NE(j_identity(a), j_identity(b));
   EXPECT_NE(j_identity(a).find("learned 1 policy "), std::string::npos) << j_identity(a);
   EXPECT_EQ(j_identity(SimConfig{}).find("policy"), std::string::npos);
+  // Servo knees have a physics version of their own: a knee policy's J names it, a rigid one's not.
+  EXPECT_EQ(j_identity(a).find("servo knees"), std::string::npos) << j_identity(a);
+  SimConfig k;
+  use_learned_policy(k, random_policy(3, 0.3, true));
+  EXPECT_NE(j_identity(k).find(", servo knees " + std::to_string(kServoKneeVersion) + ","), std::string::npos) << j_identity(k);
+  use_learned_policy(b, random_policy(2, 0.3));
   // b's policy is registered now: a simulation under a's identity is refused.
   EXPECT_THROW(make_controller(a), std::runtime_error);
   EXPECT_NO_THROW(make_controller(b));

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "controller.hpp"
+#include "modular_policy.hpp"
 #include "robogan/terrain.hpp"
 
 namespace robogan::sim {
@@ -14,9 +16,16 @@ int episodes_of(const SimConfig& c) {
 std::string j_identity(const SimConfig& c) {
   char line[240];
   // A learned controller is also named by its policy file's hash: tables of two policies never mix.
-  const std::string controller = std::string(controller_name(c.controller)) + " " +
-                                 std::to_string(controller_version(c.controller)) +
-                                 (c.controller == ControllerKind::kLearned ? std::string(" policy ") + c.policy_hash.data() : "");
+  std::string controller = std::string(controller_name(c.controller)) + " " + std::to_string(controller_version(c.controller));
+  if (c.controller == ControllerKind::kLearned) {
+    controller += std::string(" policy ") + c.policy_hash.data();
+    // A policy that drives the knees runs on servo knees, whose physics has its own version: the
+    // hash names the policy, not the simulator it was measured on. (A J of a policy other than the
+    // registered one never runs: make_controller refuses it.)
+    const auto policy = learned_policy();
+    if (policy && policy->drives_knees() && learned_policy_hash() == c.policy_hash.data())
+      controller += ", servo knees " + std::to_string(kServoKneeVersion);
+  }
   std::snprintf(line, sizeof line, "terrain %d, robot %d, %s, %d episodes x %g s, dt %g s, %s%s", kTerrainVersion,
                 kRobotModelVersion, controller.c_str(), episodes_of(c),
                 c.duration_s, c.dt_s, c.stepper == Stepper::kQuick ? "quick" : "exact",

@@ -15,6 +15,9 @@ namespace robogan::sim {
 // Bumped whenever a number or shape below changes what a design scores (j_identity.hpp).
 // Version 2: the URDF's masses, hip height, leg-wheel lower link and axle, wheel mount, losses.
 inline constexpr int kRobotModelVersion = 2;
+// The servo knees of a policy that drives them, versioned apart so that rigid-knee J stay.
+// Version 2: their stops' fudge factor (simulation.cpp).
+inline constexpr int kServoKneeVersion = 2;
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kGravity_m_s2 = 9.81;

@@ -49,6 +49,11 @@ constexpr double kMaxSpeed_m_s = 30.0;     // anything faster is an explosion
 constexpr double kMaxPosition_m = 1000.0;  // and anything farther than this from the start
 constexpr double kStartClearance_m = 0.005;  // the robot's lowest point above the ground at t = 0
 constexpr double kMaxSpin_rad_s = 200.0;
+// ODE's dParamFudgeFactor (default 1): a motor driving a joint off its stop overshoots for one
+// step (ODE manual). A servo knee's light lower link, pressed to its stop by the load while the
+// servo pulls it away, blew up in one 20-ms step (lwblnw on 1012 under knees-fbafd4df: 216 rad/s).
+// Only servo knees get it, so every rigid-knee J (every committed table but the knee policy's) stays.
+constexpr double kServoKneeStopFudge = 0.1;
 
 enum class Surface : std::uint8_t { kGround, kBlock, kChassis, kFoot, kWheel };
 struct GeomInfo {
@@ -299,7 +304,10 @@ void World::build_leg(int port, bool with_wheel) {
   parts.leg[2] = {knee, 0, -1.0, kLegJ3Neutral_rad, kLegJ3.torque_Nm, kLegJ3.speed_rad_s, kX5Losses};
   set_stops(parts.leg[0], kLegJ1);
   set_stops(parts.leg[1], kLegJ2);
-  if (knee) set_stops(parts.leg[2], kLegJ3);
+  if (knee) {
+    set_stops(parts.leg[2], kLegJ3);
+    set_param(parts.leg[2], dParamFudgeFactor, kServoKneeStopFudge);
+  }
 
   const double foot_x = hx + ux * L, foot_y = hy + uy * L, foot_z = hz - L2;
   add_point(upper, hx, hy, hz, port, TracePoint::kHip);
