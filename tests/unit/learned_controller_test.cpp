@@ -297,19 +297,21 @@ TEST(LearnedController, RandomPoliciesKeepEveryJointInsideItsLimits) {
 }
 
 TEST(LearnedController, JIsMirrorSymmetricAndTheSameInAnyWorkerCount) {
-  SimConfig cfg;
-  use_learned_policy(cfg, random_policy(5, 0.5));
-  const Terrain t = terrain_from_seed(1007), tm = mirror(t);
-  std::vector<EvalJob> jobs;
-  for (const char* d : {"lwbnlw", "bbllww", "llllll"}) {
-    jobs.push_back({*parse_design(d), &t});
-    jobs.push_back({mirror(*parse_design(d)), &tm});
+  for (bool knees : {false, true}) {  // rigid knees, and the servo knees of a policy that drives them
+    SimConfig cfg;
+    use_learned_policy(cfg, random_policy(5, 0.5, knees));
+    const Terrain t = terrain_from_seed(1007), tm = mirror(t);
+    std::vector<EvalJob> jobs;
+    for (const char* d : {"lwbnlw", "bbllww", "llllll"}) {
+      jobs.push_back({*parse_design(d), &t});
+      jobs.push_back({mirror(*parse_design(d)), &tm});
+    }
+    SerialEvaluator serial(cfg);
+    ProcessPoolEvaluator pool(cfg, 2);
+    const auto a = serial.evaluate(jobs), b = pool.evaluate(jobs);
+    EXPECT_EQ(a, b) << knees;
+    for (std::size_t i = 0; i < a.size(); i += 2) EXPECT_EQ(a[i].distance_m, a[i + 1].distance_m) << knees;
   }
-  SerialEvaluator serial(cfg);
-  ProcessPoolEvaluator pool(cfg, 2);
-  const auto a = serial.evaluate(jobs), b = pool.evaluate(jobs);
-  EXPECT_EQ(a, b);
-  for (std::size_t i = 0; i < a.size(); i += 2) EXPECT_EQ(a[i].distance_m, a[i + 1].distance_m);
 }
 
 // A job's own policy drives it, in any evaluator, as that policy registered for the process would;
