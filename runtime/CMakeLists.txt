@@ -47,6 +47,8 @@ add_custom_command(TARGET robogan POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ROBOGAN_MODEL} "${shipped_model}"
   COMMAND "$<$<NOT:$<BOOL:${CMAKE_CROSSCOMPILING}>>:$<TARGET_FILE:robogan>;model;verify;${shipped_model}>"
   COMMENT "shipped model beside robogan" COMMAND_EXPAND_LISTS VERBATIM)
+# A new model file alone relinks robogan, so that the step above copies (and verifies) it.
+set_property(TARGET robogan APPEND PROPERTY LINK_DEPENDS ${ROBOGAN_MODEL})
 robogan_warnings(robogan)
 
 # libFuzzer target for the loader: clang++ -fsanitize=fuzzer,address,undefined beside the main

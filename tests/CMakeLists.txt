@@ -68,6 +68,12 @@ if(NOT ROBOGAN_RUNTIME_ONLY)
   robogan_warnings(experiment_tests)
   robogan_gtests(experiment_tests 300 SLOW "*EachBaseline.*:QLearning.*")
 
+  # The build tree's shipped controller is the one in models/ (a new policy file relinks
+  # robogan-train, whose POST_BUILD step copies it; it did not, and local runs kept the old one).
+  add_test(NAME shipped_controller_current COMMAND ${CMAKE_COMMAND} -E compare_files
+           $<TARGET_FILE_DIR:robogan-train>/${ROBOGAN_DATA_FROM_BIN}/controller.rgc ${PROJECT_SOURCE_DIR}/models/controller.rgc)
+  set_tests_properties(shipped_controller_current PROPERTIES TIMEOUT 10 LABELS fast)
+
   # The command line, end to end: exit codes, messages, determinism across worker counts.
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:robogan-train>)
   set_tests_properties(cli PROPERTIES TIMEOUT 600 LABELS cli)
@@ -170,6 +176,10 @@ else()
   set(run_robogan $<TARGET_FILE:robogan>)
   set(run_make_test_model $<TARGET_FILE:make_test_model>)
 endif()
+# The same for the runtime's shipped model (ROBOGAN_MODEL) beside robogan.
+add_test(NAME shipped_model_current COMMAND ${CMAKE_COMMAND} -E compare_files
+         $<TARGET_FILE_DIR:robogan>/${ROBOGAN_DATA_FROM_BIN}/default.rgm ${ROBOGAN_MODEL})
+set_tests_properties(shipped_model_current PROPERTIES TIMEOUT 10 LABELS fast)
 add_test(NAME runtime_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_cli_test.sh ${run_robogan} ${run_make_test_model})
 set_tests_properties(runtime_cli PROPERTIES TIMEOUT 600 LABELS "cli;fast")
 # tools/hedge-figures.py against robogan design's own answers and a made-up table.

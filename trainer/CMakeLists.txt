@@ -109,3 +109,6 @@ add_custom_command(TARGET robogan-train POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ROBOGAN_CONTROLLER}
           "$<TARGET_FILE_DIR:robogan-train>/${ROBOGAN_DATA_FROM_BIN}/controller.rgc"
   COMMENT "shipped controller beside robogan-train" VERBATIM)
+# A POST_BUILD step runs only when the program links: a new controller.rgc alone must relink it,
+# or the build tree keeps simulating with the policy it was first built with.
+set_property(TARGET robogan-train APPEND PROPERTY LINK_DEPENDS ${ROBOGAN_CONTROLLER})
