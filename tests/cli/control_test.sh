@@ -157,6 +157,19 @@ check quality-model-policy 0 "" -- "$T" quality --model "$dir/ra.rgm" --policy "
 check quality-model-other 1 "not $hash, the one its J names" -- "$T" quality --model "$dir/ra.rgm" --policy "$dir/o/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
 check quality-tripod-model-policy 2 "was trained with the tripod controller, which takes no policy file" -- "$T" quality --model "$dir/rt.rgm" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
 check quality-run-policy 2 "--policy goes with --model" -- "$T" quality --run-dir "$dir/ra" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
+# A run trained with a knee policy: its checkpoint's J names the servo knees, which it can only do
+# once the run's policy is loaded, so resume, export and quality load it first (they refused the
+# run as of another J before).
+check train-knees 0 "" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/rk" --controller "learned=$dir/kn/policy.rgc" --threads 2 --json
+cp "$dir/out" "$dir/rk.json"
+check train-knees-resume 0 "" -- "$T" train --run-dir "$dir/rk" --resume --threads 2 --json
+[ -n "$(digest "$dir/out")" ] && [ "$(digest "$dir/out")" = "$(digest "$dir/rk.json")" ] && ok || bad "knee run resumed: digest $(digest "$dir/out") != $(digest "$dir/rk.json")"
+check export-knees 0 "" -- "$T" export --run-dir "$dir/rk" --out "$dir/rk.rgm"
+check quality-knees 0 "" -- "$T" quality --run-dir "$dir/rk" --terrain-seeds 3 --ground-truth "$dir/gt" --top 3 --samples 20 --sampled 8
+khash=$(sed -n 's/.*"policy_hash": "\([0-9a-f]\{8\}\)".*/\1/p' "$dir/rk/config.json")
+head -1 "$dir/gt/exhaustive-seed3-e1-d1.5-dt0.02-learned-$khash.csv" | grep -q "policy $khash, servo knees" && ok ||
+  bad "the knee run's quality table does not name servo knees: $(head -1 "$dir/gt/exhaustive-seed3-e1-d1.5-dt0.02-learned-$khash.csv")"
+check quality-model-knees 0 "" -- "$T" quality --model "$dir/rk.rgm" --policy "$dir/kn/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
 check resume-controller 2 "--controller" -- "$T" train --run-dir "$dir/ra" --resume --controller tripod
 cp "$dir/o/policy.rgc" "$dir/rb/controller.rgc"
 check resume-other-policy 1 "rb/controller.rgc is the learned policy" -- "$T" train --run-dir "$dir/rb" --resume

@@ -134,7 +134,13 @@ TEST(LearnedController, APolicyFileSaysWhetherThePolicyDrivesTheKnees) {
   std::string other = serialize_policy(*rigid);
   other[16 + 4 * 4] = 3;  // leg inputs
   EXPECT_FALSE(parse_policy(with_matching_header(other), &err));
-  EXPECT_NE(err.find("network shape differs from this build's (field 4)"), std::string::npos) << err;
+  EXPECT_NE(err.find("network shape differs from this build's (field 4 of the rigid shape)"), std::string::npos) << err;
+  // A knee file with one field of its own wrong is named by the knee shape's field, not by the
+  // first field where it differs from the rigid shape (its leg inputs).
+  std::string knee_other = serialize_policy(knees);
+  knee_other[16 + 4 * 8] = 9;  // wheel outputs
+  EXPECT_FALSE(parse_policy(with_matching_header(knee_other), &err));
+  EXPECT_NE(err.find("network shape differs from this build's (field 8 of the knee shape)"), std::string::npos) << err;
 }
 
 TEST(LearnedController, KneeCorrectionsStayInsideTheKneesRange) {
@@ -221,6 +227,39 @@ TEST(LearnedController, InputsSeeTheStepAheadOfEachPort) {
     EXPECT_EQ(far, p % 3 == 0 ? 0.1 / kInputHeightScale_m : 0.0) << p;
   }
   EXPECT_DOUBLE_EQ(in.chassis[8], 0.2 / kInputHeightScale_m);
+}
+
+TEST(LearnedController, AKneePolicysLimbsSeeTheirKneeLastAndTheGroundAheadBeforeIt) {
+  Terrain t;
+  t.blocks = {{0.7, 0.0, 0.2, 2.0, 0.1}};  // a wall 0.6-0.8 m ahead
+  GroundHeight g;
+  g.set(t);
+  RobotState s;
+  s.chassis_pos_m = {0.0, 0.0, 0.2};
+  for (std::size_t p = 0; p < kPortCount; ++p) {
+    s.ports[p].q_rad[2] = kLegJ3Neutral_rad + 0.1 * static_cast<double>(p + 1);
+    s.ports[p].qd_rad_s[2] = -0.5 * static_cast<double>(p + 1);
+  }
+  const Design d = *parse_design("lwbnlw");
+  const PolicyInputs rigid = policy_inputs(d, s, TripodGait{}, 0.0, g, false);
+  const PolicyInputs knees = policy_inputs(d, s, TripodGait{}, 0.0, g, true);
+  EXPECT_EQ(knees.chassis, rigid.chassis);
+  for (std::size_t p = 0; p < kPortCount; ++p) {
+    const Module m = d.ports[p];
+    const auto& v = knees.limbs[p];
+    ASSERT_EQ(v.size(), PolicyShape::inputs(m, true)) << p;
+    if (m != Module::kLeg && m != Module::kLegWheel) {
+      EXPECT_TRUE(v == rigid.limbs[p]) << p;  // wheels and empty ports have no knee
+      continue;
+    }
+    ASSERT_EQ(v.size(), rigid.limbs[p].size() + 2) << p;
+    const Eigen::Index n = v.size();
+    // The rigid inputs first, unchanged (the ground probes among them), then the knee.
+    for (Eigen::Index k = 0; k < n - 2; ++k) EXPECT_EQ(v[k], rigid.limbs[p][k]) << p << " " << k;
+    EXPECT_NEAR(v[n - 2], 0.1 * static_cast<double>(p + 1), 1e-12) << p;  // from the neutral angle
+    EXPECT_DOUBLE_EQ(v[n - 1], -0.5 * static_cast<double>(p + 1) / kLegJ3.speed_rad_s) << p;
+    EXPECT_EQ(v[n - 3], p % 3 == 0 ? 0.1 / kInputHeightScale_m : 0.0) << p;  // the far probe
+  }
 }
 
 // Wraps a controller and checks every command and the state it answers.

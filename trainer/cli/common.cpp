@@ -151,15 +151,20 @@ std::unique_ptr<gan::Trainer> load_trainer(const std::string& run_dir, const std
     throw Failure("run dir " + run_dir + ": no checkpoint.bin (not a training run, or not started)");
   }
   const std::string bytes = read_or_fail(path, "checkpoint");
-  std::unique_ptr<gan::Trainer> trainer;
+  gan::TrainConfig config;
   try {
-    trainer = gan::Trainer::load_checkpoint(bytes);
+    config = gan::Trainer::checkpoint_config(bytes);
   } catch (const std::exception& e) {
     throw Failure("checkpoint " + path + ": " + e.what());
   }
   // A run trained with a learned policy keeps the file: its J simulates with that policy again.
-  load_controller_of(trainer->config(), (fs::path(run_dir) / kRunControllerFile).string(), "run dir " + run_dir);
-  return trainer;
+  // Loaded before the checkpoint's J is checked, since a knee policy's J names its servo knees.
+  load_controller_of(config, (fs::path(run_dir) / kRunControllerFile).string(), "run dir " + run_dir);
+  try {
+    return gan::Trainer::load_checkpoint(bytes);
+  } catch (const std::exception& e) {
+    throw Failure("checkpoint " + path + ": " + e.what());
+  }
 }
 
 void save_run_policy(const std::filesystem::path& run_dir) {

@@ -245,14 +245,30 @@ std::string Trainer::save_checkpoint() const {
   return nn::wrap_container(kCheckpointMagic, kCheckpointVersion, w.bytes());
 }
 
-std::unique_ptr<Trainer> Trainer::load_checkpoint(std::string_view bytes) {
+namespace {
+
+// A checkpoint's container opened and its configuration read, the reader left after it.
+nn::ByteReader open_checkpoint(std::string_view bytes, TrainConfig& config) {
   std::uint32_t version = 0;
   nn::ByteReader r(nn::unwrap_container(bytes, kCheckpointMagic, kCheckpointVersion, &version));
   if (version < kCheckpointVersion)
     throw nn::SerializeError("trained against J of terrain version 1 (checkpoint format " + std::to_string(version) +
                              "); this build's terrains are version " + std::to_string(kTerrainVersion));
-  TrainConfig config;
   apply_config_json(r.str(), "the configuration inside it", config);
+  return r;
+}
+
+}  // namespace
+
+TrainConfig Trainer::checkpoint_config(std::string_view bytes) {
+  TrainConfig config;
+  open_checkpoint(bytes, config);
+  return config;
+}
+
+std::unique_ptr<Trainer> Trainer::load_checkpoint(std::string_view bytes) {
+  TrainConfig config;
+  nn::ByteReader r = open_checkpoint(bytes, config);
   const std::string trained_on = r.str();
   const std::string here = sim::j_identity(config.sim_config());
   if (trained_on != here)

@@ -57,6 +57,9 @@ class Trainer {
   // both optimisers). load throws std::runtime_error naming nothing; callers add the file.
   std::string save_checkpoint() const;
   static std::unique_ptr<Trainer> load_checkpoint(std::string_view bytes);
+  // The configuration a checkpoint was trained with, its J not checked: what a caller needs to
+  // load the run's policy first (a knee policy's J names its servo knees only once loaded).
+  static TrainConfig checkpoint_config(std::string_view bytes);
   // CRC32 of the learnable state (parameters, statistics, optimiser): equal runs, equal digest.
   std::uint32_t state_digest() const;
 

@@ -271,9 +271,12 @@ std::optional<ModularPolicy> parse_policy(std::string_view bytes, std::string* e
       if (read_le32(p + 4 * i) != shape[i]) return static_cast<int>(i);
     return -1;
   };
-  const bool knees = differs(with_knees) < 0;
-  const int field = differs(rigid);
-  if (!knees && field >= 0) return fail("network shape differs from this build's (field " + std::to_string(field) + ")");
+  const int off_rigid = differs(rigid), off_knees = differs(with_knees);
+  const bool knees = off_knees < 0;
+  // Of neither shape: the first field that differs from the shape it agrees with longer.
+  if (!knees && off_rigid >= 0)
+    return fail("network shape differs from this build's (field " + std::to_string(std::max(off_rigid, off_knees)) + " of the " +
+                (off_knees > off_rigid ? "knee" : "rigid") + " shape)");
   const auto& shape = knees ? with_knees : rigid;
   const std::uint32_t n = read_le32(p + 4 * shape.size());
   ModularPolicy policy(knees);
