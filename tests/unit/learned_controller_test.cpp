@@ -158,6 +158,13 @@ TEST(LearnedController, KneeCorrectionsStayInsideTheKneesRange) {
   ModularPolicy::NodeVector leg_wheel(4);
   leg_wheel << 0.0, 0.0, 0.0, 1e6;
   EXPECT_NEAR(corrected_command(prior, Module::kLegWheel, leg_wheel).q_target_rad[2], kLegJ3Neutral_rad + kMaxKneeCorrection_rad, 1e-12);
+  // From a target at either end of the range, a correction beyond it stops at the end.
+  for (const double edge : {kLegJ3.lo_rad + 0.1, kLegJ3.hi_rad - 0.1}) {
+    prior.q_target_rad[2] = edge;
+    ModularPolicy::NodeVector leg(3);
+    leg << 0.0, 0.0, edge < kLegJ3Neutral_rad ? -3.0 : 3.0;
+    EXPECT_EQ(corrected_command(prior, Module::kLeg, leg).q_target_rad[2], edge < kLegJ3Neutral_rad ? kLegJ3.lo_rad : kLegJ3.hi_rad);
+  }
 }
 
 TEST(LearnedController, JIdentityNamesThePolicy) {
