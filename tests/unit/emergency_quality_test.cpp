@@ -58,5 +58,21 @@ TEST(EmergencyQuality, FiguresAreRatiosToTheConstrainedOptimum) {
   EXPECT_THROW(emergency_quality(model, {7}, {tables[0]}, queries, EmergencySettings{}), std::invalid_argument);
 }
 
+TEST(EmergencyQuality, TheModelsBestIsTheBestOfItsDesignsEvenBelowZero) {
+  // Robots that back off (J < 0) count as they are, for the model as for the person's rules.
+  GeneratorProposer model(testing::random_conditioned_generator(2), 16);
+  const std::vector<std::uint64_t> seeds{7};
+  std::vector<double> table = random_table(7);
+  for (double& j : table) j = -j;
+  const nlohmann::json r = emergency_quality(model, seeds, {table}, random_emergency_queries(seeds, 4, 1), EmergencySettings{});
+  for (const auto& q : r["queries"]) {
+    double best = -1e9;
+    for (const auto& d : q["designs"]) best = std::max(best, d["j_m"].get<double>());
+    ASSERT_FALSE(q["designs"].empty());
+    EXPECT_EQ(q["model_best_m"].get<double>(), best);
+    EXPECT_LT(best, 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace robogan::experiments

@@ -93,6 +93,21 @@ TEST(Hedge, TheLastSlotsDoWithoutWhatTheListReliesOnThenTheRankingResumes) {
   EXPECT_EQ(four.asked, (std::vector<Module>{Module::kWheel, Module::kLegWheel}));
 }
 
+TEST(Hedge, TheEmptyChassisIsNoHedge) {
+  // Limits that leave legs only: every answer relies on legs, and the best design without them
+  // is the empty chassis, which is never an answer; the ranking's own answers keep the slots.
+  struct OnlyEmpty {
+    bool operator()(Module, Design* pick) const {
+      *pick = Design{};
+      return true;
+    }
+  };
+  std::vector<Design> list = designs({"llllll", "nlllll", "lllnll", "llnlll"});
+  const int n = hedge_tail(list.data(), static_cast<int>(list.size()), 1, [](const Design& x) -> const Design& { return x; }, OnlyEmpty{});
+  ASSERT_EQ(n, 4);
+  EXPECT_EQ(to_string(list[3]), "llnlll");
+}
+
 TEST(Hedge, ShortListsAndNoSlotsAreLeftAlone) {
   FromRanking best{designs({"bbbbbb"}), {}};
   const std::vector<Design> list = designs({"wwwwww", "wwwwwn"});

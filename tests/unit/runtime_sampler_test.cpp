@@ -501,6 +501,7 @@ TEST(RuntimeSampler, HedgedAnswersDoWithoutTheTypeTheAnswersAboveRelyOn) {
             ++hedges;
             EXPECT_EQ(r.hedges, above.most_relied_on()) << what;
             EXPECT_EQ(module_counts(r.design)[static_cast<std::size_t>(r.hedges)], 0) << what;
+            EXPECT_NE(r.design, Design{}) << what << ": the empty chassis as a hedge";
             // The best of the query's own ranking without that type.
             QueryOptions without = o;
             without.hedge = 0;
@@ -511,7 +512,11 @@ TEST(RuntimeSampler, HedgedAnswersDoWithoutTheTypeTheAnswersAboveRelyOn) {
             ASSERT_EQ(nb, 1);
             EXPECT_EQ(r.design, best[0].design) << what;
           } else {
-            EXPECT_EQ(above.most_relied_on(), Module::kNone) << what << ": answer " << i << " was not hedged";
+            // Not hedged: the list relies on no type, or without it the limits leave no module
+            // (the empty chassis is no hedge).
+            const Module t = above.most_relied_on();
+            EXPECT_TRUE(t == Module::kNone || without_type(o.limits, t).none_left()) << what << ": answer " << i << " was not hedged";
+            EXPECT_NE(r.design, Design{}) << what;
           }
           above.add(r.design);
         }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 #include <sstream>
 #include <map>
 #include <numeric>
@@ -114,7 +115,8 @@ nlohmann::json emergency_quality(GeneratorProposer& model, const std::vector<std
     const double optimum = constrained_optimum(table, q.limits);
     const auto ratio = [&](double v) { return optimum > 0 ? v / optimum : 1.0; };
     const std::vector<Design> proposed = model.propose(terrains[q.terrain_seed], s.top, s.seed, q.limits, true, nullptr, s.hedge);
-    double best = 0;
+    // Negative J (a robot that backs off) counts as it is, as the person's rules' J does.
+    double best = proposed.empty() ? 0.0 : -std::numeric_limits<double>::infinity();
     nlohmann::json designs = nlohmann::json::array();
     for (const Design& d : proposed) {
       best = std::max(best, j(d));

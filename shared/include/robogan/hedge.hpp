@@ -69,7 +69,8 @@ int hedge_tail(T* out, int kept, int hedge, DesignOf&& design_of, BestWithout&& 
   };
   while (picked < hedge) {
     const Module t = reliance.most_relied_on();
-    if (t == Module::kNone || !best_without(t, &picks[picked])) {
+    // The empty chassis is no hedge: it is what is left when the limits allow one type only.
+    if (t == Module::kNone || !best_without(t, &picks[picked]) || design_of(picks[picked]) == Design{}) {
       while (next < kept && placed(design_of(out[next]))) ++next;
       if (next == kept) break;
       picks[picked] = out[next++];
