@@ -403,6 +403,19 @@ Status Sampler::query(const QueryOptions& options, RankedDesign* out, int capaci
     pick->hedges = t;
     return ok;
   });
+  // ... so the main query's samples are drawn again (same seed, same samples) and each hedge is
+  // described against them, as the rows above it are and as the head's path describes hedges;
+  // the arena then holds the main query's samples, as after a query without hedges.
+  bool hedged = false;
+  for (int i = 0; i < kept; ++i) hedged = hedged || out[i].hedges != Module::kNone;
+  if (hedged) {
+    QueryOptions again = options;
+    again.hedge = 0;
+    const Status s = query(again, nullptr, 0, nullptr);
+    if (s != Status::kOk) return s;
+    for (int i = 0; i < kept; ++i)
+      if (out[i].hedges != Module::kNone) describe(out[i], mass_of(out[i].design));
+  }
   if (written) *written = kept;
   if (stats) *stats = main_stats;
   return Status::kOk;

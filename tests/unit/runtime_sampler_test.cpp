@@ -484,8 +484,19 @@ TEST(RuntimeSampler, HedgedAnswersDoWithoutTheTypeTheAnswersAboveRelyOn) {
         int np = 0, nh = 0;
         ASSERT_EQ(l.sampler.query(o, plain_out, 10, &np), Status::kOk);
         o.hedge = 2;
+        std::vector<Design> plain_chosen;
+        for (int k = 0; k < o.samples; ++k) plain_chosen.push_back(l.sampler.chosen_design(k));
         ASSERT_EQ(l.sampler.query(o, hedged_out, 10, &nh), Status::kOk);
         const std::string what = format_limits(o.limits, LimitsStyle::kArgument) + (w->head ? " (head)" : " (no head)");
+        // Hedges are described against the query's own samples, which the sampler holds after it.
+        ASSERT_EQ(l.sampler.last_samples(), o.samples) << what;
+        for (int k = 0; k < o.samples; ++k) EXPECT_EQ(l.sampler.chosen_design(k), plain_chosen[static_cast<std::size_t>(k)]) << what;
+        for (int i = 0; i < nh; ++i) {
+          int votes = 0;
+          for (const Design& c : plain_chosen) votes += c == hedged_out[i].design;
+          EXPECT_EQ(hedged_out[i].chosen_by_samples, votes) << what << ": " << to_string(hedged_out[i].design);
+          EXPECT_LE(hedged_out[i].probability_given_limits, 1.0) << what;
+        }
         ASSERT_LE(nh, np) << what;
         std::set<int> seen;
         Reliance above;
