@@ -50,7 +50,7 @@ as_json = sys.argv[4] == "1"
 tri, lrn = (json.load(open(os.path.join(tmp, f))) for f in ("tripod.json", "learned.json"))
 heights = dict((int(a), float(b)) for a, b in (l.split() for l in open(os.path.join(tmp, "heights.txt"))))
 seeds = [t["terrain_seed"] for t in tri["terrains"]]
-rough = sorted(seeds, key=lambda s: -heights[s])[: round(len(seeds) / 3)]
+rough = sorted(seeds, key=lambda s: -heights[s])[: max(1, round(len(seeds) / 3))]  # one terrain at least
 def table(d, s, learned):
     pat = f"exhaustive-seed{s}-e2-learned-*.csv" if learned else f"exhaustive-seed{s}-e2.csv"
     (path,) = [p for p in glob.glob(os.path.join(d, pat))

@@ -16,7 +16,7 @@ import json
 import random
 import sys
 
-from robogan_tables import Parser, quality_queries, worst_tenth
+from robogan_tables import Parser, quality_queries, quality_settings, worst_tenth
 
 MIN_QUERIES_FOR_WORST_TENTH = 40
 
@@ -91,6 +91,11 @@ def main():
             print(f"{path}: {err}", file=sys.stderr)
             return 1
     ra, rb = ratios
+    sa, sb = quality_settings(a.a), quality_settings(a.b)
+    for k in ("top", "seed"):
+        if sa[k] != sb[k]:
+            print(f"{a.b}: made with --{k} {sb[k]}, {a.a} with {sa[k]}: not the same queries", file=sys.stderr)
+            return 1
     for one, other, path in ((ra, rb, a.b), (rb, ra, a.a)):
         missing = sorted(set(one) - set(other))
         if missing:
@@ -102,8 +107,9 @@ def main():
         return 1
     groups = {}
     for key, x in ra.items():
-        kind = key[1]
-        for g in (kind, "limited") if kind != "all" else (kind,):
+        kind, limits = key[1], key[2]
+        # Limited: a query with limits, as quality counts it (a limits file's "all" line has none).
+        for g in (kind, "limited") if limits else (kind,):
             groups.setdefault(g, {}).setdefault(key[0], []).append((x, rb[key]))
     rng = random.Random(a.seed)
     order = ["all", "limited"] + sorted(g for g in groups if g not in ("all", "limited"))

@@ -19,7 +19,7 @@ import json
 import os
 import sys
 
-from robogan_tables import LETTER, Parser, quality_queries, ratio, table, worst_tenth
+from robogan_tables import LETTER, Parser, quality_queries, quality_settings, ratio, table, worst_tenth
 
 
 def limits_of(text):
@@ -53,9 +53,14 @@ def main():
         return 2
     try:
         queries = quality_queries(a.quality)
+        made_with = quality_settings(a.quality)["top"]
     except (OSError, ValueError) as err:
         print(f"--quality {a.quality}: {err}", file=sys.stderr)
         return 1
+    if made_with is not None and made_with != a.top:
+        # The model's best of its top N against the oracle's best of another N is no comparison.
+        print(f"--top {a.top}: {a.quality} was made with --top {made_with}", file=sys.stderr)
+        return 2
     tables, rows = {}, []
     for q in queries:
         s = q["terrain_seed"]

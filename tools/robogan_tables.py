@@ -33,6 +33,8 @@ def seeds_of(text):
         if hi < lo:
             raise ValueError(f'"{part}" runs backwards')
         out.extend(range(lo, hi + 1))
+    if len(set(out)) != len(out):
+        raise ValueError("a seed appears twice")
     return out
 
 
@@ -82,7 +84,7 @@ def ratio(value, optimum):
 def worst_tenth(values):
     """Mean of the worst 10 % of values (at least one), as quality's worst_tenth_mean."""
     values = sorted(values)
-    n = max(1, len(values) // 10)
+    n = max(1, (len(values) + 9) // 10)  # a tenth rounded up, as quality counts it
     return sum(values[:n]) / n
 
 
@@ -98,11 +100,19 @@ def quality_queries(path):
         raise ValueError(f"not a quality --json file ({err})") from None
     if not isinstance(queries, list) or not all(
             isinstance(q, dict) and isinstance(q.get("terrain_seed"), int) and isinstance(q.get("limits"), str)
-            and isinstance(q.get("model_ratio"), (int, float)) and math.isfinite(q["model_ratio"]) and "kind" in q
+            and isinstance(q.get("model_ratio"), (int, float)) and math.isfinite(q["model_ratio"])
+            and isinstance(q.get("kind"), str)
             for q in queries):
         raise ValueError('not a quality --json file ("queries" must be a list of {terrain_seed, kind, limits, '
                          'model_ratio (a finite number)})')
     return queries
+
+
+def quality_settings(path):
+    """The top and seed a `quality --limits ... --json` file was made with (None where absent)."""
+    with open(path) as f:
+        q = json.load(f)
+    return {k: q.get(k) for k in ("top", "seed")} if isinstance(q, dict) else {"top": None, "seed": None}
 
 
 def run_json(argv, what):

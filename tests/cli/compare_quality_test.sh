@@ -61,5 +61,32 @@ check missing-file 1 "nothing.json" -- python3 "$R" "$dir/a.json" "$dir/nothing.
 check bad-resamples 2 "--resamples 5: must be at least 100" -- python3 "$R" "$dir/a.json" "$dir/a.json" --resamples 5
 check bad-level 2 "--level 1.0: must be in [0.5, 1)" -- python3 "$R" "$dir/a.json" "$dir/a.json" --level 1
 check one-file 2 "the following arguments are required" -- python3 "$R" "$dir/a.json"
+# Files of other settings are not the same queries, whatever their keys.
+python3 -c '
+import json, sys
+q = json.load(open(sys.argv[1])); q.update(top=5, seed=1); json.dump(q, open(sys.argv[2], "w"))
+q["top"] = 10; json.dump(q, open(sys.argv[3], "w"))' "$dir/a.json" "$dir/top5.json" "$dir/top10.json"
+check other-top 1 "top10.json: made with --top 10, $dir/top5.json with 5" -- python3 "$R" "$dir/top5.json" "$dir/top10.json"
+# A limits file's "all" line (kind "file", no limits) is not a limited query, as quality counts it;
+# the worst tenth of 15 queries is the mean of 2, as quality takes it (a tenth rounded up).
+python3 -c '
+import json, sys
+qs = [{"terrain_seed": t, "kind": "file", "limits": "" if k == 0 else "wheel=1", "model_ratio": 0.1 * k} for t in (1, 2, 3) for k in range(5)]
+json.dump({"queries": qs}, open(sys.argv[1], "w"))' "$dir/file.json"
+check file-all-line 0 "" -- python3 "$R" "$dir/file.json" "$dir/file.json" --json
+python3 -c '
+import json, sys
+g = json.load(open(sys.argv[1]))["groups"]
+assert g["limited"]["queries"] == 12 and g["file"]["queries"] == 15, g
+' "$dir/out" && ok || bad "file-all-line: $(cat "$dir/out")"
+python3 -c '
+import sys; sys.path.insert(0, sys.argv[1])
+from robogan_tables import worst_tenth, seeds_of
+assert abs(worst_tenth([0.1 * k for k in range(15)]) - 0.05) < 1e-12, worst_tenth([0.1 * k for k in range(15)])
+try:
+    seeds_of("1001,1001-1002"); sys.exit("a seed twice was taken")
+except ValueError as e:
+    assert "twice" in str(e), e
+' "$(dirname "$0")/../../tools" && ok || bad "worst tenth or seed list"
 echo "compare-quality: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -70,6 +70,8 @@ check no-second-tables 1 "no exhaustive-seed<N>-e4.csv" -- python3 "$R" --qualit
 check no-arguments 2 "the following arguments are required" -- python3 "$R"
 python3 -c 'import json, sys; q = json.load(open(sys.argv[1])); q["queries"][0]["model_ratio"] = float("nan"); json.dump(q, open(sys.argv[2], "w"))' "$dir/q.json" "$dir/nan.json"
 check nan-quality 1 "model_ratio (a finite number)" -- python3 "$R" --quality "$dir/nan.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+python3 -c 'import json, sys; q = json.load(open(sys.argv[1])); q["top"] = 10; json.dump(q, open(sys.argv[2], "w"))' "$dir/q.json" "$dir/top10.json"
+check other-top 2 "--top 3: $dir/top10.json was made with --top 10" -- python3 "$R" --quality "$dir/top10.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3
 echo '{"queries": 5}' >"$dir/bad.json"
 check bad-quality 1 "bad.json: not a quality --json file" -- python3 "$R" --quality "$dir/bad.json" --ground-truth "$dir/e2" --independent "$dir/e4"
 head -100 "$dir/e4/exhaustive-seed7-e4.csv" >"$dir/short.csv" && mv "$dir/short.csv" "$dir/e4/exhaustive-seed7-e4.csv"

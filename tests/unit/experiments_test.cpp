@@ -327,6 +327,9 @@ TEST(Report, MarkdownHasBothTablesEveryMethodAndTheClaims) {
   EXPECT_EQ(md.find("hedges"), std::string::npos);
   in.protocol.hedge = 2;
   EXPECT_NE(report_markdown(in).find("every real-time method hedges: the last 2 of its proposals"), std::string::npos);
+  // Test terrains that are not one run of seeds are listed as they are, not as first-last.
+  in.terrains = {{7, 0.05, "wwwwww", 6, 3}, {1001, 0.1, "wwwwww", 6, 3}, {1002, 0.1, "wwwwww", 6, 3}};
+  EXPECT_NE(report_markdown(in).find("3 test terrains (seeds 7, 1001-1002, never used"), std::string::npos);
 }
 
 bool is_png(const std::string& bytes) { return bytes.size() > 100 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }

@@ -333,9 +333,17 @@ std::vector<Claim> check_goals(const std::vector<MethodSummary>& s) {
 }
 
 namespace {
+// "1001-1010", or "7, 1001-1002" when the seeds are not one run of consecutive numbers.
 std::string seed_list(const std::vector<std::uint64_t>& seeds) {
   if (seeds.empty()) return "none";
-  return seeds.size() == 1 ? std::to_string(seeds.front()) : std::to_string(seeds.front()) + "-" + std::to_string(seeds.back());
+  std::string out;
+  for (std::size_t i = 0; i < seeds.size();) {
+    std::size_t j = i;
+    while (j + 1 < seeds.size() && seeds[j + 1] == seeds[j] + 1) ++j;
+    out += (out.empty() ? "" : ", ") + std::to_string(seeds[i]) + (j > i ? "-" + std::to_string(seeds[j]) : "");
+    i = j + 1;
+  }
+  return out;
 }
 
 std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>& terrains) {
