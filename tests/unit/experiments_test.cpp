@@ -300,6 +300,9 @@ TEST(Records, JsonRoundTripKeepsMissingFiguresMissing) {
   EXPECT_TRUE(std::isnan(back.emergency_filter_j_m));
   EXPECT_EQ(back.top, r.top);
   EXPECT_THROW(run_from_json(nlohmann::json{{"method", "x"}}), nlohmann::json::exception);
+  nlohmann::json bad_top = to_json(r);
+  bad_top["top"] = {"wwwwww", "xyz"};
+  EXPECT_THROW(run_from_json(bad_top), nlohmann::json::exception);
   const std::string csv = runs_csv({r});
   EXPECT_NE(csv.find("ga-50,0,1003,2,5.500000"), std::string::npos);
 }

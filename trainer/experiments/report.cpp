@@ -88,6 +88,8 @@ RunRecord run_from_json(const json& j) {
   r.query_s = num_of(j, "query_s");
   r.evaluations = j.at("evaluations").get<long long>();
   r.top = j.at("top").get<std::vector<std::string>>();
+  for (const std::string& d : r.top)  // the report parses them: a damaged record is refused here
+    if (!parse_design(d)) throw nlohmann::json::other_error::create(501, "\"" + d.substr(0, 20) + "\" in top is not a design", &j);
   return r;
 }
 
