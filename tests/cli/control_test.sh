@@ -104,6 +104,10 @@ check elites-rescored 0 "" -- "$T" control-train --run-dir "$dir/er" --iteration
 grep -q '"elites":{"training":21,"validation":3}' "$dir/out" && ok || bad "rescored elite run summary: $(cat "$dir/out")"
 [ "$(grep -o '"episodes":[0-9]*' "$dir/out" | cut -d: -f2)" = "$((plain_episodes + 56))" ] && ok ||
   bad "rescoring ran $(grep -o '"episodes":[0-9]*' "$dir/out") episodes, want $plain_episodes + 56"
+# Elite data of another terrain version names other terrains: refused, nothing written.
+mkdir -p "$dir/hd-v1" && sed '1s/^# j: terrain [0-9]*,/# j: terrain 1,/' "$dir/hd/head-samples-00000.csv" >"$dir/hd-v1/head-samples-00000.csv"
+check elites-other-terrains 1 "--elite-data $dir/hd-v1: its J is \"terrain 1, robot" -- "$T" control-train --run-dir "$dir/hv" --elite-data "$dir/hd-v1" --elite-fraction 0.5 "${small[@]}"
+[ ! -e "$dir/hv" ] && ok || bad "a refused --elite-data left $dir/hv behind"
 check elites-rescore-too-few 2 "--elite-rescore" -- "$T" control-train --run-dir "$dir/h" --elite-data "$dir/hd" --elite-fraction 0.5 --elite-rescore 2
 check elites-rescore-needs-fraction 2 "--elite-rescore requires --elite-fraction" -- "$T" control-train --run-dir "$dir/h" --elite-rescore 4
 mv "$dir/hd" "$dir/hd-gone"

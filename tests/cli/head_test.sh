@@ -71,6 +71,14 @@ check train-foreign-seed 1 "head-samples-00001.csv:5: terrain_seed 9999999999999
 cp -r "$dir/a" "$dir/copied"
 cp "$dir/a/head-samples-00000.csv" "$dir/copied/head-samples-00007.csv"
 check train-copied-chunk 1 "head-samples-00007.csv holds chunk 0" -- "$T" head-train --data "$dir/copied" --out "$dir/h.bin" "${hs[@]}"
+# head-data too: a copied chunk is not taken for the one its name says (it had counted it done).
+cp -r "$dir/a" "$dir/copied2" && cp "$dir/a/head-samples-00000.csv" "$dir/copied2/head-samples-00001.csv"
+check data-copied-chunk 1 "head-samples-00001.csv holds chunk 0, not 1" -- "$T" head-data --out "$dir/copied2" --terrains 6 "${small[@]}"
+# A header of no terrains or designs is refused by line (it let rows of any seed through).
+mkdir -p "$dir/counts"
+printf '%s\n# head samples: seed 1, chunk 0, terrains -1, designs -1\nterrain_seed,design,j_m\n5,wwwwww,3.0\n' \
+  "$(head -1 "$dir/a/head-samples-00000.csv")" >"$dir/counts/head-samples-00000.csv"
+check train-bad-counts 1 "head-samples-00000.csv:2: chunk, terrains and designs must be" -- "$T" head-train --data "$dir/counts" --out "$dir/h.bin" "${hs[@]}"
 # Chunks of two head-data runs (another --seed) in one directory are refused, not trained on as one.
 check data-seed2 0 "" -- "$T" head-data --out "$dir/s2" --terrains 8 --seed 2 "${small[@]}"
 cp -r "$dir/a" "$dir/mixed" && cp "$dir/s2/head-samples-00003.csv" "$dir/mixed/"

@@ -185,6 +185,21 @@ TEST(LearnedController, JIdentityNamesThePolicy) {
   EXPECT_NO_THROW(make_controller(b));
 }
 
+TEST(LearnedController, AJOfTwoOrMoreEpisodesIsMirrorSymmetricAndOneOfOneIsNot) {
+  // What head-train reads from its data's identity before it adds mirrored terrains.
+  for (int episodes : {1, 2, 4, 8}) {
+    SimConfig c;
+    set_episodes(c, episodes);
+    ASSERT_EQ(episodes_of(c), episodes);
+    EXPECT_EQ(mirror_symmetric(j_identity(c)), episodes >= 2) << j_identity(c);
+    SimConfig k;
+    use_learned_policy(k, random_policy(3, 0.3, true));
+    set_episodes(k, episodes);
+    EXPECT_EQ(mirror_symmetric(j_identity(k)), episodes >= 2) << j_identity(k);
+  }
+  EXPECT_FALSE(mirror_symmetric("garbage"));
+}
+
 TEST(LearnedController, CorrectionsStayInsideJointRangesAndSpeeds) {
   PortCommand prior;
   prior.q_target_rad = {kLegJ1.hi_rad - 0.1, kLegJ2.lo_rad + 0.1, kLegJ3Neutral_rad};

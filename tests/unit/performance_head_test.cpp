@@ -74,7 +74,7 @@ double synthetic_j(const Terrain& t, const Design& d) {
 
 HeadData synthetic_data(int terrains, int designs, std::uint64_t seed) {
   HeadData data;
-  data.j_identity = "synthetic";
+  data.j_identity = "synthetic, 2 episodes x 20 s";  // mirror-symmetric, as this J is: mirrored terrains train too
   Rng rng(seed);
   for (int k = 0; k < terrains; ++k) {
     const std::uint64_t s = (1ull << 63) | (mix_seed(seed, static_cast<std::uint64_t>(k)) >> 1);

@@ -156,6 +156,12 @@ struct ControlTrainCmd {
         } catch (const std::runtime_error& e) {
           throw Failure(std::string("--elite-data: ") + e.what());
         }
+        // Its terrains are remade from their seeds and its designs built by this robot model: data
+        // of another terrain or robot version named other terrains and robots.
+        const std::string versions = "terrain " + std::to_string(kTerrainVersion) + ", robot " + std::to_string(sim::kRobotModelVersion) + ",";
+        if (data.j_identity.rfind(versions, 0) != 0)
+          throw Failure("--elite-data " + elite_data + ": its J is \"" + data.j_identity + "\", not of " + versions.substr(0, versions.size() - 1) +
+                        " (make it again with this build's head-data)");
         elites = control::elites_from_samples(data.terrain_seeds, data.designs, data.j_m, kElitesPerTerrain);
         if (elites.training.empty() || elites.validation.empty())
           throw Failure("--elite-data " + elite_data + ": " + std::to_string(data.terrain_seeds.size()) +

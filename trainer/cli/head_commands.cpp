@@ -71,6 +71,9 @@ struct HeadDataCmd {
         throw Failure("head-data: " + path.string() + " holds J of \"" + have.j_identity + "\", not \"" + identity +
                       "\"; use another --out");
       }
+      if (have.spec.chunk != c)  // a copied chunk: its samples are another chunk's
+        throw Failure("head-data: " + path.string() + " holds chunk " + std::to_string(have.spec.chunk) + ", not " +
+                      std::to_string(c) + " (delete the file to remake it)");
       if (!gan::same_data_set(have.spec, spec))
         throw Failure("head-data: " + path.string() + " was made with " + gan::spec_text(have.spec) + ", not " + gan::spec_text(spec));
     }

@@ -89,6 +89,8 @@ HeadChunk parse_chunk_csv(const std::string& text, const std::string& source) {
                   &c.spec.seed, &c.spec.chunk, &c.spec.terrains, &c.spec.designs_per_terrain) != 4) {
     fail(2, "expected \"# head samples: seed S, chunk C, terrains T, designs D\"");
   }
+  if (c.spec.chunk < 0 || c.spec.terrains < 1 || c.spec.designs_per_terrain < 1)
+    fail(2, "chunk, terrains and designs must be a chunk number and counts of at least 1");
   if (!std::getline(in, line) || line != kHeader) fail(3, std::string("expected the header \"") + kHeader + "\"");
   int n = 3;
   while (std::getline(in, line)) {
@@ -103,11 +105,9 @@ HeadChunk parse_chunk_csv(const std::string& text, const std::string& source) {
     if (!std::isfinite(r.j_m) || std::fabs(r.j_m) > sim::kMaxPlausibleJ_m) fail(n, "j_m is not a J in metres");
     // Rows come in terrain order, designs_per_terrain each: the seed must be the one the chunk drew
     // (also catches a seed beyond 2^64, which sscanf saturates).
-    if (c.spec.designs_per_terrain > 0 && c.spec.terrains > 0) {
-      const int k = static_cast<int>(c.rows.size()) / c.spec.designs_per_terrain;
-      if (k >= c.spec.terrains || r.terrain_seed != head_terrain_seed(c.spec.seed, c.spec.chunk, k))
-        fail(n, "terrain_seed " + line.substr(0, line.find(',')) + " is not terrain " + std::to_string(k) + " of this chunk");
-    }
+    const int k = static_cast<int>(c.rows.size()) / c.spec.designs_per_terrain;
+    if (k >= c.spec.terrains || r.terrain_seed != head_terrain_seed(c.spec.seed, c.spec.chunk, k))
+      fail(n, "terrain_seed " + line.substr(0, line.find(',')) + " is not terrain " + std::to_string(k) + " of this chunk");
     std::string err;
     const auto d = parse_design(design, &err);
     if (!d) fail(n, err);

@@ -10,6 +10,7 @@
 #include "nn/serialize.hpp"
 #include "nn/state_io.hpp"
 #include "robogan/atomic_file.hpp"
+#include "sim/j_identity.hpp"
 #include "sim/rank_correlation.hpp"
 
 namespace robogan::gan {
@@ -183,12 +184,14 @@ HeadFit train_head(PerformanceHead& head, const HeadData& data, const std::funct
   const std::vector<nn::Vec> maps = terrain_maps(data, c.net), mirrored_maps = terrain_maps(data, c.net, true);
   nn::Adam adam(head.net.params(), nn::AdamConfig{c.lr, 0.9, 0.999, 1e-8});
   Rng rng(mix_seed(c.seed, kBatchStream));
+  // A mirrored terrain is a free sample only of a J that averages the mirror pair.
+  const bool symmetric = sim::mirror_symmetric(data.j_identity);
   const std::size_t per = std::min<std::size_t>(static_cast<std::size_t>(c.terrains_per_batch), train.size());
   for (int step = 0; step < c.steps; ++step) {
     // A batch of distinct terrains: a partial Fisher-Yates shuffle.
     for (std::size_t i = 0; i < per; ++i) std::swap(train[i], train[i + rng.below(static_cast<std::uint32_t>(train.size() - i))]);
     std::vector<bool> mirrored(per);
-    for (std::size_t i = 0; i < per; ++i) mirrored[i] = rng.bernoulli(0.5);
+    for (std::size_t i = 0; i < per; ++i) mirrored[i] = rng.bernoulli(0.5) && symmetric;  // drawn either way
     const Batch b = make_batch(data, std::vector<std::size_t>(train.begin(), train.begin() + static_cast<std::ptrdiff_t>(per)),
                                maps, mirrored_maps, mirrored, c.j_scale_m);
     const Mat pred = head.net.forward(b.maps, b.terrain_of, b.designs);

@@ -33,4 +33,13 @@ std::string j_identity(const SimConfig& c) {
   return line;
 }
 
+bool mirror_symmetric(const std::string& identity) {
+  int episodes = 0;
+  const auto at = identity.find(" episodes x ");
+  if (at == std::string::npos) return false;
+  const auto start = identity.rfind(' ', at - 1);
+  std::sscanf(identity.c_str() + (start == std::string::npos ? 0 : start + 1), "%d", &episodes);
+  return episodes >= 2;
+}
+
 }  // namespace robogan::sim

@@ -16,4 +16,8 @@ int episodes_of(const SimConfig& c);
 // terrain distribution, robot-model and controller versions, and the settings of SimConfig.
 std::string j_identity(const SimConfig& c);
 
+// Whether the J an identity names averages the mirror pair, so that J(design, terrain) equals
+// J of the mirror images: every J of 2 or more episodes; a 1-episode J sees one side only.
+bool mirror_symmetric(const std::string& identity);
+
 }  // namespace robogan::sim
