@@ -149,6 +149,14 @@ check table-design-twice 1 "appears twice" -- "$T" "${L[@]}" --ground-truth "$di
 mkdir -p "$dir/bad-worker"
 awk -F, -v OFS=, 'NR == 6 { d = $2; $3 = 0; $4 = "worker_failed" } { print }' "$t2" >"$dir/bad-worker/$(basename "$t2")"
 check table-worker-failed 1 "row 4: design $(sed -n 6p "$t2" | cut -d, -f2) holds no J (its worker failed); delete it to recompute" -- "$T" "${L[@]}" --ground-truth "$dir/bad-worker"
+# A table cut short, a row without its stop or time, or with a stop no build writes, is damage.
+mkdir -p "$dir/bad-cut" "$dir/bad-stop" "$dir/bad-time"
+head -c -3 "$t2" >"$dir/bad-cut/$(basename "$t2")"
+check table-cut-short 1 "its last line has no end (cut short)" -- "$T" "${L[@]}" --ground-truth "$dir/bad-cut"
+awk -F, -v OFS=, 'NR == 5 { $4 = "walked" } { print }' "$t2" >"$dir/bad-stop/$(basename "$t2")"
+check table-bad-stop 1 'row 3: stop "walked" is not a stop reason' -- "$T" "${L[@]}" --ground-truth "$dir/bad-stop"
+awk -F, -v OFS=, 'NR == 5 { NF = 4 } { print }' "$t2" >"$dir/bad-time/$(basename "$t2")"
+check table-no-time 1 'row 3: sim_time_s "" is not a time in seconds' -- "$T" "${L[@]}" --ground-truth "$dir/bad-time"
 sed 's/$/\r/' "$t2" >"$dir/crlf/$(basename "$t2")"
 check table-crlf 0 "" -- "$T" "${L[@]}" --ground-truth "$dir/crlf" --json
 [ ! -s "$dir/err" ] && cmp -s "$dir/crlf/$(basename "$t2")" <(sed 's/$/\r/' "$t2") && pass=$((pass+1)) ||

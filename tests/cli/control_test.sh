@@ -173,6 +173,16 @@ check quality-knees 0 "" -- "$T" quality --run-dir "$dir/rk" --terrain-seeds 3 -
 khash=$(sed -n 's/.*"policy_hash": "\([0-9a-f]\{8\}\)".*/\1/p' "$dir/rk/config.json")
 head -1 "$dir/gt/exhaustive-seed3-e1-d1.5-dt0.02-learned-$khash.csv" | grep -q "policy $khash, servo knees" && ok ||
   bad "the knee run's quality table does not name servo knees: $(head -1 "$dir/gt/exhaustive-seed3-e1-d1.5-dt0.02-learned-$khash.csv")"
+# --min-ratio of a limits file without limits checks its queries (it passed whatever they scored).
+"$T" quality --model "$dir/ra.rgm" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt" --json >"$dir/qa.json"
+qmean=$(python3 -c 'import json, sys; q = json.load(open(sys.argv[1]))["queries"]; print(sum(x["model_ratio"] for x in q) / len(q))' "$dir/qa.json")
+check min-ratio-met 0 "" -- "$T" quality --model "$dir/ra.rgm" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt" --min-ratio "$qmean"
+if python3 -c 'import sys; sys.exit(0 if float(sys.argv[1]) < 0.999 else 1)' "$qmean"; then
+  check min-ratio-missed 1 "is below 0.999" -- "$T" quality --model "$dir/ra.rgm" --policy "$dir/a/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt" --min-ratio 0.999
+else
+  bad "the tiny model's answers reach $qmean of the optimum: no ratio left to miss"
+fi
+check seed-beyond-2-53 2 "--seed" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/rs" --seed 9007199254740993
 check quality-model-knees 0 "" -- "$T" quality --model "$dir/rk.rgm" --policy "$dir/kn/policy.rgc" --limits "$dir/all.txt" --terrain-seeds 3 --ground-truth "$dir/gt"
 check resume-controller 2 "--controller" -- "$T" train --run-dir "$dir/ra" --resume --controller tripod
 cp "$dir/o/policy.rgc" "$dir/rb/controller.rgc"

@@ -67,14 +67,25 @@ std::optional<Table> read_table(const std::string& path) {
   const auto damaged = [&](const std::string& what) {
     return Failure("ground truth " + path + ": row " + std::to_string(rows + 1) + ": " + what + "; delete it to recompute");
   };
+  // A write cut short ends without its newline (tables are replaced whole, so only damage does that).
+  if (!text.empty() && text.back() != '\n') throw Failure("ground truth " + path + ": its last line has no end (cut short); delete it to recompute");
   while (std::getline(in, line)) {
     if (line.empty()) continue;  // a blank line an editor left at the end
     std::stringstream ls(line);
-    std::string rank, design, dist, stop;
+    std::string rank, design, dist, stop, sim_time;
     std::getline(ls, rank, ',');
     std::getline(ls, design, ',');
     std::getline(ls, dist, ',');
     std::getline(ls, stop, ',');
+    std::getline(ls, sim_time, ',');
+    bool known_stop = false;
+    for (int r = 0; r <= static_cast<int>(sim::StopReason::kWorkerFailed); ++r)
+      known_stop = known_stop || stop == sim::stop_reason_name(static_cast<sim::StopReason>(r));
+    if (!known_stop) throw damaged("stop \"" + stop + "\" is not a stop reason");
+    double sim_s = 0;
+    const auto [t_end, t_ec] = std::from_chars(sim_time.data(), sim_time.data() + sim_time.size(), sim_s);
+    if (sim_time.empty() || t_ec != std::errc() || t_end != sim_time.data() + sim_time.size() || !(sim_s >= 0))
+      throw damaged("sim_time_s \"" + sim_time + "\" is not a time in seconds");
     const auto d = parse_design(design);
     if (!d) throw damaged("bad design \"" + design + "\"");
     double j = 0;

@@ -92,7 +92,8 @@ struct TrainCmd {
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
     add_mpi_options(c);
     c->add_option("--iterations", iterations, "override the number of iterations")->check(CLI::Range(1, 10000000));
-    c->add_option("--seed", seed, "override the training seed");
+    // A config file holds the seed as a JSON number, exact to 2^53: a larger one could not be resumed.
+    c->add_option("--seed", seed, "override the training seed (0 to 2^53)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 53));
     c->add_option("--validate-seeds", validate_seeds,
                   "score each checkpoint on these terrains as `quality` does and keep the best as best.bin, e.g. 2001-2015");
     c->add_option("--ground-truth", ground_truth,
@@ -541,6 +542,16 @@ struct QualityCmd {
       config = trainer->config();
       model = std::make_unique<experiments::GeneratorProposer>(gan::export_weights(*trainer), settings.samples);
     }
+    // A model records the J it was trained and chosen with: tables of another J do not score it.
+    if (!model_file.empty()) {
+      const auto* t = model->model().flatbuffer()->training();
+      const std::string here = sim::j_identity(config.sim_config());
+      if (t != nullptr && t->j_identity() != nullptr && t->j_identity()->str() != here)
+        throw Failure("model " + model_file + ": trained with J \"" + t->j_identity()->str() + "\"; this build's J is \"" + here + "\"");
+    }
+    experiments::EmergencySettings es;
+    es.top = top_option->count() > 0 ? settings.top : 5;
+    if (hedge >= es.top) throw UsageError("--hedge " + std::to_string(hedge) + ": must be less than --top (" + std::to_string(es.top) + ")");
     std::unique_ptr<sim::CachedEvaluator> evaluator;
     std::vector<std::vector<double>> tables;
     for (std::uint64_t seed : seeds)
@@ -548,15 +559,19 @@ struct QualityCmd {
         if (!evaluator) evaluator = make_evaluator(config.sim_config(), threads);
         return *evaluator;
       }));
-    experiments::EmergencySettings es;
-    es.top = top_option->count() > 0 ? settings.top : 5;
     es.seed = settings.seed;
     es.hedge = hedge;
-    if (hedge >= es.top) throw UsageError("--hedge " + std::to_string(hedge) + ": must be less than --top (" + std::to_string(es.top) + ")");
     json summary = experiments::emergency_quality(*model, seeds, tables, queries, es);
     summary["model"] = model_file.empty() ? run_dir : model_file;
     summary["inventory_conditioned"] = model->model().inventory_dim() > 0;
-    const double mean = summary["limited"]["model"].is_null() ? 1.0 : summary["limited"]["model"]["mean"].get<double>();
+    // --min-ratio checks the limited queries' mean, or every query's when none is limited.
+    double mean = 0;
+    if (!summary["limited"]["model"].is_null()) {
+      mean = summary["limited"]["model"]["mean"].get<double>();
+    } else {
+      for (const json& q : summary["queries"]) mean += q["model_ratio"].get<double>();
+      mean /= static_cast<double>(std::max<std::size_t>(1, summary["queries"].size()));
+    }
     if (as_json) {
       std::cout << summary.dump() << "\n";
     } else {
