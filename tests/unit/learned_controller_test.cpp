@@ -230,11 +230,17 @@ TEST(LearnedController, GroundHeightIsTheHighestBlockUnderAPoint) {
   EXPECT_EQ(g.at(5.31, 1.0), 0.0);
 }
 
-TEST(LearnedController, InputsSeeTheStepAheadOfEachPort) {
+// The ground with a wall 0.6-0.8 m ahead, 0.1 m high: the front ports' far probes land on it.
+GroundHeight wall_ahead() {
   Terrain t;
-  t.blocks = {{0.7, 0.0, 0.2, 2.0, 0.1}};  // a wall 0.6-0.8 m ahead
+  t.blocks = {{0.7, 0.0, 0.2, 2.0, 0.1}};
   GroundHeight g;
   g.set(t);
+  return g;
+}
+
+TEST(LearnedController, InputsSeeTheStepAheadOfEachPort) {
+  const GroundHeight g = wall_ahead();
   RobotState s;
   s.chassis_pos_m = {0.0, 0.0, 0.2};
   const Design d = *parse_design("lwbnlw");
@@ -252,10 +258,7 @@ TEST(LearnedController, InputsSeeTheStepAheadOfEachPort) {
 }
 
 TEST(LearnedController, AKneePolicysLimbsSeeTheirKneeLastAndTheGroundAheadBeforeIt) {
-  Terrain t;
-  t.blocks = {{0.7, 0.0, 0.2, 2.0, 0.1}};  // a wall 0.6-0.8 m ahead
-  GroundHeight g;
-  g.set(t);
+  const GroundHeight g = wall_ahead();
   RobotState s;
   s.chassis_pos_m = {0.0, 0.0, 0.2};
   for (std::size_t p = 0; p < kPortCount; ++p) {
