@@ -4,7 +4,8 @@
 # compares every design's masses and limits with the simulator's. About a minute on 2 idle cores.
 set -euo pipefail
 usage() { echo "usage: tools/check-urdf-all.sh [path/to/robogan-train]   (default: build/release/trainer/robogan-train)"; }
-case "${1:-}" in -h|--help) usage; exit 0 ;; -*) echo "check-urdf-all: unknown option $1 (see --help)" >&2; exit 2 ;; esac
+for a in "$@"; do case $a in -h|--help) usage; exit 0 ;; esac; done
+case "${1:-}" in -*) echo "check-urdf-all: unknown option $1 (see --help)" >&2; exit 2 ;; esac
 [ $# -le 1 ] || { echo "check-urdf-all: one argument at most, the robogan-train program (see --help)" >&2; exit 2; }
 T=${1:-$(cd "$(dirname "$0")/.." && pwd)/build/release/trainer/robogan-train}
 [ -x "$T" ] || { echo "check-urdf-all: $T: not built (cmake --build --preset release)" >&2; exit 1; }

@@ -32,6 +32,12 @@ shift $((OPTIND - 1))
 [[ $S =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]] ||
   { echo "compare-controllers: -s \"$S\": expected seeds and ranges such as 1001-1020,7" >&2; exit 2; }
 [ -x "$T" ] || { echo "compare-controllers: $T: no robogan-train there (build it, or pass -t)" >&2; exit 1; }
+# Before any table: a missing table costs a minute or more of simulation, so a mistyped -g or -l
+# (or the defaults, which are relative to this directory) must not start the hour of them.
+[ -f "$P" ] && [ -r "$P" ] || { echo "compare-controllers: -p $P: no policy file there" >&2; exit 1; }
+for d in "$G" "$L"; do
+  [ -d "$d" ] || { echo "compare-controllers: $d: no such ground-truth directory (mkdir it to compute the tables there, about an hour)" >&2; exit 1; }
+done
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$T" landscape --terrain-seeds "$S" --ground-truth "$G" --json >"$tmp/tripod.json"

@@ -122,7 +122,7 @@ def main():
     print(f"{'queries':<22} {'terrains':>8}  {'A':>6} {'B':>6} {'B - A':>7}  {'interval':<17} verdict")
     kinds = [g for g in result if g not in ("all", "limited")]
     for g, r in result.items():
-        if g in kinds and len(kinds) == 1:
+        if g in kinds and len(kinds) == 1 and "limited" in result and result["limited"]["queries"] == r["queries"]:
             continue  # the limited row already says it
         for label, m, n, d, iv, v in (
                 (f"{g} ({r['queries']})", r["a_mean"], r["b_mean"], r["diff"], r["interval"], r["verdict"]),

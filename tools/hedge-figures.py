@@ -15,7 +15,7 @@ import json
 import os
 import sys
 
-from robogan_tables import LETTER, Parser, Progress, executable, ratio, run_json, seeds_of, table
+from robogan_tables import LETTER, Parser, Progress, executable, ratio, run_json, same_j, seeds_of, table
 EMERGENCIES = [(t, c) for t in LETTER for c in range(4)]
 
 
@@ -57,14 +57,19 @@ def main():
     if any(h < 0 or h > 3 or h >= a.count for h in hedges):
         print(f"--hedges {a.hedges}: each must be 0-3 and less than --count ({a.count})", file=sys.stderr)
         return 2
-    rows = []
+    rows, first = [], None
     with Progress("hedge-figures", len(seeds) * len(hedges)) as progress:
         for s in seeds:
             path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
             try:
-                j = table(path, complete=True)
+                j = table(path)
             except (OSError, ValueError) as err:
                 print(f"table {path}: {err}", file=sys.stderr)
+                return 1
+            first = first or (path, j)
+            differ = same_j([first, (path, j)])
+            if differ:
+                print(differ, file=sys.stderr)
                 return 1
             optimum = max(j.values())
             fallback = {e: sum(v for d, v in j.items() if fits(d, e)) / sum(1 for d in j if fits(d, e)) for e in EMERGENCIES}

@@ -19,7 +19,7 @@ import json
 import os
 import sys
 
-from robogan_tables import Parser, Progress, executable, ratio, run_json, seeds_of, table
+from robogan_tables import Parser, Progress, executable, ratio, run_json, same_j, seeds_of, table
 
 
 def main():
@@ -44,18 +44,20 @@ def main():
     if a.jobs < 1:
         print(f"--jobs {a.jobs}: must be at least 1", file=sys.stderr)
         return 2
-    if a.top < 10:
-        print(f"--top {a.top}: must be at least 10", file=sys.stderr)
+    if not 10 <= a.top <= 4096:
+        print(f"--top {a.top}: must be 10-4096 (the designs of a table)", file=sys.stderr)
         return 2
     tables = {}
     for s in seeds:
         path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
         try:
             tables[s] = table(path)
-            if len(tables[s]) < a.top:
-                raise ValueError(f"{len(tables[s])} designs, fewer than --top {a.top}")
         except (OSError, ValueError) as err:
             print(f"table {path}: {err}", file=sys.stderr)
+            return 1
+        differ = same_j([(os.path.join(a.ground_truth, f"exhaustive-seed{seeds[0]}-e2.csv"), tables[seeds[0]]), (path, tables[s])])
+        if differ:
+            print(differ, file=sys.stderr)
             return 1
 
     def measure(job):

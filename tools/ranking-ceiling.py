@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """What ranking by a second, independent measurement of J reaches, beside the model's answers.
 
-Reads a `robogan-train quality --json` file (the model's queries: terrain, limits, the model's
+Reads a `robogan-train quality --limits FILE|random --json` file (the model's queries: terrain, limits, the model's
 ratio), the exhaustive tables of the one J (2 episodes, `exhaustive-seed<N>-e2.csv`) and, for
 the same terrains, tables of the 4-episode J (`exhaustive --episodes 4 --out
 exhaustive-seed<N>-e4.csv`: the mirror pairs started 5 cm to either side, which share no episode
@@ -19,7 +19,7 @@ import json
 import os
 import sys
 
-from robogan_tables import LETTER, Parser, quality_queries, quality_settings, ratio, table, worst_tenth
+from robogan_tables import LETTER, Parser, quality_queries, quality_settings, ratio, same_j, table, worst_tenth
 
 
 def limits_of(text):
@@ -34,6 +34,21 @@ def limits_of(text):
 
 def feasible(design, limits):
     return all(design.count(LETTER[t]) <= n for t, n in limits.items())
+
+
+def summarise(rows, top, near):
+    """Means and worst tenths of the model's and the oracle's ratios over rows (and, with near, the
+    near-optimal counts)."""
+    def mean(key):
+        return sum(r[key] for r in rows) / len(rows)
+    out = {"queries": len(rows), "model_mean": mean("model_ratio"), "model_worst_tenth": worst_tenth([r["model_ratio"] for r in rows]),
+           "oracle_mean": mean("oracle_ratio"), "oracle_worst_tenth": worst_tenth([r["oracle_ratio"] for r in rows])}
+    if near is not None:
+        def half_held(key):
+            return sum(1 for r in rows if r[key] >= min(top, r["all_near"]) / 2) / len(rows)
+        out.update(near_m=near, oracle_near_mean=mean("oracle_near"), model_near_mean=mean("model_near"),
+                   all_near_mean=mean("all_near"), oracle_half_held=half_held("oracle_near"), model_half_held=half_held("model_near"))
+    return out
 
 
 def main():
@@ -69,11 +84,18 @@ def main():
             if not os.path.exists(second):
                 tables[s] = None
                 continue
+            first = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
             try:
-                tables[s] = (table(os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv"), complete=True),
-                             table(second, complete=True))
+                tables[s] = (table(first), table(second))
             except (OSError, ValueError) as err:
                 print(f"terrain {s}: {err}", file=sys.stderr)
+                return 1
+            # One J throughout, and the second measurement of that J (its other starts) only.
+            seen = next(t for t in tables if tables[t])
+            differ = (same_j([(f"exhaustive-seed{seen}-e2.csv", tables[seen][0]), (first, tables[s][0])])
+                      or same_j([(first, tables[s][0]), (second, tables[s][1])], episodes_apart=True))
+            if differ:
+                print(f"terrain {s}: {differ}", file=sys.stderr)
                 return 1
         if tables[s] is None:
             continue
@@ -85,6 +107,11 @@ def main():
             return 1
         within = [d for d in j if feasible(d, limits)]
         optimum = max(j[d] for d in within)
+        scored = q.get("constrained_optimum_m")
+        if isinstance(scored, (int, float)) and abs(scored - max(0.0, optimum)) > 1e-6:
+            print(f"--quality {a.quality}: terrain {s}: scored against an optimum of {scored:.3f} m, the table's is "
+                  f"{optimum:.3f} m: made with other tables", file=sys.stderr)
+            return 1
         picks = sorted(within, key=lambda d: -j_second[d])[: a.top]
         oracle = ratio(max(j[d] for d in picks), optimum)
         row = {"terrain_seed": s, "kind": q["kind"], "limits": q["limits"], "model_ratio": q["model_ratio"],
@@ -102,32 +129,26 @@ def main():
         print(f"--independent {a.independent}: no exhaustive-seed<N>-e4.csv for the terrains of {a.quality}", file=sys.stderr)
         return 1
     seeds = sorted({r["terrain_seed"] for r in rows})
-    summary = {"terrains": seeds, "queries": len(rows), "top": a.top,
-               "model_mean": sum(r["model_ratio"] for r in rows) / len(rows),
-               "model_worst_tenth": worst_tenth([r["model_ratio"] for r in rows]),
-               "oracle_mean": sum(r["oracle_ratio"] for r in rows) / len(rows),
-               "oracle_worst_tenth": worst_tenth([r["oracle_ratio"] for r in rows])}
-    if a.near is not None:
-        def half_held(key):
-            return sum(1 for r in rows if r[key] >= min(a.top, r["all_near"]) / 2) / len(rows)
-        summary.update(near_m=a.near, oracle_near_mean=sum(r["oracle_near"] for r in rows) / len(rows),
-                       model_near_mean=sum(r["model_near"] for r in rows) / len(rows),
-                       all_near_mean=sum(r["all_near"] for r in rows) / len(rows),
-                       oracle_half_held=half_held("oracle_near"), model_half_held=half_held("model_near"))
+    # As quality counts them: the queries with every module available apart from the limited ones.
+    groups = {}
+    for name, members in (("all", [r for r in rows if not r["limits"]]), ("limited", [r for r in rows if r["limits"]])):
+        if members:
+            groups[name] = summarise(members, a.top, a.near)
     if a.json:
-        print(json.dumps({**summary, "rows": rows}))
+        print(json.dumps({"terrains": seeds, "queries": len(rows), "top": a.top, "groups": groups, "rows": rows}))
         return 0
     print(f"terrain  queries  model   oracle   (best of the top {a.top} over the table's optimum within the limits)")
     for s in seeds:
         mine = [r for r in rows if r["terrain_seed"] == s]
         print(f"{s:7d}  {len(mine):7d}  {sum(r['model_ratio'] for r in mine) / len(mine):.3f}   "
               f"{sum(r['oracle_ratio'] for r in mine) / len(mine):.3f}")
-    print(f"all      {len(rows):7d}  {summary['model_mean']:.3f}   {summary['oracle_mean']:.3f}   "
-          f"(worst tenth: model {summary['model_worst_tenth']:.3f}, oracle {summary['oracle_worst_tenth']:.3f})")
-    if a.near is not None:
-        print(f"within {a.near:g} m of the optimum, per query: model {summary['model_near_mean']:.2f}, oracle "
-              f"{summary['oracle_near_mean']:.2f} of its top {a.top}, all {summary['all_near_mean']:.2f}; queries with at "
-              f"least half of min({a.top}, all): model {summary['model_half_held']:.2f}, oracle {summary['oracle_half_held']:.2f}")
+    for name, g in groups.items():
+        print(f"{name:<8} {g['queries']:7d}  {g['model_mean']:.3f}   {g['oracle_mean']:.3f}   "
+              f"(worst tenth: model {g['model_worst_tenth']:.3f}, oracle {g['oracle_worst_tenth']:.3f})")
+        if a.near is not None:
+            print(f"  within {a.near:g} m of the optimum, per query: model {g['model_near_mean']:.2f}, oracle "
+                  f"{g['oracle_near_mean']:.2f} of its top {a.top}, all {g['all_near_mean']:.2f}; queries with at "
+                  f"least half of min({a.top}, all): model {g['model_half_held']:.2f}, oracle {g['oracle_half_held']:.2f}")
     return 0
 
 

@@ -4,6 +4,7 @@ import argparse
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -40,40 +41,83 @@ def seeds_of(text):
 
 def executable(path, what):
     """None when path is a program that can run, else the one-line complaint."""
-    if os.sep not in path and shutil.which(path):
-        return None
+    if os.sep not in path:  # run as a command: looked up on PATH only, never in this directory
+        return None if shutil.which(path) else f"{what} {path}: no such program on PATH (./{path} for one here)"
     return None if os.path.isfile(path) and os.access(path, os.X_OK) else f"{what} {path}: not an executable program"
 
 
-def table(path, complete=False):
-    """J (m) by design of an exhaustive table `robogan-train exhaustive` wrote; ValueError naming
-    the row on a damaged one (as robogan-train refuses it); complete: all 4096 designs."""
-    j = {}
-    with open(path) as f:
-        for number, line in enumerate(f, 1):
-            line = line.rstrip("\r\n")
-            if not line or line.startswith("#") or line.startswith("rank"):
-                continue
-            fields = line.split(",")
-            if len(fields) < 3:
-                raise ValueError(f"line {number}: not rank,design,J")
-            design, value = fields[1], fields[2]
-            if len(design) != 6 or not set(design) <= DESIGN_LETTERS:
-                raise ValueError(f"line {number}: {design[:20]!r} is not a design")
-            try:
-                x = float(value)
-            except ValueError:
-                x = math.nan
-            if not math.isfinite(x):
-                raise ValueError(f"line {number}: {value[:20]!r} is not a J in metres")
-            if design in j:
-                raise ValueError(f"line {number}: {design} appears twice")
-            j[design] = x
+# A table's stop reasons, as robogan-train writes them (sim::stop_reason_name); a failed worker's
+# row holds no J.
+STOPS = {"time_up", "flipped", "off_course", "stuck", "exploded", "worker_failed"}
+MAX_PLAUSIBLE_J_M = 1000.0  # sim::kMaxPlausibleJ_m: beyond it a row is damage, not a distance
+IDENTITY_PREFIX = "# j: "
+
+
+class Table(dict):
+    """J (m) by design, and .identity: the J it holds, from the table's "# j: ..." line."""
+    identity = ""
+
+
+def table(path):
+    """An exhaustive table `robogan-train exhaustive` wrote, all 4096 designs; ValueError naming
+    the line on a damaged one, as robogan-train refuses it, and on one of no recorded J (which
+    robogan-train recomputes rather than reads)."""
+    j = Table()
+    with open(path, newline="") as f:
+        text = f.read()
+    if text and not text.endswith("\n"):
+        raise ValueError("its last line has no end (cut short)")
+    lines = text.replace("\r", "").split("\n")
+    if not lines[0].startswith(IDENTITY_PREFIX):
+        raise ValueError('no "# j: ..." first line: a table of an unrecorded J (robogan-train recomputes it)')
+    j.identity = lines[0][len(IDENTITY_PREFIX):]
+    for number, line in enumerate(lines[1:], 2):
+        if not line or line.startswith("rank"):
+            continue
+        fields = line.split(",")
+        if len(fields) != 5:
+            raise ValueError(f"line {number}: not rank,design,distance_m,stop,sim_time_s")
+        _, design, value, stop, sim_time = fields
+        if len(design) != 6 or not set(design) <= DESIGN_LETTERS:
+            raise ValueError(f"line {number}: {design[:20]!r} is not a design")
+        x, t = number_of(value), number_of(sim_time)
+        if not (math.isfinite(x) and abs(x) <= MAX_PLAUSIBLE_J_M):
+            raise ValueError(f"line {number}: {value[:20]!r} is not a J in metres")
+        if stop not in STOPS:
+            raise ValueError(f"line {number}: stop {stop[:20]!r} is not a stop reason")
+        if stop == "worker_failed":
+            raise ValueError(f"line {number}: design {design} holds no J (its worker failed)")
+        if not (math.isfinite(t) and t >= 0):
+            raise ValueError(f"line {number}: sim_time_s {sim_time[:20]!r} is not a time in seconds")
+        if design in j:
+            raise ValueError(f"line {number}: {design} appears twice")
+        j[design] = x
     if not j:
         raise ValueError("no designs in it")
-    if complete and len(j) != 4096:
+    if len(j) != 4096:
         raise ValueError(f"{len(j)} designs, not 4096")
     return j
+
+
+def number_of(text):
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def same_j(tables, episodes_apart=False):
+    """None when every table holds one J, else the complaint naming two that differ; with
+    episodes_apart, J of another episode count (the tables of --episodes 4) counts as the same."""
+    def key(t):
+        return re.sub(r"\b\d+ episodes\b", "N episodes", t.identity) if episodes_apart else t.identity
+    first = None
+    for name, t in tables:
+        if first is None:
+            first = (name, t)
+        elif key(t) != key(first[1]):
+            return f'{name} holds J of "{t.identity}", {first[0]} of "{first[1].identity}": tables of one J only'
+    return None
 
 
 def ratio(value, optimum):

@@ -79,9 +79,25 @@ import json, sys
 g = json.load(open(sys.argv[1]))["groups"]
 assert g["limited"]["queries"] == 12 and g["file"]["queries"] == 15, g
 ' "$dir/out" && ok || bad "file-all-line: $(cat "$dir/out")"
+# A limits file of "all" lines only (every module available): no limited row, so the file's own row
+# is shown; it was left out as if a limited row said it.
+python3 -c '
+import json, sys
+json.dump({"queries": [{"terrain_seed": t, "kind": "file", "limits": "", "model_ratio": 0.5} for t in range(1, 11)]},
+          open(sys.argv[1], "w"))
+' "$dir/unlimited.json"
+check unlimited-text 0 "" -- python3 "$R" "$dir/unlimited.json" "$dir/unlimited.json"
+grep -q "^file (10) .* within noise$" "$dir/out" && ok || bad "unlimited-text: $(cat "$dir/out")"
 python3 -c '
 import sys; sys.path.insert(0, sys.argv[1])
-from robogan_tables import worst_tenth, seeds_of
+from robogan_tables import executable, worst_tenth, seeds_of
+import os, tempfile
+# A bare name is a command, run from PATH only: a program of that name here does not count.
+with tempfile.TemporaryDirectory() as d:
+    os.chdir(d)
+    open("robogan-here", "w").close(); os.chmod("robogan-here", 0o755)
+    assert "no such program on PATH (./robogan-here" in executable("robogan-here", "--robogan"), "a bare name here was taken"
+    assert executable("./robogan-here", "--robogan") is None and executable("sh", "--robogan") is None
 assert abs(worst_tenth([0.1 * k for k in range(15)]) - 0.05) < 1e-12, worst_tenth([0.1 * k for k in range(15)])
 try:
     seeds_of("1001,1001-1002"); sys.exit("a seed twice was taken")

@@ -19,13 +19,22 @@ check no-arguments 2 "the following arguments are required" -- python3 "$R"
 mkdir "$dir/empty" && printf '# j: made up\nrank,design,distance_m,stop,sim_time_s\n' >"$dir/empty/exhaustive-seed1001-e2.csv"
 check header-only-table 1 "no designs in it" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir/empty" --terrain-seeds 1001 --top 10
 
-# A table of 20 designs with made-up J, 20 m down to 1 m (the tool trusts the table for E = 2 and
-# re-measures the rest). The oracle's 10 of the 20 are the best by the other starts' J: whether
-# they hold the table's best decides its ratio, so picking the wrong half shows.
+# A table whose 20 best designs have made-up J, 20 m down to 1 m, the rest 0 m (the tool trusts
+# the table for E = 2 and re-measures the rest). The oracle's 10 of the 20 are the best by the
+# other starts' J: whether they hold the table's best decides its ratio, so picking the wrong half shows.
 designs="wwwwww bbbbbb llllll wnwnwn bwbwbw lwlwlw wwbbww nwwwww bbwwbb lblblb nnwwww llwwll bwwwwb wlwlwl nbnbnb lnlnln wwnnww bnwwnb wbwbwb lwwwwl"
 { echo "# j: made up for the test"; echo "rank,design,distance_m,stop,sim_time_s"
-  k=1; for d in $designs; do echo "$k,$d,$((21 - k)).0,time_up,20.000"; k=$((k + 1)); done; } >"$dir/exhaustive-seed1001-e2.csv"
-check short-table 1 "fewer than --top 30" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 30
+  k=1; for d in $designs; do echo "$k,$d,$((21 - k)).0,time_up,20.000"; k=$((k + 1)); done
+  python3 -c '
+import itertools, sys
+top = set(sys.argv[1].split())
+rest = ["".join(t) for t in itertools.product("nlwb", repeat=6) if "".join(t) not in top]
+print("\n".join(f"{21 + k},{d},0.0,time_up,20.000" for k, d in enumerate(rest)))' "$designs"; } >"$dir/exhaustive-seed1001-e2.csv"
+check big-top 2 "--top 5000: must be 10-4096" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 5000
+head -30 "$dir/exhaustive-seed1001-e2.csv" >"$dir/empty/exhaustive-seed1001-e2.csv"
+check short-table 1 "28 designs, not 4096" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir/empty" --terrain-seeds 1001 --top 20
+{ echo "# j: another simulator"; tail -n +2 "$dir/exhaustive-seed1001-e2.csv"; } >"$dir/exhaustive-seed1002-e2.csv"
+check other-j 1 'exhaustive-seed1002-e2.csv holds J of "another simulator"' -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001-1002 --top 20
 check not-robogan-train 1 "printed no JSON" -- python3 "$R" --robogan-train /bin/true --ground-truth "$dir" --terrain-seeds 1001 --top 20
 for e in 2 4; do
   check run-e$e 0 "" -- python3 "$R" --robogan-train "$T" --ground-truth "$dir" --terrain-seeds 1001 --top 20 --episodes $e --json
@@ -38,6 +47,7 @@ python3 - "$dir" <<'PY' && ok || bad "figures differ from eval's"
 import json, sys
 d = sys.argv[1]
 table = {l.split(",")[1]: float(l.split(",")[2]) for l in open(f"{d}/exhaustive-seed1001-e2.csv") if l[0].isdigit()}
+table = {k: v for k, v in table.items() if v > 0}  # the 20 re-measured
 ev = {}
 for line in open(f"{d}/eval.txt"):
     design, n, js = line.split(" ", 2)

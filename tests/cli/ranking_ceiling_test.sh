@@ -16,12 +16,12 @@ d = sys.argv[1]
 designs = ["".join(p) for p in itertools.product("nlwb", repeat=6)]
 j2 = {x: 1.0 for x in designs} | {"wwwwww": 10.0, "wwwwwn": 9.0}
 j4 = {x: 0.0 for x in designs} | {"bbbbbb": 8.0, "wwwwwn": 7.0, "wwwwww": 6.0}
-for name, j in (("e2/exhaustive-seed7-e2.csv", j2), ("e4/exhaustive-seed7-e4.csv", j4)):
+for name, j, e in (("e2/exhaustive-seed7-e2.csv", j2, 2), ("e4/exhaustive-seed7-e4.csv", j4, 4)):
     with open(f"{d}/{name}", "w") as f:
-        f.write("# j: made up for the test\nrank,design,distance_m,stop,sim_time_s\n")
+        f.write(f"# j: made up, {e} episodes x 20 s\nrank,design,distance_m,stop,sim_time_s\n")
         for k, x in enumerate(sorted(designs, key=lambda x: -j[x])):
             f.write(f"{k + 1},{x},{j[x]},time_up,20.000\n")
-queries = [{"terrain_seed": 7, "kind": "all", "limits": "", "model_ratio": 0.5,
+queries = [{"terrain_seed": 7, "kind": "all", "limits": "", "model_ratio": 0.5, "constrained_optimum_m": 10.0,
             "designs": [{"design": "bbbbbb", "j_m": 1.0}, {"design": "wwwwww", "j_m": 10.0}]},
            {"terrain_seed": 7, "kind": "one-short", "limits": "legwheel=0", "model_ratio": 0.25},
            {"terrain_seed": 8, "kind": "all", "limits": "", "model_ratio": 0.0}]  # no second table: left out
@@ -36,7 +36,11 @@ d = json.load(open(sys.argv[1]))
 assert d["terrains"] == [7] and d["queries"] == 2, d
 got = [(r["limits"], r["oracle_ratio"], r["model_ratio"]) for r in d["rows"]]
 assert got == [("", 0.1, 0.5), ("legwheel=0", 0.9, 0.25)], got
-assert abs(d["oracle_mean"] - 0.5) < 1e-12 and abs(d["model_mean"] - 0.375) < 1e-12, d
+# Summed apart, as quality does: every module available, and limited.
+g = d["groups"]
+assert g["all"]["queries"] == 1 and g["limited"]["queries"] == 1, g
+assert g["all"]["oracle_mean"] == 0.1 and g["all"]["model_mean"] == 0.5, g
+assert g["limited"]["oracle_mean"] == 0.9 and g["limited"]["model_worst_tenth"] == 0.25, g
 ' "$dir/out" && ok || bad "top 1: $(cat "$dir/out")"
 check top-3 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3 --json
 python3 -c '
@@ -53,7 +57,9 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 got = [(r["oracle_near"], r["model_near"], r["all_near"]) for r in d["rows"]]
 assert got == [(2, 1, 2), (2, 0, 2)], got
-assert d["oracle_half_held"] == 1.0 and d["model_half_held"] == 0.5 and d["model_near_mean"] == 0.5, d
+g = d["groups"]
+assert g["all"]["oracle_half_held"] == 1.0 and g["all"]["model_half_held"] == 1.0 and g["all"]["model_near_mean"] == 1, g
+assert g["limited"]["model_half_held"] == 0.0 and g["limited"]["model_near_mean"] == 0, g
 ' "$dir/out" && ok || bad "near: $(cat "$dir/out")"
 # Only the model's first K designs count, as the oracle's: with K = 1 its first is bbbbbb (1 m).
 check near-top-1 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 1 --near 1 --json
@@ -63,7 +69,8 @@ d = json.load(open(sys.argv[1]))
 assert [r["model_near"] for r in d["rows"]] == [0, 0], d["rows"]
 ' "$dir/out" && ok || bad "near, top 1: $(cat "$dir/out")"
 check near-text 0 "" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3 --near 1
-grep -qF "queries with at least half of min(3, all): model 0.50, oracle 1.00" "$dir/out" && ok || bad "near text: $(cat "$dir/out")"
+grep -qF "queries with at least half of min(3, all): model 0.00, oracle 1.00" "$dir/out" && grep -q "^limited        1  0.250   1.000" "$dir/out" &&
+  ok || bad "near text: $(cat "$dir/out")"
 check bad-near 2 "--near -1.0: must be a distance" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --near -1
 check bad-top 2 "--top 0" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 0
 check no-second-tables 1 "no exhaustive-seed<N>-e4.csv" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e2"
@@ -74,6 +81,20 @@ python3 -c 'import json, sys; q = json.load(open(sys.argv[1])); q["top"] = 10; j
 check other-top 2 "--top 3: $dir/top10.json was made with --top 10" -- python3 "$R" --quality "$dir/top10.json" --ground-truth "$dir/e2" --independent "$dir/e4" --top 3
 echo '{"queries": 5}' >"$dir/bad.json"
 check bad-quality 1 "bad.json: not a quality --json file" -- python3 "$R" --quality "$dir/bad.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+# Tables of another J, or a quality file scored against other tables, are no comparison.
+python3 -c 'import json, sys; q = json.load(open(sys.argv[1])); q["queries"][0]["constrained_optimum_m"] = 12.5; json.dump(q, open(sys.argv[2], "w"))' "$dir/q.json" "$dir/other.json"
+check other-optimum 1 "scored against an optimum of 12.500 m, the table's is 10.000 m" -- python3 "$R" --quality "$dir/other.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+cp "$dir/e4/exhaustive-seed7-e4.csv" "$dir/keep.csv"
+sed -i '1s/.*/# j: another simulator, 4 episodes x 20 s/' "$dir/e4/exhaustive-seed7-e4.csv"
+check other-j 1 'holds J of "another simulator, 4 episodes x 20 s"' -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+sed -i '1d' "$dir/e4/exhaustive-seed7-e4.csv"
+check no-identity 1 'no "# j: ..." first line' -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+cp "$dir/keep.csv" "$dir/e4/exhaustive-seed7-e4.csv"
+sed '5s/time_up/worker_failed/' "$dir/keep.csv" >"$dir/e4/exhaustive-seed7-e4.csv"
+check failed-worker 1 "holds no J (its worker failed)" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+head -c -1 "$dir/keep.csv" >"$dir/e4/exhaustive-seed7-e4.csv"
+check cut-short 1 "its last line has no end (cut short)" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4"
+cp "$dir/keep.csv" "$dir/e4/exhaustive-seed7-e4.csv"
 head -100 "$dir/e4/exhaustive-seed7-e4.csv" >"$dir/short.csv" && mv "$dir/short.csv" "$dir/e4/exhaustive-seed7-e4.csv"
 check short-table 1 "terrain 7: 98 designs, not 4096" -- python3 "$R" --quality "$dir/q.json" --ground-truth "$dir/e2" --independent "$dir/e4"
 echo "ranking-ceiling: $pass passed, $fail failed"

@@ -16,6 +16,11 @@ check compare-unknown-long 2 "unknown option --bogus" -- "$root/tools/compare-co
 check compare-unknown-short 2 "unknown option -x" -- "$root/tools/compare-controllers.sh" -x
 check compare-help-last 0 "" -- "$root/tools/compare-controllers.sh" --json --help
 check compare-bad-seeds 2 '-s "abc": expected seeds and ranges' -- "$root/tools/compare-controllers.sh" -s abc
+check urdf-help-last 0 "" -- "$root/tools/check-urdf-all.sh" "$root/build/release/trainer/robogan-train" --help
+check compare-no-policy 1 "-p $dir/none.rgc: no policy file there" -- "$root/tools/compare-controllers.sh" -t /bin/true -p "$dir/none.rgc"
+: >"$dir/p.rgc"
+check compare-no-tables 1 "$dir/gt: no such ground-truth directory" -- "$root/tools/compare-controllers.sh" -t /bin/true -p "$dir/p.rgc" -g "$dir/gt" -l "$dir"
+check compare-no-learned-tables 1 "$dir/gtl: no such ground-truth directory" -- "$root/tools/compare-controllers.sh" -t /bin/true -p "$dir/p.rgc" -g "$dir" -l "$dir/gtl"
 check cross-bad-preset 2 "nosuch: not a field-computer preset" -- "$root/tools/cross-test.sh" nosuch
 check cross-help-last 0 "" -- "$root/tools/cross-test.sh" nosuch --help
 check cross-unknown-option 2 "unknown option -x" -- "$root/tools/cross-test.sh" -x
