@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "robogan/cli_errors.hpp"
+#include "robogan/json_output.hpp"
 
 namespace robogan::cli {
 

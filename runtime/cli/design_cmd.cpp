@@ -267,7 +267,7 @@ struct DesignCmd {
                {"modules", inventory->modules.size()},
                {"excluded", excluded}};
       }
-      std::cout << json{{"model", lm->path},
+      std::cout << json_text(json{{"model", lm->path},
                         {"inventory", inv},
                         {"terrain", terrain_seed ? json(*terrain_seed) : json(terrain_file)},
                         {"limits", lim},
@@ -281,8 +281,7 @@ struct DesignCmd {
                         {"fallbacks", stats.fallbacks},
                         {"feasible_mass", stats.feasible_mass},
                         {"prior_weight_m", by_head ? json(stats.prior_weight_m) : json(nullptr)},
-                        {"timing_us", timing_us}}
-                       .dump()
+                        {"timing_us", timing_us}})
                 << "\n";
       return;
     }

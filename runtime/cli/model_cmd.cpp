@@ -123,7 +123,7 @@ void register_model_commands(CLI::App& app) {
   info->callback([s] {
     const auto m = read_model(s->info_file);
     if (m->status != runtime::Status::kOk) throw Failure(m->error);
-    if (s->info_json) std::cout << model_json(*m).dump() << "\n";
+    if (s->info_json) std::cout << json_text(model_json(*m)) << "\n";
     else print_info(*m);
   });
 
@@ -134,9 +134,8 @@ void register_model_commands(CLI::App& app) {
     const auto m = read_model(s->verify_file);
     const bool ok = m->status == runtime::Status::kOk;
     if (s->verify_json) {
-      std::cout << json{{"file", m->path}, {"valid", ok}, {"status", runtime::status_name(m->status)},
-                        {"detail", ok ? "" : m->error}}
-                       .dump()
+      std::cout << json_text(json{{"file", m->path}, {"valid", ok}, {"status", runtime::status_name(m->status)},
+                        {"detail", ok ? "" : m->error}})
                 << "\n";
     } else if (ok) {
       std::printf("%s: valid (%zu bytes, CRC32 %08x, schema version %u)\n", m->path.c_str(), m->size, m->model.crc32(),
@@ -154,10 +153,9 @@ void register_model_commands(CLI::App& app) {
     if (s->install_dir.empty()) s->install_dir = default_model_dir();
     const Installed done = install_model(s->install_file, s->install_dir);
     if (s->install_json) {
-      std::cout << json{{"installed", done.path},
+      std::cout << json_text(json{{"installed", done.path},
                         {"previous", done.previous.empty() ? json() : json(done.previous)},
-                        {"already_installed", done.already}}
-                       .dump()
+                        {"already_installed", done.already}})
                 << "\n";
     } else {
       std::printf("%s %s%s%s\n", done.already ? "already installed as" : "installed", done.path.c_str(),

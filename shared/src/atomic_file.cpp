@@ -9,7 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <utility>
 
 namespace robogan {
@@ -30,13 +29,20 @@ std::optional<std::string> read_file(const std::string& path, std::string* error
     if (error) *error = path + ": cannot open: " + std::strerror(errno);
     return std::nullopt;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    if (text.size() + static_cast<std::size_t>(in.gcount()) > kMaxReadBytes) {
+      if (error) *error = path + ": more than " + byte_size_text(kMaxReadBytes) + " (no input of robogan is that large); not read";
+      return std::nullopt;
+    }
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) {
     if (error) *error = path + ": read error";
     return std::nullopt;
   }
-  return ss.str();
+  return text;
 }
 
 std::optional<std::string> read_file(const std::string& path, std::string* error, std::uintmax_t max_bytes) {

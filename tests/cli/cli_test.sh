@@ -211,5 +211,23 @@ rough = cells[0.2]["mean_j_m"]
 assert cells[0.2]["best"] == max(rough, key=rough.get)
 PY
 
+# A file name is any bytes: --json says it (the byte that is not UTF-8 as U+FFFD) instead of
+# failing after the work is done.
+check non-utf8-name 0 "" -- "$T" terrain --seed 5 --out "$dir/caf"$'\xe9'".json" --json
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1], encoding="utf-8")); assert d["file"].endswith("caf\ufffd.json"), d' "$dir/out" &&
+  [ -f "$dir/caf"$'\xe9'".json" ] && ok || bad "non-UTF-8 name: $(cat "$dir/out")"
+# A short option is an option too: `--out -h` is a usage error, not a file named -h.
+check value-is-short-option 2 '"-h" is an option: the value is missing' -- env -C "$dir" "$T" terrain --seed 1 --out -h
+[ ! -e "$dir/-h" ] && ok || bad "terrain wrote a file named -h"
+# An endless input is refused once it passes what any input of robogan could be, not read until
+# the memory runs out.
+check endless-input 1 "/dev/zero: more than 256 MiB" -- "$T" quality --model /dev/zero --limits random --ground-truth "$dir" --terrain-seeds 1001
+# A reader that goes early keeps nothing from being written: the CSV is there, and the lost
+# output is a failure (exit 1, said), not a death by SIGPIPE.
+"$T" exhaustive --terrain-seed 7 --duration 0.1 --episodes 1 --top 0 --threads 2 --out "$dir/early.csv" 2>"$dir/early.err" | head -1 >/dev/null
+rc=${PIPESTATUS[0]}
+[ "$rc" -eq 1 ] && grep -q "cannot write standard output" "$dir/early.err" && [ "$(wc -l <"$dir/early.csv")" -eq 4098 ] && ok ||
+  bad "exhaustive | head: exit $rc, $(wc -l <"$dir/early.csv" 2>/dev/null) lines in the CSV, stderr: $(cat "$dir/early.err")"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -13,6 +13,8 @@ check bad-seeds 2 "--terrain-seeds" -- "$T" experiment --quick --out "$dir/x" --
 check bad-controller 2 "--controller" -- "$T" experiment --quick --out "$dir/x" --controller neural
 check no-out 2 "--out" -- "$T" experiment --quick
 check bad-train-seeds 2 "--train-seeds" -- "$T" experiment --quick --out "$dir/x" --train-seeds 0
+# Its training seeds are kept as JSON numbers, exact to 2^53: a larger seed failed after training.
+check seed-too-large 2 "--seed: Value 18446744073709551615 not in range" -- "$T" experiment --quick --out "$dir/x" --seed 18446744073709551615
 check zero-iterations 2 "--iterations" -- "$T" experiment --quick --out "$dir/x" --iterations 0
 check validation-is-test 2 "also a test terrain" -- "$T" experiment --quick --out "$dir/x" --validation-seeds 1002
 

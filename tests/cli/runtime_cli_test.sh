@@ -321,5 +321,13 @@ check terrain-format-type 1 '"format" must be "robogan-terrain"' -- "$R" design 
 printf '{"format": "robogan-terrain", "version": 4294967297, "blocks": []}' >"$dir/version-wraps.json"
 check terrain-version-wraps 1 'unsupported "version"' -- "$R" design "${M[@]}" --terrain "$dir/version-wraps.json"
 
+# A file name is any bytes: --json names it (the byte that is not UTF-8 as U+FFFD), and a valid
+# model stays valid, where the JSON writer threw and verify called it a failure.
+cp "$dir/m1.rgm" "$dir/mod"$'\xe9'"l.rgm"
+check non-utf8-verify 0 "" -- "$R" model verify --json "$dir/mod"$'\xe9'"l.rgm"
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1], encoding="utf-8")); assert d["valid"] and d["file"].endswith("mod\ufffdl.rgm"), d' "$dir/out" &&
+  ok || bad "non-UTF-8 model name: $(cat "$dir/out")"
+check non-utf8-design 0 "" -- "$R" design --model "$dir/mod"$'\xe9'"l.rgm" --terrain-seed 1 --json
+
 echo "runtime cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -220,5 +220,14 @@ check limits-no-gt 2 "--ground-truth" -- "$T" quality --model "$dir/cv.rgm" --te
 check model-no-limits 2 "--model needs --limits" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001
 check quality-nothing 2 "--run-dir" -- "$T" quality --terrain-seeds 2001
 
+# An option left without its value (`--run-dir $UNSET --resume`) is a usage error: CLI11 took the
+# next option as the value, and a fresh run started in ./--resume.
+check value-is-option 2 '"--resume" is an option: the value is missing' -- env -C "$dir" "$T" train --config "$dir/tiny.json" --run-dir --resume
+[ ! -e "$dir/--resume" ] && ok || bad "a run was started in ./--resume"
+# Files in a directory of no run are someone's own: never removed by a fresh run there.
+mkdir "$dir/mine" && echo kept >"$dir/mine/best.bin"
+check not-a-run-dir 2 "run dir $dir/mine holds best.bin but no run (no config.json)" -- "$T" train --config "$dir/tiny.json" --run-dir "$dir/mine" --threads 1
+[ "$(cat "$dir/mine/best.bin")" = kept ] && ok || bad "train removed the best.bin of a directory of no run"
+
 echo "train_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

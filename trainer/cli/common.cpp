@@ -243,7 +243,11 @@ void load_controller_of(const gan::TrainConfig& config, const std::string& file,
 std::vector<std::string> iteration_rows_up_to(const std::string& path, int up_to, int from) {
   std::vector<std::string> rows;
   std::string err;
-  std::istringstream in(read_file(path, &err).value_or(""));
+  auto text = read_file(path, &err);
+  // Missing: no rows yet. There but unreadable (too large, no permission): never taken for no
+  // rows, which the caller would write back as the whole file.
+  if (!text && fs::exists(path)) throw Failure("metrics " + err);
+  std::istringstream in(text.value_or(""));
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "robogan/cli_errors.hpp"
+#include "robogan/json_output.hpp"
 #include "robogan/dir_lock.hpp"
 #include "robogan/terrain.hpp"
 #include "robogan/terrain_file.hpp"

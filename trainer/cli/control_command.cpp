@@ -246,7 +246,7 @@ struct ControlTrainCmd {
                           {"elites", {{"training", state.elites.training.size()}, {"validation", state.elites.validation.size()}}},
                           {"policy", (dir / "policy.rgc").string()},
                           {"stopped", stopped}};
-    if (as_json) std::cout << summary.dump() << "\n";
+    if (as_json) std::cout << json_text(summary) << "\n";
     else if (!stopped)
       std::printf("%d iterations, %llu episodes, %.0f s; best validation %.3f m at iteration %d -> %s\n", state.iteration,
                   static_cast<unsigned long long>(state.episodes), state.wall_s, state.best_validation_m, state.best_iteration,
@@ -355,7 +355,7 @@ struct ControlPlotCmd {
     const json summary = {{"learning_curve", (out / "learning-curve.png").string()},
                           {"trajectories", (out / "trajectories.png").string()},
                           {"episodes", drawn}};
-    if (as_json) std::cout << summary.dump() << "\n";
+    if (as_json) std::cout << json_text(summary) << "\n";
     else
       for (const auto& e : drawn)
         std::printf("%s %-8s %7.3f m  %s\n", e["design"].get<std::string>().c_str(), e["controller"].get<std::string>().c_str(),

@@ -47,7 +47,10 @@ struct ExperimentCmd {
                       std::to_string(experiments::kSuiteIterations) + "; --quick: 6)")
         ->check(CLI::Range(1, 100000));
     c->add_option("--runs", runs, "independent runs per method and terrain (default 20; --quick: 2)")->check(CLI::Range(1, 1000));
-    c->add_option("--seed", seed, "seed of every random choice of the suite");
+    // Training seed k is this + k, kept in each run's config.json as a JSON number, exact to 2^53:
+    // beyond, a run could never be read back, and would fail only after its training.
+    c->add_option("--seed", seed, "seed of every random choice of the suite (0 to 2^53 - 100)")
+        ->check(CLI::Range(std::uint64_t{0}, (std::uint64_t{1} << 53) - 100));
     c->add_option("--threads", threads, "simulation worker processes (default: one per core)")->check(CLI::Range(1, 256));
     add_mpi_options(c);
     c->add_flag("--json", as_json, "print the summary as JSON");
@@ -71,7 +74,7 @@ struct ExperimentCmd {
     const fs::path dir(out);
     const experiments::SuiteResult r = experiments::run_suite(s, dir, ground_truth.empty() ? dir / "ground-truth" : fs::path(ground_truth));
     if (as_json) {
-      std::cout << r.summary.dump() << "\n";
+      std::cout << json_text(r.summary) << "\n";
       return;
     }
     std::printf("%-18s %14s %10s %14s %10s %12s\n", "method", "max J (m)", "distinct", "emergency (m)", "regret", "query");

@@ -110,9 +110,9 @@ struct HeadDataCmd {
     }
     const int have = chunks - static_cast<int>(missing.size()) + written;
     if (as_json) {
-      std::cout << json{{"out", out}, {"j_identity", identity}, {"chunks", chunks}, {"chunks_complete", have},
+      std::cout << json_text(json{{"out", out}, {"j_identity", identity}, {"chunks", chunks}, {"chunks_complete", have},
                         {"chunks_written", written}, {"samples", static_cast<std::size_t>(have) * per_chunk},
-                        {"interrupted", have < chunks}}.dump()
+                        {"interrupted", have < chunks}})
                 << "\n";
     } else {
       std::printf("%s: %d of %d chunks (%zu samples), %d written now\n", out.c_str(), have, chunks,
@@ -173,10 +173,10 @@ struct HeadTrainCmd {
     write_or_fail(out, gan::head_file_bytes(head, data.j_identity));
     const bool held_out = fit.validation_terrains > 0;
     if (as_json) {
-      std::cout << json{{"out", out}, {"j_identity", data.j_identity}, {"samples", data.samples()},
+      std::cout << json_text(json{{"out", out}, {"j_identity", data.j_identity}, {"samples", data.samples()},
                         {"train_terrains", fit.train_terrains}, {"validation_terrains", fit.validation_terrains},
                         {"train_rmse_m", fit.train_rmse_m}, {"validation_rmse_m", held_out ? json(fit.validation_rmse_m) : json(nullptr)},
-                        {"validation_spearman", held_out ? json(fit.validation_spearman) : json(nullptr)}, {"wall_s", wall_s}}.dump()
+                        {"validation_spearman", held_out ? json(fit.validation_spearman) : json(nullptr)}, {"wall_s", wall_s}})
                 << "\n";
     } else {
       char held[96] = "no terrain held out (too few for --validation-fraction)";

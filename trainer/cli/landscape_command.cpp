@@ -74,14 +74,13 @@ struct LandscapeCmd {
       }
       json hist = json::object();
       for (const auto& [family, n] : sum.family_histogram) hist[family] = n;
-      std::cout << json{{"terrain_version", kTerrainVersion},
+      std::cout << json_text(json{{"terrain_version", kTerrainVersion},
                         {"j_identity", table_identity(config)},
                         {"terrains", rows},
                         {"families", hist},
                         {"best_fixed_design", to_string(fixed)},
                         {"best_fixed_mean_ratio", sum.best_fixed_mean_ratio},
-                        {"random_best_of_10_mean_ratio", sum.random_best_of_10_mean_ratio}}
-                       .dump()
+                        {"random_best_of_10_mean_ratio", sum.random_best_of_10_mean_ratio}})
                 << "\n";
       return;
     }

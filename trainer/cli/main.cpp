@@ -70,9 +70,8 @@ struct TerrainCmd {
     const Terrain t = generate_terrain(p);
     write_or_fail(out, terrain_to_json(t));
     if (as_json) {
-      std::cout << json{{"file", out}, {"blocks", t.blocks.size()}, {"flat", p.flat}, {"max_height_m", p.max_height_m},
-                        {"min_spacing_m", p.min_spacing_m}, {"terrain_id", terrain_id(t)}}
-                       .dump()
+      std::cout << json_text(json{{"file", out}, {"blocks", t.blocks.size()}, {"flat", p.flat}, {"max_height_m", p.max_height_m},
+                        {"min_spacing_m", p.min_spacing_m}, {"terrain_id", terrain_id(t)}})
                 << "\n";
     } else if (p.flat) {
       std::printf("%s: flat, no blocks\n", out.c_str());
@@ -103,7 +102,7 @@ struct EvalCmd {
     sim::ProcessPoolEvaluator pool(sim.config(), 1);  // a crash in ODE cannot take this process down
     const sim::EvalJob job{d, &t};
     const sim::EvalResult r = pool.evaluate({&job, 1})[0];
-    if (as_json) std::cout << result_json(d, r).dump() << "\n";
+    if (as_json) std::cout << json_text(result_json(d, r)) << "\n";
     else std::printf("%s  %.3f m  %s after %.1f s\n", design.c_str(), r.distance_m, sim::stop_reason_name(r.reason), r.sim_time_s);
     if (sim::is_failure(r.reason)) throw Failure("design " + design + ": evaluation failed (" + sim::stop_reason_name(r.reason) + ")");
   }
@@ -157,9 +156,8 @@ struct ExhaustiveCmd {
         const int i = order[static_cast<std::size_t>(k)];
         ranking.push_back({{"design", to_string(design_from_index(i))}, {"distance_m", res[static_cast<std::size_t>(i)].distance_m}});
       }
-      std::cout << json{{"terrain", terrain.describe()}, {"terrain_id", terrain_id(t)}, {"evaluations", kDesignCount},
-                        {"failures", failures}, {"seconds", seconds}, {"threads", pool->workers()}, {"ranking", ranking}}
-                       .dump()
+      std::cout << json_text(json{{"terrain", terrain.describe()}, {"terrain_id", terrain_id(t)}, {"evaluations", kDesignCount},
+                        {"failures", failures}, {"seconds", seconds}, {"threads", pool->workers()}, {"ranking", ranking}})
                 << "\n";
     } else {
       std::printf("%d designs on %s in %.1f s with %d workers (%d failed)\n", kDesignCount, terrain.describe().c_str(),
@@ -284,10 +282,10 @@ struct FidelityCmd {
     }
     const bool ok = worst >= min_rho && worst_top >= min_top_ratio;
     if (as_json) {
-      std::cout << json{{"designs", designs}, {"shipped_dt_s", shipped.dt_s}, {"reference_dt_s", reference.dt_s},
+      std::cout << json_text(json{{"designs", designs}, {"shipped_dt_s", shipped.dt_s}, {"reference_dt_s", reference.dt_s},
                         {"reference_stepper", "dWorldStep"}, {"episodes", sim.episodes},
                         {"reference_episodes", ref_episodes}, {"terrains", per}, {"min_spearman", worst},
-                        {"min_top_choice_ratio", worst_top}, {"ok", ok}}.dump()
+                        {"min_top_choice_ratio", worst_top}, {"ok", ok}})
                 << "\n";
     } else {
       std::printf("min spearman %.4f (threshold %.2f), min first choice %.3f (threshold %.2f): %s\n", worst, min_rho,
@@ -329,6 +327,9 @@ int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) then fails the write with EFBIG, reported and cleaned up,
   // instead of killing the process.
   std::signal(SIGXFSZ, SIG_IGN);
+  // A reader that goes early (`exhaustive --out t.csv | head`) must not kill minutes of work
+  // before its file is written: the lost output is reported at the end instead (exit 1).
+  std::signal(SIGPIPE, SIG_IGN);
 #ifdef ROBOGAN_HAVE_MPI
   // Under mpirun rank 0 runs the command and the other ranks evaluate for it (README: Scale-out).
   if (sim::launched_by_mpi()) {

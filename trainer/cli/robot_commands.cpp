@@ -38,7 +38,7 @@ struct UrdfCmd {
     for (std::size_t at = urdf.find("<joint "); at != std::string::npos; at = urdf.find("<joint ", at + 1)) ++joints;
     const double mass_kg = sim::design_mass_kg(d);
     if (as_json) {
-      std::cout << json{{"file", out}, {"design", design}, {"links", links}, {"joints", joints}, {"mass_kg", mass_kg}}.dump() << "\n";
+      std::cout << json_text(json{{"file", out}, {"design", design}, {"links", links}, {"joints", joints}, {"mass_kg", mass_kg}}) << "\n";
     } else {
       std::printf("%s: %s, %zu links, %zu joints, %.3f kg\n", out.c_str(), design.c_str(), links, joints, mass_kg);
     }
@@ -75,7 +75,7 @@ struct RenderCmd {
     const experiments::RenderResult r = experiments::render_episode(req);
     write_or_fail(out, r.png);
     if (as_json) {
-      std::cout << json{{"file", out},
+      std::cout << json_text(json{{"file", out},
                         {"design", design},
                         {"terrain", terrain.describe()},
                         {"distance_m", r.j.distance_m},
@@ -83,8 +83,7 @@ struct RenderCmd {
                         {"sim_time_s", r.j.sim_time_s},
                         {"drawn", {{"distance_m", r.drawn.distance_m}, {"stop", sim::stop_reason_name(r.drawn.reason)}, {"sim_time_s", r.drawn.sim_time_s}}},
                         {"snapshots", r.snapshots},
-                        {"bytes", r.png.size()}}
-                       .dump()
+                        {"bytes", r.png.size()}})
                 << "\n";
     } else {
       std::printf("%s: %s on %s, J %.3f m (%s), robot drawn %d times\n", out.c_str(), design.c_str(), req.terrain_label.c_str(),

@@ -124,7 +124,7 @@ struct SweepCmd {
       }
     }
     if (as_json) {
-      std::cout << json{{"j_identity", sim::j_identity(config)}, {"terrains_per_cell", terrains}, {"seed", seed}, {"cells", cells}}.dump()
+      std::cout << json_text(json{{"j_identity", sim::j_identity(config)}, {"terrains_per_cell", terrains}, {"seed", seed}, {"cells", cells}})
                 << "\n";
     }
   }

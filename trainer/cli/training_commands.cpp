@@ -70,6 +70,16 @@ struct Validation {
   double score(gan::Generator& g) const { return experiments::validation_score(g, terrains, seeds, tables); }
 };
 
+// validation.json's text. Its path is read back by --resume, so one that JSON cannot hold as it
+// is (bytes that are not UTF-8) is refused rather than kept with a character replaced.
+std::string validation_settings_text(const std::string& seeds, const std::string& ground_truth) {
+  try {
+    return json{{"seeds", seeds}, {"ground_truth", ground_truth}}.dump();
+  } catch (const json::type_error&) {
+    throw UsageError("--ground-truth " + ground_truth + ": not a UTF-8 path, which validation.json cannot keep for --resume");
+  }
+}
+
 struct TrainCmd {
   std::string preset = "default", config_file, run_dir, validate_seeds, ground_truth, controller;
   bool crowding = false, resume = false, as_json = false;
@@ -105,6 +115,13 @@ struct TrainCmd {
   void refuse_a_run_in(const fs::path& dir) const {
     if (fs::exists(dir / "checkpoint.bin"))
       throw UsageError("run dir " + run_dir + " already holds a run: pass --resume to continue it, or choose another --run-dir");
+    // A fresh run replaces the files of one cut short before its first checkpoint (it writes
+    // config.json first); in a directory of no run they are someone's own (a kept best.bin, the
+    // shipped controller.rgc of --run-dir models), never removed.
+    if (fs::exists(dir / "config.json")) return;
+    for (const char* name : {"metrics.csv", kRunControllerFile, "validation.json", "validation.csv", "best.bin"})
+      if (fs::exists(dir / name))
+        throw UsageError("run dir " + run_dir + " holds " + name + " but no run (no config.json): choose another --run-dir");
   }
 
   std::unique_ptr<gan::Trainer> start_fresh(const fs::path& dir) {
@@ -131,20 +148,24 @@ struct TrainCmd {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Failure("run dir " + run_dir + ": " + ec.message());
+    // Absolute, so that --resume from another directory finds the same tables; made before any
+    // file is, so that a path it cannot keep leaves the directory as it was.
+    const std::string validation_text =
+        validate_seeds.empty() ? "" : validation_settings_text(validate_seeds, fs::absolute(ground_truth).string()) + "\n";
     lock_for_new_run(lock, dir, "train", [&] { refuse_a_run_in(dir); });
+    // config.json first: it is what marks the directory as a run's, so a start cut short at any
+    // later file can be started again (refuse_a_run_in).
+    write_or_fail(dir / "config.json", gan::config_to_json(config));
     if (config.controller == sim::ControllerKind::kLearned) {
       save_run_policy(dir);
     } else {
       fs::remove(dir / kRunControllerFile);
     }
-    write_or_fail(dir / "config.json", gan::config_to_json(config));
     write_or_fail(dir / "metrics.csv", gan::metrics_csv_header());
     fs::remove(dir / "validation.json");
     fs::remove(dir / "best.bin");
     if (!validate_seeds.empty()) {
-      // Absolute, so that --resume from another directory finds the same tables.
-      write_or_fail(dir / "validation.json",
-                    json{{"seeds", validate_seeds}, {"ground_truth", fs::absolute(ground_truth).string()}}.dump() + "\n");
+      write_or_fail(dir / "validation.json", validation_text);
       write_or_fail(dir / "validation.csv", "iteration,validation_score\n");
     }
     return std::make_unique<gan::Trainer>(config);
@@ -274,7 +295,7 @@ struct TrainCmd {
     checkpoint();
     const bool stopped = !trainer->finished();
     if (as_json) {
-      std::cout << json{{"run_dir", run_dir},
+      std::cout << json_text(json{{"run_dir", run_dir},
                         {"iterations", trainer->iteration()},
                         {"finished", !stopped},
                         {"evaluations", trainer->total_evaluations()},
@@ -282,9 +303,9 @@ struct TrainCmd {
                         {"wall_s", trainer->wall_s()},
                         {"generated_mean_j_m", trainer->last_generated_mean_j()},
                         {"state_digest", trainer->state_digest()},
-                        {"best_iteration", validation ? json(validation->best_iteration) : json()},
-                        {"best_validation_ratio", validation ? json(validation->best_ratio) : json()}}
-                       .dump()
+                        // null until a checkpoint has been validated (best.bin exists; iteration 0 never is)
+                        {"best_iteration", validation && validation->best_iteration > 0 ? json(validation->best_iteration) : json()},
+                        {"best_validation_ratio", validation && validation->best_iteration > 0 ? json(validation->best_ratio) : json()}})
                 << "\n";
     } else if (!stopped) {
       std::printf("trained %d iterations in %.0f s: %lld evaluations, %lld cache hits; run dir %s\n", trainer->iteration(),
@@ -409,8 +430,8 @@ struct ExportCmd {
     char crc[9];
     std::snprintf(crc, sizeof crc, "%08x", model.crc32());
     if (as_json) {
-      std::cout << json{{"file", out}, {"bytes", bytes.size()}, {"crc32", crc}, {"parameters", model.parameter_count()},
-                        {"iteration", iteration}}.dump() << "\n";
+      std::cout << json_text(json{{"file", out}, {"bytes", bytes.size()}, {"crc32", crc}, {"parameters", model.parameter_count()},
+                        {"iteration", iteration}}) << "\n";
     } else {
       std::printf("wrote %s: %zu bytes, %zu parameters, crc32 %s, generator of iteration %d\n", out.c_str(), bytes.size(),
                   model.parameter_count(), crc, iteration);
@@ -483,7 +504,7 @@ struct QualityCmd {
     summary["run_dir"] = run_dir;
     const double mean_ratio = summary.value("mean_ratio", 0.0);
     if (as_json) {
-      std::cout << summary.dump() << "\n";
+      std::cout << json_text(summary) << "\n";
     } else {
       std::printf("%-8s %9s %9s %7s %9s %6s %6s  %s\n", "terrain", "optimum", "model", "ratio", "random10", "near", "true", "best proposal");
       // Without --ground-truth there is no optimum: its columns show "-".
@@ -573,7 +594,7 @@ struct QualityCmd {
       mean /= static_cast<double>(std::max<std::size_t>(1, summary["queries"].size()));
     }
     if (as_json) {
-      std::cout << summary.dump() << "\n";
+      std::cout << json_text(summary) << "\n";
     } else {
       std::printf("best of the top %d feasible designs over the constrained optimum (%zu queries on %zu terrains)\n", es.top,
                   queries.size(), seeds.size());

@@ -118,7 +118,7 @@ class SuiteRunner {
         throw cli::UsageError("--out " + out_.string() +
                               " holds a suite with other settings (its suite.json): choose another --out, or repeat its options");
     } else {
-      cli::write_or_fail(settings, s_.to_json().dump(2) + "\n");
+      cli::write_or_fail(settings, cli::json_text(s_.to_json(), 2) + "\n");
     }
     const fs::path runs = out_ / "runs.json";
     if (fs::exists(runs)) {
@@ -264,7 +264,7 @@ class SuiteRunner {
   void save_runs() {
     json a = json::array();
     for (const RunRecord& r : runs_) a.push_back(experiments::to_json(r));
-    cli::write_or_fail(out_ / "runs.json", a.dump(1) + "\n");
+    cli::write_or_fail(out_ / "runs.json", cli::json_text(a, 1) + "\n");
   }
 
   // ---- stage 4: the report -------------------------------------------------------------------
@@ -416,7 +416,7 @@ class SuiteRunner {
     result.report = out_ / "report.md";
     cli::write_or_fail(result.report, report_markdown(in));
     result.summary = summary_json(in, result.claims);
-    cli::write_or_fail(out_ / "summary.json", result.summary.dump(2) + "\n");
+    cli::write_or_fail(out_ / "summary.json", cli::json_text(result.summary, 2) + "\n");
     result.methods = in.summary;
     result.wall_s = wall;
     return result;

@@ -14,6 +14,10 @@
 
 namespace robogan {
 
+// No input of robogan comes near it (a checkpoint is 8 MB): a larger one, or an endless stream
+// such as /dev/zero, is refused once that much is read instead of filling the memory.
+inline constexpr std::uintmax_t kMaxReadBytes = std::uintmax_t{256} << 20;
+// The whole of a file, a pipe or a device, up to kMaxReadBytes.
 std::optional<std::string> read_file(const std::string& path, std::string* error);
 // The same for files that must stay small: a file larger than max_bytes, or not a regular file,
 // is refused before anything is read ("PATH: 163577856 bytes, more than the 8388608 allowed").

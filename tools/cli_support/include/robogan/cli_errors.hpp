@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <charconv>
@@ -26,7 +27,9 @@ struct Failure : std::runtime_error {
 };
 
 // Adds to every option of app and its subcommands, beside its own checks: no option takes an
-// empty value (`--model "$UNSET"` must not quietly mean the default model), an unsigned one
+// empty value (`--model "$UNSET"` must not quietly mean the default model), nor one that is an
+// option of its command (`--run-dir $UNSET --resume` must not start a run in ./--resume; CLI11
+// takes the next word whatever it is), an unsigned one
 // takes a whole number in range (CLI11 reads "-1" as 2^64 - 1 and saturates an overflow), and a
 // real one a finite number (NaN passes every CLI::Range).
 inline void add_value_checks(CLI::App& app) {
@@ -47,9 +50,21 @@ inline void add_value_checks(CLI::App& app) {
         return std::isfinite(x) ? std::string() : "\"" + v + "\": expected a finite number";
       },
       "", "finite");
+  const CLI::App* command = &app;
+  const CLI::Validator not_an_option(
+      [command](std::string& v) {
+        // "-1" and "-.5" are values; "-h" and "--resume" may be options of this command.
+        if (v.size() < 2 || v[0] != '-' || v == "--" || std::isdigit(static_cast<unsigned char>(v[1])) || v[1] == '.')
+          return std::string();
+        return command->get_option_no_throw(v.substr(0, v.find('='))) != nullptr
+                   ? "\"" + v + "\" is an option: the value is missing"
+                   : std::string();
+      },
+      "", "not-an-option");
   for (CLI::Option* o : app.get_options()) {
     if (o->get_type_size_max() == 0) continue;  // a flag
     o->check(non_empty);
+    o->check(not_an_option);
     // get_type_name() is the type and then each check's description: "FLOAT:FLOAT in [0 - 2]".
     const std::string type = o->get_type_name();
     if (type.rfind("UINT", 0) == 0) o->check(whole_number);
