@@ -193,7 +193,7 @@ if(ROBOGAN_FUZZER)
 endif()
 
 # ---- CAN inventory (runtime/can, robogan inventory, robogan-kit) ----
-add_executable(can_unit_tests unit/can_protocol_test.cpp unit/can_tracker_test.cpp unit/candump_log_test.cpp)
+add_executable(can_unit_tests unit/can_protocol_test.cpp unit/can_tracker_test.cpp unit/candump_log_test.cpp unit/can_clock_test.cpp)
 target_link_libraries(can_unit_tests PRIVATE robogan_can robogan_shared GTest::gtest_main)
 robogan_warnings(can_unit_tests)
 robogan_gtests(can_unit_tests 60)

@@ -149,7 +149,8 @@ struct LinkInfo {
   unsigned long long rx_overflow_drops = 0, reconnects = 0, link_down_events = 0, reports_sent = 0;
 };
 
-json to_json(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us) {
+// time_us is wall-clock time (the log's own in a replay); ages come from the inventory.
+json to_json(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs wall_us) {
   json modules = json::array();
   for (const InventoryModule& m : inv.modules) {
     const can::NodeRecord& r = tracker.node(m.node);
@@ -161,7 +162,7 @@ json to_json(const LiveInventory& inv, const can::Tracker& tracker, const LinkIn
   const can::TrackerStats& st = tracker.stats();
   const can::BusState& bus = tracker.bus();
   return {{"source", inv.source},
-          {"time_us", now_us},
+          {"time_us", wall_us},
           {"limits", {{"leg", inv.limits().limit(Module::kLeg)}, {"wheel", inv.limits().limit(Module::kWheel)},
                       {"legwheel", inv.limits().limit(Module::kLegWheel)}}},
           {"limits_text", format_limits(inv.limits(), LimitsStyle::kCounts)},
@@ -209,11 +210,11 @@ std::string to_table(const LiveInventory& inv, const can::Tracker& tracker, cons
 struct Display {
   bool json_out = false, limits_only = false;
 
-  void print(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us,
+  void print(const LiveInventory& inv, const can::Tracker& tracker, const LinkInfo& link, can::TimeUs wall_us,
              bool redraw) const {
     std::string out;
     if (limits_only) out = format_limits(inv.limits(), LimitsStyle::kCounts) + "\n";
-    else if (json_out) out = to_json(inv, tracker, link, now_us).dump() + "\n";
+    else if (json_out) out = json_text(to_json(inv, tracker, link, wall_us)) + "\n";
     else out = to_table(inv, tracker, link);
     if (redraw) out = "\x1b[H\x1b[J" + out;
     std::fwrite(out.data(), 1, out.size(), stdout);
@@ -222,22 +223,24 @@ struct Display {
 };
 
 // --watch: on a terminal, redraws in place at most every 250 ms; piped, reprints when the tracker's
-// view fingerprint or the link state changes.
+// view fingerprint or the link state changes. now_us is the tracker's (monotonic) clock, wall_us
+// the time printed.
 class WatchView {
  public:
   WatchView(const Display& display, bool tty) : display_(display), tty_(tty) {}
 
-  void update(const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us, const std::string& source) {
+  void update(const can::Tracker& tracker, const LinkInfo& link, can::TimeUs now_us, can::TimeUs wall_us,
+              const std::string& source) {
     if (tty_) {
       if (now_us < next_draw_us_) return;
-      display_.print(snapshot(tracker, now_us, source), tracker, link, now_us, true);
+      display_.print(snapshot(tracker, now_us, source), tracker, link, wall_us, true);
       next_draw_us_ = now_us + 250000;
       return;
     }
     // Checked per frame, so without allocating: thousands a second on a big kit.
     const std::uint64_t view = tracker.view_fingerprint(now_us);
     if (printed_ && view == last_view_ && link.state == last_link_state_) return;
-    display_.print(snapshot(tracker, now_us, source), tracker, link, now_us, false);
+    display_.print(snapshot(tracker, now_us, source), tracker, link, wall_us, false);
     last_view_ = view;
     last_link_state_ = link.state;
     printed_ = true;
@@ -255,13 +258,16 @@ class WatchView {
 #if ROBOGAN_HAVE_SOCKETCAN
 // Polling: one frame or link event, waiting at most until the tracker's next deadline or the
 // reporter's next report. A lost link ends a one-shot listen; --watch (keep) waits for it.
+// Times are CLOCK_MONOTONIC, the clock of the link's frame times.
 void poll_bus(can::CanLink& bus, can::Tracker& tracker, const can::InventoryReporter* reporter, bool keep,
               const std::string& iface) {
-  const can::TimeUs now_us = can::realtime_now_us();
+  const can::TimeUs now_us = can::monotonic_now_us();
   int wait_ms = 50;
   if (const can::TimeUs d = tracker.next_deadline_us(now_us); d && (d - now_us) / 1000 < wait_ms)
     wait_ms = static_cast<int>((d - now_us) / 1000);
-  if (reporter && (reporter->next_due_us() - now_us) / 1000 < wait_ms)
+  // A report is due only while the link is up (none is sent while down, so its time stays past):
+  // counted while down it made every wait 0 ms, a busy loop until the interface came back.
+  if (reporter && bus.state() == can::LinkState::kUp && (reporter->next_due_us() - now_us) / 1000 < wait_ms)
     wait_ms = static_cast<int>(std::max<can::TimeUs>(0, (reporter->next_due_us() - now_us) / 1000));
   can::Frame frame;
   can::TimeUs t_us = 0;
@@ -273,8 +279,8 @@ void poll_bus(can::CanLink& bus, can::Tracker& tracker, const can::InventoryRepo
       break;
     case can::LinkEvent::kError:
       throw Failure(iface + ": receive failed: " + std::strerror(bus.last_errno()));
-    case can::LinkEvent::kNone:
-    case can::LinkEvent::kReconnected: break;
+    case can::LinkEvent::kReconnected: tracker.on_link_reconnected(); break;
+    case can::LinkEvent::kNone: break;
   }
 }
 
@@ -323,7 +329,7 @@ struct Cmd {
     if (!replay_into(replay, &tracker, &end_us, &error)) throw Failure(error);
     LinkInfo link;
     link.state = "log";
-    display.print(snapshot(tracker, end_us, replay), tracker, link, end_us, false);
+    display.print(snapshot(tracker, end_us, replay), tracker, link, end_us, false);  // the log's own clock
   }
 
   void run_live() const {
@@ -343,21 +349,23 @@ struct Cmd {
     ReportPublisher publisher(report_period_ms);
     LinkInfo link;
     WatchView view(display, watch && !display.json_out && !display.limits_only && ::isatty(STDOUT_FILENO));
-    const can::TimeUs start_us = can::realtime_now_us();
+    // The tracker, the reporter and the duration run on CLOCK_MONOTONIC, which a step of the wall
+    // clock (NTP setting a board without a clock battery) leaves alone; the wall clock is printed.
+    const can::TimeUs start_us = can::monotonic_now_us();
     const can::TimeUs end_us =
         watch ? (duration_ms > 0 ? start_us + duration_ms * 1000LL : 0) : start_us + options.listen_ms * 1000LL;
     for (;;) {
       poll_bus(bus, tracker, report ? &publisher.reporter() : nullptr, watch, iface);
-      const can::TimeUs now_us = can::realtime_now_us();
+      const can::TimeUs now_us = can::monotonic_now_us();
       const can::SocketStats& ss = bus.stats();
       link.state = can::to_string(bus.state());
       link.rx_overflow_drops = ss.rx_overflow_drops;
       link.reconnects = ss.reconnects;
       link.link_down_events = ss.link_down_events;
       if (report && publisher.publish(bus, tracker, now_us)) ++link.reports_sent;
-      if (watch) view.update(tracker, link, now_us, iface);
+      if (watch) view.update(tracker, link, now_us, can::realtime_now_us(), iface);
       if (g_stop || (end_us && now_us >= end_us)) {
-        if (!watch) display.print(snapshot(tracker, now_us, iface), tracker, link, now_us, false);
+        if (!watch) display.print(snapshot(tracker, now_us, iface), tracker, link, can::realtime_now_us(), false);
         return;
       }
     }
@@ -395,8 +403,8 @@ bool read_live_inventory(const std::string& iface, const InventoryOptions& optio
     return false;
   }
   can::Tracker tracker(options.tracker);
-  const can::TimeUs end_us = can::realtime_now_us() + options.listen_ms * 1000LL;
-  for (can::TimeUs now_us = can::realtime_now_us(); now_us < end_us; now_us = can::realtime_now_us()) {
+  const can::TimeUs end_us = can::monotonic_now_us() + options.listen_ms * 1000LL;  // the frames' clock
+  for (can::TimeUs now_us = can::monotonic_now_us(); now_us < end_us; now_us = can::monotonic_now_us()) {
     can::Frame frame;
     can::TimeUs t_us = 0;
     const can::CanStatus st = bus.receive(&frame, &t_us, static_cast<int>((end_us - now_us) / 1000) + 1);
@@ -406,7 +414,7 @@ bool read_live_inventory(const std::string& iface, const InventoryOptions& optio
       return false;
     }
   }
-  *out = snapshot(tracker, can::realtime_now_us(), iface);
+  *out = snapshot(tracker, can::monotonic_now_us(), iface);
   return true;
 #else
   (void)options;

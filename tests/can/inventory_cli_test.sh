@@ -63,6 +63,34 @@ check duplicate 0 "" -- "$R" inventory --replay "$F/duplicate.log"
 out_has duplicate-node "excluded: duplicate node id"
 out_has duplicate-conflict "excluded: conflicting types: leg and wheel"
 out_has duplicate-counts "available: leg 2, wheel 0, legwheel 0"
+# A leg silent past its timeout (3 x 1 s) replaced by a wheel whose first frame is an emergency
+# (an error reset before its boot-up): a replacement (PROTOCOL.md), not conflicting types.
+cat >"$d/replaced.log" <<'LOG'
+(1700000000.000000) can0 705#05010001E80301AA
+(1700000001.000000) can0 705#05010002E8030110
+(1700000002.000000) can0 705#05010003E803018D
+(1700000010.000000) can0 085#0000000200000047
+(1700000010.001000) can0 705#00020000E80301C9
+(1700000011.001000) can0 705#05020001E8030160
+(1700000012.001000) can0 705#05020002E80301DA
+(1700000013.001000) can0 705#05020003E8030147
+LOG
+check replaced-by-emergency 0 "" -- "$R" inventory --replay "$d/replaced.log" --json
+out_has replaced-available '"available":{"leg":0,"legwheel":0,"wheel":1}'
+out_has replaced-no-conflict '"type_conflicts":0'
+# Emergencies of two types on one id before any heartbeat: a conflict held (no period is known:
+# for the protocol's slowest, 10 s), not for 0 ms.
+cat >"$d/emcy2.log" <<'LOG'
+(1700000000.000000) can0 087#0010010100000049
+(1700000000.001000) can0 087#00100102000000F3
+(1700000000.002000) can0 087#0000000100000037
+(1700000000.010000) can0 707#050100016400017E
+(1700000000.110000) can0 707#05010002640001C4
+(1700000000.210000) can0 707#0501000364000159
+LOG
+check emergencies-conflict 0 "" -- "$R" inventory --replay "$d/emcy2.log"
+out_has emergencies-conflict-excluded "excluded: conflicting types: leg and wheel"
+out_has emergencies-conflict-counts "available: leg 0, wheel 0, legwheel 0"
 check faults-json 0 "" -- "$R" inventory --replay "$F/faults.log" --json
 out_has json-fault '"fault":"0x2310"'
 out_has json-limits '"limits_text":"leg=3,wheel=1,legwheel=1"'

@@ -123,7 +123,8 @@ flock -u 9
 out=$(mktemp -d "$cache/run.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 {
-  echo "export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin IFACE=vcan0 HOME=/tmp RG_KEEP=$out/keep"
+  # RG_OWN_CLOCK: the guest's clock is its own, so a scenario may step it.
+  echo "export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin IFACE=vcan0 HOME=/tmp RG_KEEP=$out/keep RG_OWN_CLOCK=1"
   echo "mkdir -p $out/keep"
   echo "ip link add dev vcan0 type vcan && ip link set vcan0 up || exit 3"
   printf 'cd %q && exec bash %q' "$PWD" "$script"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Real-bus scenarios for robogan inventory and robogan-kit on the vcan interface $IFACE (made by
 # real_socketcan.sh, directly or inside qemu). Prints PASS/FAIL lines, the measured removal
-# latency, and "vcan: N passed, N failed".
+# latency and CPU time while a link is down, and "vcan: N passed, N failed".
 #   usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT MAKE_TEST_MODEL
 set -u
 R=${1:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT MAKE_TEST_MODEL}
@@ -10,7 +10,7 @@ MAKE=${3:?usage: vcan_scenarios.sh ROBOGAN ROBOGAN_KIT MAKE_TEST_MODEL}
 IF=${IFACE:?IFACE must name a vcan interface that is up}
 d=$(mktemp -d)
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; ip link del rglink 2>/dev/null; ip link del rgdown 2>/dev/null; rm -rf "$d"; }
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; ip link del rglink 2>/dev/null; ip link del rgdown 2>/dev/null; ip link del rgspin 2>/dev/null; rm -rf "$d"; }
 trap cleanup EXIT
 trap "" PIPE  # a write to a dead kit's fifo fails the check, not the script
 . "$(dirname "${BASH_SOURCE[0]}")/bus_test_lib.sh"  # ok, bad, wait_until, receivers, listening
@@ -29,6 +29,8 @@ first_time_matching() {  # FILE REGEX [AFTER_US]
 }
 kit_time() { awk -v what="$2" 'index($0, what) { printf "%.0f\n", $1 * 1000000; exit }' "$1"; }  # KITLOG TEXT -> us
 node_re() { echo "\"available\":$2,[^}]*\"node\":$1,[^}]*\"reason\":\"$3"; }
+cpu_ms() { awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); print int(($12 + $13) * 1000 / hz) }' "/proc/$1/stat"; }  # PID -> user+system CPU
+lines_after() { tail -n +$(($2 + 1)) "$1" | grep -q -- "$3"; }  # FILE N REGEX: a line after the first N matches
 
 echo "== errors: missing, down and non-CAN interfaces"
 expect missing-iface 1 "can9: no such CAN interface" -- "$R" inventory --iface can9
@@ -175,7 +177,19 @@ ip link del rglink; sleep 0.6; ip link add dev rglink type vcan && ip link set r
 cansend rglink 20000040#0000000000000000; sleep 0.4; cansend rglink 20000100#0000000000000000
 # both run until SIGINT, sent once the watch has shown the controller's restart (or a deadline)
 wait_until 30 "the watch to show the bus-off restart" -- grep -q '"restarts":1' "$d/link.jsonl"
+# Bus-off again, then the interface down and up: that restarts the controller without a
+# CAN_ERR_RESTARTED frame, so the link back up must clear the bus-off it showed.
+cansend rglink 20000040#0000000000000000
+wait_until 30 "the watch to show the second bus-off" -- grep -q '"bus_off":true,"bus_off_events":2,' "$d/link.jsonl"
+n=$(wc -l <"$d/link.jsonl")
+ip link set rglink down
+wait_until 30 "the watch to see rglink down again" -- lines_after "$d/link.jsonl" "$n" '"link":"down"'
+ip link set rglink up
+wait_until 30 "the watch to see rglink up again" -- lines_after "$d/link.jsonl" "$n" '"link":"up"'
 kill -INT "$lp" "$kp"; wait "$lp"; lrc=$?; wait "$kp"
+up_again=$(tail -n +$((n + 1)) "$d/link.jsonl" | grep -m1 '"link":"up"')
+echo "$up_again" | grep -q '"bus_off":false,' && ok bus-off-cleared-by-link-restart ||
+  bad bus-off-cleared-by-link-restart "after down/up: $(echo "$up_again" | grep -o '"bus":{[^}]*}')"
 [ "$lrc" -eq 0 ] && ok link-watch-survives || bad link-watch-survives "exit $lrc: $(cat "$d/link.err")"
 t_down=$(first_time_matching "$d/link.jsonl" '"link":"down"')
 t_up=$(first_time_matching "$d/link.jsonl" '"link":"up".*' "${t_down:-0}")
@@ -189,6 +203,28 @@ grep -q 'interface is down; retrying' "$d/linkkit.log" && grep -q 'link up' "$d/
 t_off=$(first_time_matching "$d/link.jsonl" '"bus_off":true')
 t_on=$(first_time_matching "$d/link.jsonl" '"bus_off":false.*"restarts":1' "${t_off:-0}")
 [ -n "$t_off" ] && [ -n "$t_on" ] && ok bus-off-and-restart || bad bus-off-and-restart "bus-off '$t_off', restarted '$t_on'"
+
+echo "== a link down under --report waits for it (no busy loop)"
+# The packaged unit's command. A report is not sent while the link is down, so its time passes;
+# it used to make every wait 0 ms: 100 % CPU until the interface came back.
+ip link add dev rgspin type vcan && ip link set rgspin up
+"$R" inventory --iface rgspin --watch --json --report --report-period-ms 100 >"$d/spin.jsonl" 2>"$d/spin.err" &
+sp=$!; pids+=($sp)
+listening rgspin 0 "robogan inventory --watch --report"
+sleep 0.3
+ip link set rgspin down
+wait_until 30 "the watch to see rgspin down" -- grep -q '"link":"down"' "$d/spin.jsonl"
+sleep 0.3  # past the next report's time
+c0=$(cpu_ms "$sp"); t0=$(now_ms); sleep 1.5; c1=$(cpu_ms "$sp"); t1=$(now_ms)
+ip link set rgspin up
+wait_until 30 "the watch to see rgspin up" -- grep -q '"link":"up",[^}]*"reconnects":1,' "$d/spin.jsonl"
+kill -INT "$sp"; wait "$sp"; src=$?
+used=$((c1 - c0)) span=$((t1 - t0))
+echo "MEASURED CPU while the link was down: $used ms in $span ms"
+[ $((used * 5)) -lt "$span" ] && ok "link-down-no-busy-loop ($used ms CPU in $span ms)" ||
+  bad link-down-no-busy-loop "$used ms of CPU in $span ms with the link down"
+[ "$src" -eq 0 ] && ok link-down-report-exit || bad link-down-report-exit "exit $src: $(cat "$d/spin.err")"
+ip link del rgspin
 
 echo "== random frames (cangen: random ids, lengths, data) beside the kit"
 "$K" --iface "$IF" --kit leg:2,legwheel:1 --period-ms 100 >"$d/fkit.log" 2>&1 &
@@ -205,6 +241,52 @@ frames=$(grep -o '"frames":[0-9]*' "$d/flood.json" | cut -d: -f2)
 # there were random frames to ignore.
 [ "$frc" -eq 0 ] && [ "${frames:-0}" -ge 200 ] && grep -q '"limits_text":"leg=2,wheel=0,legwheel=1"' "$d/flood.json" && ok "random-frames-state-exact ($frames frames)" ||
   bad random-frames-state-exact "exit $frc: $(head -c 400 "$d/flood.json")"
+
+echo "== a step of the wall clock (NTP setting a board without a clock battery) moves no timeout"
+# Only where the clock is the test's own (real_socketcan.sh's qemu guest sets RG_OWN_CLOCK):
+# stepping this machine's clock would disturb everything else on it. The kit's heartbeats are
+# sent 500 ms apart by relative sleeps (robogan-kit and canplayer schedule on the wall clock),
+# twice per the 1000 ms period they declare: a timeout of 3 s, which a stall of the sender in a
+# loaded qemu guest does not reach, while a step of an hour would show at any period.
+if [ -z "${RG_OWN_CLOCK:-}" ]; then
+  echo "NOTE clock-step: not run here (only in the qemu guest, whose clock it may step)"
+else
+  printf 'sleep 10000\nquit\n' >"$d/clkscript"
+  "$K" --iface "$IF" --kit wheel:1 --first-node 30 --period-ms 1000 --script "$d/clkscript" --log "$d/clk.log" >/dev/null 2>&1 ||
+    bad clock-kit-log "robogan-kit --log failed"
+  b=$(receivers "$IF")
+  "$R" inventory --iface "$IF" --watch --json >"$d/clock.jsonl" 2>"$d/clock.err" &
+  ckp=$!; pids+=($ckp)
+  listening "$IF" "$b" "robogan inventory --watch"
+  python3 - "$IF" "$d/clk.log" <<'PY' &
+import socket, struct, sys, time
+s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+s.bind((sys.argv[1],))
+for line in open(sys.argv[2]):
+    ident, data = line.split()[2].split("#")
+    data = bytes.fromhex(data)
+    s.send(struct.pack("=IB3x8s", int(ident, 16), len(data), data))
+    time.sleep(0.5)
+PY
+  cpp=$!; pids+=($cpp)
+  wait_until 30 "node 30 to be available" -- grep -q "$(node_re 30 true '')" "$d/clock.jsonl"
+  n=$(wc -l <"$d/clock.jsonl")
+  sleep 0.3; date -s "@$(( $(date +%s) + 3600 ))" >/dev/null
+  sleep 1.2; date -s "@$(( $(date +%s) - 7200 ))" >/dev/null
+  sleep 1.2
+  early=$(tail -n +$((n + 1)) "$d/clock.jsonl" | grep -c "$(node_re 30 false '')")
+  [ "$early" -eq 0 ] && ok clock-step-no-false-timeout ||
+    bad clock-step-no-false-timeout "node 30 excluded while heard: $(tail -n +$((n + 1)) "$d/clock.jsonl" | grep -m1 -o '"node":30,[^}]*')"
+  n=$(wc -l <"$d/clock.jsonl")
+  kill "$cpp"; wait "$cpp" 2>/dev/null
+  t_stop=$(( $(date +%s%N) / 1000 ))
+  wait_until 10 "node 30 to time out after its heartbeats stopped" -- lines_after "$d/clock.jsonl" "$n" "$(node_re 30 false 'timed out')"
+  t_gone=$(tail -n +$((n + 1)) "$d/clock.jsonl" | first_time_matching /dev/stdin "$(node_re 30 false 'timed out')")
+  [ -n "$t_gone" ] && [ $((t_gone - t_stop)) -le 4000000 ] && ok "clock-step-timeout-still-runs ($(( (t_gone - t_stop) / 1000 )) ms after the heartbeats stopped)" ||
+    bad clock-step-timeout-still-runs "heartbeats stopped at $t_stop, timed out at '$t_gone'"
+  date -s "@$(( $(date +%s) + 3600 ))" >/dev/null
+  kill -INT "$ckp"; wait "$ckp"
+fi
 
 echo "vcan: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -91,6 +91,35 @@ TEST(CanTracker, EmergencyBeforeAnyHeartbeat) {
   EXPECT_EQ(c.at(9, 10 * kMs), Availability::kConflict);
 }
 
+TEST(CanTracker, AHeartbeatsTypeIsKeptOverAnEarlierEmergencys) {
+  // PROTOCOL.md: only a heartbeat says which module lives on an id, so its type is the one kept;
+  // the emergency's is the other type of the conflict, which is held, then ends.
+  Bus b;
+  b.emcy(9, 0x1000, 0, can::ModuleType::kWheel);
+  b.beat(9, 10 * kMs, can::ModuleType::kLeg);
+  EXPECT_EQ(b.tracker.node(9).type, can::ModuleType::kLeg);
+  EXPECT_EQ(b.tracker.node(9).other_type, can::ModuleType::kWheel);
+  b.emcy(9, 0, 20 * kMs, can::ModuleType::kLeg);  // the leg's own error reset
+  for (int i = 1; i <= 25; ++i) b.beat(9, 10 * kMs + i * 100 * kMs, can::ModuleType::kLeg);
+  EXPECT_EQ(b.at(9, 1900 * kMs), Availability::kConflict);  // 20 x 100 ms after the heartbeat's evidence
+  EXPECT_EQ(b.at(9, 2510 * kMs), Availability::kAvailable);
+}
+
+TEST(CanTracker, ConflictingEmergenciesBeforeAnyHeartbeatAreHeld) {
+  // Two emergencies of two types on one id before any heartbeat: no period is known, so the
+  // conflict is held for the protocol's slowest period (10 s), not for 0 periods.
+  Bus b;
+  b.emcy(7, 0x1000, 0, can::ModuleType::kLeg);
+  b.emcy(7, 0x1000, 1 * kMs, can::ModuleType::kWheel);
+  b.emcy(7, 0, 2 * kMs, can::ModuleType::kLeg);
+  EXPECT_EQ(b.tracker.stats().type_conflicts, 1u);
+  for (int i = 0; i < 110; ++i) b.beat(7, 10 * kMs + i * 100 * kMs, can::ModuleType::kLeg);
+  EXPECT_EQ(b.at(7, 210 * kMs), Availability::kConflict);
+  EXPECT_EQ(b.at(7, 9900 * kMs), Availability::kConflict);
+  EXPECT_TRUE(b.tracker.summary(210 * kMs).conflict);
+  EXPECT_EQ(b.at(7, 10010 * kMs), Availability::kAvailable);  // held 10 s after the last evidence (1 ms)
+}
+
 TEST(CanTracker, DuplicateNodeIdsAreDetectedFromTheAliveCounter) {
   Bus b;
   for (int i = 0; i < 5; ++i) b.beat(2, i * 100 * kMs);
@@ -178,6 +207,38 @@ TEST(CanTracker, ViewFingerprintChangesWithWhatADisplayShowsOnly) {
   EXPECT_EQ(b.tracker.view_fingerprint(120 * kMs), steady);  // cleared: as before
   b.beat(3, 130 * kMs, can::ModuleType::kLeg, can::NmtState::kStopped);
   EXPECT_NE(b.tracker.view_fingerprint(130 * kMs), steady);
+  // Everything else the JSON line of a module shows, apart from its age and counters.
+  b.beat(3, 140 * kMs);
+  const std::uint64_t back = b.tracker.view_fingerprint(140 * kMs);
+  EXPECT_EQ(back, steady);
+  b.beat(1, 150 * kMs, can::ModuleType::kLeg, can::NmtState::kOperational, can::Health::kWarning);
+  EXPECT_NE(b.tracker.view_fingerprint(150 * kMs), steady);  // health (still available)
+  b.beat(1, 160 * kMs);
+  EXPECT_EQ(b.tracker.view_fingerprint(160 * kMs), steady);
+  b.beat(1, 170 * kMs, can::ModuleType::kLeg, can::NmtState::kOperational, can::Health::kOk, 50);
+  EXPECT_NE(b.tracker.view_fingerprint(170 * kMs), steady);  // period
+  b.beat(1, 180 * kMs);
+  EXPECT_EQ(b.tracker.view_fingerprint(180 * kMs), steady);
+  b.emcy(2, 0x5000, 190 * kMs);
+  const std::uint64_t fault_5000 = b.tracker.view_fingerprint(190 * kMs);
+  b.emcy(2, 0x2310, 195 * kMs);
+  EXPECT_NE(b.tracker.view_fingerprint(195 * kMs), fault_5000);  // another code, still a fault
+  b.emcy(2, 0, 199 * kMs);
+  EXPECT_EQ(b.tracker.view_fingerprint(199 * kMs), steady);
+  can::Frame warning;
+  warning.error = true;
+  warning.len = 8;
+  warning.id = can::err::kController;
+  warning.data[1] = can::err::kCtrlRxWarning;
+  b.tracker.on_frame(warning, 200 * kMs);
+  EXPECT_TRUE(b.tracker.bus().error_warning);
+  EXPECT_NE(b.tracker.view_fingerprint(200 * kMs), steady);  // error-warning
+  Bus conflicts[2];
+  for (int k = 0; k < 2; ++k) {
+    conflicts[k].beat(1, 0, can::ModuleType::kLeg);
+    conflicts[k].beat(1, 10 * kMs, k ? can::ModuleType::kWheel : can::ModuleType::kLegWheel);
+  }
+  EXPECT_NE(conflicts[0].tracker.view_fingerprint(10 * kMs), conflicts[1].tracker.view_fingerprint(10 * kMs));
   Bus other;
   other.beat(1, 0, can::ModuleType::kWheel);
   Bus legs;
@@ -214,6 +275,35 @@ TEST(CanTracker, AModuleReplacedAfterATimeoutIsANewModule) {
   EXPECT_EQ(b.at(8, 1100 * kMs), Availability::kAvailable);
   EXPECT_EQ(b.tracker.node(8).type, can::ModuleType::kWheel);
   EXPECT_EQ(b.tracker.stats().type_conflicts, 0u);
+}
+
+TEST(CanTracker, AReplacementThatSpeaksFirstInAnEmergencyIsANewModule) {
+  // PROTOCOL.md: silent past its timeout and back with another type is a replacement, whichever
+  // frame it sends first. The new module's emergency is its own.
+  Bus b;
+  for (int i = 0; i < 3; ++i)
+    b.beat(5, i * 1000 * kMs, can::ModuleType::kLeg, can::NmtState::kOperational, can::Health::kOk, 1000);
+  b.emcy(5, 0x5000, 10000 * kMs, can::ModuleType::kWheel);
+  EXPECT_EQ(b.at(5, 10000 * kMs), Availability::kNoHeartbeat);
+  EXPECT_EQ(b.tracker.node(5).type, can::ModuleType::kWheel);
+  b.counter[5] = 0;
+  b.beat(5, 10001 * kMs, can::ModuleType::kWheel, can::NmtState::kBootUp, can::Health::kOk, 1000);
+  EXPECT_EQ(b.at(5, 10001 * kMs), Availability::kNotOperational);
+  b.beat(5, 11001 * kMs, can::ModuleType::kWheel, can::NmtState::kOperational, can::Health::kOk, 1000);
+  EXPECT_EQ(b.at(5, 11001 * kMs), Availability::kAvailable);  // its boot-up cleared its emergency
+  b.emcy(5, 0x5000, 11500 * kMs, can::ModuleType::kWheel);
+  EXPECT_EQ(b.at(5, 11500 * kMs), Availability::kFault);
+  b.emcy(5, 0, 12000 * kMs, can::ModuleType::kWheel);
+  b.beat(5, 12001 * kMs, can::ModuleType::kWheel, can::NmtState::kOperational, can::Health::kOk, 1000);
+  EXPECT_EQ(b.at(5, 12001 * kMs), Availability::kAvailable);
+  EXPECT_EQ(b.tracker.stats().type_conflicts, 0u);
+  EXPECT_EQ(b.tracker.node(5).first_seen_us, 10000 * kMs);
+  // Not silent past its timeout (3 s): another type in an emergency is still a conflict.
+  Bus c;
+  c.beat(5, 0, can::ModuleType::kLeg, can::NmtState::kOperational, can::Health::kOk, 1000);
+  c.emcy(5, 0x5000, 2900 * kMs, can::ModuleType::kWheel);
+  EXPECT_EQ(c.tracker.stats().type_conflicts, 1u);
+  EXPECT_EQ(c.at(5, 2900 * kMs), Availability::kConflict);
 }
 
 TEST(CanTracker, SummaryAndLimits) {
@@ -255,6 +345,25 @@ TEST(CanTracker, BusStateFromErrorFrames) {
   EXPECT_FALSE(b.tracker.bus().bus_off);
   EXPECT_FALSE(b.tracker.bus().error_passive);
   EXPECT_EQ(b.tracker.stats().error_frames, 4u);
+}
+
+TEST(CanTracker, ALinkBackUpClearsTheBusState) {
+  // An interface taken down and up restarts its controller without a CAN_ERR_RESTARTED frame.
+  Bus b;
+  can::Frame e;
+  e.error = true;
+  e.len = 8;
+  e.id = can::err::kBusOff | can::err::kController;
+  e.data[1] = can::err::kCtrlTxPassive | can::err::kCtrlTxWarning;
+  b.tracker.on_frame(e, 0);
+  ASSERT_TRUE(b.tracker.bus().bus_off && b.tracker.bus().error_passive && b.tracker.bus().error_warning);
+  b.tracker.on_link_reconnected();
+  EXPECT_FALSE(b.tracker.bus().bus_off);
+  EXPECT_FALSE(b.tracker.bus().error_passive);
+  EXPECT_FALSE(b.tracker.bus().error_warning);
+  EXPECT_EQ(b.tracker.bus().bus_off_events, 1u);  // the history stays
+  EXPECT_EQ(b.tracker.bus().restarts, 0u);
+  EXPECT_EQ(b.tracker.stats().error_frames, 1u);
 }
 
 TEST(CanTracker, ReporterPublishesPeriodicallyAndOnChange) {

@@ -105,11 +105,16 @@ CanStatus probe_interface(const char* iface) {
   return probe(iface, &ifindex);
 }
 
-TimeUs realtime_now_us() {
+namespace {
+TimeUs clock_us(clockid_t clock) {
   timespec ts;
-  ::clock_gettime(CLOCK_REALTIME, &ts);
+  ::clock_gettime(clock, &ts);
   return static_cast<TimeUs>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
+}  // namespace
+
+TimeUs realtime_now_us() { return clock_us(CLOCK_REALTIME); }
+TimeUs monotonic_now_us() { return clock_us(CLOCK_MONOTONIC); }
 
 CanSocket::~CanSocket() { close(); }
 
@@ -200,7 +205,9 @@ CanStatus CanSocket::receive(Frame* frame, TimeUs* time_us, int timeout_ms) {
       last_overflow_ = dropped;
     }
   }
-  *time_us = t ? t : realtime_now_us();
+  // SO_TIMESTAMP is CLOCK_REALTIME only; the kernel has no monotonic receive stamp.
+  const TimeUs mono_now = monotonic_now_us();
+  *time_us = t ? monotonic_receive_us(t, realtime_now_us(), mono_now) : mono_now;
   Frame f;
   f.error = (cf.can_id & CAN_ERR_FLAG) != 0;
   f.extended = !f.error && (cf.can_id & CAN_EFF_FLAG) != 0;
@@ -243,7 +250,7 @@ CanStatus CanLink::open(const char* iface, CanSocket::Options options) {
 LinkEvent CanLink::lose(CanStatus why) {
   socket_.close();
   state_ = why == CanStatus::kNoSuchInterface ? LinkState::kGone : LinkState::kDown;
-  next_retry_us_ = realtime_now_us() + static_cast<TimeUs>(retry_ms_) * 1000;
+  next_retry_us_ = monotonic_now_us() + static_cast<TimeUs>(retry_ms_) * 1000;
   return state_ == LinkState::kGone ? LinkEvent::kGone : LinkEvent::kDown;
 }
 
@@ -257,7 +264,7 @@ LinkEvent CanLink::poll(Frame* frame, TimeUs* time_us, int timeout_ms) {
       default: return LinkEvent::kError;
     }
   }
-  const TimeUs now = realtime_now_us();
+  const TimeUs now = monotonic_now_us();
   if (now < next_retry_us_) {
     const TimeUs wait_ms = (next_retry_us_ - now + 999) / 1000;
     ::poll(nullptr, 0, static_cast<int>(wait_ms < timeout_ms ? wait_ms : timeout_ms));

@@ -29,7 +29,22 @@ TimeUs Tracker::timeout_us(const NodeRecord& r) const {
 }
 
 TimeUs Tracker::hold_us(const NodeRecord& r) const {
+  // Evidence from emergencies alone carries no period: held for the slowest period a module may
+  // announce rather than for none (0 ms, so the suspicion never showed).
+  if (r.suspicion_period_ms == 0) return static_cast<TimeUs>(kMaxPeriodMs) * 1000;
   return static_cast<TimeUs>(config_.hold_periods) * r.suspicion_period_ms * 1000;
+}
+
+bool Tracker::gone(const NodeRecord& r, TimeUs t) const { return r.heartbeat_seen && t - r.last_seen_us > timeout_us(r); }
+
+void Tracker::replace(NodeRecord& r) {
+  // A different module now holds the id; forget the old one (the caller records the new one as
+  // first heard), but not a suspicion still held.
+  const NodeRecord old = r;
+  r = NodeRecord{};
+  r.suspicion = old.suspicion;
+  r.suspicion_period_ms = old.suspicion_period_ms;
+  r.last_suspicion_us = old.last_suspicion_us;
 }
 
 DecodeStatus Tracker::on_frame(const Frame& frame, TimeUs time_us) {
@@ -62,21 +77,18 @@ void Tracker::suspect(NodeRecord& r, Availability kind, TimeUs t, std::uint16_t 
 void Tracker::on_heartbeat(const Heartbeat& hb, TimeUs t) {
   ++stats_.heartbeats;
   NodeRecord& r = nodes_[hb.node];
-  const bool back = r.heartbeat_seen && t - r.last_seen_us > timeout_us(r);
+  const bool back = gone(r, t);
   if (!r.known || !r.heartbeat_seen || back) {
     if (r.known && r.type != hb.type) {
       if (!r.heartbeat_seen) {
-        // An emergency announced another type for this node before its first heartbeat.
+        // An emergency announced another type before the first heartbeat. The heartbeat's type is
+        // the one kept (PROTOCOL.md): only a heartbeat says which module lives on the id, and a
+        // lone emergency's type kept instead would never give way to it.
         ++stats_.type_conflicts;
         r.other_type = r.type;
         suspect(r, Availability::kConflict, t, hb.period_ms);
       } else {
-        // Silent long enough to be gone: a different module now holds the id; forget the old one.
-        const NodeRecord old = r;
-        r = NodeRecord{};
-        r.suspicion = old.suspicion;
-        r.suspicion_period_ms = old.suspicion_period_ms;
-        r.last_suspicion_us = old.last_suspicion_us;
+        replace(r);  // silent long enough to be gone
       }
     }
     if (!r.known) r.first_seen_us = t;
@@ -109,6 +121,9 @@ void Tracker::on_heartbeat(const Heartbeat& hb, TimeUs t) {
 void Tracker::on_emergency(const Emergency& em, TimeUs t) {
   ++stats_.emergencies;
   NodeRecord& r = nodes_[em.node];
+  // Another type from a module silent past its timeout is its replacement speaking first (a
+  // module may report a fault before its boot-up), as on the heartbeat path: not a conflict.
+  if (r.known && em.type != r.type && gone(r, t)) replace(r);
   if (!r.known) {
     r.known = true;
     r.type = em.type;
@@ -146,6 +161,12 @@ void Tracker::on_error_frame(const Frame& f) {
   }
 }
 
+void Tracker::on_link_reconnected() {
+  // An interface brought down and up again restarts its controller error-active, and no
+  // CAN_ERR_RESTARTED frame says so; the event counters stay.
+  bus_.bus_off = bus_.error_passive = bus_.error_warning = false;
+}
+
 const NodeRecord& Tracker::node(int id) const { return in_range(id) ? nodes_[id] : kEmptyRecord; }
 
 Availability Tracker::availability(int id, TimeUs now_us) const {
@@ -178,18 +199,26 @@ InventorySummary Tracker::summary(TimeUs now_us) const {
 }
 
 std::uint64_t Tracker::view_fingerprint(TimeUs now_us) const {
+  // FNV-1a's step on a 64-bit word rather than per byte (one multiply a node, not eight), with a
+  // xor-shift so that high bits reach the low ones. Each step is a bijection of h, so a change
+  // of a single word always changes the result.
   std::uint64_t h = 14695981039346656037ull;
   const auto mix = [&h](std::uint64_t v) {
-    for (int b = 0; b < 8; ++b, v >>= 8) h = (h ^ (v & 0xFF)) * 1099511628211ull;
+    h = (h ^ v) * 1099511628211ull;
+    h ^= h >> 29;
   };
   for (int id = kMinNode; id <= kMaxNode; ++id) {
     const NodeRecord& r = nodes_[id];
     if (!r.known) continue;
-    mix(static_cast<std::uint64_t>(id) | static_cast<std::uint64_t>(availability(id, now_us)) << 8 |
-        static_cast<std::uint64_t>(r.heartbeat_seen ? static_cast<int>(r.state) : 0xFF) << 16 |
-        static_cast<std::uint64_t>(r.type) << 24 | static_cast<std::uint64_t>(r.emcy_active) << 32);
+    const Availability a = availability(id, now_us);
+    // One word a node. The code is shown only while active, the other type only in a conflict's reason.
+    const auto at = [](auto v, int shift) { return static_cast<std::uint64_t>(v) << shift; };
+    mix(at(id, 0) | at(a, 8) | at(r.heartbeat_seen ? static_cast<int>(r.state) : 0xFF, 12) | at(r.type, 20) |
+        at(a == Availability::kConflict ? static_cast<int>(r.other_type) : 0, 22) | at(r.health, 24) |
+        at(r.emcy_active, 26) | at(r.period_ms, 27) | at(r.emcy_active ? r.emcy_code : 0, 43));
   }
-  mix(static_cast<std::uint64_t>(bus_.bus_off) | static_cast<std::uint64_t>(bus_.error_passive) << 1);
+  mix(static_cast<std::uint64_t>(bus_.bus_off) | static_cast<std::uint64_t>(bus_.error_passive) << 1 |
+      static_cast<std::uint64_t>(bus_.error_warning) << 2);
   return h;
 }
 

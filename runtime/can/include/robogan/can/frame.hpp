@@ -7,7 +7,8 @@
 
 namespace robogan::can {
 
-// Microseconds since the Unix epoch (kernel SO_TIMESTAMP, candump -L log times).
+// Microseconds: since the Unix epoch in a candump -L log, on CLOCK_MONOTONIC from a live socket
+// (socketcan.hpp). The tracker uses only differences, on one clock.
 using TimeUs = std::int64_t;
 
 struct Frame {

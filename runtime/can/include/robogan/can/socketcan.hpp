@@ -1,7 +1,8 @@
 // SocketCAN transport (Linux only; CMake builds it when linux/can.h exists and defines
 // ROBOGAN_HAVE_SOCKETCAN=1). A raw CAN socket bound to one interface: kernel filters for the
 // protocol's identifiers, error frames enabled and counted, non-blocking with poll timeouts,
-// kernel receive timestamps (SO_TIMESTAMP), kernel receive-queue drops (SO_RXQ_OVFL).
+// kernel receive timestamps (SO_TIMESTAMP, on the wall clock, converted to CLOCK_MONOTONIC), kernel receive-queue drops
+// (SO_RXQ_OVFL).
 // CanLink adds loss detection (interface down, interface removed) and reconnection.
 // C++17, allocation-free, no exceptions or RTTI.
 #pragma once
@@ -40,8 +41,22 @@ struct SocketStats {
 // Checks that iface exists, is a CAN interface and is up (kOk), without opening a CAN socket.
 CanStatus probe_interface(const char* iface);
 
-// CLOCK_REALTIME in microseconds: the clock of SO_TIMESTAMP.
+// CLOCK_REALTIME in microseconds: the clock of SO_TIMESTAMP and of logs, for display only. It
+// steps (NTP setting a board without a clock battery), so no timeout is measured on it.
 TimeUs realtime_now_us();
+// CLOCK_MONOTONIC in microseconds: the clock of received frames' times, timeouts and retries.
+TimeUs monotonic_now_us();
+
+// A frame older than this at read time is taken as received at the read: its realtime stamp
+// and the clock read after it straddle a step of the realtime clock.
+inline constexpr TimeUs kMaxReceiveAgeUs = 1000000;
+// The kernel's realtime receive stamp as a monotonic time: the frame's age when read (realtime
+// now minus the stamp) before the monotonic clock read then. An age below 0 or above
+// kMaxReceiveAgeUs is a clock step, not an age.
+inline TimeUs monotonic_receive_us(TimeUs stamp_realtime_us, TimeUs realtime_now, TimeUs monotonic_now) {
+  const TimeUs age = realtime_now - stamp_realtime_us;
+  return age >= 0 && age <= kMaxReceiveAgeUs ? monotonic_now - age : monotonic_now;
+}
 
 class CanSocket {
  public:
@@ -58,7 +73,8 @@ class CanSocket {
   CanStatus open(const char* iface, Options options);
   void close();
   bool is_open() const { return fd_ >= 0; }
-  // Waits up to timeout_ms (0 = do not wait). kOk with the frame and its kernel timestamp.
+  // Waits up to timeout_ms (0 = do not wait). kOk with the frame and its kernel timestamp on
+  // CLOCK_MONOTONIC (monotonic_now_us's clock).
   CanStatus receive(Frame* frame, TimeUs* time_us, int timeout_ms);
   CanStatus send(const Frame& frame);
   int last_errno() const { return errno_; }
@@ -80,7 +96,7 @@ class CanLink {
  public:
   // The first open must succeed (a clear status otherwise); later losses are handled by poll().
   CanStatus open(const char* iface, CanSocket::Options options);
-  // Waits up to timeout_ms. kFrame: *frame and *time_us filled. kNone: nothing happened.
+  // Waits up to timeout_ms. kFrame: *frame and *time_us (CLOCK_MONOTONIC) filled. kNone: nothing happened.
   // kDown / kGone: reported once when the link is lost; then every retry_ms the interface is
   // probed and, once it is back and up, the socket is re-opened (kReconnected).
   LinkEvent poll(Frame* frame, TimeUs* time_us, int timeout_ms);

@@ -17,6 +17,7 @@ namespace robogan::can {
 struct TrackerConfig {
   int timeout_periods = 3;  // unseen for more than this many of its periods -> unavailable
   int hold_periods = 20;    // a duplicate/conflict suspicion lasts this many of the slowest period heard on the id after its last evidence
+                            // (one kMaxPeriodMs when none was heard: evidence from emergencies only)
 };
 
 enum class Availability : std::uint8_t {
@@ -42,7 +43,7 @@ struct NodeRecord {
   Availability suspicion = Availability::kAvailable;  // kDuplicate, kConflict or kAvailable (none)
   std::uint8_t last_counter = 0;
   std::uint16_t period_ms = 0;
-  std::uint16_t suspicion_period_ms = 0;  // the slowest period heard while suspected: the hold's unit
+  std::uint16_t suspicion_period_ms = 0;  // the slowest period heard while suspected: the hold's unit (0: none heard)
   std::uint16_t emcy_code = 0;
   std::uint8_t emcy_register = 0;
   TimeUs first_seen_us = 0;
@@ -104,11 +105,15 @@ class Tracker {
   // A record for node ids outside 1..127 is the empty one.
   const NodeRecord& node(int id) const;
   InventorySummary summary(TimeUs now_us) const;
-  // A hash (FNV-1a) of what a display of the inventory shows: per node heard its availability,
-  // NMT state (none before a heartbeat), type and active fault, and the bus-off and
-  // error-passive flags. Equal while plain heartbeats keep coming, so a watcher compares it per
-  // frame and rebuilds its view only on a change.
+  // A hash (FNV-1a's step on 64-bit words) of what a display of the inventory shows: per node
+  // heard its availability, NMT state (none before a heartbeat), type, the other type of a
+  // conflict, health, period and active emergency code, and the bus-off, error-passive and
+  // error-warning flags. Not ages or counters: equal while plain heartbeats keep coming, so a
+  // watcher compares it per frame and rebuilds its view only on a change.
   std::uint64_t view_fingerprint(TimeUs now_us) const;
+  // The link was lost and is back (CanLink's kReconnected): the controller restarted with the
+  // interface, so bus-off and error states are cleared as a CAN_ERR_RESTARTED frame clears them.
+  void on_link_reconnected();
   // Time at which a node's availability next changes without new frames (a timeout or the end of
   // a suspicion), or 0 when none is pending; lets a caller sleep exactly until then.
   TimeUs next_deadline_us(TimeUs now_us) const;
@@ -124,6 +129,8 @@ class Tracker {
   void suspect(NodeRecord& r, Availability kind, TimeUs t, std::uint16_t period_ms);
   TimeUs timeout_us(const NodeRecord& r) const;
   TimeUs hold_us(const NodeRecord& r) const;
+  bool gone(const NodeRecord& r, TimeUs t) const;  // silent past its timeout: another module may take the id
+  void replace(NodeRecord& r);
 
   TrackerConfig config_;
   std::array<NodeRecord, kMaxNode + 1> nodes_{};
