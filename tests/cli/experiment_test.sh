@@ -167,8 +167,8 @@ check other-j 0 "recomputing" -- "$T" experiment --suite paper --quick --out "$d
 [ "$(head -1 "$table")" = "$want" ] && ok || bad "table of another J was not recomputed: $(head -1 "$table")"
 
 # The head (the default): each RoboGAN run keeps its own evaluations, every simulated (terrain,
-# design) once, and its performance head (head.bin) trained on them alone; the J it recorded is the
-# simulator's. --no-robogan-head trains none.
+# design) once, and its performance head (head-itN.bin) trained on those up to its chosen
+# checkpoint's iteration N alone; the J it recorded is the simulator's. --no-robogan-head trains none.
 for m in robogan robogan-crowding; do
   run="$dir/a/train/$m/seed-0"
   python3 - "$run" "$dir/a/summary.json" "$m" <<'PY' && ok || bad "$m: evaluations.csv does not hold the run's evaluations"
@@ -181,8 +181,10 @@ ok = len(pairs) == len(rows) == trained["evaluations"] and all(1 <= int(r[0]) <=
 print(len(rows), len(pairs), trained["evaluations"])
 sys.exit(0 if ok else 1)
 PY
-  head -c 4 "$run/head.bin" | grep -q RGH1 && ok || bad "$m: no head.bin"
-  [ ! -e "$dir/c/train/$m/seed-0/head.bin" ] && ok || bad "$m: --no-robogan-head trained a head"
+  chosen=$(python3 -c 'import json, sys; print([x for x in json.load(open(sys.argv[1]))["methods"] if x["method"] == sys.argv[2]][0]["trainings"][0]["chosen_iteration"])' "$dir/a/summary.json" "$m")
+  [ "$(ls "$run" | grep -c '^head-it.*\.bin$')" -eq 1 ] && head -c 4 "$run/head-it$chosen.bin" | grep -q RGH1 && ok ||
+    bad "$m: no head-it$chosen.bin, the head of its chosen checkpoint, alone: $(ls "$run")"
+  ls "$dir/c/train/$m/seed-0" | grep -q '^head' && bad "$m: --no-robogan-head trained a head" || ok
 done
 row=$(sed -n 2p "$dir/a/train/robogan/seed-0/evaluations.csv")
 IFS=, read -r _ seed design j <<<"$row"

@@ -317,9 +317,11 @@ struct OwnEvaluations {
 // Steps of the head's training in the suite: about a minute each.
 constexpr int kSuiteHeadSteps = 1500;
 
-// The run's performance head (head.bin once trained), trained on its own evaluations only.
-gan::PerformanceHead own_head(const fs::path& dir, const OwnEvaluations& own, const gan::TrainConfig& config) {
-  const fs::path path = dir / "head.bin";
+// The run's performance head (head-itN.bin once trained), trained on its own evaluations up to
+// the chosen checkpoint's iteration N only: the baselines are queried as they were at their chosen
+// checkpoint, so RoboGAN's head must not learn from the iterations after its own.
+gan::PerformanceHead own_head(const fs::path& dir, const OwnEvaluations& own, const gan::TrainConfig& config, int up_to_iteration) {
+  const fs::path path = dir / ("head-it" + std::to_string(up_to_iteration) + ".bin");
   const std::string identity = sim::j_identity(config.sim_config());
   if (fs::exists(path)) {
     std::string theirs;
@@ -332,7 +334,10 @@ gan::PerformanceHead own_head(const fs::path& dir, const OwnEvaluations& own, co
   hc.validation_fraction = 0;
   hc.net.input_scale_per_m = config.net.input_scale_per_m;
   gan::PerformanceHead head(hc);
-  gan::train_head(head, gan::head_data_from(own.samples, identity));
+  std::vector<gan::HeadSample> seen;
+  for (std::size_t i = 0; i < own.samples.size(); ++i)
+    if (own.iterations[i] <= up_to_iteration) seen.push_back(own.samples[i]);
+  gan::train_head(head, gan::head_data_from(seen, identity));
   cli::write_or_fail(path, gan::head_file_bytes(head, identity));
   return head;
 }
@@ -388,7 +393,7 @@ std::unique_ptr<SuiteMethod> robogan(const MethodContext& c) {
   std::unique_ptr<SuiteMethod> m;
   if (c.suite.robogan_head) {
     GeneratorWeights w = weights_of(t.chosen);
-    w.head = gan::head_weights(own_head(dir, own, config));
+    w.head = gan::head_weights(own_head(dir, own, config, t.chosen_iteration));
     w.head->prior_weight_m = gan::kDefaultPriorWeight_m;
     m = std::make_unique<RuntimeGenerator>(w, c.suite);
   } else {
