@@ -47,18 +47,18 @@ def main():
     if not 10 <= a.top <= 4096:
         print(f"--top {a.top}: must be 10-4096 (the designs of a table)", file=sys.stderr)
         return 2
+    paths = {s: os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv") for s in seeds}
     tables = {}
-    for s in seeds:
-        path = os.path.join(a.ground_truth, f"exhaustive-seed{s}-e2.csv")
+    for s, path in paths.items():
         try:
             tables[s] = table(path)
         except (OSError, ValueError) as err:
             print(f"table {path}: {err}", file=sys.stderr)
             return 1
-        differ = same_j([(os.path.join(a.ground_truth, f"exhaustive-seed{seeds[0]}-e2.csv"), tables[seeds[0]]), (path, tables[s])])
-        if differ:
-            print(differ, file=sys.stderr)
-            return 1
+    differ = same_j((paths[s], tables[s]) for s in seeds)
+    if differ:
+        print(differ, file=sys.stderr)
+        return 1
 
     def measure(job):
         s, design, episodes = job

@@ -76,7 +76,7 @@ def main():
         # The model's best of its top N against the oracle's best of another N is no comparison.
         print(f"--top {a.top}: {a.quality} was made with --top {made_with}", file=sys.stderr)
         return 2
-    tables, rows = {}, []
+    tables, rows, one_j = {}, [], None
     for q in queries:
         s = q["terrain_seed"]
         if s not in tables:
@@ -91,9 +91,8 @@ def main():
                 print(f"terrain {s}: {err}", file=sys.stderr)
                 return 1
             # One J throughout, and the second measurement of that J (its other starts) only.
-            seen = next(t for t in tables if tables[t])
-            differ = (same_j([(f"exhaustive-seed{seen}-e2.csv", tables[seen][0]), (first, tables[s][0])])
-                      or same_j([(first, tables[s][0]), (second, tables[s][1])], episodes_apart=True))
+            one_j = one_j or (first, tables[s][0])
+            differ = same_j([one_j, (first, tables[s][0])]) or same_j([(first, tables[s][0]), (second, tables[s][1])], episodes_apart=True)
             if differ:
                 print(f"terrain {s}: {differ}", file=sys.stderr)
                 return 1
