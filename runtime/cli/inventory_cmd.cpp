@@ -263,12 +263,10 @@ void poll_bus(can::CanLink& bus, can::Tracker& tracker, const can::InventoryRepo
               const std::string& iface) {
   const can::TimeUs now_us = can::monotonic_now_us();
   int wait_ms = 50;
-  if (const can::TimeUs d = tracker.next_deadline_us(now_us); d && (d - now_us) / 1000 < wait_ms)
-    wait_ms = static_cast<int>((d - now_us) / 1000);
+  if (const can::TimeUs d = tracker.next_deadline_us(now_us)) wait_ms = can::poll_wait_ms(now_us, d, wait_ms);
   // A report is due only while the link is up (none is sent while down, so its time stays past):
   // counted while down it made every wait 0 ms, a busy loop until the interface came back.
-  if (reporter && bus.state() == can::LinkState::kUp && (reporter->next_due_us() - now_us) / 1000 < wait_ms)
-    wait_ms = static_cast<int>(std::max<can::TimeUs>(0, (reporter->next_due_us() - now_us) / 1000));
+  if (reporter && bus.state() == can::LinkState::kUp) wait_ms = can::poll_wait_ms(now_us, reporter->next_due_us(), wait_ms);
   can::Frame frame;
   can::TimeUs t_us = 0;
   switch (bus.poll(&frame, &t_us, wait_ms)) {

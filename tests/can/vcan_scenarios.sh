@@ -244,10 +244,11 @@ frames=$(grep -o '"frames":[0-9]*' "$d/flood.json" | cut -d: -f2)
 
 echo "== a step of the wall clock (NTP setting a board without a clock battery) moves no timeout"
 # Only where the clock is the test's own (real_socketcan.sh's qemu guest sets RG_OWN_CLOCK):
-# stepping this machine's clock would disturb everything else on it. The kit's heartbeats are
-# sent 500 ms apart by relative sleeps (robogan-kit and canplayer schedule on the wall clock),
-# twice per the 1000 ms period they declare: a timeout of 3 s, which a stall of the sender in a
-# loaded qemu guest does not reach, while a step of an hour would show at any period.
+# stepping this machine's clock would disturb everything else on it. Node 30's heartbeats are
+# sent 500 ms apart by relative sleeps (canplayer schedules on the wall clock), twice per the
+# 1000 ms period they declare: a timeout of 3 s, which a stall of the sender in a loaded qemu
+# guest does not reach, while a step of an hour would show at any period. Node 31 is robogan-kit
+# live, which schedules on CLOCK_MONOTONIC: on the wall clock the step back stalled it for 2 h.
 if [ -z "${RG_OWN_CLOCK:-}" ]; then
   echo "NOTE clock-step: not run here (only in the qemu guest, whose clock it may step)"
 else
@@ -269,7 +270,11 @@ for line in open(sys.argv[2]):
     time.sleep(0.5)
 PY
   cpp=$!; pids+=($cpp)
+  "$K" --iface "$IF" --kit legwheel:1 --first-node 31 --period-ms 1000 >"$d/clkkit.log" 2>&1 &
+  ckk=$!; pids+=($ckk)
   wait_until 30 "node 30 to be available" -- grep -q "$(node_re 30 true '')" "$d/clock.jsonl"
+  wait_until 30 "node 31 (robogan-kit live) to be available" -- grep -q "$(node_re 31 true '')" "$d/clock.jsonl"
+  n0=$(wc -l <"$d/clock.jsonl")
   n=$(wc -l <"$d/clock.jsonl")
   sleep 0.3; date -s "@$(( $(date +%s) + 3600 ))" >/dev/null
   sleep 1.2; date -s "@$(( $(date +%s) - 7200 ))" >/dev/null
@@ -284,6 +289,11 @@ PY
   t_gone=$(tail -n +$((n + 1)) "$d/clock.jsonl" | first_time_matching /dev/stdin "$(node_re 30 false 'timed out')")
   [ -n "$t_gone" ] && [ $((t_gone - t_stop)) -le 4000000 ] && ok "clock-step-timeout-still-runs ($(( (t_gone - t_stop) / 1000 )) ms after the heartbeats stopped)" ||
     bad clock-step-timeout-still-runs "heartbeats stopped at $t_stop, timed out at '$t_gone'"
+  # By now over 4 s have passed since the step back: a kit stalled by it would have timed out.
+  kit_lost=$(tail -n +$((n0 + 1)) "$d/clock.jsonl" | grep -c "$(node_re 31 false '')")
+  [ "$kit_lost" -eq 0 ] && kill -0 "$ckk" 2>/dev/null && ok clock-step-kit-keeps-sending ||
+    bad clock-step-kit-keeps-sending "node 31 (robogan-kit live) excluded after the clock steps: $(tail -n +$((n0 + 1)) "$d/clock.jsonl" | grep -m1 -o '"node":31,[^}]*')"
+  kill -INT "$ckk"; wait "$ckk"
   date -s "@$(( $(date +%s) + 3600 ))" >/dev/null
   kill -INT "$ckp"; wait "$ckp"
 fi

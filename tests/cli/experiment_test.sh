@@ -26,6 +26,9 @@ runs = json.load(open(f"{d}/runs.json"))
 methods = ["random", "ga-20", "ga-50", "ga-crowding", "fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"]
 real_time = {"random", "fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"}
 problems = []
+# Searches are timed on the test terrain of median block height (the lower of two).
+heights = sorted(json.load(open(f"{d}/summary.json"))["terrains"], key=lambda t: t["max_height_m"])
+timed_terrain = heights[(len(heights) - 1) // 2]["seed"]
 learned = {"fit2form", "q-learning", "molgan", "robogan", "robogan-crowding"}
 keys = {(r["method"], r["train_seed"], r["terrain_seed"], r["run"]) for r in runs}
 want = {(m, s, t, k) for m in methods for s in ((0, 1) if m in learned else (0,)) for t in (1001, 1002) for k in (0, 1)}
@@ -49,7 +52,7 @@ for r in runs:
     else:
         if r["emergency_filter_j_m"] is not None: problems.append(f"{tag}: a search has an emergency figure")
         if r["evaluations"] < (20 if r["method"] == "ga-20" else 50): problems.append(f"{tag}: {r['evaluations']} evaluations")
-        timed = r["terrain_seed"] == 1001 and r["run"] == 0
+        timed = r["terrain_seed"] == timed_terrain and r["run"] == 0
         if timed != (r["query_s"] is not None): problems.append(f"{tag}: query time on the wrong run")
 # Summary: every method, its runs; the learned methods' budgets; every claim decided.
 s = json.load(open(f"{d}/summary.json"))

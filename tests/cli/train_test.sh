@@ -142,11 +142,18 @@ cmp -s "$dir/v/validation.csv" "$dir/w/validation.csv" && diff <(sed 's/"run_dir
 # Stopped with SIGINT between two validations (every 7th of 14 iterations here): the checkpoint
 # the stop writes is not scored, so the resumed run validates where a straight one does.
 sed 's/"checkpoint_every": 2/"checkpoint_every": 7/' "$dir/tiny-paper.json" >"$dir/tiny-7.json"
-"$T" train --config "$dir/tiny-7.json" --run-dir "$dir/s" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" >/dev/null 2>&1 &
+"$T" train --config "$dir/tiny-7.json" --run-dir "$dir/s" --threads 2 --validate-seeds 2001 --ground-truth "$dir/gt" --json >"$dir/s-stop.json" 2>/dev/null &
 pid=$!
 for _ in $(seq 600); do [ "$(rows "$dir/s/metrics.csv")" -ge 2 ] && break; sleep 0.05; done
 kill -INT $pid; wait $pid
 stopped_at=$(rows "$dir/s/metrics.csv")
+# Its --json names no best checkpoint before the first validation (iteration 0 is never one).
+python3 - "$dir/s-stop.json" "$stopped_at" <<'PY' && ok || bad "stopped at iteration $stopped_at: --json said $(cat "$dir/s-stop.json")"
+import json, sys
+j, at = json.load(open(sys.argv[1])), int(sys.argv[2])
+assert j["finished"] is False and j["iterations"] == at
+assert (j["best_iteration"], j["best_validation_ratio"] is None) == ((None, True) if at < 7 else (7, False)), j
+PY
 validated() { tail -n +2 "$1" | cut -d, -f1 | tr '\n' ' '; }
 check resume-s 0 "" -- "$T" train --run-dir "$dir/s" --resume --threads 2 --json
 [ "$(validated "$dir/s/validation.csv")" = "7 14 " ] && ok ||
@@ -204,6 +211,17 @@ PY
 # Options that only mean something beside another are refused without it, not ignored.
 echo "wheel=2" >"$dir/one-limit.txt"
 check limits-file-inventories 2 "--inventories goes with --limits random" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/one-limit.txt" --inventories 4
+# A model records its J: one made by a build of another J (here its "robot 2" made "robot 1", the
+# container's CRC redone) is refused, not scored against this build's tables.
+python3 - "$dir/cv.rgm" "$dir/cv-other-j.rgm" <<'PY' || bad "could not make a model of another J"
+import struct, sys, zlib
+b = bytearray(open(sys.argv[1], "rb").read())
+k = b.index(b", robot 2, ")
+b[k + 8] = ord("1")
+b[12:16] = struct.pack("<I", zlib.crc32(bytes(b[16:])))
+open(sys.argv[2], "wb").write(b)
+PY
+check limits-model-other-j 1 "trained with J \"terrain 2, robot 1," -- "$T" quality --model "$dir/cv-other-j.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random --inventories 4
 check limits-model-best 2 "excludes" -- "$T" quality --model "$dir/cv.rgm" --best --terrain-seeds 2001 --ground-truth "$dir/gt" --limits random
 printf '# kits\nwheel=0\n\nall\nleg=1,legwheel=0\n' >"$dir/kits.txt"
 check limits-file 0 "" -- "$T" quality --model "$dir/cv.rgm" --terrain-seeds 2001 --ground-truth "$dir/gt" --limits "$dir/kits.txt" --json

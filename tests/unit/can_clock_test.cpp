@@ -64,3 +64,12 @@ TEST(CanClock, LiveTimesAreMonotonicNotWallClock) {
   EXPECT_LE(mono, us(after));
 }
 #endif
+
+TEST(CanClock, APollWaitsUntilTheDeadlineNotShortOfIt) {
+  EXPECT_EQ(can::poll_wait_ms(kMono, kMono + 900, 50), 1);  // 0.9 ms away: 1 ms, never 0 (a spin)
+  EXPECT_EQ(can::poll_wait_ms(kMono, kMono + 1000, 50), 1);
+  EXPECT_EQ(can::poll_wait_ms(kMono, kMono + 1001, 50), 2);
+  EXPECT_EQ(can::poll_wait_ms(kMono, kMono, 50), 0);        // due: no wait
+  EXPECT_EQ(can::poll_wait_ms(kMono, kMono - kS, 50), 0);   // overdue
+  EXPECT_EQ(can::poll_wait_ms(kMono, kMono + 3600 * kS, 50), 50);
+}

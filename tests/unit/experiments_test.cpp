@@ -224,7 +224,7 @@ TEST(Summary, SpreadIsOverTrainingSeedsAndQuerySpreadApart) {
   const MethodSummary s = summarise({a}, runs)[0];
   EXPECT_DOUBLE_EQ(s.max_j.mean, 6.5);
   EXPECT_DOUBLE_EQ(s.max_j.sd, 1.5);      // over the two seeds' means, 5 and 8
-  EXPECT_DOUBLE_EQ(s.max_j.run_sd, 0.5);  // within a seed: 1 and 0
+  EXPECT_DOUBLE_EQ(s.max_j.query_sd, 0.5);  // within a seed: 1 and 0
   EXPECT_EQ(s.max_j.seeds, 2);
   EXPECT_EQ(s.max_j.n, 4);
   EXPECT_DOUBLE_EQ(s.training_evaluations, 200.0);
@@ -232,7 +232,13 @@ TEST(Summary, SpreadIsOverTrainingSeedsAndQuerySpreadApart) {
   runs.resize(2);
   const MethodSummary one = summarise({a}, runs)[0];
   EXPECT_DOUBLE_EQ(one.max_j.sd, 1.0);
-  EXPECT_DOUBLE_EQ(one.max_j.run_sd, 1.0);
+  EXPECT_DOUBLE_EQ(one.max_j.query_sd, 1.0);
+  // Two terrains whose runs cancel: the terrain-averaged value is 6 in both runs, yet another query
+  // on either terrain differs by 2 m.
+  const std::vector<RunRecord> cancel{rec("a", 1, 0, 4, 10), rec("a", 1, 1, 6, 10), rec("a", 2, 0, 8, 10), rec("a", 2, 1, 6, 10)};
+  const MethodSummary c = summarise({a}, cancel)[0];
+  EXPECT_DOUBLE_EQ(c.max_j.sd, 0.0);
+  EXPECT_DOUBLE_EQ(c.max_j.query_sd, 1.0);
 }
 
 TEST(Claims, HeldOrNotByTheFigures) {

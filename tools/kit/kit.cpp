@@ -139,9 +139,11 @@ std::vector<Command> read_script(const Setup& setup) {
 
 namespace {
 bool g_json_events = false;
+TimeUs (*g_event_clock)() = nullptr;
 }  // namespace
 
 void set_json_events(bool on) { g_json_events = on; }
+void set_event_clock(TimeUs (*now_us)()) { g_event_clock = now_us; }
 
 namespace {
 volatile sig_atomic_t g_stop = 0;
@@ -157,6 +159,7 @@ void catch_stop_signals() {
 bool stop_requested() { return g_stop != 0; }
 
 void log_event(TimeUs t, const std::string& what) {
+  if (g_event_clock) t = g_event_clock();
   if (g_json_events) std::cout << nlohmann::json{{"time_us", t}, {"event", what}}.dump() << std::endl;
   else std::cout << time_text(t) << " " << what << std::endl;
 }

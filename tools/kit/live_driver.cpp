@@ -23,11 +23,11 @@ class LinkSink : public FrameSink {
     return false;
   }
   void lost(const std::string& why) {
-    if (!lost_) log_event(can::realtime_now_us(), std::string(link_.iface()) + ": " + why + "; retrying");
+    if (!lost_) log_event(can::monotonic_now_us(), std::string(link_.iface()) + ": " + why + "; retrying");
     lost_ = true;
   }
   void up() {
-    log_event(can::realtime_now_us(), std::string(link_.iface()) + ": link up");
+    log_event(can::monotonic_now_us(), std::string(link_.iface()) + ": link up");
     lost_ = false;
   }
 
@@ -50,7 +50,7 @@ bool run_stdin_lines(Kit& kit, std::string* pending) {
       }
       if (c->verb != Verb::kQuit && !kit.has_node(c->node))
         throw std::invalid_argument(std::string(to_string(c->verb)) + ": node " + std::to_string(c->node) + " is not in the kit");
-      if (!kit.apply(*c, can::realtime_now_us())) return false;
+      if (!kit.apply(*c, can::monotonic_now_us())) return false;
     } catch (const std::invalid_argument& e) {
       std::cerr << "robogan-kit: stdin: " << e.what() << "\n";
     }
@@ -65,7 +65,10 @@ void run_live(const Setup& setup) {
   const can::CanStatus opened = link.open(setup.iface.c_str(), {false, false});
   if (opened != can::CanStatus::kOk) throw cli::Failure(setup.iface + ": " + can::to_string(opened));
   link.set_retry_ms(setup.period_ms);
-  const TimeUs start_us = can::realtime_now_us();
+  // Schedule on CLOCK_MONOTONIC: on the wall clock a step back of an hour (NTP setting a board
+  // without a clock battery) stopped every heartbeat for that hour.
+  set_event_clock(&can::realtime_now_us);
+  const TimeUs start_us = can::monotonic_now_us();
   LinkSink sink(link);
   Kit kit(setup, start_us, sink);
   catch_stop_signals();
@@ -76,7 +79,7 @@ void run_live(const Setup& setup) {
   bool read_stdin = setup.script_path.empty();
   std::string pending;
   while (!stop_requested()) {
-    TimeUs now_us = can::realtime_now_us();
+    TimeUs now_us = can::monotonic_now_us();
     if (!script.run_due(kit, now_us)) return;
     const TimeUs next_us = kit.tick(now_us);
     if (end_us && now_us >= end_us) return;
@@ -87,7 +90,7 @@ void run_live(const Setup& setup) {
     if (ev == can::LinkEvent::kReconnected) sink.up();
     else if (ev == can::LinkEvent::kDown || ev == can::LinkEvent::kGone)
       sink.lost(ev == can::LinkEvent::kGone ? "link gone" : "link down");
-    now_us = can::realtime_now_us();
+    now_us = can::monotonic_now_us();
     TimeUs wake_us = script.wake(next_us);
     if (end_us && end_us < wake_us) wake_us = end_us;
     if (link.state() != can::LinkState::kUp && now_us + 20000 < wake_us) wake_us = now_us + 20000;

@@ -130,19 +130,21 @@ double sd_of(const std::vector<double>& x) {
 }
 
 // Per (training seed, run): the mean over terrains; per seed, mean and sd over runs; then over seeds
-// (Stat).
+// (Stat). The query-to-query spread is per (training seed, terrain), over runs.
 Stat over_runs(const std::vector<const RunRecord*>& rs, double (*value)(const RunRecord&)) {
   std::map<int, std::map<int, std::pair<double, int>>> by_seed_run;
+  std::map<std::pair<int, std::uint64_t>, std::vector<double>> by_seed_terrain;
   for (const RunRecord* r : rs) {
     const double v = value(*r);
     if (!std::isfinite(v)) continue;
     auto& [sum, n] = by_seed_run[r->train_seed][r->run];
     sum += v;
     ++n;
+    by_seed_terrain[{r->train_seed, r->terrain_seed}].push_back(v);
   }
   Stat s;
   if (by_seed_run.empty()) return s;
-  std::vector<double> seed_means, seed_sds;
+  std::vector<double> seed_means, seed_sds, query_sds;
   for (const auto& [seed, by_run] : by_seed_run) {
     std::vector<double> means;
     for (const auto& [run, sn] : by_run) means.push_back(sn.first / sn.second);
@@ -150,10 +152,11 @@ Stat over_runs(const std::vector<const RunRecord*>& rs, double (*value)(const Ru
     seed_sds.push_back(sd_of(means));
     s.n += static_cast<int>(means.size());
   }
+  for (const auto& [key, values] : by_seed_terrain) query_sds.push_back(sd_of(values));
   s.seeds = static_cast<int>(seed_means.size());
   s.mean = mean_of(seed_means);
-  s.run_sd = mean_of(seed_sds);
-  s.sd = s.seeds > 1 ? sd_of(seed_means) : s.run_sd;
+  s.query_sd = mean_of(query_sds);
+  s.sd = s.seeds > 1 ? sd_of(seed_means) : mean_of(seed_sds);
   return s;
 }
 }  // namespace
@@ -389,7 +392,7 @@ std::string protocol_markdown(const Protocol& p, const std::vector<TerrainTruth>
          ", never the test terrains) by one rule for all: per terrain the best of the candidates over the optimum, averaged "
          "with the best answer under four random inventories over the best design within them. Figures: for a learned "
          "method the mean over training seeds of (mean over runs of the terrain-averaged value) ± its standard deviation "
-         "over training seeds; for the others, ± over runs. The query-to-query spread is in its own table.";
+         "over training seeds; for the others, ± over runs (of the terrain-averaged value). The query-to-query spread is in its own table.";
 }
 
 std::string paper_pm(double mean, double sd, const char* f = "%.2f") {
@@ -421,7 +424,8 @@ std::string report_markdown(const ReportInputs& in) {
           pm(m.emergency_filter_regret) + " | " + pm(m.near_optimal_found, "%.1f") + " | " + seconds(m.query_s_median) + " |\n";
   }
   md += "\n## Table II: all methods, with the searches\n\n";
-  md += "Avg. runtime of a search: its timed run's seconds per simulation (one core, the real simulator) times its mean "
+  md += "Avg. runtime of a search: its timed run's seconds per simulation (one run on the test terrain of median block "
+        "height, one core, the real simulator) times its mean "
         "simulations per query; of a real-time method: the median query. The paper's runtimes are minutes on its 8-core "
         "desktop with PyBullet.\n\n";
   md += "| Method | Max distance travelled (m) ↑ | paper | # distinct solutions ↑ | paper | Avg. runtime ↓ | paper | "
@@ -433,10 +437,10 @@ std::string report_markdown(const ReportInputs& in) {
           seconds(m.runtime_s) + " | " + (p && std::isfinite(p->runtime_min) ? paper_pm(p->runtime_min, p->runtime_sd, "%g") + " min" : "–") +
           " | " + fmt("%.0f", m.evaluations_mean) + " | " + pm(m.regret) + " | " + pm(m.near_optimal_found, "%.1f") + " |\n";
   }
-  md += "\n## Query-to-query spread\n\nStandard deviation over runs within a training seed (averaged over seeds), beside "
-        "the tables' spread over training seeds.\n\n| Method | Training seeds | Max distance (m) | # distinct | Emergency, "
+  md += "\n## Query-to-query spread\n\nHow much another query on the same terrain differs: the standard deviation over runs "
+        "on one terrain with one training seed, averaged over terrains and seeds.\n\n| Method | Training seeds | Max distance (m) | # distinct | Emergency, "
         "filter (m) | Emergency, constrained query (m) | Random inventory, constrained query (m) |\n|---|---|---|---|---|---|---|\n";
-  auto spread = [](const Stat& x, const char* f = "%.2f") { return fmt(f, x.run_sd); };
+  auto spread = [](const Stat& x, const char* f = "%.2f") { return fmt(f, x.query_sd); };
   for (const auto& m : in.summary)
     md += "| " + m.info.label + " | " + std::to_string(m.max_j.seeds) + " | " + spread(m.max_j) + " | " + spread(m.distinct, "%.1f") +
           " | " + spread(m.emergency_filter) + " | " + spread(m.emergency_constrained) + " | " + spread(m.kit_constrained) + " |\n";
@@ -496,7 +500,7 @@ json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
     return a;
   };
   auto stat = [](const Stat& s) {
-    return json{{"mean", num(s.mean)}, {"sd", num(s.sd)}, {"runs", s.n}, {"train_seeds", s.seeds}, {"run_sd", num(s.run_sd)}};
+    return json{{"mean", num(s.mean)}, {"sd", num(s.sd)}, {"runs", s.n}, {"train_seeds", s.seeds}, {"query_sd", num(s.query_sd)}};
   };
   json methods = json::array();
   for (const auto& m : in.summary)
@@ -525,7 +529,7 @@ json summary_json(const ReportInputs& in, const std::vector<Claim>& claims) {
   for (const Claim& c : check_goals(in.summary)) goals.push_back({{"goal", c.text}, {"met", c.held}, {"evidence", c.evidence}});
   json terrains = json::array();
   for (const auto& t : in.terrains)
-    terrains.push_back({{"seed", t.seed}, {"optimum_design", t.optimum_design}, {"optimum_m", t.optimum_m}, {"near_optimal", t.near_optimal}});
+    terrains.push_back({{"seed", t.seed}, {"max_height_m", t.max_height_m}, {"optimum_design", t.optimum_design}, {"optimum_m", t.optimum_m}, {"near_optimal", t.near_optimal}});
   return json{{"wall_s", in.wall_s}, {"methods", methods}, {"claims", cl}, {"goals", goals}, {"terrains", terrains}};
 }
 

@@ -61,12 +61,12 @@ struct MethodInfo {
 // Per training seed, the mean over runs of the terrain-averaged value (the paper's "averaged over
 // 10 terrains, each with 20 independent runs"); mean is the mean of those over seeds. sd is their
 // standard deviation over training seeds when there are two or more, else (a method that does not
-// learn, or one seed) the standard deviation over runs. run_sd: the query-to-query spread, the
-// standard deviation over runs within a seed, averaged over seeds.
+// learn, or one seed) the standard deviation over runs. query_sd: the query-to-query spread, the
+// standard deviation over runs on one terrain with one training seed, averaged over both.
 struct Stat {
   double mean = kNaN, sd = kNaN;
   int n = 0;                // runs, over all seeds
-  double run_sd = kNaN;
+  double query_sd = kNaN;
   int seeds = 0;
 };
 

@@ -69,6 +69,7 @@ namespace {
 constexpr std::uint64_t kLimitsStream = 0x11A17000;  // + run: the run's emergency constraint, the same for every method
 constexpr std::uint64_t kQueryStream = 0x9E000;      // + run: the method's query
 constexpr std::uint64_t kFallbackStream = 0xFA11;    // the emergency filter's random fallback, apart from the query's draws
+constexpr std::uint64_t kKitFallbackStream = 0xFA12; // the inventory filter's, apart from the emergency filter's
 constexpr std::uint64_t kKitStream = 0x1C17000;      // + run: the run's random inventory, the same for every method
 
 constexpr std::size_t kTopKept = 4;         // candidates a record keeps: top_design_<seed>.png draws their best
@@ -162,6 +163,13 @@ class SuiteRunner {
     };
     for (std::uint64_t seed : s_.terrains) terrains_.push_back(load(seed));
     for (std::uint64_t seed : s_.validation_terrains) validation_.push_back(load(seed));
+    // Searches are timed on one test terrain, the one of median block height: a simulation's time
+    // grows with the contacts, so the first (or flattest) would make their runtime a best case.
+    std::vector<const TestTerrain*> by_height;
+    for (const TestTerrain& t : terrains_) by_height.push_back(&t);
+    std::stable_sort(by_height.begin(), by_height.end(),
+                     [](const TestTerrain* a, const TestTerrain* b) { return a->terrain.params.max_height_m < b->terrain.params.max_height_m; });
+    timed_terrain_ = by_height[(by_height.size() - 1) / 2]->seed;
   }
 
   // ---- stage 2: training (in the factories) --------------------------------------------------
@@ -202,7 +210,7 @@ class SuiteRunner {
     Query q;
     q.seed = mix_seed(mix_seed(s_.seed, t.seed), kQueryStream + static_cast<std::uint64_t>(run));
     q.limits = {limits_for(t.seed, run), kit_for(t.seed, run)};
-    q.timed = t.seed == s_.terrains.front() && run == 0;  // searches: the first run on the first terrain
+    q.timed = t.seed == timed_terrain_ && run == 0;  // searches: the first run on the median terrain
     q.hedge = s_.hedge;
     const Answer a = methods_[method][static_cast<std::size_t>(train_seed)]->query(t, q);
     const std::vector<Design>& c = a.candidates;
@@ -228,10 +236,10 @@ class SuiteRunner {
     r.query_s = a.query_s;
     r.evaluations = a.evaluations;
     if (!a.constrained.empty()) {
-      Rng fallback_rng(mix_seed(q.seed, kFallbackStream));
+      Rng fallback_rng(mix_seed(q.seed, kFallbackStream)), kit_fallback_rng(mix_seed(q.seed, kKitFallbackStream));
       r.emergency_filter_j_m = best_j(t, filter_or_fallback(c, q.limits[0], fallback_rng));
       r.emergency_constrained_j_m = best_j(t, a.constrained[0]);
-      r.kit_filter_j_m = best_j(t, filter_or_fallback(c, q.limits[1], fallback_rng));
+      r.kit_filter_j_m = best_j(t, filter_or_fallback(c, q.limits[1], kit_fallback_rng));
       r.kit_constrained_j_m = best_j(t, a.constrained[1]);
     }
     return r;
@@ -372,7 +380,6 @@ class SuiteRunner {
   }
 
   SuiteResult write_report() {
-    const double wall = save_wall();
     std::vector<MethodInfo> methods;
     for (std::size_t i = 0; i < kMethods.size(); ++i) {
       MethodInfo m{std::string(kMethods[i].name), std::string(kMethods[i].label), kMethods[i].kind == MethodKind::kRealTime};
@@ -400,7 +407,6 @@ class SuiteRunner {
                    .validation_terrains = s_.validation_terrains};
     in.summary = summarise(methods, runs_);
     in.runs = runs_;
-    in.wall_s = wall;
     double mean_optimum_m = 0;
     for (const TestTerrain& t : terrains_) {
       const auto best = std::max_element(t.table.begin(), t.table.end());
@@ -409,6 +415,8 @@ class SuiteRunner {
       mean_optimum_m += t.optimum_m / static_cast<double>(terrains_.size());
     }
     pictures(in, mean_optimum_m);
+    const double wall = save_wall();  // the pictures' simulations counted in
+    in.wall_s = wall;
 
     SuiteResult result;
     result.claims = check_claims(in.summary);
@@ -428,6 +436,7 @@ class SuiteRunner {
   const std::atomic<bool>& stop_;
   std::vector<TestTerrain> terrains_;
   std::vector<TestTerrain> validation_;
+  std::uint64_t timed_terrain_ = 0;  // the test terrain the searches are timed on
   std::unique_ptr<sim::CachedEvaluator> simulator_;  // the training runs' shared simulator and J cache
   // As kMethods; per method one instance per training seed (one for a method that does not learn).
   std::vector<std::vector<std::unique_ptr<SuiteMethod>>> methods_ = std::vector<std::vector<std::unique_ptr<SuiteMethod>>>(kMethods.size());

@@ -58,6 +58,13 @@ inline TimeUs monotonic_receive_us(TimeUs stamp_realtime_us, TimeUs realtime_now
   return age >= 0 && age <= kMaxReceiveAgeUs ? monotonic_now - age : monotonic_now;
 }
 
+// A poll's timeout in ms to wait for due_us, at most max_ms: rounded up, so a wait never ends
+// before its deadline (rounded down, a deadline 0.9 ms away was waited for by 0 ms polls, a spin).
+inline int poll_wait_ms(TimeUs now_us, TimeUs due_us, int max_ms) {
+  const TimeUs ms = due_us <= now_us ? 0 : (due_us - now_us + 999) / 1000;
+  return ms < max_ms ? static_cast<int>(ms) : max_ms;
+}
+
 class CanSocket {
  public:
   struct Options {
