@@ -139,11 +139,20 @@ std::vector<Command> read_script(const Setup& setup) {
 
 namespace {
 bool g_json_events = false;
-TimeUs (*g_event_clock)() = nullptr;
+TimeUs (*g_kit_clock)() = nullptr;    // with g_shown_clock: set_event_clocks
+TimeUs (*g_shown_clock)() = nullptr;
 }  // namespace
 
 void set_json_events(bool on) { g_json_events = on; }
-void set_event_clock(TimeUs (*now_us)()) { g_event_clock = now_us; }
+void set_event_clocks(TimeUs (*kit_now_us)(), TimeUs (*shown_now_us)()) {
+  g_kit_clock = kit_now_us;
+  g_shown_clock = shown_now_us;
+}
+
+namespace {
+// A time of the kit's clock as the events show it: as long ago on the shown clock.
+TimeUs shown(TimeUs t) { return g_kit_clock ? g_shown_clock() - (g_kit_clock() - t) : t; }
+}  // namespace
 
 namespace {
 volatile sig_atomic_t g_stop = 0;
@@ -159,7 +168,7 @@ void catch_stop_signals() {
 bool stop_requested() { return g_stop != 0; }
 
 void log_event(TimeUs t, const std::string& what) {
-  if (g_event_clock) t = g_event_clock();
+  t = shown(t);
   if (g_json_events) std::cout << nlohmann::json{{"time_us", t}, {"event", what}}.dump() << std::endl;
   else std::cout << time_text(t) << " " << what << std::endl;
 }
@@ -216,7 +225,7 @@ bool Kit::apply(const Command& c, TimeUs now_us) {
         m.next_due_us = now_us;
         break;
       case Verb::kRemove:
-        if (m.present && m.last_sent_us) note = " last_heartbeat=" + time_text(m.last_sent_us);
+        if (m.present && m.last_sent_us) note = " last_heartbeat=" + time_text(shown(m.last_sent_us));
         m.present = false;
         break;
       default: break;

@@ -48,10 +48,10 @@ std::vector<Command> read_script(const Setup& setup);
 // "1700000000.250000 what" on stdout: the kit's event log; with set_json_events(true) one
 // JSON object a line instead, {"time_us": 1700000000250000, "event": "what"}.
 void set_json_events(bool on);
-// Events are stamped with t, the kit's own clock, unless a display clock is set: the live driver
-// schedules on CLOCK_MONOTONIC (a wall-clock step stalls no heartbeat) and stamps its events with
-// the wall clock read as they happen.
-void set_event_clock(TimeUs (*now_us)());
+// Events are stamped with t, the kit's own clock, unless clocks are set: the live driver
+// schedules on CLOCK_MONOTONIC (a wall-clock step stalls no heartbeat) and shows its times on the
+// wall clock, each as long ago as on the monotonic one.
+void set_event_clocks(TimeUs (*kit_now_us)(), TimeUs (*shown_now_us)());
 void log_event(TimeUs t, const std::string& what);
 // The first event: "kit leg:4 on can0, nodes 1-4, period 100 ms".
 std::string start_text(const Setup& setup);

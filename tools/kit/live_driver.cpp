@@ -67,7 +67,7 @@ void run_live(const Setup& setup) {
   link.set_retry_ms(setup.period_ms);
   // Schedule on CLOCK_MONOTONIC: on the wall clock a step back of an hour (NTP setting a board
   // without a clock battery) stopped every heartbeat for that hour.
-  set_event_clock(&can::realtime_now_us);
+  set_event_clocks(&can::monotonic_now_us, &can::realtime_now_us);
   const TimeUs start_us = can::monotonic_now_us();
   LinkSink sink(link);
   Kit kit(setup, start_us, sink);
