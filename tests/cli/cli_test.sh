@@ -178,6 +178,7 @@ check seeds-twice 2 'seed 1001 is given twice' -- "$T" landscape --terrain-seeds
 check fidelity-seed-range 2 '--terrain-seeds "3-1"' -- "$T" fidelity --terrain-seeds 3-1
 check seeds-dangling-comma 2 '--terrain-seeds "7,"' -- "$T" landscape --terrain-seeds 7,
 check seeds-too-many 2 "more than 100000 seeds" -- "$T" landscape --terrain-seeds 0-18446744073709551615
+check seeds-training-terrain 2 "--terrain-seeds: 9223372036854775808 is a training terrain's seed (bit 63 set)" -- "$T" quality --model "$dir/none.rgm" --limits random --ground-truth "$dir" --terrain-seeds 1001,9223372036854775807-9223372036854775809
 check seed-negative 2 '--terrain-seed: "-3": expected a whole number' -- "$T" eval --design wwwwww --terrain-seed -3
 check nan-height 2 '--max-height: "nan": expected a finite number' -- "$T" terrain --seed 1 --max-height nan --out "$dir/nan.json"
 check nan-list 2 '--spacings: "nan": expected a finite number' -- "$T" sweep --designs llllll --max-heights 0.04 --spacings 0.5,nan

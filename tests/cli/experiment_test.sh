@@ -16,6 +16,7 @@ check bad-train-seeds 2 "--train-seeds" -- "$T" experiment --quick --out "$dir/x
 # Its training seeds are kept as JSON numbers, exact to 2^53: a larger seed failed after training.
 check seed-too-large 2 "--seed: Value 18446744073709551615 not in range" -- "$T" experiment --quick --out "$dir/x" --seed 18446744073709551615
 check zero-iterations 2 "--iterations" -- "$T" experiment --quick --out "$dir/x" --iterations 0
+check validation-is-training 2 "--validation-seeds: 9223372036854775809 is a training terrain's seed" -- "$T" experiment --quick --out "$dir/x" --validation-seeds 9223372036854775809
 check validation-is-test 2 "also a test terrain" -- "$T" experiment --quick --out "$dir/x" --validation-seeds 1002
 
 check run-a 0 "" -- "$T" experiment --suite paper --quick --out "$dir/a" --threads 2 --json

@@ -123,6 +123,11 @@ std::vector<std::uint64_t> parse_seed_range(const std::string& text, const std::
     if (dash != std::string_view::npos && (!whole_number(item.substr(dash + 1), &b) || b < a)) throw bad();
     if (b - a >= kMaxSeeds || seeds.size() + (b - a) >= kMaxSeeds)
       throw UsageError(option + " \"" + text + "\": more than " + std::to_string(kMaxSeeds) + " seeds");
+    // Training draws its terrains there (gan::training_terrain_seed): one given here would be
+    // scored on ground the model may have trained on.
+    if (b >> 63)
+      throw UsageError(option + ": " + std::to_string(std::max<std::uint64_t>(a, std::uint64_t{1} << 63)) +
+                       " is a training terrain's seed (bit 63 set); evaluation terrains are 0 to 2^63 - 1");
     for (std::uint64_t s = a;; ++s) {  // to b inclusive without wrapping at 2^64 - 1
       seeds.push_back(s);
       if (s == b) break;
