@@ -235,7 +235,7 @@ TEST(QLearning, ProposalsAreDistinctAndWithinTheLimits) {
   auto m = make_baseline("q-learning", tiny(600));
   sim::CachedEvaluator eval(std::make_unique<ToyEvaluator>());
   while (!m->finished()) m->step(eval);
-  const Terrain t = terrain_from_seed(1001);
+  const HeightMap t = rasterize(terrain_from_seed(1001));
   ModuleLimits limits;
   limits.set(Module::kWheel, 1);
   const auto d = m->propose(t, 10, 3, limits);

@@ -26,7 +26,7 @@ std::string baseline_metrics_csv_row(const BaselineMetrics& m) {
   return line;
 }
 
-std::vector<Design> LearnedBaseline::propose(const Terrain&, int, std::uint64_t, const ModuleLimits&) {
+std::vector<Design> LearnedBaseline::propose(const HeightMap&, int, std::uint64_t, const ModuleLimits&) {
   throw std::logic_error(std::string(name()) + " is a generator: query it through the runtime");
 }
 

@@ -64,9 +64,10 @@ class LearnedBaseline {
   virtual std::string_view name() const = 0;
   // The generator, for export to the runtime; nullptr for methods that are not one.
   virtual gan::Generator* generator() { return nullptr; }
-  // Up to k distinct candidate designs for the terrain, best guess first, all within the limits.
-  // Generators are queried through the runtime instead (experiments/generator_proposer.hpp).
-  virtual std::vector<Design> propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits);
+  // Up to k distinct candidate designs for the terrain's height map (what the field runtime is
+  // given), best guess first, all within the limits. Generators are queried through the runtime
+  // instead (experiments/generator_proposer.hpp).
+  virtual std::vector<Design> propose(const HeightMap& map, int k, std::uint64_t seed, const ModuleLimits& limits);
 
   // One iteration; its simulator evaluations are the cache's misses, as in RoboGAN's count.
   BaselineMetrics step(sim::CachedEvaluator& evaluator);

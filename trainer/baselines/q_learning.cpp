@@ -114,10 +114,10 @@ LearnedBaseline::StepResult QLearning::train_step(const gan::TerrainBatch& batch
   return r;
 }
 
-std::vector<Design> QLearning::propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits) {
+std::vector<Design> QLearning::propose(const HeightMap& height_map, int k, std::uint64_t seed, const ModuleLimits& limits) {
   Rng rng(seed);
   Mat map(kMapCells, 1);
-  map.col(0) = gan::encoder_input(terrain, config_.net);
+  map.col(0) = gan::encoder_input(height_map, config_.net);
   const std::vector<int> one{0};
   std::vector<Design> out = rollout(map, one, 0.0, limits, rng);
   std::set<int> seen{design_index(out[0])};

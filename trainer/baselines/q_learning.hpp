@@ -19,7 +19,7 @@ class QLearning final : public LearnedBaseline {
   explicit QLearning(const BaselineConfig& config);
   std::string_view name() const override { return "q-learning"; }
   // The greedy design first, then epsilon-greedy ones (config.q_query_epsilon), all distinct.
-  std::vector<Design> propose(const Terrain& terrain, int k, std::uint64_t seed, const ModuleLimits& limits) override;
+  std::vector<Design> propose(const HeightMap& height_map, int k, std::uint64_t seed, const ModuleLimits& limits) override;
 
  private:
   StepResult train_step(const gan::TerrainBatch& batch, sim::Evaluator& evaluator, Rng& rng) override;

@@ -247,11 +247,12 @@ class BaselineProposer final : public SuiteMethod {
   BaselineProposer(std::unique_ptr<baselines::LearnedBaseline> b, int candidates) : b_(std::move(b)), candidates_(candidates) {}
   Answer query(const TestTerrain& t, const Query& q) override {
     Answer a;
+    const HeightMap map = rasterize(t.terrain);  // timed from the height map, as the runtime's query is
     const auto t0 = std::chrono::steady_clock::now();
-    a.candidates = b_->propose(t.terrain, candidates_, q.seed, ModuleLimits{});
-    hedge(a.candidates, q.hedge, [&](const ModuleLimits& l) { return b_->propose(t.terrain, 1, q.seed, l).front(); });
+    a.candidates = b_->propose(map, candidates_, q.seed, ModuleLimits{});
+    hedge(a.candidates, q.hedge, [&](const ModuleLimits& l) { return b_->propose(map, 1, q.seed, l).front(); });
     a.query_s = seconds_since(t0);
-    for (const ModuleLimits& limits : q.limits) a.constrained.push_back(b_->propose(t.terrain, candidates_, q.seed, limits));
+    for (const ModuleLimits& limits : q.limits) a.constrained.push_back(b_->propose(map, candidates_, q.seed, limits));
     return a;
   }
 

@@ -41,8 +41,9 @@ Mat with_inventory(const Mat& features, const Mat& inventory, int inventory_inpu
 
 }  // namespace
 
-nn::Vec encoder_input(const Terrain& t, const NetConfig& config) {
-  const HeightMap map = rasterize(t);
+nn::Vec encoder_input(const Terrain& t, const NetConfig& config) { return encoder_input(rasterize(t), config); }
+
+nn::Vec encoder_input(const HeightMap& map, const NetConfig& config) {
   nn::Vec v(kMapCells);
   for (int i = 0; i < kMapCells; ++i) v(i) = map[static_cast<std::size_t>(i)] * config.input_scale_per_m;
   return v;

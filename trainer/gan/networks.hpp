@@ -44,6 +44,7 @@ struct NetConfig {
 
 // The height map of a terrain as the network's input column (kMapCells x 1).
 nn::Vec encoder_input(const Terrain& t, const NetConfig& config);
+nn::Vec encoder_input(const HeightMap& map, const NetConfig& config);
 
 class TerrainEncoder {
  public:
