@@ -154,10 +154,23 @@ tree() { local p; for p in $(pgrep -P "$1"); do echo "$p"; tree "$p"; done; }
 mpi 3 train --config "$dir/tiny.json" --run-dir "$dir/paused" --rank-timeout 5 --json >"$dir/paused.json" 2>"$dir/paused.err" &
 launcher=$!
 for _ in $(seq 1200); do [ "$(rows "$dir/paused/metrics.csv")" -ge 2 ] && break; sleep 0.05; done
+# Stopped until every process under the launcher is (one started between the listing and the
+# stop, or missed by it, would keep running and see its peers fall silent: not the pause tested).
 job="$launcher $(tree "$launcher")"
+for _ in 1 2 3 4 5; do
+  # shellcheck disable=SC2086
+  kill -STOP $job 2>/dev/null
+  job="$launcher $(tree "$launcher")"
+  # shellcheck disable=SC2086
+  [ -z "$(ps -o stat= -p "$(echo $job | tr ' ' ',')" | grep -v '^T')" ] && break
+  sleep 0.05
+done
 # shellcheck disable=SC2086
-kill -STOP $job 2>/dev/null; sleep 7; kill -CONT $job 2>/dev/null  # (evaluators come and go)
-wait "$launcher" && ok || { bad "paused: the continued job failed:"; cat "$dir/paused.err"; }
+stopped_ps=$(ps -o pid=,ppid=,stat=,comm= -p "$(echo $job | tr ' ' ',')")
+sleep 7
+# shellcheck disable=SC2086
+kill -CONT $job 2>/dev/null
+wait "$launcher" && ok || { bad "paused: the continued job failed (the job as stopped: $(echo $stopped_ps)):"; cat "$dir/paused.err"; }
 [ "$(digest "$dir/paused.json")" = "$(digest "$dir/t1.json")" ] && ok || bad "paused: digest $(digest "$dir/paused.json") != $(digest "$dir/t1.json")"
 
 # Usage errors keep exit 2 under mpirun, and the workers leave with rank 0.
