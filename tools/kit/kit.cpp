@@ -141,6 +141,8 @@ namespace {
 bool g_json_events = false;
 TimeUs (*g_kit_clock)() = nullptr;    // with g_shown_clock: set_event_clocks
 TimeUs (*g_shown_clock)() = nullptr;
+// A time of the kit's clock as the events show it: as long ago on the shown clock.
+TimeUs shown(TimeUs t) { return g_kit_clock ? g_shown_clock() - (g_kit_clock() - t) : t; }
 }  // namespace
 
 void set_json_events(bool on) { g_json_events = on; }
@@ -148,11 +150,6 @@ void set_event_clocks(TimeUs (*kit_now_us)(), TimeUs (*shown_now_us)()) {
   g_kit_clock = kit_now_us;
   g_shown_clock = shown_now_us;
 }
-
-namespace {
-// A time of the kit's clock as the events show it: as long ago on the shown clock.
-TimeUs shown(TimeUs t) { return g_kit_clock ? g_shown_clock() - (g_kit_clock() - t) : t; }
-}  // namespace
 
 namespace {
 volatile sig_atomic_t g_stop = 0;

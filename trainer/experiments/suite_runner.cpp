@@ -164,7 +164,7 @@ class SuiteRunner {
     for (std::uint64_t seed : s_.terrains) terrains_.push_back(load(seed));
     for (std::uint64_t seed : s_.validation_terrains) validation_.push_back(load(seed));
     // Searches are timed on one test terrain, the one of median block height: a simulation's time
-    // grows with the contacts, so the first (or flattest) would make their runtime a best case.
+    // depends on its contacts, and the first terrain need not be typical.
     std::vector<const TestTerrain*> by_height;
     for (const TestTerrain& t : terrains_) by_height.push_back(&t);
     std::stable_sort(by_height.begin(), by_height.end(),
